@@ -1,0 +1,24 @@
+# Bullet world, vehicle, actuators, sensors, scheduler, closed loop, recorder, CLI.
+add_library(auriga_sim
+  src/world.cpp
+  src/vehicle.cpp
+  src/actuators.cpp
+  src/sensors.cpp
+)
+add_library(auriga::sim ALIAS auriga_sim)
+target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
+target_link_libraries(auriga_sim
+  PUBLIC auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
+  PRIVATE auriga::options yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
+
+# the command line: one file per subcommand group
+add_executable(aurigasim
+  app/main.cpp
+  app/cmd_track.cpp
+  app/cmd_drive.cpp
+  app/cmd_render.cpp
+  app/cmd_lanes.cpp
+)
+target_link_libraries(aurigasim PRIVATE auriga::sim auriga::options CLI11::CLI11
+  nlohmann_json::nlohmann_json yaml-cpp opencv_imgcodecs opencv_videoio opencv_calib3d)
+install(TARGETS aurigasim RUNTIME DESTINATION bin)

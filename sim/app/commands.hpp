@@ -1,0 +1,21 @@
+// Subcommands of `aurigasim`; each group registers itself on the app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace auriga::app {
+
+/// Exit codes of aurigasim (documented in the README).
+enum ExitCode : int {
+  kOk = 0,          // success
+  kFailed = 1,      // ran, but a check failed (e.g. compare over threshold)
+  kBadInput = 2,    // bad command line, scenario, map or config file
+  kRuntimeError = 3 // an unexpected failure while running
+};
+
+void register_track(CLI::App& app);      // aurigasim track
+void register_drive(CLI::App& app);      // aurigasim drive
+void register_render(CLI::App& app);     // aurigasim render
+void register_lanes(CLI::App& app);      // aurigasim lanes, aurigasim calibrate
+
+}  // namespace auriga::app

@@ -1,0 +1,33 @@
+// aurigasim: the headless closed-loop simulator's command line.
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"AurigaSim: headless closed-loop simulator for 1:10 autonomous cars"};
+  app.require_subcommand(0, 1);
+  auriga::app::register_track(app);
+  auriga::app::register_drive(app);
+  auriga::app::register_render(app);
+  auriga::app::register_lanes(app);
+  try {
+    app.parse(argc, argv);
+    if (app.get_subcommands().empty()) {
+      std::cout << app.help();
+      return auriga::app::kOk;
+    }
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? auriga::app::kOk : auriga::app::kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "aurigasim: error: " << e.what() << "\n";
+    return auriga::app::kRuntimeError;
+  }
+  return auriga::app::kOk;
+}

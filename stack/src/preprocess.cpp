@@ -1,0 +1,1 @@
+// preprocess: filled in by its issue

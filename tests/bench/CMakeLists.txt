@@ -1,0 +1,1 @@
+# tests of bench/: one auriga_add_test per suite

@@ -1,0 +1,1 @@
+# tests of render/: one auriga_add_test per suite

@@ -1,0 +1,1 @@
+# tests of sim/: one auriga_add_test per suite

@@ -1,0 +1,1 @@
+# tests of stack/: one auriga_add_test per suite

@@ -1,0 +1,18 @@
+// Shared helpers of the test suites.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace auriga::test {
+
+/// The AurigaSim source tree.
+std::filesystem::path source_dir();
+/// ../shared/data next to the source tree (reference data); empty if absent.
+std::filesystem::path shared_data_dir();
+/// A fresh empty directory under the build's temp area, unique per test.
+std::filesystem::path temp_dir(const std::string& name);
+/// Whole file as bytes.
+std::string read_file(const std::filesystem::path& file);
+
+}  // namespace auriga::test

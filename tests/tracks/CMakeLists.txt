@@ -1,0 +1,1 @@
+# tests of tracks/: one auriga_add_test per suite

@@ -1,0 +1,13 @@
+# Road geometry: pure Eigen; OpenCV only for map images, yaml-cpp for road files.
+add_library(auriga_tracks
+  src/centerline.cpp
+  src/road.cpp
+  src/generator.cpp
+  src/presets.cpp
+  src/io.cpp
+)
+add_library(auriga::tracks ALIAS auriga_tracks)
+target_include_directories(auriga_tracks PUBLIC include)
+target_link_libraries(auriga_tracks
+  PUBLIC Eigen3::Eigen
+  PRIVATE auriga::options opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)

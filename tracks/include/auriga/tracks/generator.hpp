@@ -1,0 +1,45 @@
+// Procedural BFMC-style tracks and the named presets of the paper's scenarios.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "auriga/tracks/road.hpp"
+
+namespace auriga::tracks {
+
+/// Settings of the procedural generator. Every field is validated by `validate`.
+struct GeneratorConfig {
+  double min_radius_m = 0.6;        // smallest turning radius of the centerline
+  double max_radius_m = 3.0;        // largest radius used for arcs
+  double min_length_m = 12.0;       // total loop length, lower bound
+  double max_length_m = 30.0;       // total loop length, upper bound
+  double min_straight_m = 0.3;      // shortest straight piece
+  double max_straight_m = 3.0;      // longest straight piece
+  double clothoid_length_m = 0.3;   // length of each curvature transition
+  double margin_m = 0.3;            // free space beyond the painted road between non-adjacent parts
+  int max_attempts = 2000;          // bounded search; exceeding it throws GenerationError
+  LaneLayout layout;                // lanes of the generated road
+};
+
+/// The generator could not meet its config within max_attempts.
+class GenerationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws std::invalid_argument naming the field ("generator.min_radius_m = 0: must be > 0").
+void validate(const GeneratorConfig& config);
+
+/// A closed, non-self-intersecting loop with curvature continuous through clothoid
+/// transitions; deterministic per seed. Throws GenerationError when it cannot.
+Road generate(const GeneratorConfig& config, std::uint64_t seed);
+
+/// Names of the built-in presets: "oval", "paper_fig8", "sharp_turns".
+std::vector<std::string> preset_names();
+/// A built-in road; throws std::invalid_argument listing the known names.
+Road preset(const std::string& name);
+
+}  // namespace auriga::tracks

@@ -1,0 +1,182 @@
+// Road geometry: a centerline of line / arc / clothoid primitives with arc-length
+// parametrization, a lane layout with per-marking styles, and exact Frenet projection.
+//
+// Frames (REP-103): world x east, y north, z up; heading is measured from +x,
+// counter-clockwise; positive curvature turns left; positive lateral offset is left.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace auriga::tracks {
+
+/// A planar pose on the ground.
+struct Pose2 {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // world frame
+  double heading_rad = 0.0;                               // from +x, counter-clockwise
+  bool operator==(const Pose2&) const = default;
+};
+
+/// The kind of one centerline primitive.
+enum class SegmentKind { Line, Arc, Clothoid };
+
+/// One centerline primitive. Curvature varies linearly with arc length from
+/// `curvature_start_1pm` to `curvature_end_1pm`; a line has both zero, an arc both equal.
+struct Segment {
+  SegmentKind kind = SegmentKind::Line;
+  double length_m = 1.0;             // arc length, > 0
+  double curvature_start_1pm = 0.0;  // 1/m at the segment start, positive = left turn
+  double curvature_end_1pm = 0.0;    // 1/m at the segment end
+  bool operator==(const Segment&) const = default;
+
+  static Segment line(double length_m);
+  static Segment arc(double length_m, double curvature_1pm);
+  static Segment clothoid(double length_m, double curvature_start_1pm, double curvature_end_1pm);
+};
+
+/// A chain of primitives from a start pose. Closed centerlines wrap station modulo length.
+class Centerline {
+ public:
+  Centerline() = default;
+  /// Precomputes the start pose of every segment. `closed` marks a loop: the caller's
+  /// geometry should end at the start pose (see `closure_error_m`).
+  Centerline(Pose2 start, std::vector<Segment> segments, bool closed);
+
+  double length_m() const { return length_m_; }
+  bool closed() const { return closed_; }
+  const Pose2& start() const { return start_; }
+  const std::vector<Segment>& segments() const { return segments_; }
+  /// Station where segment i begins.
+  double segment_start_m(std::size_t i) const { return seg_start_s_[i]; }
+  /// Index of the segment that holds station s (after wrapping / clamping).
+  std::size_t segment_at(double s) const;
+
+  /// Wraps s into [0, length) for a closed loop, clamps to [0, length] for an open route.
+  double normalize_station(double s) const;
+  Pose2 pose_at(double s) const;
+  Eigen::Vector2d position_at(double s) const;
+  double heading_at(double s) const;
+  double curvature_at(double s) const;
+
+  /// Distance between the end pose and the start pose (0 for a perfectly closed loop).
+  double closure_error_m() const;
+  bool operator==(const Centerline& o) const {
+    return start_ == o.start_ && segments_ == o.segments_ && closed_ == o.closed_;
+  }
+
+ private:
+  Pose2 start_;
+  std::vector<Segment> segments_;
+  std::vector<double> seg_start_s_;  // cumulative station at each segment start
+  std::vector<Pose2> seg_start_pose_;
+  double length_m_ = 0.0;
+  bool closed_ = false;
+};
+
+/// How a marking is painted.
+enum class MarkingStyle { Solid, Dashed, None };
+
+/// One longitudinal marking.
+struct Marking {
+  MarkingStyle style = MarkingStyle::Solid;
+  double width_m = 0.02;       // painted width
+  double dash_on_m = 0.045;    // painted length of a dash (Dashed only)
+  double dash_off_m = 0.045;   // gap between dashes (Dashed only)
+  bool operator==(const Marking&) const = default;
+};
+
+/// Lanes across the road. Lanes are numbered from the right (0) to the left; markings
+/// from the right edge (0) to the left edge (lane_count). The road's reference line
+/// (the centerline) is the middle of the road.
+struct LaneLayout {
+  int lane_count = 2;            // number of lanes, 1..6
+  double lane_width_m = 0.35;    // between the inner edges of the two markings of a lane
+  int driving_lane = 0;          // lane the car drives in (0 = rightmost)
+  std::vector<Marking> markings; // lane_count + 1 entries, right to left; empty = BFMC default
+  bool operator==(const LaneLayout&) const = default;
+
+  /// BFMC city road: solid edges, dashed centre, 2 cm lines, 4.5/4.5 cm dashes.
+  static LaneLayout bfmc(int lane_count = 2);
+  /// BFMC highway: 0.37 m lanes, 4 cm lines, 9/9 cm dashes.
+  static LaneLayout highway(int lane_count = 2);
+
+  /// Markings with defaults filled in (lane_count + 1 entries).
+  std::vector<Marking> resolved_markings() const;
+  /// Lateral offset of marking i's centre from the road centre (left positive).
+  double marking_offset_m(int i) const;
+  /// Lateral offset of lane j's centre from the road centre.
+  double lane_center_offset_m(int j) const;
+  /// Offset of the outer edge of the outermost markings (half the painted road width).
+  double half_width_m() const;
+};
+
+/// Frenet coordinates of a point relative to the road.
+struct Frenet {
+  double station_m = 0.0;       // arc length along the centerline of the closest point
+  double lateral_m = 0.0;       // signed offset from the driving lane's centre, left positive
+  double road_lateral_m = 0.0;  // signed offset from the road's centerline
+  double heading_rad = 0.0;     // road heading at the station
+  double curvature_1pm = 0.0;   // centerline curvature at the station
+  std::size_t segment = 0;      // index of the segment that holds the station
+};
+
+/// A polyline of one painted piece of a marking (a dash, or a whole solid line).
+struct MarkingPiece {
+  int marking = 0;                          // marking index (0 = right edge)
+  double station_begin_m = 0.0;             // along the centerline
+  double station_end_m = 0.0;
+  std::vector<Eigen::Vector2d> left_edge;   // world points of the piece's left edge
+  std::vector<Eigen::Vector2d> right_edge;  // same count, same stations
+};
+
+/// A road: centerline + lane layout + name.
+class Road {
+ public:
+  Road() = default;
+  Road(Centerline centerline, LaneLayout layout, std::string name = "road");
+
+  const Centerline& centerline() const { return centerline_; }
+  const LaneLayout& layout() const { return layout_; }
+  const std::string& name() const { return name_; }
+  double length_m() const { return centerline_.length_m(); }
+
+  /// Exact projection onto the centerline (Newton on every primitive, clothoids included).
+  /// With a hint (the previous station) the search starts there: amortized O(1).
+  /// Without it a spatial index is used: O(log n).
+  Frenet project(const Eigen::Vector2d& point, std::optional<double> hint_station_m = {}) const;
+
+  /// World point at station s and lateral offset d from the road centre (left positive).
+  Eigen::Vector2d point_at(double s, double road_lateral_m) const;
+  /// Pose in the driving lane's centre at station s (heading along the road).
+  Pose2 lane_pose_at(double s) const;
+
+  /// Points along the curve offset by d from the centre, between stations s0 and s1,
+  /// with chord error below max_chord_error_m.
+  std::vector<Eigen::Vector2d> sample_offset(double road_lateral_m, double s0, double s1,
+                                             double max_chord_error_m = 0.0005) const;
+  /// Every painted piece of every marking; dashes placed exactly by station (a dash
+  /// period starts at station 0).
+  std::vector<MarkingPiece> marking_pieces(double max_chord_error_m = 0.0005) const;
+
+  bool operator==(const Road& o) const {
+    return centerline_ == o.centerline_ && layout_ == o.layout_ && name_ == o.name_;
+  }
+
+ private:
+  Centerline centerline_;
+  LaneLayout layout_;
+  std::string name_ = "road";
+  struct Index;  // spatial index for hint-less projection
+  std::shared_ptr<const Index> index_;
+};
+
+/// Throws std::invalid_argument naming the field, its value and the rule, e.g.
+/// "layout.lane_width_m = -0.1: must be > 0".
+void validate(const LaneLayout& layout);
+
+}  // namespace auriga::tracks
