@@ -1,3 +1,9 @@
+# The field-list archives (YAML load/save with precise errors, overrides, key reference).
+add_library(auriga_sim_archive src/archive.cpp)
+add_library(auriga::sim_archive ALIAS auriga_sim_archive)
+target_include_directories(auriga_sim_archive PUBLIC include)
+target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options)
+
 # Bullet world, vehicle, actuators, sensors, scheduler, closed loop, recorder, CLI.
 add_library(auriga_sim
   src/world.cpp
@@ -8,7 +14,7 @@ add_library(auriga_sim
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
 target_link_libraries(auriga_sim
-  PUBLIC auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
+  PUBLIC auriga::sim_archive auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
   PRIVATE auriga::options yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
 
 # the command line: one file per subcommand group
