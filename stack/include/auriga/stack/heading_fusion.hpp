@@ -1,0 +1,173 @@
+// Multi-rate heading fusion (paper section 2.2, Fig. 5): the vision angle error arrives at
+// camera rate, late; the IMU heading and the encoder distance arrive at a higher rate. Between
+// frames the heading error is propagated with the IMU's heading change since the frame was
+// captured, minus the road's own turn over the distance travelled:
+//   theta(t) = theta_anchor + [psi(t) - psi(t_c)] - kappa * [s(t) - s(t_c)]
+// where t_c is the capture stamp of the anchoring frame, psi the (unwrapped) IMU heading, s the
+// encoder distance and kappa the road curvature from the same frame's lane fit. psi and s at
+// t_c are interpolated in short ring buffers of IMU and encoder samples, so a frame delivered
+// 100 ms after it was taken re-anchors the estimate at the right time. A constant IMU bias
+// cancels in psi(t) - psi(t_c) except for its growth since t_c.
+//
+// On a new frame the anchor is blended (complementary filter):
+//   theta_anchor = theta_pred(t_c) + vision_gain * (theta_vision - theta_pred(t_c)),
+// with theta_pred(t_c) the old anchor propagated to t_c. vision_gain = 1 re-anchors exactly;
+// smaller values average vision noise over frames while the IMU carries the fast changes.
+// The first frame, and the first after the estimate went stale, re-anchor with gain 1.
+//
+// Optionally the same is done for the distance error (a separate estimate, LateralEstimate):
+//   e(t) = e_anchor + integral_{t_c}^{t} sin(theta(tau)) ds(tau)
+//          + lever_arm_m * [sin(theta(t)) - sin(theta(t_c))]
+// (lever_arm_m: how far the point where vision measures e, the camera's ground point, lies
+// ahead of the point whose path the encoder measures; 0 treats them as one point).
+//
+// Signs as in control.hpp: theta = car heading - road heading, positive = rotated left;
+// kappa positive = road turns left; e positive = car left of the midline. Headings in rad,
+// REP-103 (counter-clockwise from +x). Times on the robot's clock, s; the class never reads a
+// clock, allocates only in its constructor and never throws after construction.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "auriga/stack/types.hpp"
+
+namespace auriga::stack {
+
+/// Settings of HeadingFusion.
+struct HeadingFusionConfig {
+  double vision_gain = 0.5;            // -, (0, 1], complementary gain on the vision angle
+  double lateral_gain = 0.5;           // -, (0, 1], same for the vision distance error
+  double max_age_s = 0.5;              // s, estimate invalid when its anchoring frame is older
+  int history_size = 256;              // samples kept per sensor (2.56 s of a 100 Hz IMU)
+  double max_extrapolation_s = 0.05;   // s, beyond the newest sample, rates extrapolate this long
+  double max_curvature_1pm = 5.0;      // 1/m, |kappa| from the lane fit is clamped to this
+  double lever_arm_m = 0.0;            // m, vision's reference point ahead of the encoder's
+  bool use_imu = true;                 // false: zero-order hold of the vision values
+};
+
+/// Throws std::invalid_argument "fusion.field = value: rule" for the first broken rule.
+void validate(const HeadingFusionConfig& c);
+
+template <class Ar>
+void fields(Ar& ar, HeadingFusionConfig& c) {
+  ar("vision_gain", c.vision_gain, "", 0.001, 1.0,
+     "complementary gain of a new vision angle (1 = re-anchor on every frame)");
+  ar("lateral_gain", c.lateral_gain, "", 0.001, 1.0,
+     "complementary gain of a new vision distance error");
+  ar("max_age_s", c.max_age_s, "s", 0.01, 10.0, "estimate invalid beyond this frame age");
+  ar("history_size", c.history_size, "", 8, 100000, "IMU and encoder samples kept");
+  ar("max_extrapolation_s", c.max_extrapolation_s, "s", 0.0, 1.0,
+     "how long past the newest sample the rates are extrapolated");
+  ar("max_curvature_1pm", c.max_curvature_1pm, "1/m", 0.0, 100.0, "clamp of |kappa| from vision");
+  ar("lever_arm_m", c.lever_arm_m, "m", -2.0, 2.0,
+     "vision's distance-error point ahead of the encoder's reference point");
+  ar("use_imu", c.use_imu, "", 0, 1, "propagate with IMU and encoder between frames");
+}
+
+/// The fused heading error at a time.
+struct HeadingEstimate {
+  double theta_rad = 0.0;  // car heading - road heading, positive = rotated left
+  bool valid = false;      // an anchoring frame exists, is <= max_age_s old and in the history
+  double age_s = 0.0;      // s, time since the anchoring frame's capture stamp
+  bool propagated = false; // IMU (and encoder) propagation was applied; false = held value
+};
+
+/// The fused distance error at a time (separate from the heading estimate).
+struct LateralEstimate {
+  double offset_m = 0.0;   // car offset from the midline, positive = left
+  bool valid = false;      // as in HeadingEstimate
+  double age_s = 0.0;      // s
+  bool propagated = false; // as in HeadingEstimate
+};
+
+/// Counters for telemetry.
+struct HeadingFusionStats {
+  std::uint64_t frames_used = 0;       // vision frames that re-anchored or blended
+  std::uint64_t frames_rejected = 0;   // invalid, non-finite, out of order or out of history
+  std::uint64_t samples_rejected = 0;  // IMU/encoder samples non-finite or not newer than the last
+};
+
+/// Multi-rate fusion of vision angle/distance with IMU heading and encoder distance.
+class HeadingFusion {
+ public:
+  /// The config must pass validate(); it is checked in debug builds only.
+  explicit HeadingFusion(const HeadingFusionConfig& config = {});
+
+  /// Samples must come in stamp order per sensor; older or equal stamps are ignored.
+  void on_imu(const ImuSample& s);
+  void on_encoder(const EncoderSample& s);
+
+  /// A processed frame: capture stamp, angle error (rad), road curvature at the car (1/m),
+  /// and whether the lane fit is usable. Returns true when the frame was used.
+  bool on_vision(Seconds stamp_s, double angle_rad, double curvature_1pm, bool valid);
+  /// Same, with the frame's distance error (m) for the lateral estimate.
+  bool on_vision(Seconds stamp_s, double angle_rad, double curvature_1pm, bool valid,
+                 double distance_m);
+
+  /// Heading error at time t (normally now, >= the newest samples).
+  HeadingEstimate estimate(Seconds t) const;
+  /// Distance error at time t; valid only once a frame with a distance error was received.
+  LateralEstimate lateral_estimate(Seconds t) const;
+
+  /// Forgets samples and anchors.
+  void reset();
+
+  const HeadingFusionStats& stats() const { return stats_; }
+  const HeadingFusionConfig& config() const { return config_; }
+
+ private:
+  struct Sample {
+    double t = 0.0;
+    double value = 0.0;  // unwrapped heading (rad) or distance (m)
+    double rate = 0.0;   // yaw rate (rad/s) or speed (m/s)
+  };
+  // fixed-capacity ring of samples in stamp order
+  class History {
+   public:
+    explicit History(int capacity);
+    void push(const Sample& s);
+    void clear() { count_ = 0; head_ = 0; }
+    int size() const { return count_; }
+    const Sample& at(int i) const;  // 0 = oldest
+    const Sample& newest() const { return at(count_ - 1); }
+    // value at t: interpolated inside, rate-extrapolated past the newest (at most max_extra_s),
+    // false before the oldest or when empty
+    bool value_at(double t, double max_extra_s, double& out) const;
+    // index of the first sample with stamp > t (size() if none)
+    int upper_bound(double t) const;
+
+   private:
+    std::vector<Sample> buf_;
+    int head_ = 0;   // index of the oldest
+    int count_ = 0;
+  };
+  struct Anchor {
+    bool set = false;
+    double t = 0.0;       // capture stamp of the anchoring frame
+    double theta = 0.0;   // heading error at t
+    double kappa = 0.0;   // road curvature used from t on
+  };
+  struct LateralAnchor {
+    bool set = false;
+    double t = 0.0;
+    double offset = 0.0;  // distance error at t
+  };
+
+  // heading error at t propagated from the anchor; false when the history does not cover it
+  bool propagate_theta(const Anchor& a, double t, double& theta) const;
+  bool propagate_lateral(const LateralAnchor& la, const Anchor& a, double t, double& e) const;
+  bool can_propagate() const;
+
+  HeadingFusionConfig config_;
+  History imu_;
+  History encoder_;
+  bool imu_seen_ = false;
+  double last_raw_heading_ = 0.0;
+  double unwrapped_heading_ = 0.0;
+  Anchor anchor_;
+  LateralAnchor lateral_;
+  HeadingFusionStats stats_;
+};
+
+}  // namespace auriga::stack
