@@ -4,6 +4,13 @@ add_library(auriga::sim_archive ALIAS auriga_sim_archive)
 target_include_directories(auriga_sim_archive PUBLIC include)
 target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options)
 
+# The run's record, metrics and gnuplot figures.
+add_library(auriga_sim_report src/recorder.cpp src/plot.cpp src/sweep.cpp)
+add_library(auriga::sim_report ALIAS auriga_sim_report)
+target_include_directories(auriga_sim_report PUBLIC include)
+target_link_libraries(auriga_sim_report PUBLIC auriga::tracks auriga::sim_archive
+  PRIVATE auriga::options nlohmann_json::nlohmann_json)
+
 # Bullet world, vehicle, actuators, sensors, scheduler, closed loop, recorder, CLI.
 add_library(auriga_sim
   src/world.cpp
@@ -14,7 +21,7 @@ add_library(auriga_sim
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
 target_link_libraries(auriga_sim
-  PUBLIC auriga::sim_archive auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
+  PUBLIC auriga::sim_archive auriga::sim_report auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
   PRIVATE auriga::options yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
 
 # the command line: one file per subcommand group

@@ -129,6 +129,13 @@ class YamlReader {
     if constexpr (std::is_same_v<T, std::string>) {
       if (!child.IsScalar()) fail(child, path, "expected a string");
       member = child.Scalar();
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      if (!child.IsSequence()) fail(child, path, "expected a list of strings");
+      member.clear();
+      for (std::size_t i = 0; i < child.size(); ++i) {
+        if (!child[i].IsScalar()) fail(child[i], path + "[" + std::to_string(i) + "]", "expected a string");
+        member.push_back(child[i].Scalar());
+      }
     } else if constexpr (detail::is_std_vector<T>::value) {
       if (!child.IsSequence()) fail(child, path, "expected a list");
       member.clear();
@@ -283,6 +290,10 @@ class YamlWriter {
     out_ << YAML::Key << name << YAML::Value;
     if constexpr (std::is_same_v<T, std::string>) {
       out_ << YAML::DoubleQuoted << member;
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      out_ << YAML::Flow << YAML::BeginSeq;
+      for (const auto& v : member) out_ << YAML::DoubleQuoted << v;
+      out_ << YAML::EndSeq;
     } else if constexpr (detail::is_std_vector<T>::value) {
       if (member.empty()) {
         out_ << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
@@ -372,6 +383,10 @@ class DocWriter {
   void operator()(const char* name, T& member, const char* doc) {
     if constexpr (std::is_same_v<T, std::string>) {
       rows_.push_back({path(name), "string", "", "\"" + member + "\"", "", doc});
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      std::string d = "[";
+      for (std::size_t i = 0; i < member.size(); ++i) d += (i ? ", \"" : "\"") + member[i] + "\"";
+      rows_.push_back({path(name), "list of strings", "", d + "]", "", doc});
     } else if constexpr (detail::is_std_vector<T>::value) {
       rows_.push_back({path(name), "list", "", member.empty() ? "[]" : "(see file)", "", doc});
       typename T::value_type element{};

@@ -1,0 +1,52 @@
+// Plots through gnuplot: every PNG has its .gp script beside it, so anyone can restyle it
+// (`cd DIR && gnuplot NAME.gp`).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "auriga/sim/recorder.hpp"
+
+namespace auriga::sim {
+
+/// One line of a plot, read from a CSV file with a header row.
+struct Curve {
+  std::string title;
+  std::filesystem::path csv;     // data file (column names in its first row)
+  std::string x_column = "t_s";
+  std::string y_column = "lateral_m";
+  double y_scale = 1.0;          // e.g. 100 to plot metres as centimetres
+  std::string color = "#1f77b4";
+  double line_width = 1.5;
+};
+
+/// A shaded interval of x.
+struct Band {
+  double x0 = 0.0;
+  double x1 = 0.0;
+  std::string color = "#cce5ff";
+  std::string label;             // drawn at the top of the band when not empty
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label = "time (s)";
+  std::string y_label = "distance from midline (cm)";
+  std::vector<Curve> curves;
+  std::vector<Band> bands;
+  std::vector<double> y_lines;   // horizontal reference lines (in plotted units)
+  int width_px = 1100;
+  int height_px = 520;
+};
+
+/// Writes `png` and `png` with extension .gp; runs gnuplot. Throws std::runtime_error when
+/// gnuplot fails. The PNG appears atomically (rendered to a temporary name, then renamed).
+void write_plot(const PlotSpec& spec, const std::filesystem::path& png);
+
+/// The paper's Fig. 8 highlights: curves alternately blue and yellow, straights green,
+/// from the road curvature seen along a run (|curvature| above `threshold_1pm` is a curve).
+std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm = 0.2,
+                              double min_duration_s = 0.5);
+
+}  // namespace auriga::sim

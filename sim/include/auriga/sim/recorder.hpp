@@ -1,0 +1,74 @@
+// The run's record: one row per control tick, ground truth beside the stack's beliefs,
+// and the metrics computed from it.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace auriga::sim {
+
+/// One control tick. Truth comes from the physics and tracks projection; estimates from
+/// the stack's telemetry.
+struct TickRecord {
+  double t_s = 0.0;
+  // truth
+  double x_m = 0.0;                // vehicle origin, world frame
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+  double speed_mps = 0.0;
+  double steer_rad = 0.0;          // actual front-wheel angle (after the servo)
+  double station_m = 0.0;          // of the camera's ground point, along the road (unwrapped)
+  double lateral_m = 0.0;          // distance from the midline (driving lane centre), left +
+  double heading_error_rad = 0.0;  // vehicle yaw minus road heading, wrapped to (-pi, pi]
+  double curvature_1pm = 0.0;      // road curvature at the station
+  bool in_lane = true;             // every wheel inside the driving lane's markings
+  // the stack's beliefs
+  double est_distance_m = 0.0;     // stack's distance error (same sign convention as lateral_m)
+  double est_heading_rad = 0.0;    // stack's fused heading error
+  double est_vision_angle_rad = 0.0;  // latest vision angle error
+  bool lane_valid = false;         // latest lane estimate valid
+  double cmd_steer_rad = 0.0;
+  double cmd_speed_mps = 0.0;
+  std::string state;               // the stack's behaviour state ("drive", "failsafe", "stopped")
+  std::string events;              // ';'-separated events of this tick ("departure", "contact:3", ...)
+};
+
+/// Deterministic CSV text of the records (fixed column order, fixed precision).
+std::string timeseries_csv(const std::vector<TickRecord>& rows);
+/// Column names of timeseries.csv, in order.
+const std::vector<std::string>& timeseries_columns();
+
+/// Summary of a run. All fields except `timing` are deterministic.
+struct Metrics {
+  double rms_lateral_m = 0.0;
+  double max_lateral_m = 0.0;      // max |lateral|
+  double p95_lateral_m = 0.0;      // 95th percentile of |lateral|
+  double rms_heading_rad = 0.0;
+  int lane_departures = 0;         // transitions from in lane to out of lane
+  double time_out_of_lane_s = 0.0;
+  int collisions = 0;              // distinct contact starts with props
+  double distance_m = 0.0;         // path length driven
+  double mean_speed_mps = 0.0;
+  double steering_total_variation_rad = 0.0;  // sum of |delta steer| over ticks
+  double laps = 0.0;               // station travelled / road length
+  double duration_s = 0.0;
+  bool stopped_by_failsafe = false;
+  // the stack's accuracy against truth
+  double rms_distance_estimate_error_m = 0.0;  // est_distance - lateral over valid ticks
+  double rms_heading_estimate_error_rad = 0.0; // est_heading - heading_error over valid ticks
+  // measured, not deterministic
+  struct Timing {
+    double real_time_factor = 0.0;  // simulated seconds per wall second
+    double wall_s = 0.0;
+    double physics_s = 0.0, render_s = 0.0, perception_s = 0.0, control_s = 0.0, recording_s = 0.0;
+  } timing;
+};
+
+/// Metrics of a record. `dt_s` is the control period; `road_length_m` 0 for no laps.
+Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double road_length_m);
+
+/// metrics.json text (sorted keys; timing under "timing").
+std::string metrics_json(const Metrics& m);
+
+}  // namespace auriga::sim

@@ -1,0 +1,112 @@
+#include "auriga/sim/plot.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "auriga/tracks/io.hpp"
+
+namespace auriga::sim {
+
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+void write_plot(const PlotSpec& spec, const std::filesystem::path& png) {
+  namespace fs = std::filesystem;
+  const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
+  fs::create_directories(dir);
+  const fs::path gp = fs::path(png).replace_extension(".gp");
+  const std::string png_name = png.filename().string();
+
+  std::ostringstream s;
+  s << "# " << spec.title << "\n# regenerate: cd " << "<this folder>" << " && gnuplot " << gp.filename().string()
+    << "\n";
+  s << "set terminal pngcairo size " << spec.width_px << "," << spec.height_px
+    << " enhanced font 'Sans,11'\n";
+  s << "if (!exists(\"outfile\")) outfile = " << quoted(png_name) << "\n";
+  s << "set output outfile\n";
+  s << "set datafile separator ','\n";
+  s << "set title " << quoted(spec.title) << "\n";
+  s << "set xlabel " << quoted(spec.x_label) << "\nset ylabel " << quoted(spec.y_label) << "\n";
+  s << "set grid lc rgb '#dddddd'\nset key outside bottom center horizontal\n";
+  int obj = 1;
+  for (const auto& b : spec.bands) {
+    s << "set object " << obj++ << " rect from " << b.x0 << ", graph 0 to " << b.x1
+      << ", graph 1 fc rgb " << quoted(b.color) << " fs solid 0.35 noborder behind\n";
+    if (!b.label.empty())
+      s << "set label " << obj << " " << quoted(b.label) << " at " << 0.5 * (b.x0 + b.x1)
+        << ", graph 0.96 center font 'Sans,9' tc rgb '#555555'\n";
+  }
+  for (double y : spec.y_lines) {
+    s << "set arrow from graph 0, first " << y << " to graph 1, first " << y
+      << " nohead lc rgb '#888888' dt 2\n";
+  }
+  s << "plot ";
+  for (std::size_t i = 0; i < spec.curves.size(); ++i) {
+    const auto& c = spec.curves[i];
+    fs::path rel = c.csv.is_absolute() ? fs::relative(c.csv, fs::absolute(dir)) : fs::relative(fs::absolute(c.csv), fs::absolute(dir));
+    if (rel.empty()) rel = fs::absolute(c.csv);
+    s << (i ? ", \\\n     " : "") << quoted(rel.string()) << " using (column(" << quoted(c.x_column)
+      << ")):(column(" << quoted(c.y_column) << ")*" << c.y_scale << ") with lines lw " << c.line_width
+      << " lc rgb " << quoted(c.color) << " title " << quoted(c.title);
+  }
+  s << "\n";
+  tracks::write_file_atomic(gp, s.str());
+
+  const std::string tmp = png_name + ".tmp";
+  const std::string cmd = "cd " + shell_quoted(dir.string()) + " && gnuplot -e " +
+                          shell_quoted("outfile='" + tmp + "'") + " " + shell_quoted(gp.filename().string()) +
+                          " 2>" + shell_quoted(png_name + ".log");
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::ifstream log(dir / (png_name + ".log"));
+    std::stringstream msg;
+    msg << log.rdbuf();
+    throw std::runtime_error("gnuplot failed for " + gp.string() + ": " + msg.str());
+  }
+  fs::remove(dir / (png_name + ".log"));
+  fs::rename(dir / tmp, png);
+}
+
+std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm, double min_duration_s) {
+  std::vector<Band> bands;
+  if (rows.empty()) return bands;
+  const char* curve_colors[] = {"#9ecae1", "#fdd66b"};
+  int curves = 0;
+  std::size_t start = 0;
+  auto is_curve = [&](const TickRecord& r) { return std::abs(r.curvature_1pm) > threshold_1pm; };
+  for (std::size_t i = 1; i <= rows.size(); ++i) {
+    if (i < rows.size() && is_curve(rows[i]) == is_curve(rows[start])) continue;
+    const double t0 = rows[start].t_s, t1 = rows[i - 1].t_s;
+    if (t1 - t0 >= min_duration_s) {
+      if (is_curve(rows[start])) {
+        bands.push_back({t0, t1, curve_colors[curves % 2], "curve"});
+        ++curves;
+      } else {
+        bands.push_back({t0, t1, "#b7e4b0", "straight"});
+      }
+    }
+    start = i;
+  }
+  return bands;
+}
+
+}  // namespace auriga::sim

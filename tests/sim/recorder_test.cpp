@@ -1,0 +1,84 @@
+// Metrics from a record, the CSV's determinism, and gnuplot figures.
+#include "auriga/sim/recorder.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "auriga/sim/plot.hpp"
+#include "auriga/tracks/io.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+std::vector<TickRecord> sine_run(double amplitude_m, double seconds, double dt) {
+  std::vector<TickRecord> rows;
+  const int n = static_cast<int>(std::lround(seconds / dt));
+  for (int i = 0; i < n; ++i) {
+    TickRecord r;
+    r.t_s = i * dt;
+    r.x_m = 0.5 * r.t_s;
+    r.speed_mps = 0.5;
+    r.station_m = 0.5 * r.t_s;
+    r.lateral_m = amplitude_m * std::sin(2.0 * M_PI * r.t_s / 5.0);
+    r.curvature_1pm = (std::fmod(r.t_s, 10.0) < 5.0) ? 0.0 : 1.0;
+    r.in_lane = std::abs(r.lateral_m) < 0.9 * amplitude_m;
+    r.state = "drive";
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(Metrics, SineLateralErrorHasKnownRmsMaxAndPercentile) {
+  const double a = 0.02, dt = 0.01;
+  const auto rows = sine_run(a, 20.0, dt);
+  const Metrics m = compute_metrics(rows, dt, 5.0);
+  // rms of a sine over whole periods is a / sqrt(2)
+  EXPECT_NEAR(m.rms_lateral_m, a / std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(m.max_lateral_m, a, 1e-6);
+  // |sin| exceeds sin(0.45 pi) 10 % of the time... the 95th percentile is sin(0.475 pi) * a
+  EXPECT_NEAR(m.p95_lateral_m, a * std::sin(0.475 * M_PI), 2e-5);
+  // out of lane when |sin| > 0.9: twice a period, 8 periods in 20 s
+  EXPECT_EQ(m.lane_departures, 8);
+  EXPECT_NEAR(m.time_out_of_lane_s, 20.0 * (1.0 - 2.0 * std::asin(0.9) / M_PI), 0.05);
+  EXPECT_NEAR(m.distance_m, 0.5 * (20.0 - dt), 1e-9);
+  EXPECT_NEAR(m.mean_speed_mps, 0.5, 1e-12);
+  EXPECT_NEAR(m.laps, 0.5 * (20.0 - dt) / 5.0, 1e-9);
+}
+
+TEST(Timeseries, CsvIsFixedPrecisionWithHeader) {
+  auto rows = sine_run(0.02, 0.03, 0.01);
+  rows[1].events = "departure";
+  const std::string csv = timeseries_csv(rows);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_s,x_m,y_m,yaw_rad,speed_mps,steer_rad,station_m,lateral_m,"
+                                            "heading_error_rad,curvature_1pm,in_lane,est_distance_m,"
+                                            "est_heading_rad,est_vision_angle_rad,lane_valid,cmd_steer_rad,"
+                                            "cmd_speed_mps,state,events");
+  EXPECT_NE(csv.find("\n0.0100,0.005000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",drive,departure\n"), std::string::npos);
+  EXPECT_EQ(csv, timeseries_csv(rows));
+}
+
+TEST(Plot, GnuplotWritesPngAndScriptBesideIt) {
+  const auto dir = test::temp_dir("plot");
+  const auto rows = sine_run(0.02, 20.0, 0.01);
+  tracks::write_file_atomic(dir / "timeseries.csv", timeseries_csv(rows));
+  PlotSpec spec;
+  spec.title = "sine";
+  spec.curves = {Curve{.title = "lateral", .csv = dir / "timeseries.csv", .y_scale = 100.0}};
+  spec.bands = curve_bands(rows);
+  ASSERT_EQ(spec.bands.size(), 4u);
+  EXPECT_EQ(spec.bands[0].label, "straight");
+  EXPECT_EQ(spec.bands[1].label, "curve");
+  write_plot(spec, dir / "lateral.png");
+  ASSERT_TRUE(std::filesystem::exists(dir / "lateral.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "lateral.png"), 5000u);
+  const std::string gp = test::read_file(dir / "lateral.gp");
+  EXPECT_NE(gp.find("\"timeseries.csv\""), std::string::npos) << "the script reads its data relative to itself";
+  EXPECT_FALSE(std::filesystem::exists(dir / "lateral.png.tmp"));
+}
+
+}  // namespace
+}  // namespace auriga::sim
