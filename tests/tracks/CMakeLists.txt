@@ -1,1 +1,2 @@
 # tests of tracks/: one auriga_add_test per suite
+auriga_add_test(tracks_centerline_test SOURCES centerline_test.cpp LIBS auriga::tracks LABELS tracks)

@@ -1,1 +1,292 @@
-// filled in by issue 2
+// Procedural closed loops: random straights and turns whose turning sums to 2 pi, closed
+// exactly by a least-norm change of the straights' lengths (position is linear in them).
+#include "auriga/tracks/generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "geometry.hpp"
+
+namespace auriga::tracks {
+
+namespace detail {
+
+void append_turn(std::vector<Segment>& out, double radius_m, double angle_rad, double clothoid_m) {
+  const double sign = angle_rad >= 0.0 ? 1.0 : -1.0;
+  const double k = sign / radius_m;
+  const double turn = std::abs(angle_rad);
+  // two clothoids 0 -> k -> 0 of length lc turn by lc / R together
+  double lc = std::min(clothoid_m, turn * radius_m);
+  const double arc = turn * radius_m - lc;
+  out.push_back(Segment::clothoid(lc, 0.0, k));
+  if (arc > 1e-9) out.push_back(Segment::arc(arc, k));
+  out.push_back(Segment::clothoid(lc, k, 0.0));
+}
+
+namespace {
+
+double turning_of(const std::vector<Segment>& segs) {
+  double t = 0.0;
+  for (const Segment& s : segs) t += 0.5 * s.length_m * (s.curvature_start_1pm + s.curvature_end_1pm);
+  return t;
+}
+
+// end position of the chain with the current straight lengths, and each straight's direction
+Eigen::Vector2d chain_end(const std::vector<LoopPiece>& pieces, std::vector<Eigen::Vector2d>* dirs) {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  if (dirs) dirs->clear();
+  for (const LoopPiece& piece : pieces) {
+    if (piece.straight) {
+      const Eigen::Vector2d d(std::cos(heading), std::sin(heading));
+      if (dirs) dirs->push_back(d);
+      p += piece.length_m * d;
+    } else {
+      const Centerline local(Pose2{Eigen::Vector2d::Zero(), heading}, piece.segments, false);
+      p += local.end_point().position_m;
+      heading += turning_of(piece.segments);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+bool close_with_straights(std::vector<LoopPiece>& pieces) {
+  std::vector<Eigen::Vector2d> dirs;
+  for (int iter = 0; iter < 3; ++iter) {
+    const Eigen::Vector2d gap = chain_end(pieces, &dirs);
+    if (dirs.size() < 2) return false;
+    Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
+    for (const auto& d : dirs) m += d * d.transpose();
+    // the straights must span the plane well
+    if (m.determinant() < 1e-3 * m.trace() * m.trace()) return false;
+    const Eigen::Vector2d lambda = m.ldlt().solve(-gap);
+    std::size_t j = 0;
+    for (LoopPiece& piece : pieces) {
+      if (piece.straight) piece.length_m += dirs[j++].dot(lambda);
+    }
+    if (gap.norm() < 1e-13) break;
+  }
+  return true;
+}
+
+std::vector<Segment> flatten_from_mid_first(const std::vector<LoopPiece>& pieces) {
+  std::vector<Segment> out;
+  const double half = 0.5 * pieces.front().length_m;
+  out.push_back(Segment::line(half));
+  for (std::size_t i = 1; i < pieces.size(); ++i) {
+    const LoopPiece& p = pieces[i];
+    if (p.straight) {
+      if (p.length_m > 0.0) out.push_back(Segment::line(p.length_m));
+    } else {
+      out.insert(out.end(), p.segments.begin(), p.segments.end());
+    }
+  }
+  out.push_back(Segment::line(pieces.front().length_m - half));
+  return out;
+}
+
+bool self_clear(const Centerline& line, double clearance_m, double step_m) {
+  const double length = line.length_m();
+  const int n = std::max(8, static_cast<int>(std::ceil(length / step_m)));
+  const double ds = length / n;
+  std::vector<Eigen::Vector2d> pts(static_cast<std::size_t>(n) + (line.closed() ? 0 : 1));
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = line.position_at(static_cast<double>(i) * ds);
+  const double kmax = line.max_abs_curvature_1pm();
+  // along-curve distance within which a curve of curvature <= kmax cannot get farther than the clearance
+  double near_s = 0.0;
+  if (kmax > 0.0) {
+    const double r = 1.0 / kmax;
+    near_s = 2.0 * r * std::asin(std::min(1.0, clearance_m / (2.0 * r)));
+  } else {
+    near_s = clearance_m;
+  }
+  near_s += 2.0 * ds;
+  const double limit = clearance_m + ds;
+  const double limit2 = limit * limit;
+  const std::size_t count = pts.size();
+  const long skip = static_cast<long>(std::ceil(near_s / ds));
+  for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t j = i + static_cast<std::size_t>(skip); j < count; ++j) {
+      if (line.closed()) {
+        const long back = static_cast<long>(count) - static_cast<long>(j) + static_cast<long>(i);
+        if (back < skip) break;  // close to i going the other way round the loop
+      }
+      if ((pts[i] - pts[j]).squaredNorm() < limit2) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace detail
+
+void validate(const GeneratorConfig& c) {
+  auto fail = [](const std::string& field, double value, const std::string& rule) {
+    std::ostringstream os;
+    os << "generator." << field << " = " << value << ": " << rule;
+    throw std::invalid_argument(os.str());
+  };
+  detail::validate_layout(c.layout, "generator.layout");
+  const double hw = c.layout.half_width_m();
+  if (!(c.min_radius_m > hw)) {
+    std::ostringstream rule;
+    rule << "must exceed the road's half width " << hw << " m (the inner edge would fold)";
+    fail("min_radius_m", c.min_radius_m, rule.str());
+  }
+  if (!(c.max_radius_m >= c.min_radius_m)) fail("max_radius_m", c.max_radius_m, "must be >= min_radius_m");
+  if (!(c.max_radius_m <= 1000.0)) fail("max_radius_m", c.max_radius_m, "must be <= 1000");
+  if (!(c.min_length_m > 0.0)) fail("min_length_m", c.min_length_m, "must be > 0");
+  if (!(c.max_length_m >= c.min_length_m)) fail("max_length_m", c.max_length_m, "must be >= min_length_m");
+  if (!(c.max_length_m <= 10000.0)) fail("max_length_m", c.max_length_m, "must be <= 10000");
+  if (!(c.min_straight_m > 0.0)) fail("min_straight_m", c.min_straight_m, "must be > 0");
+  if (!(c.max_straight_m >= c.min_straight_m)) fail("max_straight_m", c.max_straight_m, "must be >= min_straight_m");
+  if (!(c.clothoid_length_m > 0.0)) fail("clothoid_length_m", c.clothoid_length_m, "must be > 0");
+  if (!(c.margin_m >= 0.0)) fail("margin_m", c.margin_m, "must be >= 0");
+  if (c.max_attempts < 1 || c.max_attempts > 1000000) {
+    fail("max_attempts", c.max_attempts, "must be in [1, 1000000]");
+  }
+}
+
+namespace {
+
+enum class Feature { Turn, Hairpin, SBend };
+
+struct RawTurn {
+  double radius_m;
+  double angle_rad;  // magnitude
+  bool with_loop;    // turns in the loop's direction (scaled to close the turning)
+};
+
+}  // namespace
+
+Road generate(const GeneratorConfig& config, std::uint64_t seed) {
+  validate(config);
+  detail::Rng rng(seed);
+  const double pi = std::numbers::pi;
+  const double clearance = 2.0 * config.layout.half_width_m() + config.margin_m;
+  const double rmin = config.min_radius_m, rmax = config.max_radius_m;
+  // a hairpin brings the road back beside itself: its radius must leave the clearance
+  const double hairpin_rmin = std::max(rmin, 0.5 * clearance + 0.05);
+  const bool hairpins = hairpin_rmin <= rmax;
+  int fail_turning = 0, fail_closure = 0, fail_straights = 0, fail_length = 0, fail_crossing = 0;
+
+  for (int attempt = 0; attempt < config.max_attempts; ++attempt) {
+    const double dir = rng.chance(0.5) ? 1.0 : -1.0;
+    const double target = rng.uniform(config.min_length_m, config.max_length_m);
+    // a random sequence of features, each after a straight (or, sometimes, right after the last)
+    std::vector<Feature> features;
+    std::vector<bool> straight_before;
+    double estimate = 0.0;
+    bool have_hairpin = false, have_sbend = false;
+    while (estimate < target || features.size() < 3) {
+      Feature f = Feature::Turn;
+      const double u = rng.uniform(0.0, 1.0);
+      if (!have_sbend && features.size() == 1) f = Feature::SBend;
+      else if (hairpins && !have_hairpin && features.size() == 2) f = Feature::Hairpin;
+      else if (u < 0.25) f = Feature::SBend;
+      else if (u < 0.4 && hairpins) f = Feature::Hairpin;
+      have_hairpin |= f == Feature::Hairpin;
+      have_sbend |= f == Feature::SBend;
+      features.push_back(f);
+      straight_before.push_back(features.size() == 1 || rng.chance(0.8));
+      const double rmid = 0.5 * (rmin + rmax);
+      estimate += 0.5 * (config.min_straight_m + config.max_straight_m) +
+                  (f == Feature::SBend ? 2.0 * rmid * 1.0 : f == Feature::Hairpin ? hairpin_rmin * pi : rmid * 1.3);
+      if (features.size() > 64) break;
+    }
+    // angles: s-bends and occasional counter-turns go against the loop, the rest are scaled
+    std::vector<std::vector<RawTurn>> turns(features.size());
+    double with_sum = 0.0, against_sum = 0.0;
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      switch (features[i]) {
+        case Feature::Turn: {
+          const bool against = rng.chance(0.15);
+          RawTurn t{rng.uniform(rmin, rmax), rng.uniform(0.5, 1.8), !against};
+          turns[i].push_back(t);
+          break;
+        }
+        case Feature::Hairpin: {
+          RawTurn t{rng.uniform(hairpin_rmin, std::min(rmax, 1.4 * hairpin_rmin)), rng.uniform(2.9, 3.4), true};
+          turns[i].push_back(t);
+          break;
+        }
+        case Feature::SBend: {
+          const double a = rng.uniform(0.5, 1.3);
+          RawTurn first{rng.uniform(rmin, std::min(rmax, 2.0 * rmin + 0.5)), a, rng.chance(0.5)};
+          RawTurn second{rng.uniform(rmin, std::min(rmax, 2.0 * rmin + 0.5)), a * rng.uniform(0.8, 1.25),
+                         !first.with_loop};
+          turns[i].push_back(first);
+          turns[i].push_back(second);
+          break;
+        }
+      }
+      for (const RawTurn& t : turns[i]) (t.with_loop ? with_sum : against_sum) += t.angle_rad;
+    }
+    const double scale = (2.0 * pi + against_sum) / with_sum;
+    bool ok = scale > 0.4 && scale < 2.5;
+    for (auto& group : turns) {
+      for (RawTurn& t : group) {
+        if (t.with_loop) t.angle_rad *= scale;
+        if (t.angle_rad < 0.35 || t.angle_rad > 3.7) ok = false;
+      }
+    }
+    if (!ok) {
+      ++fail_turning;
+      continue;
+    }
+    std::vector<detail::LoopPiece> pieces;
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      if (straight_before[i]) {
+        pieces.push_back({true, rng.uniform(config.min_straight_m, config.max_straight_m), {}});
+      }
+      detail::LoopPiece fixed;
+      for (const RawTurn& t : turns[i]) {
+        detail::append_turn(fixed.segments, t.radius_m, (t.with_loop ? dir : -dir) * t.angle_rad,
+                            config.clothoid_length_m);
+      }
+      pieces.push_back(std::move(fixed));
+    }
+    if (!detail::close_with_straights(pieces)) {
+      ++fail_closure;
+      continue;
+    }
+    bool straights_ok = true;
+    for (const auto& p : pieces) {
+      if (p.straight && (p.length_m < config.min_straight_m || p.length_m > config.max_straight_m)) {
+        straights_ok = false;
+      }
+    }
+    if (!straights_ok) {
+      ++fail_straights;
+      continue;
+    }
+    Centerline line(Pose2{}, detail::flatten_from_mid_first(pieces), true);
+    if (line.length_m() < config.min_length_m || line.length_m() > config.max_length_m) {
+      ++fail_length;
+      continue;
+    }
+    if (line.closure_error_m() > 1e-9) {
+      ++fail_closure;
+      continue;
+    }
+    if (!detail::self_clear(line, clearance)) {
+      ++fail_crossing;
+      continue;
+    }
+    return Road(std::move(line), config.layout, "seed_" + std::to_string(seed));
+  }
+  std::ostringstream os;
+  os << "generator: seed " << seed << ": no loop met the config in max_attempts = " << config.max_attempts
+     << " (rejected: " << fail_turning << " turning, " << fail_closure << " closure, " << fail_straights
+     << " straights outside [min_straight_m, max_straight_m], " << fail_length
+     << " length outside [min_length_m, max_length_m], " << fail_crossing
+     << " self-intersection with margin_m); widen the length or straight ranges, or lower min_radius_m or margin_m";
+  throw GenerationError(os.str());
+}
+
+}  // namespace auriga::tracks

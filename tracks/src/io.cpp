@@ -1,1 +1,2 @@
-// filled in by issue 2
+// Road files and exports (written below).
+#include "auriga/tracks/io.hpp"

@@ -39,7 +39,16 @@ struct Segment {
   static Segment clothoid(double length_m, double curvature_start_1pm, double curvature_end_1pm);
 };
 
+/// A point of the centerline in one segment's own parametrization.
+struct CurvePoint {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // world frame
+  double heading_rad = 0.0;    // unwrapped: continuous along the whole centerline
+  double curvature_1pm = 0.0;  // 1/m, positive = left turn
+};
+
 /// A chain of primitives from a start pose. Closed centerlines wrap station modulo length.
+/// Evaluation is exact to rounding for lines and arcs (closed form) and below 1e-12 m for
+/// clothoids (5-point Gauss-Legendre from precomputed knots, <= 0.25 rad of turning apart).
 class Centerline {
  public:
   Centerline() = default;
@@ -58,10 +67,18 @@ class Centerline {
 
   /// Wraps s into [0, length) for a closed loop, clamps to [0, length] for an open route.
   double normalize_station(double s) const;
+  /// Pose at station s; the heading is wrapped to (-pi, pi].
   Pose2 pose_at(double s) const;
   Eigen::Vector2d position_at(double s) const;
+  /// Heading wrapped to (-pi, pi].
   double heading_at(double s) const;
   double curvature_at(double s) const;
+  /// Point at local arc length u in [0, length] of segment i (unwrapped heading).
+  CurvePoint evaluate(std::size_t i, double u) const;
+  /// Pose at the end of the last segment (unwrapped heading).
+  CurvePoint end_point() const;
+  /// Largest |curvature| over all segments (0 for an empty or straight centerline).
+  double max_abs_curvature_1pm() const;
 
   /// Distance between the end pose and the start pose (0 for a perfectly closed loop).
   double closure_error_m() const;
@@ -73,7 +90,11 @@ class Centerline {
   Pose2 start_;
   std::vector<Segment> segments_;
   std::vector<double> seg_start_s_;  // cumulative station at each segment start
-  std::vector<Pose2> seg_start_pose_;
+  std::vector<Pose2> seg_start_pose_;  // unwrapped headings
+  // clothoid knots: segment i has knots knot_begin_[i] .. knot_begin_[i+1]-1, spaced knot_step_[i]
+  std::vector<Pose2> knots_;
+  std::vector<std::size_t> knot_begin_;
+  std::vector<double> knot_step_;
   double length_m_ = 0.0;
   bool closed_ = false;
 };
@@ -172,6 +193,7 @@ class Road {
   LaneLayout layout_;
   std::string name_ = "road";
   struct Index;  // spatial index for hint-less projection
+  static std::shared_ptr<const Index> build_index(const Centerline& centerline);
   std::shared_ptr<const Index> index_;
 };
 
