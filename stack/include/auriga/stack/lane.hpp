@@ -1,0 +1,382 @@
+// Lane tracking on the binary bird's-eye image (paper section 2.1): base points, the paper's ribbon
+// tracker, two baselines (sliding windows, DBSCAN), polynomial fitting and the lane pipeline.
+//
+// All parameters are in metres and converted with the bird's-eye scale; every output error is in
+// metres or radians in the REP-103 vehicle frame (x forward, y left), see preprocess.hpp.
+//
+// Sign conventions of `LaneEstimate` (REP-103 lateral offset, as the ground truth of the simulator):
+//  - distance_error_m > 0: the car is LEFT of the ideal path (the midline). It is the paper's "ideal
+//    path at the bottom row minus the image centre" taken in image columns (columns grow to the
+//    right), times metres per pixel: path right of the centre column = car left of the midline.
+//    In vehicle coordinates: distance_error_m = -y_path(x_bottom).
+//  - angle_error_rad > 0: the car's heading is rotated LEFT (counter-clockwise) of the road's
+//    direction; then the road runs to the right in the vehicle frame: angle = -atan(dy_path/dx) at the
+//    bottom row.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/stack/preprocess.hpp"
+
+namespace auriga::stack {
+
+// ---------------------------------------------------------------------------------------------
+// Base points (2.1.1)
+//
+// Our reading of the paper: "by performing a convolution of a predefined filter with the histogram
+// of the lower third of the binary image, we partition the result into left and right lane regions
+// separated by the highest convolution peak and determine the left-base and right-base points from
+// the respective divisions of the histogram". The histogram counts white pixels per column over the
+// lower third of the bird's-eye image. The predefined filter is a lane template: two boxes one
+// marking wide, one lane width apart (centre to centre), so the convolution peaks where a pair of
+// markings one lane apart sits, i.e. at the lane centre ("the shape's geometric center"). The highest
+// peak splits the histogram into a left and a right part; in each part the base point is the highest
+// column of the histogram smoothed by one marking box, searched within `search_half_width_m` of the
+// split, and it counts only if it holds `min_pixels` white pixels. Ties between equal peaks (the
+// template sees our lane and the neighbouring one equally) go to the peak nearest the image centre,
+// where the car most likely is. With a single visible marking the template peaks half a lane to
+// either side of it; the tie rule again picks the side nearer the car's centre, so the marking is
+// classified left or right by where it is relative to the car.
+// ---------------------------------------------------------------------------------------------
+
+struct BasePointConfig {
+  double lane_width_m = 0.37;          // m, centre to centre of the two markings of a lane
+  double marking_width_m = 0.02;       // m, width of one marking (the filter's box)
+  double search_half_width_m = 0.30;   // m, each base point lies within this of the split
+  int min_pixels = 6;                  // white pixels a base column band needs (lower third)
+  double region_fraction = 1.0 / 3.0;  // fraction of the image height used (the lower third)
+};
+
+/// The two base points, in bird's-eye pixels (column; row = bottom of the image).
+struct BasePoints {
+  bool left_found = false;
+  bool right_found = false;
+  double left_col = 0.0;        // px
+  double right_col = 0.0;       // px
+  double split_col = 0.0;       // px, highest peak of the template response
+  double start_row = 0.0;       // px, row where tracking starts (bottom of the lower third)
+};
+
+/// Reusable buffers of `find_base_points` (no allocation per frame once warmed up).
+struct BasePointWorkspace {
+  std::vector<int> histogram;
+  std::vector<float> smooth, response;
+};
+
+/// Base points of the binary (0/255, CV_8U) bird's-eye image. Never throws.
+BasePoints find_base_points(const cv::Mat& binary, const BirdsEye& geometry, const BasePointConfig& config,
+                            BasePointWorkspace& workspace);
+
+// ---------------------------------------------------------------------------------------------
+// Tracks: what every tracker returns
+// ---------------------------------------------------------------------------------------------
+
+/// One step of a tracker: the square/window centre and the heading it looked along.
+struct TrackStep {
+  cv::Point2f centre;           // bird's-eye px (col, row)
+  float heading_rad = 0.0f;     // vehicle frame: 0 straight ahead (up the image), positive left
+  int captured = 0;             // white pixels this step assigned to the lane
+};
+
+/// The pixels assigned to one lane marking and the steps that found them.
+struct LaneTrack {
+  bool found = false;                 // the tracker started on a base point
+  std::vector<cv::Point> pixels;      // bird's-eye px assigned to this lane
+  std::vector<TrackStep> steps;
+  void clear() {
+    found = false;
+    pixels.clear();
+    steps.clear();
+  }
+};
+
+struct LaneTracks {
+  LaneTrack left, right;
+  /// DBSCAN only: number of clusters found (others: 0); for diagnostics.
+  int clusters = 0;
+};
+
+enum class TrackerKind { Ribbon, SlidingWindow, Dbscan };
+
+// ---------------------------------------------------------------------------------------------
+// Ribbon tracker (2.1.2), the paper's method
+//
+// From the base point, a square capture window (side 2 * square_half_m) assigns the white pixels in
+// it to the lane. Around the square lies the ribbon: the region inside a pear-shaped outline (two half
+// ellipses sharing the lateral semi-axis `ribbon_side_m`, `ribbon_ahead_m` ahead along the current
+// heading and `ribbon_behind_m` behind) and outside the square. The next square centre is the mean,
+// in x AND y, of the ribbon's white pixels not yet assigned to any lane; the heading becomes the
+// direction of that move. The pear prefers the way ahead over sideways branches and over what lies
+// behind. Tracking stops at the image border, when the ribbon holds fewer than
+// `min_ribbon_pixels` free white pixels, or after `max_steps`. Because the ribbon reaches
+// `ribbon_ahead_m` (> the 4.5 cm BFMC dash gap plus the square) ahead, it bridges dashed lines.
+// White pixels never reached by a square stay unassigned (noise), unlike DBSCAN.
+// The ribbon is precomputed as offset lists for `heading_bins` quantized headings, so a step costs
+// one pass over ~100 pixel offsets.
+// ---------------------------------------------------------------------------------------------
+
+struct RibbonConfig {
+  double square_half_m = 0.03;     // m, half side of the capture square
+  double ribbon_ahead_m = 0.09;    // m, pear semi-axis ahead (along the heading), > square_half_m
+  double ribbon_behind_m = 0.04;   // m, pear semi-axis behind
+  double ribbon_side_m = 0.06;     // m, pear lateral semi-axis
+  int min_ribbon_pixels = 3;       // free white pixels the ribbon needs to continue
+  int max_steps = 80;              // hard cap on steps per lane
+  int heading_bins = 32;           // quantized headings of the precomputed ribbons
+  double heading_smoothing = 0.3;  // 0..1, weight of the previous heading in the new one
+};
+
+class RibbonTracker {
+ public:
+  RibbonTracker() : RibbonTracker(RibbonConfig{}, 0.01) {}
+  /// Precomputes the ribbons for the bird's-eye scale `m_per_px`; throws on a bad config.
+  RibbonTracker(const RibbonConfig& config, double m_per_px);
+  /// Tracks both lanes from their base points (left first; pixels it takes are not free for the
+  /// right lane). `out` is cleared and refilled (its capacity is reused). Never throws.
+  void track(const cv::Mat& binary, const BasePoints& base, LaneTracks& out);
+  const RibbonConfig& config() const { return config_; }
+  double m_per_px() const { return m_per_px_; }
+  /// Pear outline for drawing: points (col, row offsets) around a centre for a heading.
+  std::vector<cv::Point2f> ribbon_outline(float heading_rad, int points = 32) const;
+  int square_half_px() const { return square_half_px_; }
+  /// Number of offsets of the ribbon for one heading bin (diagnostics, tests).
+  size_t ribbon_size(int bin) const { return ribbons_[static_cast<size_t>(bin)].size(); }
+
+ private:
+  struct Offset {
+    int16_t dc, dr;
+  };
+  void track_one(const cv::Mat& binary, double col, double row, uint8_t label, LaneTrack& out);
+  RibbonConfig config_;
+  double m_per_px_ = 0.01;
+  int square_half_px_ = 3;
+  int reach_px_ = 9;                            // max |offset| of any ribbon
+  std::vector<std::vector<Offset>> ribbons_;    // per heading bin
+  cv::Mat labels_;                              // 0 free, 1 left, 2 right
+};
+
+// ---------------------------------------------------------------------------------------------
+// Sliding windows (the classic baseline): `windows` stacked windows from the bottom, each 2 * margin
+// wide; a window re-centres on the mean column (x only) of its white pixels if it holds at least
+// `min_pixels`. Loses a lane that leaves its window sideways (sharp curves).
+// ---------------------------------------------------------------------------------------------
+
+struct SlidingWindowConfig {
+  int windows = 10;                 // windows stacked over the image height
+  double margin_m = 0.05;           // m, half width of a window
+  int min_pixels = 5;               // white pixels needed to re-centre a window
+};
+
+class SlidingWindowTracker {
+ public:
+  SlidingWindowTracker() : SlidingWindowTracker(SlidingWindowConfig{}, 0.01) {}
+  SlidingWindowTracker(const SlidingWindowConfig& config, double m_per_px);
+  void track(const cv::Mat& binary, const BasePoints& base, LaneTracks& out);
+  const SlidingWindowConfig& config() const { return config_; }
+  int margin_px() const { return margin_px_; }
+
+ private:
+  void track_one(const cv::Mat& binary, double col, LaneTrack& out);
+  SlidingWindowConfig config_;
+  int margin_px_ = 5;
+};
+
+// ---------------------------------------------------------------------------------------------
+// DBSCAN baseline: DBSCAN on all white pixels (grid index with cells of eps), then each cluster of at
+// least `min_cluster_pixels` is assigned to a lane: clusters are taken from the bottom up; a cluster
+// joins the lane whose current end (the base point at first, then the top of its last cluster) is
+// nearest to the cluster's bottom within `link_distance_m`. Every pixel gets a class, noise
+// included (the paper's first objection to DBSCAN), and its cost grows with all white pixels.
+// ---------------------------------------------------------------------------------------------
+
+struct DbscanConfig {
+  double eps_m = 0.02;              // m, neighbourhood radius
+  int min_points = 4;               // neighbours (self included) of a core point
+  int min_cluster_pixels = 8;       // smaller clusters are ignored when assigning lanes
+  double link_distance_m = 0.12;    // m, max gap from a lane's end to a cluster's bottom
+};
+
+class DbscanTracker {
+ public:
+  DbscanTracker() : DbscanTracker(DbscanConfig{}, 0.01) {}
+  DbscanTracker(const DbscanConfig& config, double m_per_px);
+  void track(const cv::Mat& binary, const BasePoints& base, LaneTracks& out);
+  const DbscanConfig& config() const { return config_; }
+
+ private:
+  DbscanConfig config_;
+  double eps_px_ = 2.0;
+  double link_px_ = 12.0;
+  // workspace
+  std::vector<cv::Point> points_;
+  std::vector<int> cell_head_, next_, label_, queue_, neighbours_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Fitting: y(x) = c0 + c1 x + c2 x^2 per lane in vehicle-frame metres (lateral as a function of the
+// forward distance; the paper's x(y) in image axes). The ideal path is the mean of the two; with one
+// lane missing it is the available lane shifted by half the lane width toward the lane centre (the
+// paper's "biased translation"). If both lanes are found but their spacing at the bottom row is
+// outside [min_width_ratio, max_width_ratio] x lane width, the lane with fewer pixels is dropped.
+// ---------------------------------------------------------------------------------------------
+
+struct FitConfig {
+  double lane_width_m = 0.37;       // m, centre to centre of the markings (for the translation)
+  int min_pixels = 10;              // pixels a lane needs to be fitted
+  double min_span_m = 0.05;         // m, forward extent a lane needs to be fitted at all
+  double quadratic_span_m = 0.25;   // m, forward extent below which the fit is linear
+  double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
+  double max_width_ratio = 1.5;
+};
+
+/// y = c[0] + c[1] x + c[2] x^2 in vehicle-frame metres (y left, x forward).
+struct LanePolynomial {
+  bool valid = false;
+  std::array<double, 3> c{0.0, 0.0, 0.0};
+  double x_min_m = 0.0, x_max_m = 0.0;   // forward extent of the data
+  int pixels = 0;                         // data points used
+  double rms_m = 0.0;                     // lateral RMS residual of the fit
+  double y(double x) const { return c[0] + c[1] * x + c[2] * x * x; }
+  double slope(double x) const { return c[1] + 2.0 * c[2] * x; }
+};
+
+enum class LaneQuality {
+  BothLanes,    // ideal path = mean of both lanes
+  LeftOnly,     // ideal path = left lane shifted right by half a lane width
+  RightOnly,    // ideal path = right lane shifted left by half a lane width
+  NoLane,       // nothing usable: distance and angle errors are 0 and must not be used
+  BadInput      // the frame could not be processed (empty, wrong type); errors are 0
+};
+
+const char* to_string(LaneQuality q);
+
+struct LaneEstimate {
+  LaneQuality quality = LaneQuality::NoLane;
+  bool valid = false;                 // quality is BothLanes, LeftOnly or RightOnly
+  double distance_error_m = 0.0;      // m, > 0: car left of the ideal path (see file comment)
+  double angle_error_rad = 0.0;       // rad, > 0: car heading rotated left of the road
+  double x_eval_m = 0.0;              // m, forward distance where both are evaluated (bottom row)
+  double lane_width_m = 0.0;          // m, measured spacing at x_eval (both lanes), else configured
+  LanePolynomial left, right, path;   // fits in the vehicle frame
+};
+
+/// Fits the tracks and derives the errors. Never throws.
+LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config);
+
+// ---------------------------------------------------------------------------------------------
+// The lane pipeline: raw frame -> LaneEstimate (undistort, binarize, warp, base points, tracker, fit).
+// ---------------------------------------------------------------------------------------------
+
+struct LanePipelineConfig {
+  PreprocessConfig preprocess;
+  BasePointConfig base_points;
+  TrackerKind tracker = TrackerKind::Ribbon;
+  RibbonConfig ribbon;
+  SlidingWindowConfig sliding_window;
+  DbscanConfig dbscan;
+  FitConfig fit;
+};
+
+/// Everything one frame produced; owned by the pipeline and overwritten by the next frame.
+struct LaneResult {
+  LaneEstimate estimate;
+  BasePoints base;
+  LaneTracks tracks;
+  cv::Mat binary;      // binary bird's-eye image (0/255), size of the BirdsEye
+};
+
+/// Runs the whole lane perception on a frame. Construction validates the config (throws
+/// std::invalid_argument) and precomputes everything; `process` never throws and never reads a
+/// clock or a file. Frames of another size than the camera model's are handled by scaling the
+/// intrinsics (same field of view), rebuilding the tables once per new size.
+class LanePipeline {
+ public:
+  explicit LanePipeline(const LanePipelineConfig& config);
+  const LaneResult& process(const cv::Mat& frame);
+  const LaneResult& result() const { return result_; }
+  const LanePipelineConfig& config() const { return config_; }
+  const Preprocessor& preprocessor() const { return preprocessor_; }
+  const RibbonTracker& ribbon_tracker() const { return ribbon_; }
+  const SlidingWindowTracker& sliding_window_tracker() const { return sliding_; }
+  /// The stages, for benchmarks and tools (process() = run_preprocess + run_tracking).
+  void run_preprocess(const cv::Mat& frame);
+  void run_tracking();
+
+ private:
+  bool adapt_to(const cv::Size& size);
+  LanePipelineConfig config_;
+  Preprocessor preprocessor_;
+  RibbonTracker ribbon_;
+  SlidingWindowTracker sliding_;
+  DbscanTracker dbscan_;
+  BasePointWorkspace base_workspace_;
+  LaneResult result_;
+};
+
+void validate(const BasePointConfig& c);
+void validate(const RibbonConfig& c);
+void validate(const SlidingWindowConfig& c);
+void validate(const DbscanConfig& c);
+void validate(const FitConfig& c);
+void validate(const LanePipelineConfig& c);
+
+template <class Ar> void fields(Ar& ar, BasePointConfig& c) {
+  ar("lane_width_m", c.lane_width_m, "m", 0.05, 5.0, "centre to centre of a lane's markings");
+  ar("marking_width_m", c.marking_width_m, "m", 0.002, 0.5, "width of one marking");
+  ar("search_half_width_m", c.search_half_width_m, "m", 0.01, 5.0, "base point within this of the split");
+  ar("min_pixels", c.min_pixels, "px", 1, 100000, "white pixels a base point needs");
+  ar("region_fraction", c.region_fraction, "", 0.05, 1.0, "fraction of the image height in the histogram");
+}
+
+template <class Ar> void fields(Ar& ar, RibbonConfig& c) {
+  ar("square_half_m", c.square_half_m, "m", 0.002, 0.5, "half side of the capture square");
+  ar("ribbon_ahead_m", c.ribbon_ahead_m, "m", 0.004, 1.0, "pear semi-axis ahead");
+  ar("ribbon_behind_m", c.ribbon_behind_m, "m", 0.002, 1.0, "pear semi-axis behind");
+  ar("ribbon_side_m", c.ribbon_side_m, "m", 0.004, 1.0, "pear lateral semi-axis");
+  ar("min_ribbon_pixels", c.min_ribbon_pixels, "px", 1, 10000, "free white pixels to continue");
+  ar("max_steps", c.max_steps, "", 1, 10000, "steps per lane at most");
+  ar("heading_bins", c.heading_bins, "", 4, 360, "quantized headings of the precomputed ribbons");
+  ar("heading_smoothing", c.heading_smoothing, "", 0.0, 0.95, "weight of the previous heading");
+}
+
+template <class Ar> void fields(Ar& ar, SlidingWindowConfig& c) {
+  ar("windows", c.windows, "", 1, 1000, "windows over the image height");
+  ar("margin_m", c.margin_m, "m", 0.002, 1.0, "half width of a window");
+  ar("min_pixels", c.min_pixels, "px", 1, 100000, "white pixels to re-centre");
+}
+
+template <class Ar> void fields(Ar& ar, DbscanConfig& c) {
+  ar("eps_m", c.eps_m, "m", 0.001, 0.5, "neighbourhood radius");
+  ar("min_points", c.min_points, "", 1, 1000, "neighbours of a core point (self included)");
+  ar("min_cluster_pixels", c.min_cluster_pixels, "px", 1, 100000, "smallest cluster assigned to a lane");
+  ar("link_distance_m", c.link_distance_m, "m", 0.001, 2.0, "max gap from a lane's end to a cluster");
+}
+
+template <class Ar> void fields(Ar& ar, FitConfig& c) {
+  ar("lane_width_m", c.lane_width_m, "m", 0.05, 5.0, "centre to centre of a lane's markings");
+  ar("min_pixels", c.min_pixels, "px", 3, 100000, "pixels a lane needs to be fitted");
+  ar("min_span_m", c.min_span_m, "m", 0.0, 5.0, "forward extent a lane needs");
+  ar("quadratic_span_m", c.quadratic_span_m, "m", 0.0, 10.0, "forward extent for a quadratic fit");
+  ar("min_width_ratio", c.min_width_ratio, "", 0.0, 1.0, "accepted lane spacing, low, x lane width");
+  ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
+}
+
+template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
+  ar("preprocess", c.preprocess, "undistortion, binarization, bird's-eye warp");
+  ar("base_points", c.base_points, "histogram base points");
+  ar.choice("tracker", c.tracker,
+            {{"ribbon", TrackerKind::Ribbon}, {"sliding_window", TrackerKind::SlidingWindow},
+             {"dbscan", TrackerKind::Dbscan}},
+            "lane tracker");
+  ar("ribbon", c.ribbon, "the paper's ribbon tracker");
+  ar("sliding_window", c.sliding_window, "sliding-window baseline");
+  ar("dbscan", c.dbscan, "DBSCAN baseline");
+  ar("fit", c.fit, "polynomial fitting and the ideal path");
+}
+
+}  // namespace auriga::stack
