@@ -1,1 +1,160 @@
-// pipeline: filled in by its issue
+#include "auriga/stack/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace auriga::stack {
+
+namespace {
+
+[[noreturn]] void broken(const std::string& field, double value, const std::string& rule) {
+  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
+}
+
+}  // namespace
+
+void validate(const FailsafeConfig& c) {
+  if (!(c.lost_timeout_s > 0.0)) broken("failsafe.lost_timeout_s", c.lost_timeout_s, "must be > 0");
+  if (!(c.decel_mps2 > 0.0)) broken("failsafe.decel_mps2", c.decel_mps2, "must be > 0");
+}
+
+void validate(const PipelineConfig& c) {
+  validate(c.lanes);
+  validate(c.controller);
+  validate(c.fusion);
+  validate(c.failsafe);
+  if (!(c.cruise_speed_mps >= 0.0)) broken("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
+}
+
+const char* to_string(DriveState s) {
+  switch (s) {
+    case DriveState::Waiting: return "waiting";
+    case DriveState::Drive: return "drive";
+    case DriveState::Failsafe: return "failsafe";
+    case DriveState::Stopped: return "stopped";
+  }
+  return "?";
+}
+
+Pipeline::Pipeline(const PipelineConfig& config)
+    : config_(config), lanes_(config.lanes), fusion_(config.fusion), controller_(config.controller) {}
+
+void Pipeline::reset() {
+  fusion_.reset();
+  controller_.reset();
+  telemetry_ = Telemetry{};
+  ranges_.clear();
+  stepped_ = false;
+  ever_valid_ = false;
+  last_valid_lane_t_ = 0.0;
+  wanted_speed_ = 0.0;
+  encoder_speed_ = 0.0;
+}
+
+void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
+  const LaneEstimate& est = lanes_.process(frame_bgr).estimate;
+  Telemetry& tm = telemetry_;
+  ++tm.frames;
+  tm.vision_stamp_s = capture_stamp_s;
+  tm.lane_quality = est.quality;
+  tm.lane_valid = est.valid;
+  double curvature = 0.0;
+  if (est.valid) {
+    // curvature of the path y(x) where it is evaluated; y left and x forward, so a path
+    // bending left (c2 > 0) is a positive, left-turning curvature
+    const double s = est.path.slope(est.x_eval_m);
+    curvature = 2.0 * est.path.c[2] / std::pow(1.0 + s * s, 1.5);
+    ++tm.frames_valid;
+    last_valid_lane_t_ = capture_stamp_s;
+    ever_valid_ = true;
+    tm.vision_distance_m = est.distance_error_m;
+    tm.vision_angle_rad = est.angle_error_rad;
+  }
+  tm.vision_curvature_1pm = curvature;
+  fusion_.on_vision(capture_stamp_s, est.angle_error_rad, curvature, est.valid, est.distance_error_m);
+}
+
+void Pipeline::on_imu(const ImuSample& s) { fusion_.on_imu(s); }
+
+void Pipeline::on_encoder(const EncoderSample& s) {
+  fusion_.on_encoder(s);
+  if (std::isfinite(s.speed_mps)) encoder_speed_ = s.speed_mps;
+}
+
+void Pipeline::on_range(const RangeSample& s) {
+  if (s.sensor < 0 || s.sensor > 255) return;
+  if (ranges_.size() <= static_cast<std::size_t>(s.sensor)) ranges_.resize(static_cast<std::size_t>(s.sensor) + 1);
+  ranges_[static_cast<std::size_t>(s.sensor)] = s;
+}
+
+Command Pipeline::step(Seconds t) {
+  Telemetry& tm = telemetry_;
+  const double dt = stepped_ ? t - last_step_t_ : controller_.period_s();
+  last_step_t_ = t;
+  stepped_ = true;
+  tm.stamp_s = t;
+  tm.lane_lost_for_s = ever_valid_ ? std::max(0.0, t - last_valid_lane_t_) : t;
+
+  // feedback: fused (propagated with IMU and encoder) or the held vision values
+  double e = tm.vision_distance_m, theta = tm.vision_angle_rad;
+  bool valid = ever_valid_ && tm.lane_lost_for_s <= config_.failsafe.lost_timeout_s;
+  if (config_.feedback == FeedbackSource::Fused) {
+    const HeadingEstimate h = fusion_.estimate(t);
+    const LateralEstimate l = fusion_.lateral_estimate(t);
+    if (h.valid && l.valid) {
+      theta = h.theta_rad;
+      e = l.offset_m;
+    } else {
+      valid = false;
+    }
+  }
+  tm.distance_m = e;
+  tm.heading_rad = theta;
+  tm.feedback_valid = valid;
+
+  // behaviour
+  switch (tm.state) {
+    case DriveState::Waiting:
+      if (valid) tm.state = DriveState::Drive;
+      break;
+    case DriveState::Drive:
+      if (!valid) tm.state = DriveState::Failsafe;
+      break;
+    case DriveState::Failsafe:
+      if (valid) tm.state = DriveState::Drive;
+      break;
+    case DriveState::Stopped:
+      break;
+  }
+
+  Command cmd;
+  const double step_dt = std::clamp(dt, 0.0, 1.0);
+  switch (tm.state) {
+    case DriveState::Waiting:
+      wanted_speed_ = 0.0;
+      cmd = {0.0, 0.0};
+      break;
+    case DriveState::Drive:
+      wanted_speed_ = config_.cruise_speed_mps;
+      cmd.steer_rad = controller_.step(step_dt, e, theta, encoder_speed_);
+      cmd.speed_mps = wanted_speed_;
+      break;
+    case DriveState::Failsafe:
+      wanted_speed_ = std::max(0.0, wanted_speed_ - config_.failsafe.decel_mps2 * step_dt);
+      cmd.steer_rad = tm.command.steer_rad;  // held: no integration on stale feedback
+      cmd.speed_mps = wanted_speed_;
+      if (wanted_speed_ <= 0.0) tm.state = DriveState::Stopped;
+      break;
+    case DriveState::Stopped:
+      wanted_speed_ = 0.0;
+      cmd = {tm.command.steer_rad, 0.0};
+      break;
+  }
+  tm.terms = controller_.terms();
+  tm.command = cmd;
+  return cmd;
+}
+
+}  // namespace auriga::stack

@@ -1,0 +1,137 @@
+// The robot-facing facade of the stack: what a ROS node (or the simulator) feeds, and what it
+// gets back. It keeps the robot's split: vision runs per camera frame (the Jetson), the IMU /
+// encoder fusion and the lateral controller at the control rate (the ESP32).
+//
+//   on_camera(stamp, frame)   lane pipeline -> vision distance / angle / curvature -> fusion
+//   on_imu / on_encoder       fusion history (heading and distance travelled)
+//   on_range                  latest range per sensor (parking, later)
+//   step(t)                   fused errors -> LateralController -> Command; failsafe
+//
+// No clock, no file I/O, no exceptions in the per-frame path: every input carries its stamp,
+// every output its validity.
+//
+// Failsafe: when no valid lane estimate has arrived for longer than `lost_timeout_s`, the
+// pipeline enters Failsafe: it keeps the last steering (held, not integrated), and ramps the
+// speed command down at `decel_mps2`. A valid lane before the car stops returns it to Drive;
+// once the wanted speed reaches zero it is Stopped, and stays so until reset().
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/stack/control.hpp"
+#include "auriga/stack/heading_fusion.hpp"
+#include "auriga/stack/lane.hpp"
+#include "auriga/stack/types.hpp"
+
+namespace auriga::stack {
+
+/// Lane-loss failsafe.
+struct FailsafeConfig {
+  double lost_timeout_s = 0.5;   // s, lane lost this long -> slow down
+  double decel_mps2 = 1.0;       // m/s^2, how fast the wanted speed ramps to zero
+};
+void validate(const FailsafeConfig& c);
+template <class Ar>
+void fields(Ar& ar, FailsafeConfig& c) {
+  ar("lost_timeout_s", c.lost_timeout_s, "s", 0.01, 60.0, "lane lost this long -> failsafe");
+  ar("decel_mps2", c.decel_mps2, "m/s^2", 0.01, 20.0, "deceleration of the wanted speed in failsafe");
+}
+
+/// Which estimate feeds the controller.
+enum class FeedbackSource {
+  Fused,   // vision re-anchored and propagated with IMU + encoder at the control rate
+  Vision   // the latest vision values, held between frames (zero-order hold)
+};
+
+/// Everything the stack needs.
+struct PipelineConfig {
+  LanePipelineConfig lanes;           // perception
+  ControllerConfig controller;        // lateral control
+  HeadingFusionConfig fusion;         // multi-rate heading (and distance) fusion
+  FailsafeConfig failsafe;
+  FeedbackSource feedback = FeedbackSource::Fused;
+  double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
+};
+void validate(const PipelineConfig& c);
+template <class Ar>
+void fields(Ar& ar, PipelineConfig& c) {
+  ar("lanes", c.lanes, "lane perception: preprocessing, tracker, fitting");
+  ar("controller", c.controller, "lateral controller (paper section 2.2)");
+  ar("fusion", c.fusion, "multi-rate heading fusion");
+  ar("failsafe", c.failsafe, "lane-loss failsafe");
+  ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
+            "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
+  ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
+}
+
+/// The behaviour state.
+enum class DriveState { Waiting, Drive, Failsafe, Stopped };
+const char* to_string(DriveState s);
+
+/// What the stack believed and did at its last step, for logging and the simulator's record.
+struct Telemetry {
+  Seconds stamp_s = 0.0;               // time of the last step()
+  DriveState state = DriveState::Waiting;
+  // latest vision result
+  Seconds vision_stamp_s = -1.0;       // capture stamp of the latest processed frame
+  LaneQuality lane_quality = LaneQuality::NoLane;
+  bool lane_valid = false;
+  double vision_distance_m = 0.0;      // car left of the midline, m (LaneEstimate sign)
+  double vision_angle_rad = 0.0;       // car rotated left of the road, rad
+  double vision_curvature_1pm = 0.0;   // road curvature ahead, from the fitted path
+  // what the controller used
+  double distance_m = 0.0;
+  double heading_rad = 0.0;
+  bool feedback_valid = false;
+  ControllerTerms terms;
+  Command command;
+  double lane_lost_for_s = 0.0;        // time since the last valid lane estimate
+  std::uint64_t frames = 0;            // frames processed
+  std::uint64_t frames_valid = 0;      // frames with a valid lane estimate
+};
+
+/// The robot's stack behind one facade.
+class Pipeline {
+ public:
+  explicit Pipeline(const PipelineConfig& config);
+
+  /// A camera frame (BGR8, the camera's native size) captured at `capture_stamp_s`.
+  void on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr);
+  void on_imu(const ImuSample& s);
+  void on_encoder(const EncoderSample& s);
+  void on_range(const RangeSample& s);
+
+  /// One control tick at time t: returns the command for the actuators.
+  Command step(Seconds t);
+
+  /// Back to Waiting, integral and fusion cleared.
+  void reset();
+
+  const Telemetry& telemetry() const { return telemetry_; }
+  const LaneResult& lane_result() const { return lanes_.result(); }
+  const LanePipeline& lanes() const { return lanes_; }
+  const PipelineConfig& config() const { return config_; }
+  /// Latest reading of each range sensor (index = RangeSample::sensor).
+  const std::vector<RangeSample>& ranges() const { return ranges_; }
+
+ private:
+  PipelineConfig config_;
+  LanePipeline lanes_;
+  HeadingFusion fusion_;
+  LateralController controller_;
+  Telemetry telemetry_;
+  std::vector<RangeSample> ranges_;
+  double last_step_t_ = 0.0;
+  bool stepped_ = false;
+  Seconds last_valid_lane_t_ = 0.0;
+  bool ever_valid_ = false;
+  double wanted_speed_ = 0.0;
+  double encoder_speed_ = 0.0;
+};
+
+}  // namespace auriga::stack
