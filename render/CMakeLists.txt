@@ -2,7 +2,9 @@
 add_library(auriga_render
   src/context.cpp
   src/scene.cpp
+  src/scene_road.cpp
   src/camera.cpp
+  src/lighting.cpp
   src/renderer.cpp
 )
 add_library(auriga::render ALIAS auriga_render)

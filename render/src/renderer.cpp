@@ -1,1 +1,585 @@
-// filled in by issue 4
+#include "auriga/render/renderer.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/render/context.hpp"
+#include "check.hpp"
+
+namespace auriga::render {
+
+void validate(const RendererConfig& c) {
+  validate(c.camera);
+  validate(c.lighting);
+  validate(c.scene);
+  detail::check_range("render", "msaa_samples", c.msaa_samples, 0, 16);
+}
+
+namespace {
+
+constexpr std::uint32_t kSignFaceFlag = 1u << 30;  // set on the id of a sign's front face
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const char* kSceneVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec3 a_col;
+layout(location = 4) in uint a_id;
+uniform mat4 u_mvp;
+out vec3 v_pos;
+out vec3 v_nrm;
+out vec2 v_uv;
+out vec3 v_col;
+flat out uint v_id;
+void main() {
+  v_pos = a_pos; v_nrm = a_nrm; v_uv = a_uv; v_col = a_col; v_id = a_id;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+
+// modes: 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha
+const char* kSceneFs = R"(#version 330 core
+in vec3 v_pos;
+in vec3 v_nrm;
+in vec2 v_uv;
+in vec3 v_col;
+flat in uint v_id;
+uniform int u_mode;
+uniform sampler2D u_tex;
+uniform vec3 u_eye;
+uniform vec3 u_light_dir;
+uniform vec3 u_light;
+uniform vec3 u_ambient;
+uniform vec3 u_sky;
+uniform float u_spec;
+uniform float u_shin;
+uniform float u_exposure;
+uniform float u_inv_gamma;
+out vec4 o_color;
+void main() {
+  vec3 albedo = v_col;
+  if (u_mode >= 2) {
+    vec4 t = texture(u_tex, v_uv);
+    if (t.a < 0.5) discard;
+    if (u_mode == 2) albedo = t.rgb;
+  }
+  vec3 c;
+  if (u_mode == 1) {
+    c = albedo;
+  } else {
+    vec3 n = normalize(v_nrm);
+    vec3 v = normalize(u_eye - v_pos);
+    if (dot(n, v) < 0.0) n = -n;
+    float ndl = max(dot(n, u_light_dir), 0.0);
+    vec3 h = normalize(u_light_dir + v);
+    float ndv = max(dot(n, v), 0.0);
+    float fresnel = 0.04 + 0.96 * pow(1.0 - ndv, 5.0);
+    float blinn = (u_shin + 8.0) / 25.1327 * pow(max(dot(n, h), 0.0), u_shin);
+    c = albedo * (u_ambient + u_light * ndl)
+      + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
+      + u_spec * fresnel * u_sky * 0.6;
+  }
+  c = pow(clamp(c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma));
+  o_color = vec4(c, 1.0);
+}
+)";
+
+const char* kIdFs = R"(#version 330 core
+in vec2 v_uv;
+flat in uint v_id;
+uniform int u_mode;
+uniform sampler2D u_tex;
+uniform uint u_flag;
+out uint o_id;
+void main() {
+  if (u_mode >= 2 && texture(u_tex, v_uv).a < 0.5) discard;
+  o_id = v_id | u_flag;
+}
+)";
+
+const char* kPostVs = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+// vignetting and seeded Gaussian sensor noise in 8-bit levels
+const char* kPostFs = R"(#version 330 core
+uniform sampler2D u_src;
+uniform uvec2 u_seed;
+uniform float u_sigma;
+uniform float u_vignetting;
+uniform vec2 u_center;
+uniform float u_radius;
+out vec4 o_color;
+uint hash(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+float unit(uint h) { return (float(h >> 8) + 0.5) / 16777216.0; }
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 c = texelFetch(u_src, p, 0).rgb * 255.0;
+  if (u_vignetting > 0.0) {
+    float r = length(gl_FragCoord.xy - vec2(0.5) - u_center) / u_radius;
+    c *= 1.0 - u_vignetting * r * r * (0.6 + 0.4 * r * r);
+  }
+  if (u_sigma > 0.0) {
+    uint base = hash(hash((uint(p.y) << 16) ^ uint(p.x) ^ u_seed.x) ^ u_seed.y);
+    for (int k = 0; k < 3; ++k) {
+      float u1 = unit(hash(base ^ (0x9e3779b9u * uint(2 * k + 1))));
+      float u2 = unit(hash(base ^ (0x9e3779b9u * uint(2 * k + 2))));
+      c[k] += u_sigma * sqrt(-2.0 * log(u1)) * cos(6.2831853 * u2);
+    }
+  }
+  o_color = vec4(clamp(c, 0.0, 255.0) / 255.0, 1.0);
+}
+)";
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+GLuint compile(GLenum type, const char* src) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("render: shader compile failed: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const char* vs, const char* fs) {
+  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("render: program link failed: ") + log);
+  }
+  return p;
+}
+
+void check_fbo(const char* what) {
+  const GLenum s = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (s != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error(std::string("render: incomplete framebuffer (") + what + "): " + std::to_string(s));
+}
+
+int batch_mode(const Batch& b) {
+  switch (b.kind) {
+    case BatchKind::Emissive: return 1;
+    case BatchKind::SignFace: return b.texture_color ? 2 : 3;
+    default: return 0;
+  }
+}
+
+struct DrawRange {
+  GLint first = 0;
+  GLsizei count = 0;
+  int mode = 0;
+  bool marking = false;
+  bool sign_front = false;
+  GLuint texture = 0;
+  float specular = 0, shininess = 1;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererConfig config;
+  CameraModel camera;
+  Distorter distorter;
+  Scene scene;
+  std::unique_ptr<Context> context;
+  cv::Size size;  // ideal render size
+  int samples = 0;
+
+  GLuint scene_prog = 0, id_prog = 0, post_prog = 0;
+  GLuint vao = 0, vbo = 0, id_vbo = 0, post_vao = 0;
+  std::vector<GLuint> textures;
+  std::vector<DrawRange> ranges;
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
+  GLuint resolve_fbo = 0, resolve_tex = 0;
+  GLuint post_fbo = 0, post_color = 0;
+  GLuint id_fbo = 0, id_color = 0, id_depth = 0;
+
+  Impl(const RendererConfig& c, Scene s)
+      : config(c), camera((validate(c), c.camera)), distorter(camera), scene(std::move(s)) {
+    context = Context::create();
+    size = distorter.ideal_size();
+    GLint max_samples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    samples = config.msaa_samples > 1 ? std::min(config.msaa_samples, static_cast<int>(max_samples)) : 0;
+    build_programs();
+    upload_scene();
+    build_framebuffers();
+  }
+
+  ~Impl() {
+    context->make_current();
+    glDeleteProgram(scene_prog);
+    glDeleteProgram(id_prog);
+    glDeleteProgram(post_prog);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteVertexArrays(1, &post_vao);
+    glDeleteBuffers(1, &vbo);
+    glDeleteBuffers(1, &id_vbo);
+    if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+    GLuint fbos[] = {ms_fbo, resolve_fbo, post_fbo, id_fbo};
+    glDeleteFramebuffers(4, fbos);
+    GLuint rbs[] = {ms_color, ms_depth, post_color, id_color, id_depth};
+    glDeleteRenderbuffers(5, rbs);
+    glDeleteTextures(1, &resolve_tex);
+  }
+
+  void build_programs() {
+    scene_prog = link(kSceneVs, kSceneFs);
+    id_prog = link(kSceneVs, kIdFs);
+    post_prog = link(kPostVs, kPostFs);
+  }
+
+  void upload_scene() {
+    for (const cv::Mat& t : scene.textures) {
+      cv::Mat m = t.isContinuous() ? t : t.clone();
+      GLuint tex = 0;
+      glGenTextures(1, &tex);
+      glBindTexture(GL_TEXTURE_2D, tex);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, m.cols, m.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, m.data);
+      glGenerateMipmap(GL_TEXTURE_2D);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
+      while (glGetError() != GL_NO_ERROR) {
+      }  // anisotropy is optional
+      textures.push_back(tex);
+    }
+    std::vector<Vertex> verts;
+    std::vector<std::uint32_t> ids;
+    for (const Batch& b : scene.batches) {
+      if (b.vertices.empty()) continue;
+      DrawRange r;
+      r.first = static_cast<GLint>(verts.size());
+      r.count = static_cast<GLsizei>(b.vertices.size());
+      r.mode = batch_mode(b);
+      r.marking = b.kind == BatchKind::Marking;
+      r.sign_front = b.kind == BatchKind::SignFace && b.texture_color;
+      r.texture = b.texture >= 0 ? textures.at(b.texture) : 0;
+      r.specular = static_cast<float>(b.specular * config.lighting.specular_scale);
+      r.shininess = static_cast<float>(b.shininess);
+      verts.insert(verts.end(), b.vertices.begin(), b.vertices.end());
+      for (std::size_t t = 0; t < b.vertices.size() / 3; ++t) {
+        const std::uint32_t id = t < b.triangle_ids.size() ? b.triangle_ids[t] : 0u;
+        ids.insert(ids.end(), 3, id);
+      }
+      ranges.push_back(r);
+    }
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glGenBuffers(1, &vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vertex)), verts.data(), GL_STATIC_DRAW);
+    const auto stride = static_cast<GLsizei>(sizeof(Vertex));
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
+    glGenBuffers(1, &id_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, id_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ids.size() * sizeof(std::uint32_t)), ids.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(4);
+    glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
+    glBindVertexArray(0);
+    glGenVertexArrays(1, &post_vao);
+  }
+
+  void build_framebuffers() {
+    const int w = size.width, h = size.height;
+    glGenFramebuffers(1, &ms_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    glGenRenderbuffers(1, &ms_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, ms_color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
+    glGenRenderbuffers(1, &ms_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, ms_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
+    check_fbo("scene");
+
+    glGenFramebuffers(1, &resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    glGenTextures(1, &resolve_tex);
+    glBindTexture(GL_TEXTURE_2D, resolve_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, resolve_tex, 0);
+    check_fbo("resolve");
+
+    glGenFramebuffers(1, &post_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
+    glGenRenderbuffers(1, &post_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, post_color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, post_color);
+    check_fbo("post");
+
+    glGenFramebuffers(1, &id_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    glGenRenderbuffers(1, &id_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, id_color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, id_color);
+    glGenRenderbuffers(1, &id_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, id_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, id_depth);
+    check_fbo("ids");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  // clip from world: OpenCV pixel convention (centres at integers, v down) mapped so that
+  // framebuffer row 0 is image row 0, hence glReadPixels gives a top-left-origin image
+  std::array<float, 16> mvp(const VehiclePose& pose, Eigen::Vector3d* eye) const {
+    const Eigen::Isometry3d cw = camera.camera_from_world(pose);
+    *eye = cw.inverse().translation();
+    const double w = size.width, h = size.height, n = camera.config().near_m, f = camera.config().far_m;
+    const Eigen::Vector2d c = distorter.ideal_principal_point();
+    Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+    p(0, 0) = 2 * camera.fx() / w;
+    p(0, 2) = 2 * (c.x() + 0.5) / w - 1;
+    p(1, 1) = 2 * camera.fy() / h;
+    p(1, 2) = 2 * (c.y() + 0.5) / h - 1;
+    p(2, 2) = (f + n) / (f - n);
+    p(2, 3) = -2 * f * n / (f - n);
+    p(3, 2) = 1;
+    const Eigen::Matrix4d m = p * cw.matrix();
+    std::array<float, 16> out{};
+    for (int col = 0; col < 4; ++col)
+      for (int row = 0; row < 4; ++row) out[col * 4 + row] = static_cast<float>(m(row, col));
+    return out;
+  }
+
+  void draw(GLuint prog, const VehiclePose& pose, bool ids, bool signs_only) {
+    Eigen::Vector3d eye;
+    const auto m = mvp(pose, &eye);
+    glUseProgram(prog);
+    glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
+    glUniform1i(glGetUniformLocation(prog, "u_tex"), 0);
+    const GLint mode_loc = glGetUniformLocation(prog, "u_mode");
+    GLint spec_loc = -1, shin_loc = -1, flag_loc = -1;
+    if (!ids) {
+      const LightingConfig& l = config.lighting;
+      const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
+      glUniform3f(glGetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+      glUniform3f(glGetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
+                  float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+      glUniform3f(glGetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
+                  float(l.light_rgb[1] * l.light_intensity), float(l.light_rgb[2] * l.light_intensity));
+      glUniform3f(glGetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
+                  float(l.ambient_rgb[2]));
+      glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
+      glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
+      glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
+      spec_loc = glGetUniformLocation(prog, "u_spec");
+      shin_loc = glGetUniformLocation(prog, "u_shin");
+    } else {
+      flag_loc = glGetUniformLocation(prog, "u_flag");
+    }
+    glBindVertexArray(vao);
+    glActiveTexture(GL_TEXTURE0);
+    for (const DrawRange& r : ranges) {
+      if (signs_only && !r.sign_front) continue;
+      glUniform1i(mode_loc, r.mode);
+      if (!ids) {
+        glUniform1f(spec_loc, r.specular);
+        glUniform1f(shin_loc, r.shininess);
+      } else {
+        glUniform1ui(flag_loc, r.sign_front ? kSignFaceFlag : 0u);
+      }
+      glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.marking) {
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(-1.0f, -4.0f);
+      }
+      glDrawArrays(GL_TRIANGLES, r.first, r.count);
+      if (r.marking) glDisable(GL_POLYGON_OFFSET_FILL);
+    }
+    glBindVertexArray(0);
+  }
+
+  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index) {
+    context->make_current();
+    const int w = size.width, h = size.height;
+    const LightingConfig& l = config.lighting;
+    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    glViewport(0, 0, w, h);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    if (samples > 0) glEnable(GL_MULTISAMPLE);
+    auto tone = [&](double v) { return float(std::pow(std::clamp(v * l.exposure, 0.0, 1.0), 1.0 / l.gamma)); };
+    glClearColor(tone(l.sky_rgb[0]), tone(l.sky_rgb[1]), tone(l.sky_rgb[2]), 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw(scene_prog, pose, false, false);
+
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+
+    // post: vignetting and noise, seeded by (noise_seed, frame_index) only
+    glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(post_prog);
+    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
+    glUniform2ui(glGetUniformLocation(post_prog, "u_seed"), static_cast<GLuint>(seed & 0xffffffffu),
+                 static_cast<GLuint>(seed >> 32));
+    glUniform1f(glGetUniformLocation(post_prog, "u_sigma"), float(l.noise_sigma));
+    glUniform1f(glGetUniformLocation(post_prog, "u_vignetting"), float(l.vignetting));
+    const Eigen::Vector2d c = distorter.ideal_principal_point();
+    glUniform2f(glGetUniformLocation(post_prog, "u_center"), float(c.x()), float(c.y()));
+    glUniform1f(glGetUniformLocation(post_prog, "u_radius"),
+                float(0.5 * std::hypot(camera.width(), camera.height())));
+    glUniform1i(glGetUniformLocation(post_prog, "u_src"), 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, resolve_tex);
+    glBindVertexArray(post_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+
+    cv::Mat ideal(h, w, CV_8UC3);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    cv::Mat out;
+    distorter.apply(ideal, out, cv::INTER_LINEAR);
+    return out;
+  }
+
+  cv::Mat id_pass(const VehiclePose& pose, bool signs_only) {
+    const int w = size.width, h = size.height;
+    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    glViewport(0, 0, w, h);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    const GLuint zero[4] = {0, 0, 0, 0};
+    glClearBufferuiv(GL_COLOR, 0, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    draw(id_prog, pose, true, signs_only);
+    cv::Mat ideal(h, w, CV_32S);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, ideal.data);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    cv::Mat out;
+    distorter.apply(ideal, out, cv::INTER_NEAREST);
+    return out;
+  }
+
+  FrameTruth truth(const VehiclePose& pose) {
+    context->make_current();
+    FrameTruth t;
+    const cv::Mat ids = id_pass(pose, false);
+    const cv::Mat alone = id_pass(pose, true);
+    const int n = static_cast<int>(scene.sign_faces.size());
+    std::vector<int> x0(n, INT32_MAX), y0(n, INT32_MAX), x1(n, -1), y1(n, -1), vis(n, 0), proj(n, 0);
+    std::vector<int> face_of_prop;
+    for (int i = 0; i < n; ++i) {
+      const int pi = scene.sign_faces[i].prop_index;
+      if (pi >= static_cast<int>(face_of_prop.size())) face_of_prop.resize(pi + 1, -1);
+      face_of_prop[pi] = i;
+    }
+    auto face_index = [&](std::uint32_t id) -> int {
+      if (!(id & kSignFaceFlag)) return -1;
+      const std::uint32_t pi = (id & ~kSignFaceFlag) - kPropIdBase;
+      return pi < face_of_prop.size() ? face_of_prop[pi] : -1;
+    };
+    t.marking_labels = cv::Mat::zeros(ids.size(), CV_8U);
+    t.object_ids = cv::Mat(ids.size(), CV_32S);
+    for (int v = 0; v < ids.rows; ++v) {
+      const auto* row = ids.ptr<std::uint32_t>(v);
+      const auto* arow = alone.ptr<std::uint32_t>(v);
+      auto* lab = t.marking_labels.ptr<std::uint8_t>(v);
+      auto* obj = t.object_ids.ptr<std::int32_t>(v);
+      for (int u = 0; u < ids.cols; ++u) {
+        const std::uint32_t id = row[u];
+        obj[u] = static_cast<std::int32_t>(id & ~kSignFaceFlag);
+        if (id > 0 && id < kPropIdBase) lab[u] = static_cast<std::uint8_t>(std::min<std::uint32_t>(id, 255));
+        const int f = face_index(id);
+        if (f >= 0) {
+          ++vis[f];
+          x0[f] = std::min(x0[f], u);
+          x1[f] = std::max(x1[f], u);
+          y0[f] = std::min(y0[f], v);
+          y1[f] = std::max(y1[f], v);
+        }
+        const int fa = face_index(arow[u]);
+        if (fa >= 0) ++proj[fa];
+      }
+    }
+    const Eigen::Vector3d eye = camera.camera_from_world(pose).inverse().translation();
+    for (int i = 0; i < n; ++i) {
+      if (vis[i] == 0) continue;
+      const SignFace& f = scene.sign_faces[i];
+      SignBox b;
+      b.prop_id = f.prop_id;
+      b.type = f.type;
+      b.box = cv::Rect(cv::Point(x0[i], y0[i]), cv::Point(x1[i] + 1, y1[i] + 1));
+      b.visible_pixels = vis[i];
+      b.projected_pixels = proj[i];
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (const auto& c : f.corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
+      b.distance_m = (centre - eye).norm();
+      t.signs.push_back(b);
+    }
+    return t;
+  }
+};
+
+Renderer::Renderer(const RendererConfig& config, Scene scene)
+    : impl_(std::make_unique<Impl>(config, std::move(scene))) {}
+
+Renderer::~Renderer() = default;
+
+const RendererConfig& Renderer::config() const { return impl_->config; }
+const CameraModel& Renderer::camera() const { return impl_->camera; }
+
+cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index) {
+  return impl_->render(pose, frame_index);
+}
+
+FrameTruth Renderer::truth(const VehiclePose& pose) { return impl_->truth(pose); }
+
+}  // namespace auriga::render

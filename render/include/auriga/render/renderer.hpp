@@ -1,0 +1,87 @@
+// The off-screen camera renderer: one frame of the car's camera from a vehicle pose,
+// plus the frame's ground truth (visible sign boxes, lane-marking label image).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/render/camera.hpp"
+#include "auriga/render/lighting.hpp"
+#include "auriga/render/scene.hpp"
+#include "auriga/tracks/props.hpp"
+#include "auriga/tracks/road.hpp"
+
+namespace auriga::render {
+
+/// Everything that decides how a frame looks.
+struct RendererConfig {
+  CameraConfig camera;
+  LightingConfig lighting;
+  SceneConfig scene;
+  int msaa_samples = 4;         // multisampling samples (0 or 1 = off; clamped to GL_MAX_SAMPLES)
+  std::uint64_t noise_seed = 1; // seeds the per-frame sensor noise with the frame index
+};
+
+template <class Ar>
+void fields(Ar& ar, RendererConfig& c) {
+  ar("camera", c.camera, "camera intrinsics, mount and lens");
+  ar("lighting", c.lighting, "light and sensor");
+  ar("scene", c.scene, "materials of the road, floor, markings and props");
+  ar("msaa_samples", c.msaa_samples, "", 0, 16, "multisample anti-aliasing samples");
+  ar("noise_seed", c.noise_seed, "", 0, 1.8e19, "seed of the sensor noise");
+}
+
+/// Throws std::invalid_argument "render.field = value: rule" (nested sections included).
+void validate(const RendererConfig& c);
+
+/// A sign visible in a frame.
+struct SignBox {
+  int prop_id = 0;                       // tracks::Prop::id
+  tracks::SignType type = tracks::SignType::Stop;
+  cv::Rect box;                          // bounding box of the visible face pixels
+  int visible_pixels = 0;                // face pixels not hidden by anything
+  int projected_pixels = 0;              // face pixels if nothing hid it (same camera, same frame)
+  double distance_m = 0.0;               // camera to face centre
+};
+
+/// Ground truth of one frame, from the same projection and distortion as the image.
+struct FrameTruth {
+  std::vector<SignBox> signs;  // visible signs (at least one visible face pixel)
+  /// CV_8U, same size as the frame: 0 = no marking, i + 1 = lane marking i (0 = right edge).
+  cv::Mat marking_labels;
+  /// CV_32S: 0 = nothing, 1..1023 marking index + 1, kPropIdBase + prop index = a prop.
+  cv::Mat object_ids;
+};
+
+/// Renders frames of one scene. Owns its own off-screen GL context, created on the
+/// constructing thread; use a Renderer from one thread at a time (one per thread for
+/// parallel sweeps). Several renderers may live on one thread.
+class Renderer {
+ public:
+  /// Builds the scene of a road and props. Throws std::invalid_argument on bad config.
+  Renderer(const RendererConfig& config, const tracks::Road& road,
+           const std::vector<tracks::Prop>& props);
+  /// Renders a prebuilt scene.
+  Renderer(const RendererConfig& config, Scene scene);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const RendererConfig& config() const;
+  const CameraModel& camera() const;
+
+  /// The camera frame: BGR8, top-left origin, distortion and noise applied. The noise
+  /// depends only on (noise_seed, frame_index): same inputs give the same bytes.
+  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index);
+  /// Ground truth for the same pose (independent of frame_index: no noise in it).
+  FrameTruth truth(const VehiclePose& pose);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace auriga::render

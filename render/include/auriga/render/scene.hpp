@@ -1,0 +1,111 @@
+// What the camera sees, as triangle batches on the CPU: road surface, ground, markings,
+// signs, boxes and traffic lights. Built once from a road and props; uploaded by Renderer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/tracks/props.hpp"
+#include "auriga/tracks/road.hpp"
+
+namespace auriga::render {
+
+/// Materials and sizes of the built scene. Colours are linear RGB 0..1.
+struct SceneConfig {
+  std::array<double, 3> road_rgb = {0.018, 0.018, 0.020};    // black slate-like mat
+  double road_specular = 0.9;          // strength of the road's specular reflection
+  double road_shininess = 40.0;        // Blinn-Phong exponent of the road
+  double road_margin_m = 0.10;         // black mat beyond the outer edge of the outer markings
+  std::array<double, 3> ground_rgb = {0.42, 0.40, 0.36};     // floor around the track
+  double ground_size_m = 40.0;         // side of the square floor, centred on the road
+  std::array<double, 3> marking_rgb = {0.85, 0.85, 0.85};    // white paint
+  double marking_specular = 0.25;      // paint is less glossy than the mat
+  double marking_lift_m = 0.001;       // markings above the road (plus polygon offset)
+  double sign_pole_width_m = 0.01;     // square pole of signs and traffic lights
+  std::array<double, 3> pole_rgb = {0.25, 0.25, 0.27};       // poles and sign backs
+  double sign_face_m = 0.06;           // sign face side when the prop's length_m / width_m <= 0
+  double traffic_light_height_m = 0.24;  // total height of a traffic light
+};
+
+template <class Ar>
+void fields(Ar& ar, SceneConfig& c) {
+  ar("road_rgb", c.road_rgb, "", 0, 1, "road surface colour, linear RGB");
+  ar("road_specular", c.road_specular, "", 0, 10, "road specular strength");
+  ar("road_shininess", c.road_shininess, "", 1, 2000, "road Blinn-Phong exponent");
+  ar("road_margin_m", c.road_margin_m, "m", 0, 2, "mat beyond the outer markings");
+  ar("ground_rgb", c.ground_rgb, "", 0, 1, "floor colour, linear RGB");
+  ar("ground_size_m", c.ground_size_m, "m", 1, 1000, "side of the floor square");
+  ar("marking_rgb", c.marking_rgb, "", 0, 1, "paint colour, linear RGB");
+  ar("marking_specular", c.marking_specular, "", 0, 10, "paint specular strength");
+  ar("marking_lift_m", c.marking_lift_m, "m", 0, 0.01, "paint height above the mat");
+  ar("sign_pole_width_m", c.sign_pole_width_m, "m", 0.001, 0.1, "pole side");
+  ar("pole_rgb", c.pole_rgb, "", 0, 1, "pole colour, linear RGB");
+  ar("sign_face_m", c.sign_face_m, "m", 0.01, 1, "default sign face side");
+  ar("traffic_light_height_m", c.traffic_light_height_m, "m", 0.05, 2, "traffic light height");
+}
+
+/// Throws std::invalid_argument "scene.field = value: rule".
+void validate(const SceneConfig& c);
+
+/// One vertex: world position, normal, texture coordinate, linear colour.
+struct Vertex {
+  float position[3];
+  float normal[3];
+  float uv[2];
+  float color[3];
+};
+
+/// What a batch is, for shading and for the ground-truth id pass.
+enum class BatchKind { Ground, Road, Marking, Solid, Emissive, SignFace };
+
+/// A triangle list with one material. `object_ids` gives each triangle's truth id
+/// (see FrameTruth: 0 = nothing, marking index + 1 for markings, kPropIdBase + prop index).
+struct Batch {
+  BatchKind kind = BatchKind::Solid;
+  double specular = 0.2;
+  double shininess = 16.0;
+  int texture = -1;                       // index into Scene::textures, -1 = none
+  bool texture_color = true;              // false: vertex colour, texture alpha only (sign backs)
+  std::vector<Vertex> vertices;           // 3 per triangle
+  std::vector<std::uint32_t> triangle_ids;  // one per triangle
+};
+
+/// Truth ids: markings are 1..kPropIdBase-1, props kPropIdBase + index in the prop list.
+inline constexpr std::uint32_t kPropIdBase = 1024;
+
+/// A sign face's four world corners (top-left, top-right, bottom-right, bottom-left as seen
+/// from the front), for truth boxes.
+struct SignFace {
+  int prop_index = 0;
+  int prop_id = 0;
+  tracks::SignType type = tracks::SignType::Stop;
+  std::array<std::array<double, 3>, 4> corners{};
+};
+
+/// CPU scene: batches, RGBA textures (CV_8UC4, BGRA order as OpenCV loads them), sign faces.
+struct Scene {
+  std::vector<Batch> batches;
+  std::vector<cv::Mat> textures;
+  std::vector<SignFace> sign_faces;
+  int marking_count = 0;  // number of markings (labels 1..marking_count)
+};
+
+/// The built-in artwork of a BFMC sign (256x256 BGRA, transparent outside the sign),
+/// drawn by this project's own code.
+cv::Mat builtin_sign_texture(tracks::SignType type, int size_px = 256);
+/// Loads an RGBA (or RGB, grey) image as BGRA; throws std::invalid_argument when unreadable.
+cv::Mat load_sign_texture(const std::string& file);
+
+/// Ground, road surface and markings of `road`, plus `props`. Throws std::invalid_argument
+/// on a bad config or an unreadable sign texture.
+Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& props,
+                  const SceneConfig& config = {});
+/// Props on a bare floor (centred at `floor_center`), without a road.
+Scene build_props_scene(const std::vector<tracks::Prop>& props, const SceneConfig& config = {},
+                        std::array<double, 2> floor_center = {0.0, 0.0});
+
+}  // namespace auriga::render

@@ -1,0 +1,298 @@
+// Renderer on prop-only scenes: the rendered image agrees with the camera model.
+#include "auriga/render/renderer.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "test_support.hpp"
+
+namespace auriga::render {
+namespace {
+
+using tracks::Prop;
+using tracks::PropKind;
+
+// 2 x 2 cm white tiles, 1 mm thick, on a dark floor
+std::vector<Prop> marker_grid() {
+  std::vector<Prop> props;
+  int id = 1;
+  for (double x : {0.5, 0.8, 1.2, 1.8}) {
+    for (double y : {-0.4, -0.15, 0.0, 0.2, 0.45}) {
+      if (std::abs(y) > 0.35 * x) continue;  // keep inside the field of view
+      Prop p;
+      p.kind = PropKind::Box;
+      p.id = id++;
+      p.x_m = x;
+      p.y_m = y;
+      p.yaw_rad = 0.3 * x;
+      p.length_m = p.width_m = 0.02;
+      p.height_m = 0.001;
+      p.color_rgb = {1, 1, 1};
+      props.push_back(p);
+    }
+  }
+  return props;
+}
+
+RendererConfig marker_config() {
+  RendererConfig c;
+  c.lighting.noise_sigma = 0;
+  c.scene.ground_rgb = {0.01, 0.01, 0.01};
+  return c;
+}
+
+// intensity-weighted centroids of the bright blobs
+std::vector<cv::Point2d> blob_centroids(const cv::Mat& bgr) {
+  cv::Mat grey, mask, labels, stats, cents;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, mask, 60, 255, cv::THRESH_BINARY);
+  cv::dilate(mask, mask, cv::Mat(), cv::Point(-1, -1), 1);
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, cents);
+  std::vector<double> sx(n, 0), sy(n, 0), sw(n, 0);
+  const double bg = 20;
+  for (int v = 0; v < grey.rows; ++v)
+    for (int u = 0; u < grey.cols; ++u) {
+      const int l = labels.at<int>(v, u);
+      if (l == 0) continue;
+      const double w = std::max(0.0, grey.at<std::uint8_t>(v, u) - bg);
+      sx[l] += w * u;
+      sy[l] += w * v;
+      sw[l] += w;
+    }
+  std::vector<cv::Point2d> out;
+  for (int l = 1; l < n; ++l)
+    if (sw[l] > 0) out.emplace_back(sx[l] / sw[l], sy[l] / sw[l]);
+  return out;
+}
+
+double nearest(const std::vector<cv::Point2d>& pts, const Eigen::Vector2d& p) {
+  double best = 1e9;
+  for (const auto& q : pts) best = std::min(best, std::hypot(q.x - p.x(), q.y - p.y()));
+  return best;
+}
+
+// The whole chain (vehicle pose, mount, intrinsics, GL projection, read-back orientation)
+// must agree with CameraModel::project, which the truth and the stack's calibration use.
+TEST(Renderer, KnownPointsLandWhereTheCameraModelProjectsThem) {
+  const auto props = marker_grid();
+  for (const VehiclePose pose : {VehiclePose{}, VehiclePose{.x_m = -0.1, .y_m = 0.05, .yaw_rad = 0.08},
+                                 VehiclePose{.x_m = 0.05, .yaw_rad = -0.1, .z_m = 0.01, .roll_rad = 0.03, .pitch_rad = -0.02}}) {
+    RendererConfig c = marker_config();
+    c.camera.mount_x_m = 0.1;
+    Renderer r(c, build_props_scene(props, c.scene));
+    const cv::Mat frame = r.render(pose, 0);
+    ASSERT_EQ(frame.type(), CV_8UC3);
+    ASSERT_EQ(frame.cols, 640);
+    ASSERT_EQ(frame.rows, 480);
+    const auto blobs = blob_centroids(frame);
+    int checked = 0;
+    for (const Prop& p : props) {
+      Eigen::Vector2d px;
+      ASSERT_TRUE(r.camera().project({p.x_m, p.y_m, p.height_m}, pose, &px));
+      if (px.x() < 10 || px.y() < 10 || px.x() > 629 || px.y() > 469) continue;
+      EXPECT_LT(nearest(blobs, px), 1.0) << "marker " << p.id << " at " << px.transpose();
+      ++checked;
+    }
+    EXPECT_GE(checked, 8);
+  }
+}
+
+// A camera set by fx, fy, cx, cy (off-centre principal point, non-square pixels) too.
+TEST(Renderer, ExplicitIntrinsicsAreHonoured) {
+  RendererConfig c = marker_config();
+  c.camera = {.width_px = 320, .height_px = 240, .fx_px = 300, .fy_px = 280, .cx_px = 150, .cy_px = 130,
+              .yaw_deg = 3, .roll_deg = 4};
+  const auto props = marker_grid();
+  Renderer r(c, build_props_scene(props, c.scene));
+  const VehiclePose pose{.x_m = -0.2};
+  const auto blobs = blob_centroids(r.render(pose, 0));
+  int checked = 0;
+  for (const Prop& p : props) {
+    Eigen::Vector2d px;
+    ASSERT_TRUE(r.camera().project({p.x_m, p.y_m, p.height_m}, pose, &px));
+    if (px.x() < 8 || px.y() < 8 || px.x() > 311 || px.y() > 231) continue;
+    EXPECT_LT(nearest(blobs, px), 1.0) << "marker " << p.id;
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+// The stack undistorts frames with cv::undistort: our distortion must be its exact inverse,
+// so distort-then-undistort gives back the pinhole frame (blob centroids within 0.5 px).
+TEST(Renderer, DistortionRoundTripWithinHalfAPixel) {
+  RendererConfig c = marker_config();
+  const auto props = marker_grid();
+  const VehiclePose pose{};
+  Renderer pinhole(c, build_props_scene(props, c.scene));
+  const auto ideal_blobs = blob_centroids(pinhole.render(pose, 0));
+  c.camera.distortion = {-0.28, 0.09, 0.0012, -0.0008, -0.01};
+  Renderer r(c, build_props_scene(props, c.scene));
+  const cv::Mat distorted = r.render(pose, 0);
+  cv::Mat undistorted;
+  cv::undistort(distorted, undistorted, r.camera().camera_matrix(), r.camera().distortion_coeffs());
+  const auto blobs = blob_centroids(undistorted);
+  const auto dblobs = blob_centroids(distorted);
+  const Eigen::Isometry3d cw = r.camera().camera_from_world(pose);
+  int checked = 0;
+  for (const Prop& p : props) {
+    const Eigen::Vector3d pc = cw * Eigen::Vector3d(p.x_m, p.y_m, p.height_m);
+    const Eigen::Vector2d ideal = r.camera().project_ideal(pc);
+    const Eigen::Vector2d dist = r.camera().distort(ideal);
+    if (dist.x() < 12 || dist.y() < 12 || dist.x() > 627 || dist.y() > 467) continue;
+    if (ideal.x() < 12 || ideal.y() < 12 || ideal.x() > 627 || ideal.y() > 467) continue;
+    double best = 1e9;
+    cv::Point2d ib;
+    for (const auto& q : ideal_blobs)
+      if (std::hypot(q.x - ideal.x(), q.y - ideal.y()) < best) best = std::hypot(q.x - ideal.x(), q.y - ideal.y()), ib = q;
+    ASSERT_LT(best, 1.0);
+    EXPECT_LT(nearest(blobs, {ib.x, ib.y}), 0.5) << "marker " << p.id << " at " << ideal.transpose();
+    // and the distorted frame agrees with CameraModel::project
+    EXPECT_LT(nearest(dblobs, dist), 1.0) << "marker " << p.id;
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+  // the distorted frame has no black corners: the ideal image is rendered with a margin
+  cv::Mat grey;
+  cv::cvtColor(distorted, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(grey.at<std::uint8_t>(0, 0), 20);
+}
+
+TEST(CameraModel, DistortAndUndistortAreInverse) {
+  CameraConfig c;
+  c.distortion = {-0.3, 0.1, 0.001, 0.002, -0.02};
+  const CameraModel cam(c);
+  for (double u = 0; u < 640; u += 37)
+    for (double v = 0; v < 480; v += 29) {
+      const Eigen::Vector2d p(u, v);
+      EXPECT_LT((cam.undistort(cam.distort(p)) - p).norm(), 1e-6);
+    }
+}
+
+TEST(CameraModel, DefaultsAreTheBfmcCamera) {
+  const CameraModel cam(CameraConfig{});
+  EXPECT_NEAR(2 * std::atan(320 / cam.fx()) * 180 / std::numbers::pi, 62.2, 1e-9);
+  // pitched 15 deg down: the forward direction lies fy * tan(15 deg) above the centre
+  EXPECT_NEAR(cam.forward_vanishing_point().y(), cam.cy() - cam.fy() * std::tan(15 * std::numbers::pi / 180), 1e-9);
+  EXPECT_NEAR(cam.vehicle_from_camera().translation().z(), 0.2, 1e-12);
+}
+
+TEST(Config, ValidateNamesFieldValueAndRule) {
+  RendererConfig c;
+  c.camera.hfov_deg = 0;
+  try {
+    validate(c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "camera.hfov_deg = 0: must be in [1, 170]");
+  }
+  c = {};
+  c.lighting.gamma = 9;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = {};
+  c.msaa_samples = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  EXPECT_THROW(lighting_preset("sunset"), std::invalid_argument);
+  for (const auto& n : lighting_preset_names()) EXPECT_NO_THROW(validate(lighting_preset(n)));
+}
+
+// Same inputs, same bytes; the noise changes with the frame index and the seed only.
+TEST(Renderer, SameInputsGiveTheSameBytes) {
+  RendererConfig c;
+  c.lighting.noise_sigma = 3;
+  const auto props = marker_grid();
+  const VehiclePose pose{.x_m = 0.1, .yaw_rad = 0.05};
+  Renderer a(c, build_props_scene(props, c.scene));
+  Renderer b(c, build_props_scene(props, c.scene));
+  const cv::Mat f0 = a.render(pose, 7);
+  const cv::Mat f1 = a.render(pose, 7);
+  const cv::Mat f2 = b.render(pose, 7);
+  const cv::Mat g = a.render(pose, 8);
+  EXPECT_EQ(cv::norm(f0, f1, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(f0, f2, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(f0, g, cv::NORM_L1), 0);
+  c.noise_seed = 2;
+  Renderer d(c, build_props_scene(props, c.scene));
+  EXPECT_GT(cv::norm(f0, d.render(pose, 7), cv::NORM_L1), 0);
+  // noise of the configured size: compare against a noiseless frame
+  c.lighting.noise_sigma = 0;
+  Renderer e(c, build_props_scene(props, c.scene));
+  cv::Mat diff;
+  cv::subtract(f0, e.render(pose, 7), diff, cv::noArray(), CV_32F);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(diff.reshape(1), mean, sd);
+  EXPECT_NEAR(sd[0], 3.0, 0.3);
+  EXPECT_NEAR(mean[0], 0.0, 0.2);
+}
+
+Prop sign_at(int id, double x, double y, tracks::SignType type) {
+  Prop p;
+  p.kind = PropKind::Sign;
+  p.id = id;
+  p.x_m = x;
+  p.y_m = y;
+  p.yaw_rad = std::numbers::pi;  // facing the camera at the origin
+  p.length_m = p.width_m = 0.06;
+  p.height_m = 0.2;
+  p.sign = type;
+  return p;
+}
+
+// Truth boxes come from the same projection and respect occlusion.
+TEST(Renderer, SignBoxesAreOcclusionAware) {
+  RendererConfig c = marker_config();
+  std::vector<Prop> props = {sign_at(5, 1.0, 0.10, tracks::SignType::Stop),
+                             sign_at(6, 1.0, -0.12, tracks::SignType::Parking)};
+  // a box hiding the left half of sign 6 from the camera
+  Prop wall;
+  wall.kind = PropKind::Box;
+  wall.id = 9;
+  wall.x_m = 0.6;
+  wall.y_m = -0.05;
+  wall.length_m = 0.02;
+  wall.width_m = 0.04;
+  wall.height_m = 0.3;
+  props.push_back(wall);
+  Renderer r(c, build_props_scene(props, c.scene));
+  const VehiclePose pose{};
+  const FrameTruth t = r.truth(pose);
+  ASSERT_EQ(t.signs.size(), 2u);
+  ASSERT_EQ(t.object_ids.size(), cv::Size(640, 480));
+  for (const SignBox& b : t.signs) {
+    const Prop& p = b.prop_id == 5 ? props[0] : props[1];
+    // projected corners of the face
+    double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    for (double dy : {-0.03, 0.03})
+      for (double dz : {-0.03, 0.03}) {
+        Eigen::Vector2d px;
+        ASSERT_TRUE(r.camera().project({p.x_m, p.y_m + dy, p.height_m + dz}, pose, &px));
+        u0 = std::min(u0, px.x());
+        u1 = std::max(u1, px.x());
+        v0 = std::min(v0, px.y());
+        v1 = std::max(v1, px.y());
+      }
+    EXPECT_NEAR(b.distance_m, std::hypot(1.0, p.y_m, p.height_m - 0.2), 1e-6);
+    EXPECT_GE(b.box.x, std::floor(u0) - 1);
+    EXPECT_LE(b.box.br().x, std::ceil(u1) + 2);
+    EXPECT_GE(b.box.y, std::floor(v0) - 1);
+    EXPECT_LE(b.box.br().y, std::ceil(v1) + 2);
+    if (b.prop_id == 5) {
+      EXPECT_EQ(b.type, tracks::SignType::Stop);
+      EXPECT_EQ(b.visible_pixels, b.projected_pixels);
+      // the octagon fills its square but the corners (0.83 of the area)
+      EXPECT_GT(b.visible_pixels, 0.75 * (u1 - u0) * (v1 - v0));
+      EXPECT_LT(b.visible_pixels, 0.90 * (u1 - u0) * (v1 - v0));
+      EXPECT_NEAR(b.box.width, u1 - u0, 2);
+    } else {
+      EXPECT_LT(b.visible_pixels, 0.8 * b.projected_pixels);
+      EXPECT_GT(b.visible_pixels, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace auriga::render
