@@ -38,6 +38,35 @@ struct Prop {
   std::array<double, 3> color_rgb = {0.8, 0.2, 0.1};  // linear RGB 0..1 (boxes)
   SignType sign = SignType::Stop;    // Sign only
   std::string texture;               // Sign only: an RGBA image file; empty = built-in artwork
+  // Placement along a road instead of world coordinates: when station_m >= 0, the scenario
+  // puts the prop at this station and lateral offset from the road's centre, and yaw_rad is
+  // taken relative to the road's heading there (x_m and y_m are then computed).
+  double station_m = -1.0;           // m along the centerline; < 0 = use x_m, y_m as given
+  double offset_m = 0.0;             // m from the road centre, left positive
 };
+
+template <class Ar>
+void fields(Ar& ar, Prop& c) {
+  ar.choice("kind", c.kind,
+            {{"box", PropKind::Box}, {"sign", PropKind::Sign}, {"traffic_light", PropKind::TrafficLight}},
+            "what the prop is");
+  ar("id", c.id, "", 0, 1000000, "unique id, reported in contact events and labels");
+  ar("station_m", c.station_m, "m", -1, 1e6, "place along the road at this station (< 0: use x_m, y_m)");
+  ar("offset_m", c.offset_m, "m", -100, 100, "with station_m: offset from the road centre, left positive");
+  ar("x_m", c.x_m, "m", -1e6, 1e6, "world x of the footprint centre (when station_m < 0)");
+  ar("y_m", c.y_m, "m", -1e6, 1e6, "world y of the footprint centre (when station_m < 0)");
+  ar("yaw_rad", c.yaw_rad, "rad", -7, 7, "orientation (relative to the road heading with station_m)");
+  ar("length_m", c.length_m, "m", 0.001, 100, "box length / sign face width");
+  ar("width_m", c.width_m, "m", 0.001, 100, "box width / sign face height");
+  ar("height_m", c.height_m, "m", 0.001, 100, "box height / sign face centre height");
+  ar("color_rgb", c.color_rgb, "", 0, 1, "box colour, linear RGB");
+  ar.choice("sign", c.sign,
+            {{"stop", SignType::Stop}, {"parking", SignType::Parking}, {"priority", SignType::Priority},
+             {"crosswalk", SignType::Crosswalk}, {"highway_entrance", SignType::HighwayEntrance},
+             {"highway_exit", SignType::HighwayExit}, {"roundabout", SignType::Roundabout},
+             {"one_way", SignType::OneWay}, {"no_entry", SignType::NoEntry}},
+            "sign type (sign props)");
+  ar("texture", c.texture, "sign artwork: an RGBA image file; empty = built-in");
+}
 
 }  // namespace auriga::tracks
