@@ -36,6 +36,8 @@ double wrap_pi(double a) {
 void validate(const HeadingFusionConfig& c) {
   check_range("vision_gain", c.vision_gain, 0.001, 1.0);
   check_range("lateral_gain", c.lateral_gain, 0.001, 1.0);
+  check_range("drift_gain", c.drift_gain, 0.0, 1.0);
+  check_range("max_drift_radps", c.max_drift_radps, 0.0, 1.0);
   check_range("max_age_s", c.max_age_s, 0.01, 10.0);
   check_range("history_size", c.history_size, 8, 100000);
   check_range("max_extrapolation_s", c.max_extrapolation_s, 0.0, 1.0);
@@ -145,7 +147,7 @@ bool HeadingFusion::propagate_theta(const Anchor& a, double t, double& theta) co
   const double extra = config_.max_extrapolation_s;
   double psi_t = 0.0, psi_a = 0.0;
   if (!imu_.value_at(t, extra, psi_t) || !imu_.value_at(a.t, extra, psi_a)) return false;
-  theta = a.theta + (psi_t - psi_a);
+  theta = a.theta + (psi_t - psi_a) - a.drift * (t - a.t);
   // the road turns by kappa per metre travelled; without an encoder that part is unknown
   double s_t = 0.0, s_a = 0.0;
   if (encoder_.value_at(t, extra, s_t) && encoder_.value_at(a.t, extra, s_a))
@@ -172,7 +174,9 @@ bool HeadingFusion::propagate_lateral(const LateralAnchor& la, const Anchor& a, 
     if (!encoder_.value_at(tn, extra, s_next)) return false;
     double theta_mid = 0.0;
     if (!propagate_theta(a, 0.5 * (tp + tn), theta_mid)) return false;
-    integral += std::sin(theta_mid) * (s_next - s_prev);
+    // theta is taken against the road at the measuring point, lever_arm_m ahead, where the
+    // road has turned by kappa * lever_arm_m more than at the car
+    integral += std::sin(theta_mid + a.kappa * config_.lever_arm_m) * (s_next - s_prev);
     s_prev = s_next;
     tp = tn;
     if (last) break;
@@ -211,7 +215,18 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   next.kappa = std::clamp(curvature_1pm, -config_.max_curvature_1pm, config_.max_curvature_1pm);
   next.theta = angle_rad;
   const HeadingEstimate before = estimate(stamp_s);
-  if (before.valid) next.theta = before.theta_rad + config_.vision_gain * (angle_rad - before.theta_rad);
+  if (before.valid) {
+    const double innovation = angle_rad - before.theta_rad;
+    next.theta = before.theta_rad + config_.vision_gain * innovation;
+    next.drift = anchor_.drift;
+    if (config_.drift_gain > 0.0 && before.propagated) {
+      // the IMU reads high when the prediction runs above vision
+      next.drift = std::clamp(anchor_.drift - config_.drift_gain * innovation / (stamp_s - anchor_.t),
+                              -config_.max_drift_radps, config_.max_drift_radps);
+    }
+  } else if (anchor_.set) {
+    next.drift = anchor_.drift;  // a stale anchor keeps what was learnt of the drift
+  }
 
   if (std::isfinite(distance_m)) {
     LateralAnchor la;
@@ -236,6 +251,7 @@ HeadingEstimate HeadingFusion::estimate(Seconds t) const {
   double theta = anchor_.theta;
   const bool covered = propagate_theta(anchor_, t, theta);
   out.theta_rad = covered ? theta : anchor_.theta;
+  out.drift_radps = out.propagated ? anchor_.drift : 0.0;
   out.valid = covered && out.age_s <= config_.max_age_s;
   if (!covered) out.propagated = false;
   return out;

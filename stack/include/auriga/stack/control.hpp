@@ -53,7 +53,7 @@ struct ControllerConfig {
   double k_integral = 0.76;          // rad/(m s), gain on the integral of e (>= 0)
   double k_angle = 1.67;             // rad, gain on tan(theta) (>= 0)
   double steer_limit_rad = 0.4363;   // rad, |delta| saturation (25 deg, the BFMC servo)
-  double integral_limit_rad = 0.15;  // rad, bound on |K_integral * integral(e)|
+  double integral_limit_rad = 0.35;  // rad, bound on |K_integral * integral(e)| (arcs of radius >= 0.71 m)
   bool distance_only = false;        // the paper's first system: K_angle term off
   bool speed_scaled_angle = false;   // K_angle * v / reference_speed_mps instead of K_angle
   double reference_speed_mps = 0.5;  // m/s, v_ref of the speed scaling

@@ -14,12 +14,17 @@
 // with theta_pred(t_c) the old anchor propagated to t_c. vision_gain = 1 re-anchors exactly;
 // smaller values average vision noise over frames while the IMU carries the fast changes.
 // The first frame, and the first after the estimate went stale, re-anchor with gain 1.
+// With drift_gain > 0 the innovations also estimate the IMU heading drift (gyro bias) as in an
+// alpha-beta filter: drift -= drift_gain * innovation / (t_c - t_c_previous), and propagation
+// subtracts drift * (t - t_c). A good choice is drift_gain = g^2 / (2 - g), g = vision_gain.
 //
 // Optionally the same is done for the distance error (a separate estimate, LateralEstimate):
-//   e(t) = e_anchor + integral_{t_c}^{t} sin(theta(tau)) ds(tau)
-//          + lever_arm_m * [sin(theta(t)) - sin(theta(t_c))]
-// (lever_arm_m: how far the point where vision measures e, the camera's ground point, lies
-// ahead of the point whose path the encoder measures; 0 treats them as one point).
+//   e(t) = e_anchor + integral_{t_c}^{t} sin(theta(tau) + kappa * d) ds(tau)
+//          + d * [sin(theta(t)) - sin(theta(t_c))],      d = lever_arm_m
+// (d: how far ahead of the point whose path the encoder measures, the rear axle, vision
+// measures e and theta, e.g. the camera's ground point; 0 treats them as one point. theta is
+// then taken against the road at that point, which has turned by kappa * d more than the road
+// at the car, hence the kappa * d in the integral).
 //
 // Signs as in control.hpp: theta = car heading - road heading, positive = rotated left;
 // kappa positive = road turns left; e positive = car left of the midline. Headings in rad,
@@ -36,8 +41,10 @@ namespace auriga::stack {
 
 /// Settings of HeadingFusion.
 struct HeadingFusionConfig {
-  double vision_gain = 0.5;            // -, (0, 1], complementary gain on the vision angle
-  double lateral_gain = 0.5;           // -, (0, 1], same for the vision distance error
+  double vision_gain = 0.3;            // -, (0, 1], complementary gain on the vision angle
+  double lateral_gain = 0.3;           // -, (0, 1], same for the vision distance error
+  double drift_gain = 0.0;             // -, [0, 1], beta of the IMU drift estimate (0 = off)
+  double max_drift_radps = 0.1;        // rad/s, clamp of the IMU drift estimate
   double max_age_s = 0.5;              // s, estimate invalid when its anchoring frame is older
   int history_size = 256;              // samples kept per sensor (2.56 s of a 100 Hz IMU)
   double max_extrapolation_s = 0.05;   // s, beyond the newest sample, rates extrapolate this long
@@ -55,6 +62,9 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
      "complementary gain of a new vision angle (1 = re-anchor on every frame)");
   ar("lateral_gain", c.lateral_gain, "", 0.001, 1.0,
      "complementary gain of a new vision distance error");
+  ar("drift_gain", c.drift_gain, "", 0.0, 1.0,
+     "gain of the IMU heading drift estimate from the vision innovations (0 = off)");
+  ar("max_drift_radps", c.max_drift_radps, "rad/s", 0.0, 1.0, "clamp of the drift estimate");
   ar("max_age_s", c.max_age_s, "s", 0.01, 10.0, "estimate invalid beyond this frame age");
   ar("history_size", c.history_size, "", 8, 100000, "IMU and encoder samples kept");
   ar("max_extrapolation_s", c.max_extrapolation_s, "s", 0.0, 1.0,
@@ -68,6 +78,7 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
 /// The fused heading error at a time.
 struct HeadingEstimate {
   double theta_rad = 0.0;  // car heading - road heading, positive = rotated left
+  double drift_radps = 0.0; // IMU heading drift removed in the propagation (0 unless estimated)
   bool valid = false;      // an anchoring frame exists, is <= max_age_s old and in the history
   double age_s = 0.0;      // s, time since the anchoring frame's capture stamp
   bool propagated = false; // IMU (and encoder) propagation was applied; false = held value
@@ -147,6 +158,7 @@ class HeadingFusion {
     double t = 0.0;       // capture stamp of the anchoring frame
     double theta = 0.0;   // heading error at t
     double kappa = 0.0;   // road curvature used from t on
+    double drift = 0.0;   // estimated IMU heading drift, rad/s
   };
   struct LateralAnchor {
     bool set = false;

@@ -1,0 +1,488 @@
+// Tests of stack/src/heading_fusion.cpp: multi-rate fusion of the late vision angle with the IMU
+// heading and the encoder distance (paper section 2.2, Fig. 5), alone and in a closed loop with
+// the lateral controller on a kinematic bicycle (inside this file, no sim/).
+#include "auriga/stack/heading_fusion.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "auriga/stack/control.hpp"
+
+namespace auriga::stack {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
+
+// ---------------------------------------------------------------- unit behaviour
+
+// feeds IMU and encoder at 100 Hz for a car with heading psi(t) and distance s(t)
+template <class Psi, class S>
+void feed(HeadingFusion& f, double t0, double t1, Psi psi, S s, double dt = 0.01) {
+  for (int k = 0;; ++k) {
+    const double t = t0 + k * dt;
+    if (t > t1 + 1e-12) break;
+    const double h = 1e-6;
+    f.on_imu({t, wrap_pi(psi(t)), (psi(t + h) - psi(t - h)) / (2 * h)});
+    f.on_encoder({t, s(t), (s(t + h) - s(t - h)) / (2 * h)});
+  }
+}
+
+TEST(HeadingFusion, LateFrameIsReanchoredAtItsCaptureTime) {
+  // straight road, car turning at 0.4 rad/s: a frame captured at 0.5 s and delivered at 0.6 s
+  // must give the heading error of 0.6 s, not the one seen 100 ms ago
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0});
+  auto psi = [](double t) { return 0.1 + 0.4 * t; };
+  auto s = [](double t) { return 0.5 * t; };
+  const double theta0 = 0.02;  // heading error at t = 0 (road heading = 0.08)
+  auto theta_true = [&](double t) { return theta0 + 0.4 * t; };
+  feed(f, 0.0, 0.6, psi, s);
+  ASSERT_TRUE(f.on_vision(0.5, theta_true(0.5), 0.0, true));
+  const HeadingEstimate e = f.estimate(0.6);
+  EXPECT_TRUE(e.valid);
+  EXPECT_TRUE(e.propagated);
+  EXPECT_NEAR(e.age_s, 0.1, 1e-12);
+  EXPECT_NEAR(e.theta_rad, theta_true(0.6), 1e-9);
+  // between samples and slightly past the newest: interpolated, then rate-extrapolated
+  EXPECT_NEAR(f.estimate(0.55).theta_rad, theta_true(0.55), 1e-9);
+  EXPECT_NEAR(f.estimate(0.63).theta_rad, theta_true(0.63), 1e-6);
+}
+
+TEST(HeadingFusion, RoadCurvatureOverTheDistanceIsRemoved) {
+  // following an arc of curvature 1.25 /m exactly: the IMU heading grows at v kappa while the
+  // heading error stays zero; only the kappa * distance correction keeps the estimate at 0
+  auto psi = [](double t) { return 1.25 * 0.5 * t; };
+  auto s = [](double t) { return 0.5 * t; };
+  HeadingFusion with(HeadingFusionConfig{.vision_gain = 1.0});
+  feed(with, 0.0, 1.0, psi, s);
+  ASSERT_TRUE(with.on_vision(0.6, 0.0, 1.25, true));
+  EXPECT_NEAR(with.estimate(1.0).theta_rad, 0.0, 1e-9);
+  HeadingFusion without(HeadingFusionConfig{.vision_gain = 1.0});
+  feed(without, 0.0, 1.0, psi, s);
+  ASSERT_TRUE(without.on_vision(0.6, 0.0, 0.0, true));
+  EXPECT_NEAR(without.estimate(1.0).theta_rad, 1.25 * 0.5 * 0.4, 1e-9);
+}
+
+TEST(HeadingFusion, CompassWrapDoesNotJump) {
+  // heading through +-pi: the history unwraps it
+  auto psi = [](double t) { return kPi - 0.05 + 0.5 * t; };
+  auto s = [](double t) { return 0.5 * t; };
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0});
+  feed(f, 0.0, 0.4, psi, s);
+  ASSERT_TRUE(f.on_vision(0.0, 0.0, 0.0, true));
+  EXPECT_NEAR(f.estimate(0.4).theta_rad, 0.2, 1e-9);
+}
+
+TEST(HeadingFusion, ComplementaryGainAveragesFrames) {
+  // still car: the first frame anchors, later ones move the anchor by vision_gain
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 0.5});
+  feed(f, 0.0, 1.0, [](double) { return 0.3; }, [](double) { return 0.0; });
+  ASSERT_TRUE(f.on_vision(0.1, 0.10, 0.0, true));
+  EXPECT_NEAR(f.estimate(0.2).theta_rad, 0.10, 1e-12);
+  ASSERT_TRUE(f.on_vision(0.2, 0.20, 0.0, true));
+  EXPECT_NEAR(f.estimate(0.3).theta_rad, 0.15, 1e-12);
+  ASSERT_TRUE(f.on_vision(0.3, 0.05, 0.0, true));
+  EXPECT_NEAR(f.estimate(0.3).theta_rad, 0.10, 1e-12);
+  EXPECT_EQ(f.stats().frames_used, 3u);
+}
+
+TEST(HeadingFusion, DriftEstimateConvergesToTheGyroBias) {
+  // still car, true heading error 0, IMU heading creeping at 0.02 rad/s: the alpha-beta
+  // drift estimate learns the creep and the propagated estimate stops drifting between frames
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 0.3, .drift_gain = 0.3 * 0.3 / 1.7});
+  auto psi = [](double t) { return 0.4 + 0.02 * t; };
+  auto s = [](double) { return 0.0; };
+  for (int frame = 0; frame < 300; ++frame) {  // 30 s of 10 Hz frames
+    const double t = 0.1 * frame;
+    feed(f, t, t + 0.09, psi, s);
+    f.on_vision(t, 0.0, 0.0, true);
+  }
+  const HeadingEstimate e = f.estimate(29.99);
+  EXPECT_NEAR(e.drift_radps, 0.02, 1e-3);
+  EXPECT_NEAR(e.theta_rad, 0.0, 2e-4);
+  // without the drift estimate the error grows by 2 mrad per frame and settles at
+  // (1 - g) / g times that, plus the 90 ms since the last frame
+  HeadingFusion g(HeadingFusionConfig{.vision_gain = 0.3});
+  for (int frame = 0; frame < 300; ++frame) {
+    const double t = 0.1 * frame;
+    feed(g, t, t + 0.09, psi, s);
+    g.on_vision(t, 0.0, 0.0, true);
+  }
+  EXPECT_NEAR(g.estimate(29.99).theta_rad, 0.002 * 0.7 / 0.3 + 0.02 * 0.09, 2e-4);
+}
+
+TEST(HeadingFusion, StaleOldOrInvalidFramesAreHandled) {
+  HeadingFusion f(HeadingFusionConfig{.max_age_s = 0.3, .history_size = 50});
+  feed(f, 0.0, 1.0, [](double t) { return 0.2 * t; }, [](double t) { return 0.5 * t; });
+  EXPECT_FALSE(f.estimate(1.0).valid);                 // nothing yet
+  EXPECT_FALSE(f.on_vision(0.9, 0.0, 0.0, false));      // lane lost
+  EXPECT_FALSE(f.on_vision(0.3, 0.0, 0.0, true));       // older than the 0.5 s of history
+  EXPECT_FALSE(f.on_vision(0.9, std::nan(""), 0.0, true));
+  EXPECT_TRUE(f.on_vision(0.8, 0.01, 0.0, true));
+  EXPECT_FALSE(f.on_vision(0.7, 0.01, 0.0, true));      // out of order
+  EXPECT_EQ(f.stats().frames_rejected, 4u);
+  EXPECT_TRUE(f.estimate(1.0).valid);
+  EXPECT_TRUE(f.estimate(1.05).valid);
+  const HeadingEstimate stale = f.estimate(1.2);
+  EXPECT_FALSE(stale.valid);
+  EXPECT_NEAR(stale.age_s, 0.4, 1e-12);
+  // samples out of order or non-finite are counted and ignored
+  f.on_imu({0.5, 0.0, 0.0});
+  f.on_encoder({1.1, std::nan(""), 0.0});
+  EXPECT_EQ(f.stats().samples_rejected, 2u);
+  f.reset();
+  EXPECT_FALSE(f.estimate(1.0).valid);
+}
+
+TEST(HeadingFusion, WithoutImuTheVisionValueIsHeld) {
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0, .use_imu = false});
+  feed(f, 0.0, 1.0, [](double t) { return 0.5 * t; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(f.on_vision(0.5, 0.07, 0.0, true, 0.02));
+  const HeadingEstimate h = f.estimate(0.7);
+  EXPECT_DOUBLE_EQ(h.theta_rad, 0.07);
+  EXPECT_FALSE(h.propagated);
+  const LateralEstimate l = f.lateral_estimate(0.7);
+  EXPECT_DOUBLE_EQ(l.offset_m, 0.02);
+  EXPECT_TRUE(l.valid);
+}
+
+TEST(HeadingFusion, LateralOffsetPropagatesWithSinThetaOverDistance) {
+  // straight road, heading error 0.1 rad held, 0.5 m/s: e grows by 0.5 * sin(0.1) per second
+  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0};
+  HeadingFusion f(cfg);
+  feed(f, 0.0, 1.0, [](double) { return 0.1; }, [](double t) { return 0.5 * t; });
+  EXPECT_FALSE(f.lateral_estimate(1.0).valid);  // no distance error received yet
+  ASSERT_TRUE(f.on_vision(0.6, 0.1, 0.0, true, 0.01));
+  const LateralEstimate l = f.lateral_estimate(1.0);
+  EXPECT_TRUE(l.valid);
+  EXPECT_TRUE(l.propagated);
+  EXPECT_NEAR(l.offset_m, 0.01 + 0.5 * 0.4 * std::sin(0.1), 1e-9);
+  // the lever arm adds d * (sin theta(t) - sin theta(t_c)): zero here, theta is constant
+  HeadingFusion g(HeadingFusionConfig{.vision_gain = 1.0, .lateral_gain = 1.0, .lever_arm_m = 0.3});
+  feed(g, 0.0, 1.0, [](double t) { return 0.2 * t; }, [](double) { return 0.0; });
+  ASSERT_TRUE(g.on_vision(0.5, 0.0, 0.0, true, 0.0));
+  EXPECT_NEAR(g.lateral_estimate(1.0).offset_m, 0.3 * std::sin(0.1), 1e-9);
+}
+
+TEST(HeadingFusion, ValidateNamesTheFieldAndTheRule) {
+  EXPECT_NO_THROW(validate(HeadingFusionConfig{}));
+  try {
+    validate(HeadingFusionConfig{.vision_gain = 0.0});
+    FAIL() << "zero gain accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "fusion.vision_gain = 0: must be in [0.001, 1]");
+  }
+  EXPECT_THROW(validate(HeadingFusionConfig{.history_size = 2}), std::invalid_argument);
+  EXPECT_THROW(validate(HeadingFusionConfig{.max_age_s = std::nan("")}), std::invalid_argument);
+}
+
+struct CountingArchive {
+  int numbers = 0, flags = 0;
+  bool defaults_in_range = true;
+  template <class T>
+  void operator()(const char*, T& v, const char*, double lo, double hi, const char*) {
+    if constexpr (std::is_same_v<T, bool>) ++flags; else ++numbers;
+    const double x = static_cast<double>(v);
+    if (x < lo || x > hi) defaults_in_range = false;
+  }
+};
+
+TEST(HeadingFusion, FieldListCoversEveryField) {
+  HeadingFusionConfig c;
+  CountingArchive ar;
+  fields(ar, c);
+  EXPECT_EQ(ar.numbers, 9);
+  EXPECT_EQ(ar.flags, 1);
+  EXPECT_TRUE(ar.defaults_in_range);
+}
+
+// ---------------------------------------------------------------- synthetic car
+
+// deterministic normal deviates on any platform (Box-Muller on mt19937_64's raw output)
+class Gauss {
+ public:
+  explicit Gauss(std::uint64_t seed) : rng_(seed) {}
+  double operator()(double sigma) {
+    const double u1 = (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+    return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+// a road of repeating constant-curvature pieces: straight, left arc, straight, right arc
+struct Course {
+  struct Piece { double length_m, kappa_1pm; };
+  std::vector<Piece> pieces;
+  double kappa_at(double s) const {
+    double period = 0.0;
+    for (const Piece& p : pieces) period += p.length_m;
+    double r = std::fmod(s, period);
+    for (const Piece& p : pieces) {
+      if (r < p.length_m) return p.kappa_1pm;
+      r -= p.length_m;
+    }
+    return pieces.back().kappa_1pm;
+  }
+};
+
+Course arc_course() { return {{{100.0, 1.0 / 1.2}}}; }  // one long left arc, radius 1.2 m
+Course s_course() { return {{{1.0, 0.0}, {1.6, 1.0}, {0.8, 0.0}, {1.6, -1.0}}}; }
+
+// Frenet kinematic bicycle at the rear axle; world heading = road heading + theta
+struct Car {
+  double wheelbase_m = 0.26;
+  double s = 0.0, e = 0.0, theta = 0.0, road_heading = 0.0, travelled = 0.0;
+  void step(double dt, double v, double delta, const Course& road) {
+    const double kappa = road.kappa_at(s);
+    const double s_dot = v * std::cos(theta) / (1.0 - kappa * e);
+    e += dt * v * std::sin(theta);
+    theta += dt * (v / wheelbase_m * std::tan(delta) - kappa * s_dot);
+    road_heading += dt * kappa * s_dot;
+    s += dt * s_dot;
+    travelled += dt * v;
+  }
+  double heading() const { return road_heading + theta; }
+};
+
+struct Sensors {
+  int camera_period_ticks = 33;   // at the 1 kHz truth rate (30 Hz)
+  int latency_ticks = 60;         // capture to delivery
+  double sigma_theta_rad = 0.02;  // vision angle noise
+  double sigma_e_m = 0.008;       // vision distance noise
+  double sigma_kappa_1pm = 0.1;   // vision curvature noise
+  double imu_bias_radps = 0.02;   // gyro bias: the IMU heading drifts by this
+  double imu_offset_rad = 0.7;    // constant compass offset
+  double imu_noise_rad = 0.002;
+  double encoder_tick_m = 2.0 * kPi * 0.0325 / 40.0;  // 40 ticks per wheel turn
+};
+
+enum class Feedback { Truth, Fused, VisionHold };
+
+struct LoopResult {
+  double rms_theta_fused = 0.0, rms_theta_hold = 0.0;  // estimate errors vs truth, rad
+  double rms_e_fused = 0.0, rms_e_hold = 0.0;          // m
+  double rms_lateral = 0.0, max_lateral = 0.0;         // the car's true offset, m
+  double steer_variation_rad = 0.0;                    // total variation of the command
+};
+
+// drives `seconds` at 0.5 m/s; the controller at 100 Hz is fed by `feedback`; IMU and
+// encoder at 100 Hz; vision frames are captured every camera_period_ticks and delivered
+// latency_ticks later. Both estimators run side by side whatever drives the car.
+struct Loop {
+  double speed_mps = 0.5;
+  double lookahead_m = 0.0;     // vision measures e and theta this far ahead of the rear axle
+  double dither_rad = 0.0;      // amplitude of a 0.4 Hz steering weave added to the command
+  double e0_m = 0.0;            // initial offset
+  ControllerConfig controller;
+  HeadingFusionConfig fusion;
+};
+
+LoopResult simulate(const Course& road, const Sensors& sn, Feedback feedback, double seconds,
+             std::uint64_t seed, const Loop& loop) {
+  Gauss noise(seed);
+  Car car;
+  car.e = loop.e0_m;
+  HeadingFusionConfig fcfg = loop.fusion;
+  fcfg.lever_arm_m = loop.lookahead_m;
+  HeadingFusion fusion(fcfg);
+  LateralController control(loop.controller);
+  const double v = loop.speed_mps, dt = 0.001, d = loop.lookahead_m;
+  // the measured point, d ahead along the car's axis: heading error against the road there
+  // and its offset from the midline (small-angle, the road's turn and bend over d integrated)
+  auto road_turn = [&] {
+    double turn = 0.0, bend = 0.0;
+    const int n = 20;
+    for (int i = 0; i < n; ++i) {
+      const double u = (i + 0.5) * d / n;
+      const double k = road.kappa_at(car.s + u);
+      turn += k * d / n;
+      bend += k * (d - u) * d / n;
+    }
+    return std::pair{turn, bend};
+  };
+  auto e_at = [&] { return car.e + d * std::sin(car.theta) - road_turn().second; };
+  auto theta_at = [&] { return car.theta - road_turn().first; };
+  const double dither_rad = loop.dither_rad;
+  struct Frame { int deliver_tick; double stamp, theta, e, kappa; };
+  std::deque<Frame> in_flight;
+  bool have_frame = false;
+  double hold_theta = 0.0, hold_e = 0.0;
+  double delta = 0.0, tv = 0.0;
+  double sq_tf = 0, sq_th = 0, sq_ef = 0, sq_eh = 0, sq_lat = 0, max_lat = 0;
+  int n = 0;
+  const int ticks = static_cast<int>(seconds * 1000.0);
+  for (int k = 0; k <= ticks; ++k) {
+    const double t = k * dt;
+    if (k % 10 == 0) {
+      const double imu_h = car.heading() + sn.imu_offset_rad + sn.imu_bias_radps * t +
+                           noise(sn.imu_noise_rad);
+      const double yaw_rate = v / car.wheelbase_m * std::tan(delta) + sn.imu_bias_radps;
+      fusion.on_imu({t, wrap_pi(imu_h), yaw_rate});
+      const double ticks_m = std::floor(car.travelled / sn.encoder_tick_m) * sn.encoder_tick_m;
+      fusion.on_encoder({t, ticks_m, v});
+    }
+    if (k % sn.camera_period_ticks == 0) {
+      in_flight.push_back({k + sn.latency_ticks, t, theta_at() + noise(sn.sigma_theta_rad),
+                           e_at() + noise(sn.sigma_e_m),
+                           road.kappa_at(car.s + d) + noise(sn.sigma_kappa_1pm)});
+    }
+    while (!in_flight.empty() && in_flight.front().deliver_tick <= k) {
+      const Frame& fr = in_flight.front();
+      fusion.on_vision(fr.stamp, fr.theta, fr.kappa, true, fr.e);
+      hold_theta = fr.theta;
+      hold_e = fr.e;
+      have_frame = true;
+      in_flight.pop_front();
+    }
+    if (k % 10 == 0) {
+      const HeadingEstimate h = fusion.estimate(t);
+      const LateralEstimate l = fusion.lateral_estimate(t);
+      if (have_frame && h.valid && l.valid && t >= 1.0) {
+        sq_tf += std::pow(h.theta_rad - theta_at(), 2);
+        sq_th += std::pow(hold_theta - theta_at(), 2);
+        sq_ef += std::pow(l.offset_m - e_at(), 2);
+        sq_eh += std::pow(hold_e - e_at(), 2);
+        sq_lat += e_at() * e_at();
+        max_lat = std::max(max_lat, std::abs(e_at()));
+        ++n;
+      }
+      double e_fb = e_at(), theta_fb = theta_at();
+      if (feedback == Feedback::Fused) {
+        e_fb = l.valid ? l.offset_m : hold_e;
+        theta_fb = h.valid ? h.theta_rad : hold_theta;
+      } else if (feedback == Feedback::VisionHold) {
+        e_fb = hold_e;
+        theta_fb = hold_theta;
+      }
+      if (feedback == Feedback::Truth || have_frame) {
+        const double before = delta;
+        delta = control.step(0.01, e_fb, theta_fb, v);
+        if (t >= 1.0) tv += std::abs(delta - before);
+      }
+      // a slow weave so the heading error moves (the open-loop estimator comparison)
+      delta += dither_rad * std::sin(2.0 * kPi * 0.4 * t);
+    }
+    car.step(dt, v, delta, road);
+  }
+  LoopResult r;
+  if (n == 0) return r;
+  r.rms_theta_fused = std::sqrt(sq_tf / n);
+  r.rms_theta_hold = std::sqrt(sq_th / n);
+  r.rms_e_fused = std::sqrt(sq_ef / n);
+  r.rms_e_hold = std::sqrt(sq_eh / n);
+  r.rms_lateral = std::sqrt(sq_lat / n);
+  r.max_lateral = max_lat;
+  r.steer_variation_rad = tv;
+  return r;
+}
+
+void print(const char* what, const LoopResult& r) {
+  std::printf("[ figures  ] %s: heading rms fused %.4f rad, hold %.4f rad (ratio %.2f); "
+              "offset rms fused %.4f m, hold %.4f m; car rms %.4f m, max %.4f m\n",
+              what, r.rms_theta_fused, r.rms_theta_hold, r.rms_theta_fused / r.rms_theta_hold,
+              r.rms_e_fused, r.rms_e_hold, r.rms_lateral, r.max_lateral);
+}
+
+TEST(HeadingFusionOnACar, TracksHeadingBetterThanHoldingTheLastFrameAt30Hz) {
+  // the paper's claim for the multi-rate system: between late 30 Hz frames the IMU carries the
+  // heading; the car weaves on a 1.2 m arc (driven from truth), the gyro drifts at 0.02 rad/s,
+  // vision has 0.02 rad / 8 mm / 0.1 /m noise, the encoder 5 mm ticks
+  Sensors sn;  // 30 Hz, 60 ms latency
+  const LoopResult r = simulate(arc_course(), sn, Feedback::Truth, 20.0, 1, Loop{.dither_rad = 0.2});
+  print("30 Hz, 60 ms", r);
+  EXPECT_GT(r.rms_theta_hold, 0.02);
+  EXPECT_LT(r.rms_theta_fused, 0.5 * r.rms_theta_hold);  // measured 0.39
+  EXPECT_LT(r.rms_e_fused, 0.5 * r.rms_e_hold);          // measured 0.38
+}
+
+TEST(HeadingFusionOnACar, TracksHeadingBetterThanHoldingTheLastFrameAt10Hz) {
+  Sensors sn;
+  sn.camera_period_ticks = 100;
+  sn.latency_ticks = 100;
+  const LoopResult r = simulate(arc_course(), sn, Feedback::Truth, 20.0, 2, Loop{.dither_rad = 0.2});
+  print("10 Hz, 100 ms", r);
+  EXPECT_GT(r.rms_theta_hold, 0.03);
+  EXPECT_LT(r.rms_theta_fused, 0.55 * r.rms_theta_hold);  // measured 0.44
+  EXPECT_LT(r.rms_e_fused, 0.5 * r.rms_e_hold);           // measured 0.39
+}
+
+TEST(HeadingFusionOnACar, DriftEstimateHelpsASlowCameraWithAGyroBias) {
+  // at 10 Hz the 0.02 rad/s gyro bias costs 2 mrad per frame, which a low vision gain lets
+  // pile up; estimating the drift from the innovations removes most of it. Vision measures at
+  // a point 0.3 m ahead (the lever arm) in this run.
+  Sensors sn;
+  sn.camera_period_ticks = 100;
+  sn.latency_ticks = 100;
+  Loop lp{.lookahead_m = 0.3, .dither_rad = 0.2};
+  const LoopResult off = simulate(arc_course(), sn, Feedback::Truth, 20.0, 1, lp);
+  lp.fusion.drift_gain = 0.3 * 0.3 / (2.0 - 0.3);
+  const LoopResult on = simulate(arc_course(), sn, Feedback::Truth, 20.0, 1, lp);
+  print("10 Hz, 0.3 m ahead, drift off", off);
+  print("10 Hz, 0.3 m ahead, drift on", on);
+  EXPECT_LT(on.rms_theta_fused, 0.9 * off.rms_theta_fused);  // measured 0.0167 vs 0.0205
+  EXPECT_LT(on.rms_theta_fused, 0.7 * on.rms_theta_hold);
+  EXPECT_LT(on.rms_e_fused, 0.6 * on.rms_e_hold);
+}
+
+// 10 Hz camera on the S-course (1 m radius turns), vision 0.2 m ahead of the rear axle
+LoopResult closed_loop(Feedback fb, int latency_ms, const Loop& loop) {
+  Sensors sn;
+  sn.camera_period_ticks = 100;
+  sn.latency_ticks = latency_ms;
+  return simulate(s_course(), sn, fb, 30.0, 3, loop);
+}
+
+TEST(HeadingFusionOnACar, DefaultLoopWithASlowLateCameraMatchesTruthFeedback) {
+  // default gains at 0.5 m/s: the loop's bandwidth (~1.4 rad/s) tolerates a held 10 Hz frame
+  // fairly well, so the gain of fusion is modest here, but the fused loop does as well as one
+  // fed with the true errors, and better than the held frames
+  for (int latency_ms : {50, 100}) {
+    const Loop lp{.lookahead_m = 0.2, .e0_m = 0.05};
+    const LoopResult fused = closed_loop(Feedback::Fused, latency_ms, lp);
+    const LoopResult hold = closed_loop(Feedback::VisionHold, latency_ms, lp);
+    const LoopResult truth = closed_loop(Feedback::Truth, latency_ms, lp);
+    std::printf("[ figures  ] 0.5 m/s, 10 Hz, %d ms: car rms fused %.4f m, hold %.4f m, truth %.4f m;"
+                " max %.4f / %.4f / %.4f m\n", latency_ms, fused.rms_lateral, hold.rms_lateral,
+                truth.rms_lateral, fused.max_lateral, hold.max_lateral, truth.max_lateral);
+    EXPECT_LT(fused.max_lateral, 0.1) << latency_ms;
+    EXPECT_LT(fused.rms_lateral, 1.1 * truth.rms_lateral) << latency_ms;
+    EXPECT_LT(fused.rms_lateral, 0.95 * hold.rms_lateral) << latency_ms;  // 0.87 / 0.82
+  }
+}
+
+TEST(HeadingFusionOnACar, KeepsAStiffLoopInLaneWhereHeldFramesDepart) {
+  // a stiffer loop (gains for tau = 0.35 s at 0.5 m/s) driven at 1 m/s doubles the bandwidth:
+  // with 10 Hz frames 100 ms late, holding the last frame leaves the lane (|e| > 0.1 m), the
+  // fused estimates keep the car within 4 cm
+  const double w = 1.0 / 0.35, L = 0.26, v_design = 0.5;
+  ControllerConfig stiff;
+  stiff.k_angle = (2.25 * w) * L / v_design;                          // 3.34 rad
+  stiff.k_distance = (1.5 * w * w) * L / (v_design * v_design);       // 12.7 rad/m
+  stiff.k_integral = (0.25 * w * w * w) * L / (v_design * v_design);  // 6.06 rad/(m s)
+  const Loop lp{.speed_mps = 1.0, .lookahead_m = 0.2, .e0_m = 0.05, .controller = stiff};
+  const LoopResult fused = closed_loop(Feedback::Fused, 100, lp);
+  const LoopResult hold = closed_loop(Feedback::VisionHold, 100, lp);
+  const LoopResult truth = closed_loop(Feedback::Truth, 100, lp);
+  std::printf("[ figures  ] stiff, 1 m/s, 10 Hz, 100 ms: car rms fused %.4f m, hold %.4f m, "
+              "truth %.4f m; max %.4f / %.4f / %.4f m\n", fused.rms_lateral, hold.rms_lateral,
+              truth.rms_lateral, fused.max_lateral, hold.max_lateral, truth.max_lateral);
+  EXPECT_GT(hold.max_lateral, 0.1);
+  EXPECT_LT(fused.max_lateral, 0.06);
+  EXPECT_LT(fused.rms_lateral, 0.5 * hold.rms_lateral);
+}
+
+}  // namespace
+}  // namespace auriga::stack
