@@ -1,1 +1,3 @@
 # tests of stack/: one auriga_add_test per suite
+auriga_add_test(stack_control_test SOURCES control_test.cpp LIBS auriga::stack)
+auriga_add_test(stack_heading_fusion_test SOURCES heading_fusion_test.cpp LIBS auriga::stack)
