@@ -40,9 +40,7 @@ void validate(const ControllerConfig& c) {
 }
 
 LateralController::LateralController(const ControllerConfig& config) : config_(config) {
-#ifndef NDEBUG
   validate(config_);
-#endif
 }
 
 void LateralController::reset() {

@@ -95,9 +95,7 @@ bool HeadingFusion::History::value_at(double t, double max_extra_s, double& out)
 
 HeadingFusion::HeadingFusion(const HeadingFusionConfig& config)
     : config_(config), imu_(config.history_size), encoder_(config.history_size) {
-#ifndef NDEBUG
   validate(config_);
-#endif
 }
 
 void HeadingFusion::reset() {

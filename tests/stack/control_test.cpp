@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -177,27 +178,45 @@ TEST(LateralController, NonFiniteInputHoldsTheLastOutput) {
   EXPECT_TRUE(c.terms().input_valid);
 }
 
-TEST(LateralController, DefaultGainsAreCriticallyDampedAtHalfAMetrePerSecond) {
-  // the defaults' derivation (control.hpp): PD part alone, linear bicycle at 0.5 m/s, from an
-  // offset of 5 cm: critically damped with tau = 0.7 s -> no overshoot beyond a few mm and
-  // within 1 cm after about 3 s
-  ControllerConfig cfg;
-  cfg.k_integral = 0.0;
+// offset response of the linear-bicycle loop at 0.5 m/s from e = 5 cm, control at 100 Hz
+struct OffsetResponse {
+  double min_e = 0.0;        // most negative offset (overshoot), m
+  double t_within_1cm = -1;  // first time |e| < 1 cm, s
+  double e_end = 0.0;        // offset at the end, m
+};
+OffsetResponse offset_response(const ControllerConfig& cfg, double seconds) {
   LateralController c(cfg);
   FrenetCar car;
   car.e = 0.05;
-  double min_e = car.e, t_settle = -1.0;
+  OffsetResponse r{car.e, -1.0, 0.0};
   double delta = 0.0;
-  for (int k = 0; k < 8000; ++k) {  // 8 s at 1 kHz, control at 100 Hz
+  const int n = static_cast<int>(seconds * 1000.0);
+  for (int k = 0; k < n; ++k) {
     if (k % 10 == 0) delta = c.step(kDt, car.e, car.theta, 0.5);
     car.step(0.001, 0.5, delta, 0.0);
-    min_e = std::min(min_e, car.e);
-    if (t_settle < 0.0 && std::abs(car.e) < 0.01) t_settle = k * 0.001;
+    r.min_e = std::min(r.min_e, car.e);
+    if (r.t_within_1cm < 0.0 && std::abs(car.e) < 0.01) r.t_within_1cm = k * 0.001;
   }
-  EXPECT_GT(min_e, -0.004);  // overshoot below 4 mm
-  EXPECT_GT(t_settle, 1.5);
-  EXPECT_LT(t_settle, 3.5);
-  EXPECT_LT(std::abs(car.e), 0.002);
+  r.e_end = car.e;
+  return r;
+}
+
+TEST(LateralController, DefaultGainsSettleAnOffsetAsDerived) {
+  // the derivation in control.hpp: the PD part alone (poles -1.61 +- 0.69j) returns from 5 cm
+  // without overshoot, within 1 cm after ~1.6 s; the integral (zero of the PI part) adds a
+  // 9 mm overshoot that decays with the slow pole (~3 s)
+  ControllerConfig pd;
+  pd.k_integral = 0.0;
+  const OffsetResponse a = offset_response(pd, 8.0);
+  EXPECT_GT(a.min_e, -0.001);
+  EXPECT_GT(a.t_within_1cm, 1.3);
+  EXPECT_LT(a.t_within_1cm, 1.9);
+  EXPECT_LT(std::abs(a.e_end), 0.001);
+  const OffsetResponse b = offset_response(ControllerConfig{}, 10.0);
+  EXPECT_GT(b.min_e, -0.012);
+  EXPECT_LT(b.min_e, -0.006);
+  EXPECT_LT(b.t_within_1cm, 1.6);
+  EXPECT_LT(std::abs(b.e_end), 0.002);
 }
 
 TEST(LateralController, IntegralRemovesTheOffsetOnAnArc) {

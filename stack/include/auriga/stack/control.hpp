@@ -24,11 +24,17 @@
 // Without the integral (K_i = 0) the same K_a, K_d give poles -1.61 +- 0.69j rad/s.
 // The integral removes slow biases: servo trim, and the steady offset on an arc of curvature
 // kappa, e_ss = -L kappa / K_d (0.08 m at kappa = 1 /m) with a PD law.
-// A camera reference point ahead of the rear axle (the paper measures e at the camera's
-// ground point) adds damping; it does not change these values. At other speeds the loop
-// scales: keep v K_a and v^2 K_d constant, or use speed_scaled_angle for the angle term.
-// distance_only with these gains (K_a = 0) is only marginally damped by that look-ahead, as
-// in the paper's Fig. 8-A; give it its own K_distance / K_integral in the scenario.
+// Measuring point: the paper measures e and theta at the camera's ground point, d ahead of the
+// rear axle (theta then against the road there). The same linearization gives, on a straight,
+//   s^2 + (v / L)(K_a + d K_d) s + v^2 K_d / L     (PD part),
+// so d adds d * K_d of damping, and on an arc of curvature kappa the PD offset of that point is
+// (K_a d - L) kappa / K_d: the angle term acts as a curvature feedforward when K_a d ~ L. For a
+// large d (0.4 m and more) lower K_a to about (2 w L / v - d K_d) to keep zeta near 1.
+// At other speeds the loop scales: keep v K_a and v^2 K_d constant, or use
+// speed_scaled_angle for the angle term.
+// distance_only with these gains (K_a = 0) is damped by that look-ahead alone,
+// zeta = d K_d sqrt(1 / (4 L K_d)) (0.35 at d = 0.2 m), less with the integral: the weakly
+// damped response of the paper's Fig. 8-A. Give it its own gains in the scenario if needed.
 //
 // Anti-windup: conditional integration plus a clamp. The integral is frozen while the output
 // is saturated and integrating would push it further into saturation (it may still unwind),
@@ -41,8 +47,6 @@
 // [0, max_speed_scale * v_ref]); K_angle * v * tan(theta) ~ K_angle * de/dt, the derivative
 // action on the distance error the paper mentions.
 #pragma once
-
-#include <string>
 
 namespace auriga::stack {
 
@@ -98,7 +102,7 @@ struct ControllerTerms {
 /// PID-like lateral controller. Model (config) apart from state; never throws in step().
 class LateralController {
  public:
-  /// The config must pass validate(); it is checked in debug builds only.
+  /// Throws std::invalid_argument when the config fails validate() (load time, not per frame).
   explicit LateralController(const ControllerConfig& config = {});
 
   /// One control step: dt in s (> 0; dt <= 0 only evaluates), e in m, theta in rad,

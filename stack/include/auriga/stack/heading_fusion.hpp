@@ -102,7 +102,7 @@ struct HeadingFusionStats {
 /// Multi-rate fusion of vision angle/distance with IMU heading and encoder distance.
 class HeadingFusion {
  public:
-  /// The config must pass validate(); it is checked in debug builds only.
+  /// Throws std::invalid_argument when the config fails validate() (load time, not per frame).
   explicit HeadingFusion(const HeadingFusionConfig& config = {});
 
   /// Samples must come in stamp order per sensor; older or equal stamps are ignored.
