@@ -12,7 +12,7 @@ BasePoints find_base_points(const cv::Mat& binary, const BirdsEye& geometry, con
   const int cols = binary.cols, rows = binary.rows;
   const double res = geometry.m_per_px() > 0.0 ? geometry.m_per_px() : 0.01;
   const int first_row = std::clamp(rows - static_cast<int>(std::lround(config.region_fraction * rows)), 0, rows - 1);
-  out.start_row = rows - 1;
+  out.left_row = out.right_row = rows - 1;
 
   // column histogram of the lower part
   ws.histogram.assign(static_cast<size_t>(cols), 0);
@@ -70,6 +70,31 @@ BasePoints find_base_points(const cv::Mat& binary, const BirdsEye& geometry, con
   };
   pick(split - search, split - 1, out.left_found, out.left_col);
   pick(split + 1, split + search, out.right_found, out.right_col);
+
+  // tracking starts at the lowest white pixel near each base column in the lower part: the
+  // bottom rows may not see a marking that leaves the camera's view there, and a slanted marking
+  // crosses the base column only halfway up the histogram region
+  const int band = std::max(box, static_cast<int>(std::lround(config.start_band_m / res)));
+  auto lowest = [&](double& col, double& row) {
+    const int c0 = static_cast<int>(std::lround(col));
+    for (int r = rows - 1; r >= first_row; --r) {
+      const uchar* p = binary.ptr<uchar>(r);
+      double sum = 0.0;
+      int n = 0;
+      for (int c = std::max(0, c0 - band); c <= std::min(cols - 1, c0 + band); ++c)
+        if (p[c]) {
+          sum += c;
+          ++n;
+        }
+      if (n > 0) {
+        col = sum / n;
+        row = r;
+        return;
+      }
+    }
+  };
+  if (out.left_found) lowest(out.left_col, out.left_row);
+  if (out.right_found) lowest(out.right_col, out.right_row);
   return out;
 }
 

@@ -129,7 +129,7 @@ void DbscanTracker::track(const cv::Mat& binary, const BasePoints& base, LaneTra
   });
 
   // chain clusters to lanes from the bottom up, starting at the base points
-  cv::Point2d end[2] = {{base.left_col, base.start_row}, {base.right_col, base.start_row}};
+  cv::Point2d end[2] = {{base.left_col, base.left_row}, {base.right_col, base.right_row}};
   const bool active[2] = {base.left_found, base.right_found};
   for (int id : order) {
     Info& c = info[static_cast<size_t>(id)];

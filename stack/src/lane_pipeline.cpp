@@ -14,6 +14,7 @@ void validate(const BasePointConfig& c) {
   detail::check_range("base_points.search_half_width_m", c.search_half_width_m, 0.01, 5.0);
   detail::check_int("base_points.min_pixels", c.min_pixels, 1, 100000);
   detail::check_range("base_points.region_fraction", c.region_fraction, 0.05, 1.0);
+  detail::check_range("base_points.start_band_m", c.start_band_m, 0.0, 1.0);
   if (c.marking_width_m >= c.lane_width_m)
     detail::fail("base_points.marking_width_m", c.marking_width_m, "must be narrower than base_points.lane_width_m");
 }

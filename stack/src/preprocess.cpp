@@ -162,10 +162,10 @@ Preprocessor::Preprocessor(const PreprocessConfig& config) : config_(config) {
   birds_eye_ = BirdsEye(config_.birds_eye, g);
   const cv::Size size(cam.width, cam.height);
   const cv::Matx33d k = intrinsic_matrix(cam);
-  const cv::Mat dist = cv::Mat(cam.distortion, true).reshape(1, 1);
   bool has_distortion = false;
   for (double d : cam.distortion) has_distortion = has_distortion || d != 0.0;
   if (has_distortion) {
+    const cv::Mat dist = cv::Mat(cam.distortion, true).reshape(1, 1);
     cv::initUndistortRectifyMap(k, dist, cv::noArray(), k, size, CV_16SC2, undistort_map1_, undistort_map2_);
   }
 

@@ -87,9 +87,10 @@ void RibbonTracker::track(const cv::Mat& binary, const BasePoints& base, LaneTra
   if (binary.empty() || binary.type() != CV_8UC1) return;
   labels_.create(binary.size(), CV_8UC1);
   labels_.setTo(0);
-  const double start_row = std::min<double>(binary.rows - 1, base.start_row) - square_half_px_;
-  if (base.left_found) track_one(binary, base.left_col, std::max(0.0, start_row), 1, out.left);
-  if (base.right_found) track_one(binary, base.right_col, std::max(0.0, start_row), 2, out.right);
+  // the first square sits with its lower edge on the lowest white pixel of the base band
+  auto start = [&](double row) { return std::clamp(row - square_half_px_, 0.0, binary.rows - 1.0); };
+  if (base.left_found) track_one(binary, base.left_col, start(base.left_row), 1, out.left);
+  if (base.right_found) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
 }
 
 void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, uint8_t label, LaneTrack& out) {

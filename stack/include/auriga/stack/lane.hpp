@@ -48,18 +48,21 @@ struct BasePointConfig {
   double lane_width_m = 0.37;          // m, centre to centre of the two markings of a lane
   double marking_width_m = 0.02;       // m, width of one marking (the filter's box)
   double search_half_width_m = 0.30;   // m, each base point lies within this of the split
-  int min_pixels = 6;                  // white pixels a base column band needs (lower third)
+  int min_pixels = 5;                  // white pixels a base column band needs (lower third)
+  double start_band_m = 0.06;          // m, tracking starts at the lowest white pixel this near the base
   double region_fraction = 1.0 / 3.0;  // fraction of the image height used (the lower third)
 };
 
-/// The two base points, in bird's-eye pixels (column; row = bottom of the image).
+/// The two base points, in bird's-eye pixels: where tracking starts, the lowest white pixels within
+/// `start_band_m` of the histogram's base columns in the lower third.
 struct BasePoints {
   bool left_found = false;
   bool right_found = false;
   double left_col = 0.0;        // px
   double right_col = 0.0;       // px
+  double left_row = 0.0;        // px
+  double right_row = 0.0;       // px
   double split_col = 0.0;       // px, highest peak of the template response
-  double start_row = 0.0;       // px, row where tracking starts (bottom of the lower third)
 };
 
 /// Reusable buffers of `find_base_points` (no allocation per frame once warmed up).
@@ -331,6 +334,7 @@ template <class Ar> void fields(Ar& ar, BasePointConfig& c) {
   ar("search_half_width_m", c.search_half_width_m, "m", 0.01, 5.0, "base point within this of the split");
   ar("min_pixels", c.min_pixels, "px", 1, 100000, "white pixels a base point needs");
   ar("region_fraction", c.region_fraction, "", 0.05, 1.0, "fraction of the image height in the histogram");
+  ar("start_band_m", c.start_band_m, "m", 0.0, 1.0, "start at the lowest white pixel this near the base");
 }
 
 template <class Ar> void fields(Ar& ar, RibbonConfig& c) {

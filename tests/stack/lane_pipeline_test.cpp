@@ -1,0 +1,258 @@
+// The whole lane pipeline on synthetic camera frames: accuracy in metres and robustness.
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/stack/debug_view.hpp"
+#include "auriga/stack/lane.hpp"
+#include "lane_synth.hpp"
+
+namespace auriga::stack {
+namespace {
+
+using test::SynthLook;
+using test::SynthRoad;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+LaneEstimate run(const SynthRoad& road, const SynthLook& look = {}, LanePipelineConfig cfg = {}) {
+  LanePipeline p(cfg);
+  return p.process(test::draw_camera(road, cfg.preprocess.camera, look)).estimate;
+}
+
+// the distance error is evaluated at the bottom row (x_eval ahead of the camera), so a heading
+// error adds x_eval * tan(heading) to it; for a straight road the expected value is exact
+double expected_distance(const SynthRoad& road, double x_eval) {
+  return road.offset_m + x_eval * std::tan(road.heading_rad);
+}
+
+TEST(LanePipeline, CentredOnStraightRoadGivesZeroErrors) {
+  const LaneEstimate e = run(SynthRoad{});
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.0, 0.005);
+  EXPECT_NEAR(e.angle_error_rad, 0.0, 1.0 * kDeg);
+  EXPECT_NEAR(e.lane_width_m, 0.37, 0.01);
+}
+
+// the sign conventions are REP-103: car left of the midline -> positive distance error
+TEST(LanePipeline, LateralOffsetsHaveRep103Sign) {
+  for (double off : {-0.10, -0.05, 0.05, 0.10}) {
+    const LaneEstimate e = run(SynthRoad{.offset_m = off});
+    ASSERT_TRUE(e.valid) << off;
+    EXPECT_NEAR(e.distance_error_m, off, 0.008) << "offset " << off;
+    EXPECT_NEAR(e.angle_error_rad, 0.0, 1.5 * kDeg) << "offset " << off;
+  }
+}
+
+// car rotated left of the road -> positive angle error
+TEST(LanePipeline, HeadingErrorsHaveRep103Sign) {
+  for (double deg : {-15.0, -8.0, 8.0, 15.0}) {
+    const SynthRoad road{.heading_rad = deg * kDeg};
+    LanePipelineConfig cfg;
+    LanePipeline p(cfg);
+    const LaneEstimate e = p.process(test::draw_camera(road, cfg.preprocess.camera)).estimate;
+    // at 15 deg the inner marking leaves the BFMC camera's narrow view: one lane may remain
+    ASSERT_TRUE(e.valid) << deg;
+    if (std::abs(deg) < 10.0) EXPECT_EQ(e.quality, LaneQuality::BothLanes) << deg;
+    EXPECT_NEAR(e.angle_error_rad, deg * kDeg, 1.5 * kDeg) << "heading " << deg;
+    EXPECT_NEAR(e.distance_error_m, expected_distance(road, e.x_eval_m), 0.01) << "heading " << deg;
+  }
+}
+
+TEST(LanePipeline, DashedLeftMarkingStillGivesBothLanes) {
+  const LaneEstimate e = run(SynthRoad{.offset_m = 0.04, .left_dashed = true});
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.04, 0.008);
+}
+
+// the paper's biased translation: with one marking the path is half a lane beside it
+TEST(LanePipeline, OneLaneOnlyFollowsItWithBiasedTranslation) {
+  const LaneEstimate r = run(SynthRoad{.offset_m = 0.03, .left = false});
+  ASSERT_EQ(r.quality, LaneQuality::RightOnly);
+  EXPECT_NEAR(r.distance_error_m, 0.03, 0.01);
+  const LaneEstimate l = run(SynthRoad{.offset_m = -0.03, .right = false});
+  ASSERT_EQ(l.quality, LaneQuality::LeftOnly);
+  EXPECT_NEAR(l.distance_error_m, -0.03, 0.01);
+}
+
+TEST(LanePipeline, NeighbourLaneDoesNotCaptureOurLane) {
+  const LaneEstimate e = run(SynthRoad{.offset_m = 0.05, .neighbour = true});
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.05, 0.008);
+}
+
+TEST(LanePipeline, GentleCurveKeepsBothLanesWithCurvatureSign) {
+  for (double r : {2.0, -2.0}) {
+    const LaneEstimate e = run(SynthRoad{.radius_m = r});
+    ASSERT_EQ(e.quality, LaneQuality::BothLanes) << r;
+    // y(x) ~ x^2 / (2R): the quadratic coefficient carries the turn direction
+    EXPECT_NEAR(e.path.c[2], 0.5 / r, 0.1) << r;
+  }
+}
+
+TEST(LanePipeline, EveryTrackerAgreesOnStraightRoad) {
+  for (TrackerKind k : {TrackerKind::Ribbon, TrackerKind::SlidingWindow, TrackerKind::Dbscan}) {
+    LanePipelineConfig cfg;
+    cfg.tracker = k;
+    const LaneEstimate e = run(SynthRoad{.offset_m = -0.06}, {}, cfg);
+    ASSERT_EQ(e.quality, LaneQuality::BothLanes) << static_cast<int>(k);
+    EXPECT_NEAR(e.distance_error_m, -0.06, 0.008) << static_cast<int>(k);
+  }
+}
+
+TEST(LanePipeline, PaperOrderAgreesWithFusedOrder) {
+  LanePipelineConfig cfg;
+  cfg.preprocess.order = PreprocessOrder::Paper;
+  const LaneEstimate e = run(SynthRoad{.offset_m = 0.05}, {}, cfg);
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.05, 0.01);
+}
+
+// the paper claims reliable tracking under varying light: dim, bright and noisy frames
+TEST(LanePipeline, RobustToLightingLevelAndNoise) {
+  for (double gain : {0.45, 0.7, 1.15}) {
+    const LaneEstimate e = run(SynthRoad{.offset_m = 0.05}, SynthLook{.gain = gain, .noise_sigma = 6.0});
+    ASSERT_EQ(e.quality, LaneQuality::BothLanes) << "gain " << gain;
+    EXPECT_NEAR(e.distance_error_m, 0.05, 0.01) << "gain " << gain;
+  }
+}
+
+TEST(LanePipeline, GlareBlobsDoNotBreakTheEstimate) {
+  LanePipelineConfig cfg;
+  cv::Mat frame = test::draw_camera(SynthRoad{.offset_m = -0.04}, cfg.preprocess.camera);
+  test::add_glare(frame, 4, 7);
+  LanePipeline p(cfg);
+  const LaneEstimate e = p.process(frame).estimate;
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, -0.04, 0.01);
+}
+
+TEST(LanePipeline, DistortedCameraIsUndistorted) {
+  LanePipelineConfig cfg;
+  cfg.preprocess.camera.distortion = {-0.25, 0.08, 0.0, 0.0, 0.0};
+  for (PreprocessOrder order : {PreprocessOrder::Fused, PreprocessOrder::Paper}) {
+    cfg.preprocess.order = order;
+    const LaneEstimate e = run(SynthRoad{.offset_m = 0.06}, {}, cfg);
+    ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+    EXPECT_NEAR(e.distance_error_m, 0.06, 0.01);
+    EXPECT_NEAR(e.angle_error_rad, 0.0, 1.5 * kDeg);
+  }
+}
+
+TEST(LanePipeline, EmptyFrameIsBadInput) {
+  LanePipeline p(LanePipelineConfig{});
+  const LaneEstimate& e = p.process(cv::Mat()).estimate;
+  EXPECT_EQ(e.quality, LaneQuality::BadInput);
+  EXPECT_FALSE(e.valid);
+}
+
+TEST(LanePipeline, WrongPixelTypeIsBadInput) {
+  LanePipeline p(LanePipelineConfig{});
+  EXPECT_EQ(p.process(cv::Mat(480, 640, CV_16UC1, cv::Scalar(1000))).estimate.quality, LaneQuality::BadInput);
+  EXPECT_EQ(p.process(cv::Mat(480, 640, CV_8UC4, cv::Scalar(0, 0, 0, 0))).estimate.quality, LaneQuality::BadInput);
+  EXPECT_EQ(p.process(cv::Mat(480, 640, CV_32FC3, cv::Scalar(0, 0, 0))).estimate.quality, LaneQuality::BadInput);
+}
+
+TEST(LanePipeline, AllBlackAndAllWhiteFramesHaveNoLane) {
+  LanePipeline p(LanePipelineConfig{});
+  EXPECT_EQ(p.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0))).estimate.quality, LaneQuality::NoLane);
+  EXPECT_EQ(p.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(255))).estimate.quality, LaneQuality::NoLane);
+}
+
+TEST(LanePipeline, NoiseOnlyFrameHasNoLane) {
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(12345);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(50), cv::Scalar::all(25));
+  for (TrackerKind k : {TrackerKind::Ribbon, TrackerKind::SlidingWindow, TrackerKind::Dbscan}) {
+    LanePipelineConfig cfg;
+    cfg.tracker = k;
+    LanePipeline p(cfg);
+    const LaneEstimate& e = p.process(noise).estimate;
+    EXPECT_EQ(e.quality, LaneQuality::NoLane) << static_cast<int>(k) << " " << to_string(e.quality);
+  }
+}
+
+TEST(LanePipeline, SaltAndPepperNoiseNeverCrashes) {
+  LanePipelineConfig cfg;
+  for (TrackerKind k : {TrackerKind::Ribbon, TrackerKind::SlidingWindow, TrackerKind::Dbscan}) {
+    cfg.tracker = k;
+    LanePipeline p(cfg);
+    for (int seed = 0; seed < 5; ++seed) {
+      cv::Mat frame(480, 640, CV_8UC3);
+      cv::RNG rng(static_cast<uint64_t>(seed));
+      rng.fill(frame, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(256));
+      const LaneEstimate& e = p.process(frame).estimate;
+      EXPECT_NE(e.quality, LaneQuality::BadInput);
+      EXPECT_TRUE(std::isfinite(e.distance_error_m) && std::isfinite(e.angle_error_rad));
+    }
+  }
+}
+
+TEST(LanePipeline, TinyAndHugeFramesAreHandled) {
+  LanePipeline p(LanePipelineConfig{});
+  for (cv::Size s : {cv::Size(1, 1), cv::Size(8, 8), cv::Size(33, 17)}) {
+    const LaneEstimate& e = p.process(cv::Mat(s, CV_8UC3, cv::Scalar::all(128))).estimate;
+    EXPECT_FALSE(e.valid) << s;
+  }
+  // the same camera at 4x the resolution: the intrinsics are scaled and the lanes still found
+  CameraModel big = LanePipelineConfig{}.preprocess.camera;
+  big.width *= 4;
+  big.height *= 4;
+  big.fx *= 4;
+  big.fy *= 4;
+  big.cx = (big.cx + 0.5) * 4 - 0.5;
+  big.cy = (big.cy + 0.5) * 4 - 0.5;
+  const cv::Mat frame = test::draw_camera(SynthRoad{.offset_m = 0.05}, big, SynthLook{.supersample = 1});
+  const LaneEstimate& e = p.process(frame).estimate;
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.05, 0.01);
+  // and back to the native size
+  const LaneEstimate& back = p.process(test::draw_camera(SynthRoad{.offset_m = -0.05}, LanePipelineConfig{}.preprocess.camera)).estimate;
+  EXPECT_NEAR(back.distance_error_m, -0.05, 0.01);
+}
+
+TEST(LanePipeline, GreyscaleFramesWork) {
+  LanePipelineConfig cfg;
+  cv::Mat grey;
+  cv::cvtColor(test::draw_camera(SynthRoad{.offset_m = 0.02}, cfg.preprocess.camera), grey, cv::COLOR_BGR2GRAY);
+  LanePipeline p(cfg);
+  const LaneEstimate& e = p.process(grey).estimate;
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  EXPECT_NEAR(e.distance_error_m, 0.02, 0.008);
+}
+
+TEST(LanePipeline, DebugViewsAreDrawn) {
+  LanePipelineConfig cfg;
+  LanePipeline p(cfg);
+  const cv::Mat frame = test::draw_camera(SynthRoad{.radius_m = 0.8}, cfg.preprocess.camera);
+  p.process(frame);
+  const cv::Mat bev = draw_birds_eye_debug(p, DebugViewConfig{.scale = 3});
+  ASSERT_EQ(bev.type(), CV_8UC3);
+  EXPECT_EQ(bev.cols, 3 * p.preprocessor().birds_eye().cols());
+  const cv::Mat overlay = draw_camera_overlay(frame, p);
+  ASSERT_EQ(overlay.size(), frame.size());
+  // something was drawn in the lane colours
+  cv::Mat diff;
+  cv::absdiff(overlay, frame, diff);
+  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 500);
+}
+
+TEST(LanePipeline, BadConfigIsRejectedWithTheField) {
+  LanePipelineConfig cfg;
+  cfg.ribbon.ribbon_ahead_m = 0.01;
+  try {
+    LanePipeline p(cfg);
+    FAIL() << "accepted a ribbon smaller than its square";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ribbon.ribbon_ahead_m = 0.01"), std::string::npos) << e.what();
+  }
+  cfg = {};
+  cfg.preprocess.birds_eye.x_max_m = 0.2;
+  EXPECT_THROW(LanePipeline{cfg}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace auriga::stack
