@@ -146,10 +146,12 @@ bool HeadingFusion::propagate_theta(const Anchor& a, double t, double& theta) co
   double psi_t = 0.0, psi_a = 0.0;
   if (!imu_.value_at(t, extra, psi_t) || !imu_.value_at(a.t, extra, psi_a)) return false;
   theta = a.theta + (psi_t - psi_a) - a.drift * (t - a.t);
-  // the road turns by kappa per metre travelled; without an encoder that part is unknown
+  // the road turns by kappa per metre travelled; without any encoder sample that part is
+  // unknown and left out, with samples that do not reach back to a.t the estimate is not covered
+  if (encoder_.size() == 0) return true;
   double s_t = 0.0, s_a = 0.0;
-  if (encoder_.value_at(t, extra, s_t) && encoder_.value_at(a.t, extra, s_a))
-    theta -= a.kappa * (s_t - s_a);
+  if (!encoder_.value_at(t, extra, s_t) || !encoder_.value_at(a.t, extra, s_a)) return false;
+  theta -= a.kappa * (s_t - s_a);
   return true;
 }
 
@@ -212,12 +214,13 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   next.t = stamp_s;
   next.kappa = std::clamp(curvature_1pm, -config_.max_curvature_1pm, config_.max_curvature_1pm);
   next.theta = angle_rad;
+  // blending only makes sense against a propagated prediction; a held value is replaced
   const HeadingEstimate before = estimate(stamp_s);
-  if (before.valid) {
+  if (before.valid && before.propagated) {
     const double innovation = angle_rad - before.theta_rad;
     next.theta = before.theta_rad + config_.vision_gain * innovation;
     next.drift = anchor_.drift;
-    if (config_.drift_gain > 0.0 && before.propagated) {
+    if (config_.drift_gain > 0.0) {
       // the IMU reads high when the prediction runs above vision
       next.drift = std::clamp(anchor_.drift - config_.drift_gain * innovation / (stamp_s - anchor_.t),
                               -config_.max_drift_radps, config_.max_drift_radps);
@@ -232,7 +235,7 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
     la.t = stamp_s;
     la.offset = distance_m;
     const LateralEstimate lat_before = lateral_estimate(stamp_s);
-    if (lat_before.valid)
+    if (lat_before.valid && lat_before.propagated)
       la.offset = lat_before.offset_m + config_.lateral_gain * (distance_m - lat_before.offset_m);
     lateral_ = la;
   }

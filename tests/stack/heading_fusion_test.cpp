@@ -174,6 +174,21 @@ TEST(HeadingFusion, LateralOffsetPropagatesWithSinThetaOverDistance) {
   EXPECT_NEAR(g.lateral_estimate(1.0).offset_m, 0.3 * std::sin(0.1), 1e-9);
 }
 
+TEST(HeadingFusion, EncoderGapsAreHandled) {
+  // no encoder at all: the road's turn cannot be removed, the IMU change alone is used
+  HeadingFusion imu_only(HeadingFusionConfig{.vision_gain = 1.0});
+  for (int k = 0; k <= 50; ++k) imu_only.on_imu({0.01 * k, 0.3 * 0.01 * k, 0.3});
+  ASSERT_TRUE(imu_only.on_vision(0.2, 0.0, 1.0, true));
+  EXPECT_TRUE(imu_only.estimate(0.5).valid);
+  EXPECT_NEAR(imu_only.estimate(0.5).theta_rad, 0.09, 1e-9);
+  // an encoder history that does not reach back to the frame: not covered, so not valid
+  HeadingFusion late(HeadingFusionConfig{.vision_gain = 1.0});
+  for (int k = 0; k <= 50; ++k) late.on_imu({0.01 * k, 0.0, 0.0});
+  for (int k = 40; k <= 50; ++k) late.on_encoder({0.01 * k, 0.005 * k, 0.5});
+  ASSERT_TRUE(late.on_vision(0.2, 0.0, 1.0, true));
+  EXPECT_FALSE(late.estimate(0.5).valid);
+}
+
 TEST(HeadingFusion, ValidateNamesTheFieldAndTheRule) {
   EXPECT_NO_THROW(validate(HeadingFusionConfig{}));
   try {
@@ -415,8 +430,8 @@ TEST(HeadingFusionOnACar, TracksHeadingBetterThanHoldingTheLastFrameAt10Hz) {
   const LoopResult r = simulate(arc_course(), sn, Feedback::Truth, 20.0, 2, Loop{.dither_rad = 0.2});
   print("10 Hz, 100 ms", r);
   EXPECT_GT(r.rms_theta_hold, 0.03);
-  EXPECT_LT(r.rms_theta_fused, 0.55 * r.rms_theta_hold);  // measured 0.44
-  EXPECT_LT(r.rms_e_fused, 0.5 * r.rms_e_hold);           // measured 0.39
+  EXPECT_LT(r.rms_theta_fused, 0.55 * r.rms_theta_hold);  // measured 0.41
+  EXPECT_LT(r.rms_e_fused, 0.5 * r.rms_e_hold);           // measured 0.38
 }
 
 TEST(HeadingFusionOnACar, DriftEstimateHelpsASlowCameraWithAGyroBias) {

@@ -13,7 +13,10 @@
 //   theta_anchor = theta_pred(t_c) + vision_gain * (theta_vision - theta_pred(t_c)),
 // with theta_pred(t_c) the old anchor propagated to t_c. vision_gain = 1 re-anchors exactly;
 // smaller values average vision noise over frames while the IMU carries the fast changes.
-// The first frame, and the first after the estimate went stale, re-anchor with gain 1.
+// The first frame, the first after the estimate went stale, and every frame while nothing is
+// propagated (use_imu = false or no IMU sample yet: a zero-order hold) re-anchor with gain 1.
+// Without encoder samples the kappa term is left out; defaults: vision_gain 0.3 halves the RMS
+// error against holding the last frame in the tests (30 Hz and 10 Hz, 0.02 rad vision noise).
 // With drift_gain > 0 the innovations also estimate the IMU heading drift (gyro bias) as in an
 // alpha-beta filter: drift -= drift_gain * innovation / (t_c - t_c_previous), and propagation
 // subtracts drift * (t - t_c). A good choice is drift_gain = g^2 / (2 - g), g = vision_gain.
@@ -50,7 +53,7 @@ struct HeadingFusionConfig {
   double max_extrapolation_s = 0.05;   // s, beyond the newest sample, rates extrapolate this long
   double max_curvature_1pm = 5.0;      // 1/m, |kappa| from the lane fit is clamped to this
   double lever_arm_m = 0.0;            // m, vision's reference point ahead of the encoder's
-  bool use_imu = true;                 // false: zero-order hold of the vision values
+  bool use_imu = true;                 // false: zero-order hold of the latest vision values
 };
 
 /// Throws std::invalid_argument "fusion.field = value: rule" for the first broken rule.
