@@ -17,6 +17,9 @@ add_library(auriga_sim
   src/vehicle.cpp
   src/actuators.cpp
   src/sensors.cpp
+  src/scheduler.cpp
+  src/ground_truth.cpp
+  src/vehicle_sim.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})

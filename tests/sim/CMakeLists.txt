@@ -1,3 +1,5 @@
 # tests of sim/: one auriga_add_test per suite
 auriga_add_test(archive_test SOURCES archive_test.cpp LIBS auriga::sim_archive LABELS sim)
 auriga_add_test(recorder_test SOURCES recorder_test.cpp LIBS auriga::sim_report LABELS sim)
+# vehicle physics, actuators, sensors, scheduler and ground truth (issue 3)
+auriga_add_test(vehicle_test SOURCES vehicle_test.cpp LIBS auriga::sim LABELS sim)
