@@ -87,7 +87,7 @@ void main() {
     float blinn = (u_shin + 8.0) / 25.1327 * pow(max(dot(n, h), 0.0), u_shin);
     c = albedo * (u_ambient + u_light * ndl)
       + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
-      + u_spec * fresnel * u_sky * 0.6;
+      + u_spec * fresnel * u_sky * 0.2;
   }
   c = pow(clamp(c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma));
   o_color = vec4(c, 1.0);

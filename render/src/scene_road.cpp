@@ -1,6 +1,9 @@
 // Scene parts that need a tracks::Road (kept apart so prop-only scenes link without it).
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "auriga/render/renderer.hpp"
 #include "auriga/render/scene.hpp"
@@ -23,6 +26,10 @@ std::vector<double> surface_stations(const tracks::Road& road) {
   s.push_back(cl.length_m());
   return s;
 }
+
+// file names of the official artwork, in SignType order (as tracks::sign_type_names())
+constexpr const char* kSignFileNames[9] = {"stop", "parking", "priority", "crosswalk", "highway_entrance",
+                                           "highway_exit", "roundabout", "one_way", "no_entry"};
 
 }  // namespace
 
@@ -77,6 +84,31 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
 
   detail::add_props(scene, props, config);
   return scene;
+}
+
+std::vector<tracks::Prop> roadside_signs(const tracks::Road& road, int count, double first_station_m,
+                                         double spacing_m, const std::string& texture_dir, int first_id) {
+  if (count < 0) throw std::invalid_argument("roadside_signs: count = " + std::to_string(count) + ": must be >= 0");
+  const double spacing = spacing_m > 0 ? spacing_m : road.length_m() / std::max(1, count);
+  const double offset = -(road.layout().half_width_m() + 0.06);
+  std::vector<tracks::Prop> props;
+  for (int i = 0; i < count; ++i) {
+    const double s = road.centerline().normalize_station(first_station_m + i * spacing);
+    const Eigen::Vector2d p = road.point_at(s, offset);
+    tracks::Prop sign;
+    sign.kind = tracks::PropKind::Sign;
+    sign.id = first_id + i;
+    sign.x_m = p.x();
+    sign.y_m = p.y();
+    sign.yaw_rad = road.centerline().heading_at(s) + std::numbers::pi;
+    sign.length_m = sign.width_m = 0.06;
+    sign.height_m = 0.20;
+    sign.sign = static_cast<tracks::SignType>(i % 9);
+    if (!texture_dir.empty())
+      sign.texture = texture_dir + "/" + kSignFileNames[static_cast<std::size_t>(i % 9)] + ".png";
+    props.push_back(sign);
+  }
+  return props;
 }
 
 Renderer::Renderer(const RendererConfig& config, const tracks::Road& road, const std::vector<tracks::Prop>& props)

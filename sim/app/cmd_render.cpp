@@ -1,7 +1,134 @@
+// aurigasim render: one camera frame from a pose on a road, for looking and for tests.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/render/renderer.hpp"
+#include "auriga/tracks/generator.hpp"
+#include "auriga/tracks/io.hpp"
 #include "commands.hpp"
 
 namespace auriga::app {
+namespace {
 
-void register_render(CLI::App& /*app*/) {}
+constexpr const char* kSignNames[9] = {"stop", "parking", "priority", "crosswalk", "highway_entrance",
+                                       "highway_exit", "roundabout", "one_way", "no_entry"};
+
+struct RenderOptions {
+  std::string scenario;
+  std::string preset;
+  double station_m = 0.0;
+  double lateral_m = 0.0;
+  double heading_deg = 0.0;
+  std::string lighting = "nominal";
+  bool labels = false;
+  std::string out;
+  int signs = 0;
+  std::string sign_dir;
+  double first_sign_m = 1.0;
+  std::uint64_t frame = 0;
+  std::vector<double> distortion;
+  int width = 640, height = 480;
+};
+
+void write_png(const std::filesystem::path& file, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error("cannot encode " + file.string());
+  tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));
+}
+
+// a colour picture of the truth: markings coloured by id, sign boxes drawn
+cv::Mat truth_picture(const cv::Mat& frame, const render::FrameTruth& t) {
+  static const cv::Vec3b colours[] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}, {0, 255, 255}, {255, 0, 255},
+                                      {255, 255, 0}, {128, 128, 255}};
+  cv::Mat out = frame / 3;
+  for (int v = 0; v < out.rows; ++v)
+    for (int u = 0; u < out.cols; ++u) {
+      const int l = t.marking_labels.at<std::uint8_t>(v, u);
+      if (l > 0) out.at<cv::Vec3b>(v, u) = colours[(l - 1) % 7];
+    }
+  for (const auto& s : t.signs) {
+    cv::rectangle(out, s.box, cv::Scalar(0, 255, 255), 1);
+    cv::putText(out, std::to_string(s.prop_id), s.box.tl() + cv::Point(0, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+  }
+  return out;
+}
+
+void run(const RenderOptions& o) {
+  if (!o.scenario.empty())
+    throw std::invalid_argument("render: a SCENARIO file ('" + o.scenario +
+                                "') is not yet supported: scenario files do not exist yet; use --preset NAME");
+  if (o.preset.empty()) throw std::invalid_argument("render: give --preset NAME (known: oval, paper_fig8, sharp_turns)");
+  const tracks::Road road = tracks::preset(o.preset);
+
+  render::RendererConfig config;
+  config.lighting = render::lighting_preset(o.lighting);
+  config.camera.width_px = o.width;
+  config.camera.height_px = o.height;
+  if (!o.distortion.empty()) {
+    if (o.distortion.size() != 5) throw std::invalid_argument("render: --distortion needs k1,k2,p1,p2,k3");
+    for (int i = 0; i < 5; ++i) config.camera.distortion[i] = o.distortion[i];
+  }
+  const auto props = render::roadside_signs(road, o.signs, o.first_sign_m, 0.0, o.sign_dir);
+  render::Renderer renderer(config, road, props);
+
+  // the pose: in the driving lane at the station, shifted left by lateral, turned by heading
+  const double s = road.centerline().normalize_station(o.station_m);
+  const tracks::Pose2 lane = road.lane_pose_at(s);
+  const double road_heading = road.centerline().heading_at(s);
+  const Eigen::Vector2d left(-std::sin(road_heading), std::cos(road_heading));
+  const Eigen::Vector2d p = lane.position_m + o.lateral_m * left;
+  const render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(),
+                                 .yaw_rad = lane.heading_rad + o.heading_deg * std::numbers::pi / 180.0};
+  const cv::Mat frame = renderer.render(pose, o.frame);
+  write_png(o.out, frame);
+  std::cout << "wrote " << o.out << " (" << frame.cols << "x" << frame.rows << ", road " << road.name()
+            << ", station " << s << " m, lighting " << o.lighting << ")\n";
+  if (o.labels) {
+    const render::FrameTruth t = renderer.truth(pose);
+    std::filesystem::path base(o.out);
+    const auto stem = base.parent_path() / base.stem();
+    write_png(stem.string() + "_labels.png", t.marking_labels);
+    write_png(stem.string() + "_truth.png", truth_picture(frame, t));
+    std::cout << "wrote " << stem.string() << "_labels.png (marking id + 1 per pixel) and " << stem.string()
+              << "_truth.png\n";
+    for (const auto& b : t.signs)
+      std::cout << "sign " << b.prop_id << " " << kSignNames[static_cast<int>(b.type)] << " box " << b.box.x << ","
+                << b.box.y << "," << b.box.width << "x" << b.box.height << " visible " << b.visible_pixels << "/"
+                << b.projected_pixels << " px, " << b.distance_m << " m\n";
+  }
+}
+
+}  // namespace
+
+void register_render(CLI::App& app) {
+  auto opts = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render one camera frame from a pose on a road");
+  cmd->add_option("scenario", opts->scenario, "scenario file (not yet supported)");
+  cmd->add_option("--preset", opts->preset, "built-in road: oval, paper_fig8, sharp_turns");
+  cmd->add_option("--station", opts->station_m, "station along the road (m)")->required();
+  cmd->add_option("--lateral", opts->lateral_m, "offset left of the driving lane centre (m)");
+  cmd->add_option("--heading-deg", opts->heading_deg, "heading relative to the road (deg, left positive)");
+  cmd->add_option("--lighting", opts->lighting, "lighting preset: nominal, dim, bright, low_sun_glare, coloured");
+  cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png and <out>_truth.png, print sign boxes");
+  cmd->add_option("--out", opts->out, "output PNG")->required();
+  cmd->add_option("--signs", opts->signs, "place N signs beside the road (cycling the nine types)");
+  cmd->add_option("--sign-dir", opts->sign_dir, "folder of <type>.png sign artwork (default: built-in)");
+  cmd->add_option("--first-sign", opts->first_sign_m, "station of the first sign (m)");
+  cmd->add_option("--frame", opts->frame, "frame index (seeds the sensor noise)");
+  cmd->add_option("--distortion", opts->distortion, "k1 k2 p1 p2 k3")->expected(5);
+  cmd->add_option("--width", opts->width, "image width (px)");
+  cmd->add_option("--height", opts->height, "image height (px)");
+  cmd->callback([opts]() { run(*opts); });
+}
 
 }  // namespace auriga::app

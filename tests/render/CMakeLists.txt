@@ -1,3 +1,6 @@
 # tests of render/: one auriga_add_test per suite
 auriga_add_test(render_renderer_test SOURCES renderer_test.cpp
   LIBS auriga::render opencv_imgproc opencv_imgcodecs opencv_calib3d LABELS render)
+# the contact sheet of docs/render.md (not a test): render_contact_sheet OUT_DIR [SIGN_DIR]
+add_executable(render_contact_sheet contact_sheet.cpp)
+target_link_libraries(render_contact_sheet PRIVATE auriga::render opencv_imgproc opencv_imgcodecs auriga::options)

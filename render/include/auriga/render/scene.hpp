@@ -16,7 +16,7 @@ namespace auriga::render {
 
 /// Materials and sizes of the built scene. Colours are linear RGB 0..1.
 struct SceneConfig {
-  std::array<double, 3> road_rgb = {0.018, 0.018, 0.020};    // black slate-like mat
+  std::array<double, 3> road_rgb = {0.010, 0.010, 0.011};    // black slate-like mat
   double road_specular = 0.9;          // strength of the road's specular reflection
   double road_shininess = 40.0;        // Blinn-Phong exponent of the road
   double road_margin_m = 0.10;         // black mat beyond the outer edge of the outer markings
@@ -104,6 +104,14 @@ cv::Mat load_sign_texture(const std::string& file);
 /// on a bad config or an unreadable sign texture.
 Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& props,
                   const SceneConfig& config = {});
+/// `count` BFMC signs on pillars beside the right edge of the road (face 6 x 6 cm, centre
+/// 20 cm high, facing oncoming traffic), evenly spaced from `first_station_m`, cycling through
+/// the nine types. With `texture_dir` non-empty each uses `<texture_dir>/<type name>.png`.
+/// Ids are first_id, first_id + 1, ...
+std::vector<tracks::Prop> roadside_signs(const tracks::Road& road, int count, double first_station_m = 1.0,
+                                         double spacing_m = 0.0, const std::string& texture_dir = "",
+                                         int first_id = 1);
+
 /// Props on a bare floor (centred at `floor_center`), without a road.
 Scene build_props_scene(const std::vector<tracks::Prop>& props, const SceneConfig& config = {},
                         std::array<double, 2> floor_center = {0.0, 0.0});

@@ -1,0 +1,119 @@
+// Renders the contact sheet of docs/render.md: frames of the BFMC-style presets under
+// several lightings, with built-in and official sign artwork.
+//   render_contact_sheet OUT_DIR [SIGN_DIR]
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/render/renderer.hpp"
+#include "auriga/tracks/generator.hpp"
+
+using namespace auriga;
+
+namespace {
+
+render::VehiclePose lane_pose(const tracks::Road& road, double s, double lateral = 0.0, double dheading = 0.0) {
+  const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(s));
+  const Eigen::Vector2d left(-std::sin(p.heading_rad), std::cos(p.heading_rad));
+  const Eigen::Vector2d q = p.position_m + lateral * left;
+  return {.x_m = q.x(), .y_m = q.y(), .yaw_rad = p.heading_rad + dheading};
+}
+
+// start station of the segment with the largest |curvature|
+double sharpest_turn(const tracks::Road& road) {
+  const auto& cl = road.centerline();
+  std::size_t best = 0;
+  double k = 0;
+  for (std::size_t i = 0; i < cl.segments().size(); ++i) {
+    const double ki = std::abs(cl.segments()[i].curvature_end_1pm);
+    if (ki > k) k = ki, best = i;
+  }
+  return cl.segment_start_m(best);
+}
+
+void save(const std::filesystem::path& f, const cv::Mat& m) {
+  const auto tmp = f.string() + ".tmp.png";
+  cv::imwrite(tmp, m);
+  std::filesystem::rename(tmp, f);
+}
+
+struct Shot {
+  std::string name, caption;
+  cv::Mat frame;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: render_contact_sheet OUT_DIR [SIGN_DIR]\n";
+    return 2;
+  }
+  const std::filesystem::path out = argv[1];
+  const std::string sign_dir = argc > 2 ? argv[2] : "";
+  std::filesystem::create_directories(out);
+  const tracks::Road oval = tracks::preset("oval");
+  const tracks::Road sharp = tracks::preset("sharp_turns");
+  std::vector<Shot> shots;
+
+  auto shoot = [&](const std::string& name, const std::string& caption, const tracks::Road& road,
+                   const std::vector<tracks::Prop>& props, const std::string& lighting, const render::VehiclePose& pose,
+                   bool truth = false) {
+    render::RendererConfig c;
+    c.lighting = render::lighting_preset(lighting);
+    render::Renderer r(c, road, props);
+    Shot s{name, caption, r.render(pose, 1)};
+    save(out / (name + ".png"), s.frame);
+    shots.push_back(s);
+    if (truth) {
+      const render::FrameTruth t = r.truth(pose);
+      cv::Mat pic = s.frame / 3;
+      static const cv::Vec3b colours[] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}};
+      for (int v = 0; v < pic.rows; ++v)
+        for (int u = 0; u < pic.cols; ++u)
+          if (int l = t.marking_labels.at<std::uint8_t>(v, u)) pic.at<cv::Vec3b>(v, u) = colours[(l - 1) % 3];
+      for (const auto& b : t.signs) cv::rectangle(pic, b.box, cv::Scalar(0, 255, 255), 1);
+      save(out / (name + "_truth.png"), pic);
+      shots.push_back({name + "_truth", caption + ": truth", pic});
+    }
+  };
+
+  const auto oval_signs = render::roadside_signs(oval, 10, 1.2, 0.0);
+  shoot("straight", "oval, straight, nominal", oval, oval_signs, "nominal", lane_pose(oval, 0.2));
+  shoot("curve", "oval, entering the 1.5 m turn", oval, oval_signs, "nominal", lane_pose(oval, 2.7));
+  const double hairpin = sharpest_turn(sharp);
+  shoot("hairpin", "sharp_turns, 0.4 m turn", sharp, {}, "nominal", lane_pose(sharp, hairpin - 0.1));
+  shoot("dim", "oval, dim", oval, oval_signs, "dim", lane_pose(oval, 0.2));
+  shoot("glare", "oval, low sun glare", oval, oval_signs, "low_sun_glare", lane_pose(oval, 0.2));
+  shoot("coloured", "oval, coloured light", oval, oval_signs, "coloured", lane_pose(oval, 2.7));
+  shoot("bright", "oval, bright", oval, oval_signs, "bright", lane_pose(oval, 0.2));
+  if (!sign_dir.empty()) {
+    // the nine official signs, one every 0.35 m on the first straight
+    const auto official = render::roadside_signs(oval, 9, 0.6, 0.3, sign_dir);
+    shoot("official_signs", "official BFMC artwork", oval, official, "nominal", lane_pose(oval, 0.0), true);
+  }
+  const auto builtin = render::roadside_signs(oval, 9, 0.6, 0.3);
+  shoot("builtin_signs", "built-in artwork", oval, builtin, "nominal", lane_pose(oval, 0.0), true);
+
+  // contact sheet: 3 columns of half-size tiles with captions
+  const int tw = 320, th = 240, cols = 3;
+  const int rows = static_cast<int>((shots.size() + cols - 1) / cols);
+  cv::Mat sheet(rows * (th + 20), cols * tw, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    const int x = static_cast<int>(i % cols) * tw, y = static_cast<int>(i / cols) * (th + 20);
+    cv::Mat tile;
+    cv::resize(shots[i].frame, tile, cv::Size(tw, th), 0, 0, cv::INTER_AREA);
+    tile.copyTo(sheet(cv::Rect(x, y, tw, th)));
+    cv::putText(sheet, shots[i].caption, cv::Point(x + 4, y + th + 15), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  save(out / "contact_sheet.png", sheet);
+  std::cout << "wrote " << (out / "contact_sheet.png").string() << "\n";
+  return 0;
+}
