@@ -89,8 +89,12 @@ void RibbonTracker::track(const cv::Mat& binary, const BasePoints& base, LaneTra
   labels_.setTo(0);
   // the first square sits with its lower edge on the lowest white pixel of the base band
   auto start = [&](double row) { return std::clamp(row - square_half_px_, 0.0, binary.rows - 1.0); };
+  // the lane that starts nearer the car goes first: on a sharp turn one marking can sweep through
+  // both base regions, and the lane it reaches first owns it
+  const bool right_first = base.right_found && (!base.left_found || base.right_row > base.left_row);
+  if (right_first) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
   if (base.left_found) track_one(binary, base.left_col, start(base.left_row), 1, out.left);
-  if (base.right_found) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
+  if (base.right_found && !right_first) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
 }
 
 void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, uint8_t label, LaneTrack& out) {

@@ -124,11 +124,11 @@ enum class TrackerKind { Ribbon, SlidingWindow, Dbscan };
 // ---------------------------------------------------------------------------------------------
 
 struct RibbonConfig {
-  double square_half_m = 0.03;     // m, half side of the capture square
-  double ribbon_ahead_m = 0.09;    // m, pear semi-axis ahead (along the heading), > square_half_m
-  double ribbon_behind_m = 0.04;   // m, pear semi-axis behind
-  double ribbon_side_m = 0.06;     // m, pear lateral semi-axis
-  int min_ribbon_pixels = 3;       // free white pixels the ribbon needs to continue
+  double square_half_m = 0.04;     // m, half side of the capture square
+  double ribbon_ahead_m = 0.12;    // m, pear semi-axis ahead (along the heading), > square_half_m
+  double ribbon_behind_m = 0.05;   // m, pear semi-axis behind
+  double ribbon_side_m = 0.08;     // m, pear lateral semi-axis
+  int min_ribbon_pixels = 2;       // free white pixels the ribbon needs to continue
   int max_steps = 80;              // hard cap on steps per lane
   int heading_bins = 32;           // quantized headings of the precomputed ribbons
   double heading_smoothing = 0.3;  // 0..1, weight of the previous heading in the new one
@@ -139,8 +139,8 @@ class RibbonTracker {
   RibbonTracker() : RibbonTracker(RibbonConfig{}, 0.01) {}
   /// Precomputes the ribbons for the bird's-eye scale `m_per_px`; throws on a bad config.
   RibbonTracker(const RibbonConfig& config, double m_per_px);
-  /// Tracks both lanes from their base points (left first; pixels it takes are not free for the
-  /// right lane). `out` is cleared and refilled (its capacity is reused). Never throws.
+  /// Tracks both lanes from their base points, the one starting lower in the image first (pixels
+  /// it takes are not free for the other). `out` is cleared and refilled (its capacity is reused). Never throws.
   void track(const cv::Mat& binary, const BasePoints& base, LaneTracks& out);
   const RibbonConfig& config() const { return config_; }
   double m_per_px() const { return m_per_px_; }
@@ -200,7 +200,7 @@ class SlidingWindowTracker {
 struct DbscanConfig {
   double eps_m = 0.02;              // m, neighbourhood radius
   int min_points = 4;               // neighbours (self included) of a core point
-  int min_cluster_pixels = 8;       // smaller clusters are ignored when assigning lanes
+  int min_cluster_pixels = 4;       // smaller clusters are ignored when assigning lanes
   double link_distance_m = 0.12;    // m, max gap from a lane's end to a cluster's bottom
 };
 
