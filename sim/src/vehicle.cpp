@@ -108,6 +108,7 @@ Vehicle::Vehicle(World& world, const VehicleConfig& config, const tracks::Pose2&
   m.com_in_base.translation() = Eigen::Vector3d(c_.com_x_m, 0.0, c_.com_height_m);
   m.shape = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(c_.chassis_length_m, c_.chassis_width_m,
                                                             c_.chassis_height_m) / 2.0));
+  m.shape->setMargin(static_cast<btScalar>(std::min(0.002, c_.chassis_height_m / 4)));
   btVector3 inertia;
   m.shape->calculateLocalInertia(static_cast<btScalar>(c_.mass_kg), inertia);
 

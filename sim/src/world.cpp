@@ -5,6 +5,7 @@
 #include <string>
 
 #include <btBulletDynamicsCommon.h>
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 
 #include "config_check.hpp"
 
@@ -85,6 +86,8 @@ World::World(const WorldConfig& config, const std::vector<tracks::Prop>& props)
     auto shape = std::make_unique<btBoxShape>(btVector3(static_cast<btScalar>(lx / 2),
                                                         static_cast<btScalar>(ly / 2),
                                                         static_cast<btScalar>(lz / 2)));
+    // Bullet's default 4 cm margin rounds the corners of small boxes and biases ray hits
+    shape->setMargin(static_cast<btScalar>(std::min({0.001, lx / 4, ly / 4, lz / 4})));
     btTransform tf;
     tf.setIdentity();
     tf.setOrigin(btVector3(static_cast<btScalar>(p.x_m), static_cast<btScalar>(p.y_m),
@@ -141,6 +144,8 @@ std::optional<double> World::ray_cast_props(const Eigen::Vector3d& from, const E
   btCollisionWorld::ClosestRayResultCallback cb(f, t);
   cb.m_collisionFilterGroup = btBroadphaseProxy::AllFilter;
   cb.m_collisionFilterMask = kPropGroup;
+  // the GJK cast is exact on boxes; the default sub-simplex cast is off by millimetres
+  cb.m_flags |= btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
   impl_->world->rayTest(f, t, cb);
   if (!cb.hasHit()) return std::nullopt;
   return static_cast<double>(cb.m_closestHitFraction) * (to - from).norm();
