@@ -6,3 +6,7 @@ auriga_add_test(stack_pipeline_test SOURCES pipeline_test.cpp LIBS auriga::stack
 auriga_add_test(stack_lane_pipeline_test SOURCES lane_pipeline_test.cpp LIBS auriga::stack)
 auriga_add_test(stack_ribbon_tracker_test SOURCES ribbon_tracker_test.cpp LIBS auriga::stack)
 auriga_add_test(stack_base_points_test SOURCES base_points_test.cpp LIBS auriga::stack)
+auriga_add_test(stack_lane_fit_test SOURCES lane_fit_test.cpp LIBS auriga::stack)
+auriga_add_test(stack_preprocess_test SOURCES preprocess_test.cpp LIBS auriga::stack)
+auriga_add_test(stack_calibration_test SOURCES calibration_test.cpp LIBS auriga::stack opencv_imgcodecs)
+auriga_add_test(stack_lane_config_test SOURCES lane_config_test.cpp LIBS auriga::stack)

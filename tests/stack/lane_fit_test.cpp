@@ -1,0 +1,113 @@
+// Polynomial fitting, the ideal path and the sign conventions of the errors.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "auriga/stack/lane.hpp"
+
+namespace auriga::stack {
+namespace {
+
+BirdsEye geometry() { return Preprocessor(PreprocessConfig{}).birds_eye(); }
+
+// pixels of y(x) = a + b x + c x^2 over the image height (the nearest pixel of each row)
+LaneTrack track_of(const BirdsEye& g, double a, double b, double c, double x_from = 0.0, double x_to = 10.0) {
+  LaneTrack t;
+  t.found = true;
+  for (int r = 0; r < g.rows(); ++r) {
+    const double x = g.x_of_row(r);
+    if (x < x_from || x > x_to) continue;
+    const double col = g.col_of_y(a + b * x + c * x * x);
+    const int cc = static_cast<int>(std::lround(col));
+    if (cc >= 0 && cc < g.cols()) t.pixels.emplace_back(cc, r);
+  }
+  return t;
+}
+
+TEST(LaneFit, RecoversAQuadraticInMetres) {
+  const BirdsEye g = geometry();
+  LaneTracks t;
+  t.left = track_of(g, 0.19, -0.05, 0.08);
+  t.right = track_of(g, -0.18, -0.05, 0.08);
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
+  // pixel quantization is +-5 mm: coefficients within what that allows over 1.2 m
+  EXPECT_NEAR(e.left.y(0.3), 0.19 - 0.015 + 0.0072, 0.004);
+  EXPECT_NEAR(e.left.c[2], 0.08, 0.02);
+  EXPECT_NEAR(e.right.c[1], -0.05, 0.04);
+  EXPECT_LT(e.left.rms_m, 0.005);
+  EXPECT_NEAR(e.lane_width_m, 0.37, 0.005);
+}
+
+// REP-103: the path 5 cm to the right of the car means the car is 5 cm left of it: +0.05
+TEST(LaneFit, DistanceErrorIsPositiveWhenTheCarIsLeftOfThePath) {
+  const BirdsEye g = geometry();
+  LaneTracks t;
+  t.left = track_of(g, 0.185 - 0.05, 0.0, 0.0);
+  t.right = track_of(g, -0.185 - 0.05, 0.0, 0.0);
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.distance_error_m, 0.05, 0.004);
+  EXPECT_NEAR(e.angle_error_rad, 0.0, 0.01);
+  EXPECT_DOUBLE_EQ(e.x_eval_m, g.x_bottom_m());
+}
+
+// a road turning to the right in the vehicle frame means the car is rotated left of it: > 0
+TEST(LaneFit, AngleErrorIsPositiveWhenTheCarIsRotatedLeftOfTheRoad) {
+  const BirdsEye g = geometry();
+  const double theta = 0.2;
+  LaneTracks t;
+  t.left = track_of(g, 0.185, -std::tan(theta), 0.0);
+  t.right = track_of(g, -0.185, -std::tan(theta), 0.0);
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.angle_error_rad, theta, 0.01);
+  EXPECT_NEAR(e.distance_error_m, g.x_bottom_m() * std::tan(theta), 0.005);
+}
+
+// the paper's "biased translation": one lane missing, the path is that lane shifted half a lane
+TEST(LaneFit, OneLaneIsShiftedByHalfALaneWidth) {
+  const BirdsEye g = geometry();
+  LaneTracks only_right;
+  only_right.right = track_of(g, -0.20, 0.1, 0.05);
+  const LaneEstimate r = fit_lanes(only_right, g, FitConfig{});
+  ASSERT_EQ(r.quality, LaneQuality::RightOnly);
+  EXPECT_NEAR(r.path.y(0.8) - r.right.y(0.8), 0.185, 1e-9);
+  EXPECT_NEAR(r.path.c[2], r.right.c[2], 1e-12);
+  LaneTracks only_left;
+  only_left.left = track_of(g, 0.155, 0.0, 0.0);
+  const LaneEstimate l = fit_lanes(only_left, g, FitConfig{});
+  ASSERT_EQ(l.quality, LaneQuality::LeftOnly);
+  EXPECT_NEAR(l.distance_error_m, -(0.155 - 0.185), 0.002);
+}
+
+TEST(LaneFit, ImplausibleSpacingKeepsTheBetterSupportedLane) {
+  const BirdsEye g = geometry();
+  LaneTracks t;
+  t.left = track_of(g, 0.10, 0.0, 0.0);
+  t.right = track_of(g, 0.05, 0.0, 0.0, 0.3, 0.6);  // 5 cm apart: not a lane
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  EXPECT_EQ(e.quality, LaneQuality::LeftOnly);
+  EXPECT_FALSE(e.right.valid);
+}
+
+TEST(LaneFit, ShortOrSparseTracksAreNotFitted) {
+  const BirdsEye g = geometry();
+  LaneTracks t;
+  t.left.pixels = {{10, 10}, {11, 11}, {12, 12}};
+  t.right = track_of(g, -0.18, 0.0, 0.0, 0.30, 0.33);  // 3 cm long
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  EXPECT_EQ(e.quality, LaneQuality::NoLane);
+  EXPECT_FALSE(e.valid);
+  EXPECT_EQ(e.distance_error_m, 0.0);
+  // short but long enough: a straight line, not a wild parabola
+  LaneTracks s;
+  s.left = track_of(g, 0.18, 0.1, 0.0, 0.30, 0.45);
+  const LaneEstimate f = fit_lanes(s, g, FitConfig{});
+  ASSERT_TRUE(f.left.valid);
+  EXPECT_EQ(f.left.c[2], 0.0);
+  EXPECT_NEAR(f.left.c[1], 0.1, 0.05);
+}
+
+}  // namespace
+}  // namespace auriga::stack

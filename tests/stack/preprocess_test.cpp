@@ -1,0 +1,166 @@
+// Preprocessing: bird's-eye geometry, ground homography, warps and binarization.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/stack/preprocess.hpp"
+#include "lane_synth.hpp"
+
+namespace auriga::stack {
+namespace {
+
+TEST(BirdsEye, PixelsMapToVehicleFrameMetres) {
+  const Preprocessor p(PreprocessConfig{});
+  const BirdsEye& g = p.birds_eye();
+  EXPECT_EQ(g.cols(), 100);
+  EXPECT_EQ(g.rows(), 120);
+  EXPECT_DOUBLE_EQ(g.m_per_px(), 0.01);
+  // row 0 is far, the bottom row near; column 0 is on the left (y > 0)
+  EXPECT_NEAR(g.x_of_row(0), 1.495, 1e-12);
+  EXPECT_NEAR(g.x_bottom_m(), 0.305, 1e-12);
+  EXPECT_NEAR(g.y_of_col(0), 0.495, 1e-12);
+  EXPECT_NEAR(g.y_of_col(99), -0.495, 1e-12);
+  EXPECT_NEAR(g.centre_col(), 49.5, 1e-12);
+  for (double v : {0.0, 17.25, 99.0}) {
+    EXPECT_NEAR(g.col_of_y(g.y_of_col(v)), v, 1e-9);
+    EXPECT_NEAR(g.row_of_x(g.x_of_row(v)), v, 1e-9);
+  }
+}
+
+TEST(BirdsEye, GroundHomographyFollowsTheMountPose) {
+  const CameraModel cam;
+  const cv::Matx33d h = ground_homography(cam);
+  // the optical axis meets the ground at h / tan(pitch), straight ahead: the principal point
+  const cv::Vec3d p = h * cv::Vec3d(cam.mount.height_m / std::tan(cam.mount.pitch_rad), 0.0, 1.0);
+  EXPECT_NEAR(p[0] / p[2], cam.cx, 1e-9);
+  EXPECT_NEAR(p[1] / p[2], cam.cy, 1e-9);
+  // left of the car is left in the image, nearer is lower
+  const cv::Vec3d l = h * cv::Vec3d(0.7, 0.1, 1.0), n = h * cv::Vec3d(0.4, 0.0, 1.0);
+  EXPECT_LT(l[0] / l[2], cam.cx);
+  EXPECT_GT(n[1] / n[2], cam.cy);
+}
+
+TEST(BirdsEye, FourPointPairsReproduceTheCameraModel) {
+  PreprocessConfig model;
+  const cv::Matx33d h = ground_homography(model.camera);
+  PreprocessConfig pairs = model;
+  pairs.birds_eye.source = BirdsEyeSource::PointPairs;
+  for (auto [x, y] : {std::pair{0.4, 0.2}, {0.4, -0.2}, {1.2, 0.4}, {1.2, -0.4}}) {
+    const cv::Vec3d p = h * cv::Vec3d(x, y, 1.0);
+    pairs.birds_eye.image_points_px.insert(pairs.birds_eye.image_points_px.end(), {p[0] / p[2], p[1] / p[2]});
+    pairs.birds_eye.ground_points_m.insert(pairs.birds_eye.ground_points_m.end(), {x, y});
+  }
+  const Preprocessor a(model), b(pairs);
+  for (auto [x, y] : {std::pair{0.5, 0.0}, {1.0, 0.3}, {0.35, -0.15}}) {
+    cv::Point2d pa, pb;
+    ASSERT_TRUE(a.birds_eye().ground_to_image(x, y, pa));
+    ASSERT_TRUE(b.birds_eye().ground_to_image(x, y, pb));
+    EXPECT_NEAR(cv::norm(pa - pb), 0.0, 0.05);
+  }
+}
+
+TEST(Preprocess, WarpPutsMarkingsAtTheirTrueLateralPosition) {
+  PreprocessConfig cfg;
+  Preprocessor p(cfg);
+  const cv::Mat frame = test::draw_camera(test::SynthRoad{.offset_m = 0.05}, cfg.camera);
+  cv::Mat bin;
+  p.run(frame, bin);
+  ASSERT_EQ(bin.size(), p.birds_eye().size());
+  // column profile of the binary over rows 60..100 (x = 0.5..0.9 m)
+  cv::Mat prof;
+  cv::reduce(bin.rowRange(60, 100), prof, 0, cv::REDUCE_SUM, CV_32S);
+  auto mass_near = [&](double y) {
+    const int c = static_cast<int>(std::lround(p.birds_eye().col_of_y(y)));
+    long s = 0;
+    for (int k = c - 1; k <= c + 1; ++k) s += prof.at<int>(0, k);
+    return s / 255;
+  };
+  EXPECT_GT(mass_near(0.185 - 0.05), 60);
+  EXPECT_GT(mass_near(-0.185 - 0.05), 60);
+  EXPECT_EQ(mass_near(0.0), 0);
+}
+
+TEST(Preprocess, FusedAndPaperOrdersSeeTheSameMarkings) {
+  PreprocessConfig cfg;
+  cfg.camera.distortion = {-0.3, 0.1, 0.001, -0.001, 0.0};
+  const cv::Mat frame = test::draw_camera(test::SynthRoad{.radius_m = 1.5}, cfg.camera);
+  Preprocessor fused(cfg);
+  cfg.order = PreprocessOrder::Paper;
+  Preprocessor paper(cfg);
+  cv::Mat a, b, both, either;
+  fused.run(frame, a);
+  paper.run(frame, b);
+  cv::bitwise_and(a, b, both);
+  cv::bitwise_or(a, b, either);
+  ASSERT_GT(cv::countNonZero(either), 200);
+  EXPECT_GT(static_cast<double>(cv::countNonZero(both)) / cv::countNonZero(either), 0.6);
+}
+
+// the opening-based local threshold keeps thin markings and rejects wide glare, rim included
+TEST(Binarize, KeepsMarkingsAndRejectsAGlareBlob) {
+  Preprocessor p(PreprocessConfig{});
+  cv::Mat light(120, 100, CV_8UC1, cv::Scalar(40));
+  cv::line(light, {20, 0}, {20, 119}, cv::Scalar(210), 2);
+  cv::line(light, {80, 0}, {75, 119}, cv::Scalar(210), 2);
+  cv::Mat glare(light.size(), CV_8UC1, cv::Scalar(0));
+  cv::circle(glare, {50, 60}, 15, cv::Scalar(200), -1);
+  cv::GaussianBlur(glare, glare, {0, 0}, 2.0);
+  cv::add(light, glare, light);
+  cv::Mat bin;
+  p.binarize(light, 100.0, bin);
+  EXPECT_GT(cv::countNonZero(bin.colRange(18, 23)), 200);
+  EXPECT_GT(cv::countNonZero(bin.colRange(73, 83)), 200);
+  EXPECT_LT(cv::countNonZero(bin(cv::Rect(30, 40, 40, 40))), 10);
+}
+
+TEST(Binarize, FollowsTheLightingLevel) {
+  Preprocessor p(PreprocessConfig{});
+  for (double gain : {0.5, 1.0, 1.2}) {
+    cv::Mat light(60, 60, CV_8UC1, cv::Scalar(50 * gain));
+    cv::line(light, {30, 0}, {30, 59}, cv::Scalar(200 * gain), 2);
+    cv::Mat bin;
+    p.binarize(light, 100.0, bin);
+    EXPECT_GT(cv::countNonZero(bin.colRange(29, 32)), 100) << gain;
+    EXPECT_EQ(cv::countNonZero(bin.colRange(0, 25)), 0) << gain;
+  }
+}
+
+TEST(Preprocess, ValidMaskIsTheCameraView) {
+  Preprocessor p(PreprocessConfig{});
+  const cv::Mat& m = p.valid_mask();
+  // the bottom corners are outside the 62 deg view at 0.3 m, the centre is inside
+  EXPECT_EQ(m.at<uchar>(119, 0), 0);
+  EXPECT_EQ(m.at<uchar>(119, 99), 0);
+  EXPECT_EQ(m.at<uchar>(119, 50), 255);
+  EXPECT_EQ(m.at<uchar>(0, 0), 255);
+}
+
+TEST(Preprocess, ConfigErrorsNameTheField) {
+  auto message = [](PreprocessConfig c) {
+    try {
+      Preprocessor p(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  PreprocessConfig c;
+  c.camera.fx = 0.0;
+  EXPECT_EQ(message(c), "camera.fx = 0: must be within [1, 100000]");
+  c = {};
+  c.camera.distortion = {0.1, 0.2, 0.3};
+  EXPECT_NE(message(c).find("camera.distortion size = 3"), std::string::npos);
+  c = {};
+  c.birds_eye.source = BirdsEyeSource::PointPairs;
+  EXPECT_NE(message(c).find("birds_eye.image_points_px size = 0"), std::string::npos);
+  c = {};
+  c.birds_eye.x_min_m = 2.0;
+  EXPECT_NE(message(c).find("birds_eye.x_max_m = 1.5: must exceed"), std::string::npos);
+  c = {};
+  c.binarize.contrast_min = -1;
+  EXPECT_NE(message(c).find("binarize.contrast_min = -1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace auriga::stack
