@@ -159,7 +159,8 @@ enum class Feature { Turn, Hairpin, SBend };
 struct RawTurn {
   double radius_m;
   double angle_rad;  // magnitude
-  bool with_loop;    // turns in the loop's direction (scaled to close the turning)
+  bool with_loop;    // turns in the loop's direction
+  bool scaled;       // scaled so that the turning sums to 2 pi (all but hairpins)
 };
 
 }  // namespace
@@ -201,37 +202,42 @@ Road generate(const GeneratorConfig& config, std::uint64_t seed) {
     }
     // angles: s-bends and occasional counter-turns go against the loop, the rest are scaled
     std::vector<std::vector<RawTurn>> turns(features.size());
-    double with_sum = 0.0, against_sum = 0.0;
+    double with_sum = 0.0, against_sum = 0.0, fixed_sum = 0.0;
     for (std::size_t i = 0; i < features.size(); ++i) {
       switch (features[i]) {
         case Feature::Turn: {
           const bool against = rng.chance(0.15);
-          RawTurn t{rng.uniform(rmin, rmax), rng.uniform(0.5, 1.8), !against};
+          RawTurn t{rng.uniform(rmin, rmax), rng.uniform(0.5, 1.8), !against, !against};
           turns[i].push_back(t);
           break;
         }
         case Feature::Hairpin: {
-          RawTurn t{rng.uniform(hairpin_rmin, std::min(rmax, 1.4 * hairpin_rmin)), rng.uniform(2.9, 3.4), true};
+          RawTurn t{rng.uniform(hairpin_rmin, std::min(rmax, 1.4 * hairpin_rmin)), rng.uniform(2.9, 3.4), true, false};
           turns[i].push_back(t);
           break;
         }
         case Feature::SBend: {
           const double a = rng.uniform(0.5, 1.3);
-          RawTurn first{rng.uniform(rmin, std::min(rmax, 2.0 * rmin + 0.5)), a, rng.chance(0.5)};
+          const bool first_with = rng.chance(0.5);
+          RawTurn first{rng.uniform(rmin, std::min(rmax, 2.0 * rmin + 0.5)), a, first_with, first_with};
           RawTurn second{rng.uniform(rmin, std::min(rmax, 2.0 * rmin + 0.5)), a * rng.uniform(0.8, 1.25),
-                         !first.with_loop};
+                         !first_with, !first_with};
           turns[i].push_back(first);
           turns[i].push_back(second);
           break;
         }
       }
-      for (const RawTurn& t : turns[i]) (t.with_loop ? with_sum : against_sum) += t.angle_rad;
+      for (const RawTurn& t : turns[i]) {
+        if (t.scaled) with_sum += t.angle_rad;
+        else if (t.with_loop) fixed_sum += t.angle_rad;
+        else against_sum += t.angle_rad;
+      }
     }
-    const double scale = (2.0 * pi + against_sum) / with_sum;
+    const double scale = (2.0 * pi + against_sum - fixed_sum) / with_sum;
     bool ok = scale > 0.4 && scale < 2.5;
     for (auto& group : turns) {
       for (RawTurn& t : group) {
-        if (t.with_loop) t.angle_rad *= scale;
+        if (t.scaled) t.angle_rad *= scale;
         if (t.angle_rad < 0.35 || t.angle_rad > 3.7) ok = false;
       }
     }

@@ -24,6 +24,21 @@ struct GeneratorConfig {
   LaneLayout layout;                // lanes of the generated road
 };
 
+/// Field list of the generator settings for the scenario loader.
+template <class Ar>
+void fields(Ar& ar, GeneratorConfig& c) {
+  ar("min_radius_m", c.min_radius_m, "m", 0.05, 1000, "smallest turning radius of the centerline");
+  ar("max_radius_m", c.max_radius_m, "m", 0.05, 1000, "largest radius used for arcs");
+  ar("min_length_m", c.min_length_m, "m", 0.1, 10000, "total loop length, lower bound");
+  ar("max_length_m", c.max_length_m, "m", 0.1, 10000, "total loop length, upper bound");
+  ar("min_straight_m", c.min_straight_m, "m", 0.001, 1000, "shortest straight piece");
+  ar("max_straight_m", c.max_straight_m, "m", 0.001, 1000, "longest straight piece");
+  ar("clothoid_length_m", c.clothoid_length_m, "m", 0.001, 100, "length of each curvature transition");
+  ar("margin_m", c.margin_m, "m", 0, 100, "free space beyond the painted road between non-adjacent parts");
+  ar("max_attempts", c.max_attempts, "", 1, 1000000, "bounded search; exceeding it is an error");
+  ar("layout", c.layout, "lanes of the generated road");
+}
+
 /// The generator could not meet its config within max_attempts.
 class GenerationError : public std::runtime_error {
  public:

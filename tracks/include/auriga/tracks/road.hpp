@@ -198,7 +198,29 @@ class Road {
 };
 
 /// Throws std::invalid_argument naming the field, its value and the rule, e.g.
-/// "layout.lane_width_m = -0.1: must be > 0".
+/// "layout.lane_width_m = -0.1: must be in (0, 5]".
 void validate(const LaneLayout& layout);
+/// Throws std::invalid_argument naming the field ("marking.width_m = 0: must be in (0, 0.5]").
+void validate(const Marking& marking);
+
+/// Field list of a marking for the scenario loader.
+template <class Ar>
+void fields(Ar& ar, Marking& c) {
+  ar.choice("style", c.style,
+            {{"solid", MarkingStyle::Solid}, {"dashed", MarkingStyle::Dashed}, {"none", MarkingStyle::None}},
+            "how the marking is painted");
+  ar("width_m", c.width_m, "m", 0.001, 0.5, "painted width");
+  ar("dash_on_m", c.dash_on_m, "m", 0.001, 100, "painted length of a dash (dashed only)");
+  ar("dash_off_m", c.dash_off_m, "m", 0.001, 100, "gap between dashes (dashed only)");
+}
+
+/// Field list of a lane layout for the scenario loader.
+template <class Ar>
+void fields(Ar& ar, LaneLayout& c) {
+  ar("lane_count", c.lane_count, "", 1, 6, "number of lanes");
+  ar("lane_width_m", c.lane_width_m, "m", 0.05, 5, "lane width between the inner edges of its markings");
+  ar("driving_lane", c.driving_lane, "", 0, 5, "lane the car drives in, 0 = rightmost");
+  ar("markings", c.markings, "lane_count + 1 markings, right edge to left edge; empty = BFMC default");
+}
 
 }  // namespace auriga::tracks
