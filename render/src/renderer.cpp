@@ -1,5 +1,6 @@
 #include "auriga/render/renderer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -127,7 +128,6 @@ uint hash(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
   return x;
 }
-float unit(uint h) { return (float(h >> 8) + 0.5) / 16777216.0; }
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec3 c = texelFetch(u_src, p, 0).rgb * 255.0;
@@ -136,11 +136,13 @@ void main() {
     c *= 1.0 - u_vignetting * r * r * (0.6 + 0.4 * r * r);
   }
   if (u_sigma > 0.0) {
+    // per channel: the sum of four uniform bytes of one hash (Irwin-Hall, near Gaussian,
+    // standard deviation 147.80 before scaling), cheaper than Box-Muller in llvmpipe
     uint base = hash(hash((uint(p.y) << 16) ^ uint(p.x) ^ u_seed.x) ^ u_seed.y);
     for (int k = 0; k < 3; ++k) {
-      float u1 = unit(hash(base ^ (0x9e3779b9u * uint(2 * k + 1))));
-      float u2 = unit(hash(base ^ (0x9e3779b9u * uint(2 * k + 2))));
-      c[k] += u_sigma * sqrt(-2.0 * log(u1)) * cos(6.2831853 * u2);
+      uint h = hash(base + uint(k) * 0x9e3779b9u);
+      float s = float(h & 255u) + float((h >> 8) & 255u) + float((h >> 16) & 255u) + float(h >> 24);
+      c[k] += u_sigma * (s - 510.0) / 147.80;
     }
   }
   o_color = vec4(clamp(c, 0.0, 255.0) / 255.0, 1.0);
@@ -208,7 +210,20 @@ struct DrawRange {
   bool sign_front = false;
   GLuint texture = 0;
   float specular = 0, shininess = 1;
+  int order = 0;
 };
+
+int draw_order(BatchKind k) {
+  switch (k) {
+    case BatchKind::Marking: return 0;
+    case BatchKind::Road: return 1;
+    case BatchKind::Solid: return 2;
+    case BatchKind::Emissive: return 3;
+    case BatchKind::SignFace: return 4;
+    case BatchKind::Ground: return 5;
+  }
+  return 6;
+}
 
 }  // namespace
 
@@ -301,8 +316,11 @@ struct Renderer::Impl {
         const std::uint32_t id = t < b.triangle_ids.size() ? b.triangle_ids[t] : 0u;
         ids.insert(ids.end(), 3, id);
       }
+      r.order = draw_order(b.kind);
       ranges.push_back(r);
     }
+    // front to back for early depth rejection: paint, then the mat under it, then the floor
+    std::stable_sort(ranges.begin(), ranges.end(), [](const DrawRange& a, const DrawRange& b) { return a.order < b.order; });
     glGenVertexArrays(1, &vao);
     glBindVertexArray(vao);
     glGenBuffers(1, &vbo);

@@ -1,0 +1,97 @@
+// Frames per second of the renderer: the default scene (oval preset + 10 signs) against an
+// empty scene (nothing but the clear colour), at 640x480 and 320x240, in the same run.
+//   bench_render [--benchmark_min_time=2]
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "auriga/render/renderer.hpp"
+#include "auriga/tracks/generator.hpp"
+
+using namespace auriga;
+
+namespace {
+
+void run(benchmark::State& state, bool with_scene, bool truth) {
+  render::RendererConfig c;
+  c.camera.width_px = static_cast<int>(state.range(0));
+  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
+  const tracks::Road road = tracks::preset("oval");
+  std::unique_ptr<render::Renderer> r;
+  if (with_scene)
+    r = std::make_unique<render::Renderer>(c, road, render::roadside_signs(road, 10));
+  else
+    r = std::make_unique<render::Renderer>(c, render::Scene{});
+  // warm up: shaders are compiled by llvmpipe at their first use
+  for (int i = 0; i < 3; ++i) {
+    r->render({}, 0);
+    if (truth) r->truth({});
+  }
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    // drive along the lane at 0.5 m/s, 30 frames per second
+    const double s = road.centerline().normalize_station(0.5 * frame / 30.0);
+    const tracks::Pose2 p = road.lane_pose_at(s);
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    if (truth) {
+      auto t = r->truth(pose);
+      benchmark::DoNotOptimize(t.marking_labels.data);
+    } else {
+      cv::Mat m = r->render(pose, frame);
+      benchmark::DoNotOptimize(m.data);
+    }
+    ++frame;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// both scenes alternately in one loop, so a loaded machine slows both alike; medians of
+// the per-frame wall times give the counters default_fps, empty_fps and their ratio
+void BM_DefaultVsEmpty(benchmark::State& state) {
+  render::RendererConfig c;
+  c.camera.width_px = static_cast<int>(state.range(0));
+  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
+  const tracks::Road road = tracks::preset("oval");
+  render::Renderer full(c, road, render::roadside_signs(road, 10));
+  render::Renderer empty(c, render::Scene{});
+  for (int i = 0; i < 3; ++i) full.render({}, 0), empty.render({}, 0);
+  std::vector<double> tf, te;
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    const double s = road.centerline().normalize_station(0.5 * frame / 30.0);
+    const tracks::Pose2 p = road.lane_pose_at(s);
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    auto t0 = std::chrono::steady_clock::now();
+    cv::Mat a = full.render(pose, frame);
+    auto t1 = std::chrono::steady_clock::now();
+    cv::Mat b = empty.render(pose, frame);
+    auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(a.data);
+    benchmark::DoNotOptimize(b.data);
+    tf.push_back(std::chrono::duration<double>(t1 - t0).count());
+    te.push_back(std::chrono::duration<double>(t2 - t1).count());
+    ++frame;
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double f = 1.0 / median(tf), e = 1.0 / median(te);
+  state.counters["default_fps"] = f;
+  state.counters["empty_fps"] = e;
+  state.counters["ratio"] = f / e;
+}
+
+void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
+void BM_EmptyScene(benchmark::State& s) { run(s, false, false); }
+void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
+
+}  // namespace
+
+BENCHMARK(BM_DefaultVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmptyScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultSceneTruth)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();

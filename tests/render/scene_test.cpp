@@ -1,0 +1,158 @@
+// Road scenes: markings where tracks puts them, lines meeting at the vanishing point.
+#include "auriga/render/renderer.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/tracks/generator.hpp"
+#include "test_support.hpp"
+
+namespace auriga::render {
+namespace {
+
+tracks::Road straight_road() {
+  return tracks::Road(tracks::Centerline(tracks::Pose2{}, {tracks::Segment::line(40.0)}, false),
+                      tracks::LaneLayout::bfmc(), "straight");
+}
+
+RendererConfig quiet() {
+  RendererConfig c;
+  c.lighting.noise_sigma = 0;
+  return c;
+}
+
+// least-squares u = a v + b through the intensity-weighted centres of one marking's rows
+cv::Vec2d fit_line(const cv::Mat& grey, const cv::Mat& labels, int label, int v_from) {
+  cv::Mat mask = labels == label;
+  cv::dilate(mask, mask, cv::Mat(), cv::Point(-1, -1), 2);
+  double s_v = 0, s_u = 0, s_vv = 0, s_vu = 0;
+  int n = 0;
+  for (int v = v_from; v < grey.rows; ++v) {
+    double w = 0, wu = 0;
+    for (int u = 0; u < grey.cols; ++u) {
+      if (!mask.at<std::uint8_t>(v, u)) continue;
+      const double g = std::max(0.0, grey.at<std::uint8_t>(v, u) - 60.0);
+      w += g;
+      wu += g * u;
+    }
+    // skip rows where the line touches the image border
+    if (w < 200 || mask.at<std::uint8_t>(v, 0) || mask.at<std::uint8_t>(v, grey.cols - 1)) continue;
+    const double u = wu / w;
+    s_v += v;
+    s_u += u;
+    s_vv += double(v) * v;
+    s_vu += v * u;
+    ++n;
+  }
+  EXPECT_GT(n, 50) << "marking " << label;
+  const double a = (n * s_vu - s_v * s_u) / (n * s_vv - s_v * s_v);
+  return {a, (s_u - a * s_v) / n};
+}
+
+// The straight road's edge lines must meet where the camera model puts the road
+// direction's vanishing point: this ties the rendered perspective to the stack's geometry.
+TEST(RoadScene, StraightRoadLinesMeetAtTheVanishingPoint) {
+  const tracks::Road road = straight_road();
+  for (double yaw : {0.0, 0.06, -0.04}) {
+    Renderer r(quiet(), road, {});
+    const VehiclePose pose{.x_m = 0.5, .y_m = road.layout().lane_center_offset_m(0) + 0.03, .yaw_rad = yaw};
+    const cv::Mat frame = r.render(pose, 0);
+    const FrameTruth t = r.truth(pose);
+    cv::Mat grey;
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    const Eigen::Vector3d d = r.camera().camera_from_world(pose).linear() * Eigen::Vector3d::UnitX();
+    const Eigen::Vector2d vp = r.camera().project_ideal(d);
+    const int v_from = static_cast<int>(vp.y()) + 40;
+    const cv::Vec2d right = fit_line(grey, t.marking_labels, 1, v_from);
+    const cv::Vec2d left = fit_line(grey, t.marking_labels, 3, v_from);
+    const double v = (left[1] - right[1]) / (right[0] - left[0]);
+    const double u = right[0] * v + right[1];
+    EXPECT_NEAR(u, vp.x(), 1.0) << "yaw " << yaw;
+    EXPECT_NEAR(v, vp.y(), 1.0) << "yaw " << yaw;
+    if (yaw == 0.0) EXPECT_LT((r.camera().forward_vanishing_point() - vp).norm(), 1e-9);
+  }
+}
+
+// Dashes are painted exactly at the stations tracks gives them; labels carry marking ids.
+TEST(RoadScene, LabelsFollowTheMarkingPieces) {
+  const tracks::Road road = straight_road();
+  Renderer r(quiet(), road, {});
+  const VehiclePose pose{.x_m = 0.2, .y_m = road.layout().lane_center_offset_m(0)};
+  const FrameTruth t = r.truth(pose);
+  ASSERT_EQ(t.marking_labels.type(), CV_8U);
+  int dashes = 0, gaps = 0;
+  for (const tracks::MarkingPiece& p : road.marking_pieces()) {
+    if (p.marking != 1 || p.station_begin_m < 0.45 || p.station_end_m > 1.6) continue;
+    const double off = road.layout().marking_offset_m(1);
+    Eigen::Vector2d mid, gap;
+    const Eigen::Vector2d m = road.point_at(0.5 * (p.station_begin_m + p.station_end_m), off);
+    const Eigen::Vector2d g = road.point_at(p.station_end_m + 0.0225, off);
+    ASSERT_TRUE(r.camera().project({m.x(), m.y(), 0.001}, pose, &mid));
+    ASSERT_TRUE(r.camera().project({g.x(), g.y(), 0.0}, pose, &gap));
+    EXPECT_EQ(t.marking_labels.at<std::uint8_t>(cv::Point(int(std::lround(mid.x())), int(std::lround(mid.y())))), 2);
+    EXPECT_EQ(t.marking_labels.at<std::uint8_t>(cv::Point(int(std::lround(gap.x())), int(std::lround(gap.y())))), 0);
+    ++dashes;
+    ++gaps;
+  }
+  EXPECT_GE(dashes, 8);
+  // both solid edges are labelled
+  EXPECT_GT(cv::countNonZero(t.marking_labels == 1), 1000);
+  EXPECT_GT(cv::countNonZero(t.marking_labels == 3), 300);
+}
+
+// The official artwork (../shared/data/signs) loads with its alpha: transparent corners
+// show what is behind them, and every preset builds with signs.
+TEST(RoadScene, OfficialSignArtworkLoadsWithAlpha) {
+  const auto dir = test::shared_data_dir() / "signs";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data";
+  for (const char* name : {"stop", "parking", "priority", "crosswalk", "highway_entrance", "highway_exit",
+                           "roundabout", "one_way", "no_entry"}) {
+    const cv::Mat m = load_sign_texture((dir / (std::string(name) + ".png")).string());
+    ASSERT_EQ(m.type(), CV_8UC4) << name;
+    EXPECT_EQ(m.at<cv::Vec4b>(0, 0)[3], 0) << name << ": corner should be transparent";
+    EXPECT_EQ(m.at<cv::Vec4b>(m.rows / 2, m.cols / 2)[3], 255) << name;
+  }
+  for (const auto& preset : tracks::preset_names()) {
+    const tracks::Road road = tracks::preset(preset);
+    const auto signs = roadside_signs(road, 10, 1.0, 0.0, dir.string());
+    const Scene s = build_scene(road, signs);
+    EXPECT_EQ(s.sign_faces.size(), 10u);
+    EXPECT_EQ(s.textures.size(), 9u);
+    EXPECT_EQ(s.marking_count, 3);
+  }
+  // a priority sign (a diamond): its square's corners are not part of the face
+  RendererConfig c = quiet();
+  const tracks::Road road = straight_road();
+  auto signs = roadside_signs(road, 3, 1.0, 0.3, dir.string());
+  Renderer r(c, road, signs);
+  const FrameTruth t = r.truth({.x_m = 0.0, .y_m = road.layout().lane_center_offset_m(0)});
+  ASSERT_EQ(t.signs.size(), 3u);
+  for (const SignBox& b : t.signs) {
+    const double fill = double(b.visible_pixels) / b.box.area();
+    if (b.type == tracks::SignType::Priority) EXPECT_NEAR(fill, 0.5, 0.12);
+    if (b.type == tracks::SignType::Parking) EXPECT_GT(fill, 0.85);
+  }
+}
+
+TEST(Scene, BuiltInArtworkForEverySign) {
+  for (int i = 0; i < 9; ++i) {
+    const cv::Mat m = builtin_sign_texture(static_cast<tracks::SignType>(i));
+    ASSERT_EQ(m.type(), CV_8UC4);
+    EXPECT_EQ(m.size(), cv::Size(256, 256));
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    const double opaque = cv::countNonZero(ch[3] > 128) / 65536.0;
+    EXPECT_GT(opaque, 0.35) << i;
+    EXPECT_LT(opaque, 1.0) << i;
+  }
+  // distinct artwork per type
+  for (int i = 0; i < 9; ++i)
+    for (int j = i + 1; j < 9; ++j)
+      EXPECT_GT(cv::norm(builtin_sign_texture(static_cast<tracks::SignType>(i)),
+                         builtin_sign_texture(static_cast<tracks::SignType>(j)), cv::NORM_L1), 1e5);
+}
+
+}  // namespace
+}  // namespace auriga::render
