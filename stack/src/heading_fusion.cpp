@@ -105,7 +105,6 @@ void HeadingFusion::reset() {
   last_raw_heading_ = 0.0;
   unwrapped_heading_ = 0.0;
   anchor_ = Anchor{};
-  lateral_ = LateralAnchor{};
   stats_ = HeadingFusionStats{};
 }
 
@@ -137,58 +136,54 @@ void HeadingFusion::on_encoder(const EncoderSample& s) {
 
 bool HeadingFusion::can_propagate() const { return config_.use_imu && imu_.size() > 0; }
 
-bool HeadingFusion::propagate_theta(const Anchor& a, double t, double& theta) const {
-  if (!can_propagate()) {
-    theta = a.theta;
-    return true;
-  }
+bool HeadingFusion::propagate(const Anchor& a, double t, double& theta, double& e) const {
+  theta = a.theta;
+  e = a.offset;
+  if (!can_propagate()) return true;
   const double extra = config_.max_extrapolation_s;
-  double psi_t = 0.0, psi_a = 0.0;
-  if (!imu_.value_at(t, extra, psi_t) || !imu_.value_at(a.t, extra, psi_a)) return false;
-  theta = a.theta + (psi_t - psi_a) - a.drift * (t - a.t);
-  // the road turns by kappa per metre travelled; without any encoder sample that part is
-  // unknown and left out, with samples that do not reach back to a.t the estimate is not covered
-  if (encoder_.size() == 0) return true;
-  double s_t = 0.0, s_a = 0.0;
-  if (!encoder_.value_at(t, extra, s_t) || !encoder_.value_at(a.t, extra, s_a)) return false;
-  theta -= a.kappa * (s_t - s_a);
-  return true;
-}
+  const double d = config_.lever_arm_m;
+  const bool with_encoder = encoder_.size() > 0;
+  double psi_prev = 0.0, s_prev = 0.0;
+  if (!imu_.value_at(a.t, extra, psi_prev)) return false;
+  if (with_encoder && !encoder_.value_at(a.t, extra, s_prev)) return false;
 
-bool HeadingFusion::propagate_lateral(const LateralAnchor& la, const Anchor& a, double t,
-                                      double& e) const {
-  e = la.offset;
-  if (!can_propagate() || encoder_.size() == 0) return true;
-  const double extra = config_.max_extrapolation_s;
-  // integral of sin(theta) ds, piecewise between encoder samples, theta at each midpoint
-  const double t0 = std::min(la.t, t);
-  const double t1 = std::max(la.t, t);
-  double s_prev = 0.0;
-  if (!encoder_.value_at(t0, extra, s_prev)) return false;
-  double tp = t0;
-  double integral = 0.0;
-  for (int i = encoder_.upper_bound(t0); ; ++i) {
-    const bool last = i >= encoder_.size() || encoder_.at(i).t >= t1;
-    const double tn = last ? t1 : encoder_.at(i).t;
-    double s_next = 0.0;
-    if (!encoder_.value_at(tn, extra, s_next)) return false;
-    double theta_mid = 0.0;
-    if (!propagate_theta(a, 0.5 * (tp + tn), theta_mid)) return false;
-    // theta is taken against the road at the measuring point, lever_arm_m ahead, where the
-    // road has turned by kappa * lever_arm_m more than at the car
-    integral += std::sin(theta_mid + a.kappa * config_.lever_arm_m) * (s_next - s_prev);
-    s_prev = s_next;
+  // kinematics of the measuring point P (d ahead of the encoder's point) against the road at
+  // P, per heading change dpsi and distance ds of the car:
+  //   dtheta = dpsi - kappa (cos(theta) ds - d sin(theta) dpsi) / (1 - kappa e)
+  //   de     = sin(theta) ds + d cos(theta) dpsi
+  // integrated with the midpoint rule over each interval between IMU samples
+  auto rates = [&](double th, double ee, double dpsi, double ds, double& dth, double& de) {
+    const double shrink = 1.0 - std::clamp(a.kappa * ee, -0.5, 0.5);
+    const double c = std::cos(th), sn = std::sin(th);
+    dth = dpsi - a.kappa * (c * ds - d * sn * dpsi) / shrink;
+    de = sn * ds + d * c * dpsi;
+  };
+  double tp = a.t;
+  auto advance = [&](double tn) {
+    double psi_n = 0.0, s_n = s_prev;
+    if (!imu_.value_at(tn, extra, psi_n)) return false;
+    if (with_encoder && !encoder_.value_at(tn, extra, s_n)) return false;
+    const double dpsi = (psi_n - psi_prev) - a.drift * (tn - tp);
+    const double ds = s_n - s_prev;
+    double k1t = 0.0, k1e = 0.0, k2t = 0.0, k2e = 0.0;
+    rates(theta, e, dpsi, ds, k1t, k1e);
+    rates(theta + 0.5 * k1t, e + 0.5 * k1e, dpsi, ds, k2t, k2e);
+    theta += k2t;
+    e += k2e;
+    psi_prev = psi_n;
+    s_prev = s_n;
     tp = tn;
-    if (last) break;
+    return true;
+  };
+  // through the IMU samples between a.t and t, in time order either way
+  if (t >= a.t) {
+    for (int i = imu_.upper_bound(a.t); i < imu_.size() && imu_.at(i).t < t; ++i)
+      if (!advance(imu_.at(i).t)) return false;
+  } else {
+    for (int i = imu_.upper_bound(a.t) - 1; i >= 0 && imu_.at(i).t > t; --i)
+      if (!advance(imu_.at(i).t)) return false;
   }
-  if (t < la.t) integral = -integral;
-  e += integral;
-  if (config_.lever_arm_m != 0.0) {
-    double theta_t = 0.0, theta_a = 0.0;
-    if (!propagate_theta(a, t, theta_t) || !propagate_theta(a, la.t, theta_a)) return false;
-    e += config_.lever_arm_m * (std::sin(theta_t) - std::sin(theta_a));
-  }
-  return true;
+  return advance(t);
 }
 
 bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvature_1pm, bool valid) {
@@ -216,6 +211,7 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   next.theta = angle_rad;
   // blending only makes sense against a propagated prediction; a held value is replaced
   const HeadingEstimate before = estimate(stamp_s);
+  const LateralEstimate lat_before = lateral_estimate(stamp_s);
   if (before.valid && before.propagated) {
     const double innovation = angle_rad - before.theta_rad;
     next.theta = before.theta_rad + config_.vision_gain * innovation;
@@ -230,14 +226,16 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   }
 
   if (std::isfinite(distance_m)) {
-    LateralAnchor la;
-    la.set = true;
-    la.t = stamp_s;
-    la.offset = distance_m;
-    const LateralEstimate lat_before = lateral_estimate(stamp_s);
+    next.has_offset = true;
+    next.offset_stamp = stamp_s;
+    next.offset = distance_m;
     if (lat_before.valid && lat_before.propagated)
-      la.offset = lat_before.offset_m + config_.lateral_gain * (distance_m - lat_before.offset_m);
-    lateral_ = la;
+      next.offset = lat_before.offset_m + config_.lateral_gain * (distance_m - lat_before.offset_m);
+  } else if (lat_before.valid) {
+    // a frame without a distance error carries the propagated offset along
+    next.has_offset = true;
+    next.offset_stamp = anchor_.offset_stamp;
+    next.offset = lat_before.offset_m;
   }
   anchor_ = next;
   ++stats_.frames_used;
@@ -248,26 +246,24 @@ HeadingEstimate HeadingFusion::estimate(Seconds t) const {
   HeadingEstimate out;
   if (!anchor_.set || !std::isfinite(t)) return out;
   out.age_s = t - anchor_.t;
-  out.propagated = can_propagate();
-  double theta = anchor_.theta;
-  const bool covered = propagate_theta(anchor_, t, theta);
+  double theta = anchor_.theta, e = anchor_.offset;
+  const bool covered = propagate(anchor_, t, theta, e);
+  out.propagated = covered && can_propagate();
   out.theta_rad = covered ? theta : anchor_.theta;
   out.drift_radps = out.propagated ? anchor_.drift : 0.0;
   out.valid = covered && out.age_s <= config_.max_age_s;
-  if (!covered) out.propagated = false;
   return out;
 }
 
 LateralEstimate HeadingFusion::lateral_estimate(Seconds t) const {
   LateralEstimate out;
-  if (!lateral_.set || !anchor_.set || !std::isfinite(t)) return out;
-  out.age_s = t - lateral_.t;
-  out.propagated = can_propagate() && encoder_.size() > 0;
-  double e = lateral_.offset;
-  const bool covered = propagate_lateral(lateral_, anchor_, t, e);
-  out.offset_m = covered ? e : lateral_.offset;
+  if (!anchor_.set || !anchor_.has_offset || !std::isfinite(t)) return out;
+  out.age_s = t - anchor_.offset_stamp;
+  double theta = anchor_.theta, e = anchor_.offset;
+  const bool covered = propagate(anchor_, t, theta, e);
+  out.propagated = covered && can_propagate() && encoder_.size() > 0;
+  out.offset_m = covered ? e : anchor_.offset;
   out.valid = covered && out.age_s <= config_.max_age_s && t - anchor_.t <= config_.max_age_s;
-  if (!covered) out.propagated = false;
   return out;
 }
 

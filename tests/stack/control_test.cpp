@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -94,12 +95,12 @@ TEST(LateralController, IntegralUnwindsWhileSaturated) {
   const double z0 = c.terms().integral_m_s;
   ASSERT_GT(z0, 0.0);
   // now saturated right (theta large left), and e > 0 pushes further right: frozen
-  c.step(kDt, 0.02, 0.6, 0.5);
+  c.step(kDt, 0.02, 0.9, 0.5);
   EXPECT_TRUE(c.terms().saturated);
   EXPECT_FALSE(c.terms().integrating);
   EXPECT_DOUBLE_EQ(c.terms().integral_m_s, z0);
   // saturated right, and e < 0 pulls the output back: the integral unwinds
-  c.step(kDt, -0.02, 0.6, 0.5);
+  c.step(kDt, -0.02, 0.9, 0.5);
   EXPECT_TRUE(c.terms().saturated);
   EXPECT_TRUE(c.terms().integrating);
   EXPECT_NEAR(c.terms().integral_m_s, z0 - 0.02 * kDt, 1e-15);
@@ -178,13 +179,15 @@ TEST(LateralController, NonFiniteInputHoldsTheLastOutput) {
   EXPECT_TRUE(c.terms().input_valid);
 }
 
-// offset response of the linear-bicycle loop at 0.5 m/s from e = 5 cm, control at 100 Hz
+// offset response at 0.5 m/s from e = 5 cm on a straight, control at 100 Hz, e and theta
+// measured 0.4 m ahead of the rear axle (the defaults' design point)
 struct OffsetResponse {
   double min_e = 0.0;        // most negative offset (overshoot), m
   double t_within_1cm = -1;  // first time |e| < 1 cm, s
   double e_end = 0.0;        // offset at the end, m
 };
 OffsetResponse offset_response(const ControllerConfig& cfg, double seconds) {
+  const double d = 0.4;
   LateralController c(cfg);
   FrenetCar car;
   car.e = 0.05;
@@ -192,30 +195,35 @@ OffsetResponse offset_response(const ControllerConfig& cfg, double seconds) {
   double delta = 0.0;
   const int n = static_cast<int>(seconds * 1000.0);
   for (int k = 0; k < n; ++k) {
-    if (k % 10 == 0) delta = c.step(kDt, car.e, car.theta, 0.5);
+    const double e_p = car.e + d * std::sin(car.theta);
+    if (k % 10 == 0) delta = c.step(kDt, e_p, car.theta, 0.5);
     car.step(0.001, 0.5, delta, 0.0);
-    r.min_e = std::min(r.min_e, car.e);
-    if (r.t_within_1cm < 0.0 && std::abs(car.e) < 0.01) r.t_within_1cm = k * 0.001;
+    const double e_now = car.e + d * std::sin(car.theta);
+    r.min_e = std::min(r.min_e, e_now);
+    if (r.t_within_1cm < 0.0 && std::abs(e_now) < 0.01) r.t_within_1cm = k * 0.001;
+    r.e_end = e_now;
   }
-  r.e_end = car.e;
   return r;
 }
 
 TEST(LateralController, DefaultGainsSettleAnOffsetAsDerived) {
-  // the derivation in control.hpp: the PD part alone (poles -1.61 +- 0.69j) returns from 5 cm
-  // without overshoot, within 1 cm after ~1.6 s; the integral (zero of the PI part) adds a
-  // 9 mm overshoot that decays with the slow pole (~3 s)
+  // the derivation in control.hpp: the PD part alone is overdamped at the design point
+  // (poles -1.29 and -1.93 rad/s) and returns from 5 cm without overshoot; the integral's
+  // zero adds a small overshoot that decays with the slow pole
   ControllerConfig pd;
   pd.k_integral = 0.0;
   const OffsetResponse a = offset_response(pd, 8.0);
-  EXPECT_GT(a.min_e, -0.001);
-  EXPECT_GT(a.t_within_1cm, 1.3);
-  EXPECT_LT(a.t_within_1cm, 1.9);
+  std::printf("[ figures  ] PD: min %.4f m, within 1 cm after %.2f s, end %.5f m\n", a.min_e,
+              a.t_within_1cm, a.e_end);
+  EXPECT_GT(a.min_e, -0.0005);
+  EXPECT_GT(a.t_within_1cm, 0.5);
+  EXPECT_LT(a.t_within_1cm, 1.2);
   EXPECT_LT(std::abs(a.e_end), 0.001);
-  const OffsetResponse b = offset_response(ControllerConfig{}, 10.0);
-  EXPECT_GT(b.min_e, -0.012);
-  EXPECT_LT(b.min_e, -0.006);
-  EXPECT_LT(b.t_within_1cm, 1.6);
+  const OffsetResponse b = offset_response(ControllerConfig{}, 12.0);
+  std::printf("[ figures  ] PID: min %.4f m, within 1 cm after %.2f s, end %.5f m\n", b.min_e,
+              b.t_within_1cm, b.e_end);
+  EXPECT_GT(b.min_e, -0.008);
+  EXPECT_LT(b.t_within_1cm, 1.2);
   EXPECT_LT(std::abs(b.e_end), 0.002);
 }
 

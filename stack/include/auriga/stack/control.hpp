@@ -10,31 +10,27 @@
 // All gains are positive numbers; the minus sign above is part of the law, so a car left of
 // the midline (e > 0) or pointing left of the road (theta > 0) steers right (delta < 0).
 //
-// Default gains (1:10 car, v = 0.5 m/s, wheelbase L = 0.26 m), from the kinematic bicycle
-// linearized about a straight road at the rear axle:
-//   de/dt = v sin(theta) ~ v theta,   dtheta/dt = (v / L) tan(delta) ~ (v / L) delta.
-// With delta = -(K_d e + K_i z + K_a theta), z = integral(e), the closed loop in z is
-//   s^3 + (v K_a / L) s^2 + (v^2 K_d / L) s + (v^2 K_i / L).
+// Default gains (1:10 car, v = 0.5 m/s, wheelbase L = 0.26 m). The paper measures e and theta
+// at the camera's ground point, d ahead of the rear axle (theta against the road there); the
+// defaults are designed for d = 0.4 m (camera ~0.2 m ahead of the rear axle, lane fit evaluated
+// ~0.2-0.3 m ahead of the camera). Kinematic bicycle linearized about a straight road:
+//   de/dt = v theta + (d v / L) delta,   dtheta/dt = (v / L) delta,   z = integral(e),
+// and delta = -(K_d e + K_i z + K_a theta) give the closed loop
+//   s^3 + (v / L)(K_a + d K_d) s^2 + (v / L)(v K_d + d K_i) s + (v^2 / L) K_i.
 // Poles placed at -w, -w (critically damped pair, time constant tau = 1 / w = 0.7 s,
 // w = 1.4286 rad/s) and a slow integral pole at -w / 4 = -0.357 rad/s:
 //   (s + w)^2 (s + w/4) = s^3 + 3.214 s^2 + 3.061 s + 0.729, hence
-//   K_a = 3.214 L / v   = 1.67 rad,
-//   K_d = 3.061 L / v^2 = 3.18 rad/m,
-//   K_i = 0.729 L / v^2 = 0.76 rad/(m s)   (integral time K_d / K_i = 4.2 s).
-// Without the integral (K_i = 0) the same K_a, K_d give poles -1.61 +- 0.69j rad/s.
-// The integral removes slow biases: servo trim, and the steady offset on an arc of curvature
-// kappa, e_ss = -L kappa / K_d (0.08 m at kappa = 1 /m) with a PD law.
-// Measuring point: the paper measures e and theta at the camera's ground point, d ahead of the
-// rear axle (theta then against the road there). The same linearization gives, on a straight,
-//   s^2 + (v / L)(K_a + d K_d) s + v^2 K_d / L     (PD part),
-// so d adds d * K_d of damping, and on an arc of curvature kappa the PD offset of that point is
-// (K_a d - L) kappa / K_d: the angle term acts as a curvature feedforward when K_a d ~ L. For a
-// large d (0.4 m and more) lower K_a to about (2 w L / v - d K_d) to keep zeta near 1.
-// At other speeds the loop scales: keep v K_a and v^2 K_d constant, or use
-// speed_scaled_angle for the angle term.
-// distance_only with these gains (K_a = 0) is damped by that look-ahead alone,
-// zeta = d K_d sqrt(1 / (4 L K_d)) (0.35 at d = 0.2 m), less with the integral: the weakly
-// damped response of the paper's Fig. 8-A. Give it its own gains in the scenario if needed.
+//   K_i = 0.729 L / v^2                 = 0.76 rad/(m s),
+//   K_d = (3.061 L / v - d K_i) / v     = 2.58 rad/m,
+//   K_a = 3.214 L / v - d K_d           = 0.64 rad.
+// On an arc of curvature kappa the PD part leaves the measured point at
+// e_ss = (K_a d - L) kappa / K_d; K_a d = 0.257 ~ L makes that ~0 (the angle term acts as a
+// curvature feedforward), and the integral removes what is left and servo trim.
+// For another measuring point recompute with the same three lines: d = 0 (the rear axle) gives
+// K_a = 1.67, K_d = 3.18, K_i = 0.76, but those leave e_ss = 0.18 kappa m at d = 0.5 m. At other
+// speeds keep the polynomial: scale as above, or use speed_scaled_angle for the angle term.
+// distance_only (K_a = 0) is damped by the look-ahead alone, zeta = d sqrt(K_d / L) / 2
+// (0.63 at d = 0.4 m) before the integral lowers it: the weakly damped response of Fig. 8-A.
 //
 // Anti-windup: conditional integration plus a clamp. The integral is frozen while the output
 // is saturated and integrating would push it further into saturation (it may still unwind),
@@ -50,12 +46,12 @@
 
 namespace auriga::stack {
 
-/// Settings of the lateral controller. Defaults: 1:10 car at 0.5 m/s, wheelbase 0.26 m
-/// (derivation at the top of this header).
+/// Settings of the lateral controller. Defaults: 1:10 car at 0.5 m/s, wheelbase 0.26 m, e and
+/// theta measured 0.4 m ahead of the rear axle (derivation at the top of this header).
 struct ControllerConfig {
-  double k_distance = 3.18;          // rad/m, gain on the distance error e (>= 0)
+  double k_distance = 2.58;          // rad/m, gain on the distance error e (>= 0)
   double k_integral = 0.76;          // rad/(m s), gain on the integral of e (>= 0)
-  double k_angle = 1.67;             // rad, gain on tan(theta) (>= 0)
+  double k_angle = 0.64;             // rad, gain on tan(theta) (>= 0)
   double steer_limit_rad = 0.4363;   // rad, |delta| saturation (25 deg, the BFMC servo)
   double integral_limit_rad = 0.35;  // rad, bound on |K_integral * integral(e)| (arcs of radius >= 0.71 m)
   bool distance_only = false;        // the paper's first system: K_angle term off

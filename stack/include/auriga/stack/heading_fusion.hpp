@@ -2,32 +2,39 @@
 // camera rate, late; the IMU heading and the encoder distance arrive at a higher rate. Between
 // frames the heading error is propagated with the IMU's heading change since the frame was
 // captured, minus the road's own turn over the distance travelled:
-//   theta(t) = theta_anchor + [psi(t) - psi(t_c)] - kappa * [s(t) - s(t_c)]
+//   theta(t) = theta_anchor + [psi(t) - psi(t_c)] - kappa * [s(t) - s(t_c)]      (to first order)
 // where t_c is the capture stamp of the anchoring frame, psi the (unwrapped) IMU heading, s the
 // encoder distance and kappa the road curvature from the same frame's lane fit. psi and s at
 // t_c are interpolated in short ring buffers of IMU and encoder samples, so a frame delivered
 // 100 ms after it was taken re-anchors the estimate at the right time. A constant IMU bias
 // cancels in psi(t) - psi(t_c) except for its growth since t_c.
 //
+// The distance error is propagated alongside it (a separate estimate, LateralEstimate). Vision
+// measures both at a point P, d = lever_arm_m ahead of the point whose path the encoder
+// measures (the rear axle): the camera's ground point, or wherever the lane fit is evaluated.
+// e and theta are taken against the road at P. The exact kinematics of P, per heading change
+// dpsi and distance ds of the car, are integrated (midpoint rule, between IMU samples):
+//   dtheta = dpsi - kappa * (cos(theta) ds - d sin(theta) dpsi) / (1 - kappa e)
+//   de     = sin(theta) ds + d cos(theta) dpsi
+// With d = 0 this is the Frenet frame at the encoder's point; with d > 0 it needs no curvature
+// at the car, only at P, which is what the lane fit gives. On a 1 m radius turn seen 0.4 m
+// ahead theta is about -0.4 rad in a steady turn, so the first-order form above would not do.
+// kappa is held constant from t_c on: where the road's curvature changes under P between
+// frames the estimate is off by the change times the distance since.
+//
 // On a new frame the anchor is blended (complementary filter):
 //   theta_anchor = theta_pred(t_c) + vision_gain * (theta_vision - theta_pred(t_c)),
-// with theta_pred(t_c) the old anchor propagated to t_c. vision_gain = 1 re-anchors exactly;
-// smaller values average vision noise over frames while the IMU carries the fast changes.
-// The first frame, the first after the estimate went stale, and every frame while nothing is
-// propagated (use_imu = false or no IMU sample yet: a zero-order hold) re-anchor with gain 1.
-// Without encoder samples the kappa term is left out; defaults: vision_gain 0.3 halves the RMS
-// error against holding the last frame in the tests (30 Hz and 10 Hz, 0.02 rad vision noise).
+// with theta_pred(t_c) the old anchor propagated to t_c (the same with lateral_gain for e).
+// vision_gain = 1 re-anchors exactly; smaller values average vision noise over frames while
+// the IMU carries the fast changes. The first frame, the first after the estimate went stale,
+// and every frame while nothing is propagated (use_imu = false or no IMU sample yet: a
+// zero-order hold) re-anchor with gain 1. Without encoder samples the distance terms are left
+// out. Defaults: vision_gain 0.3 roughly halves the RMS error against holding the last frame
+// in the tests (30 Hz and 10 Hz, 0.02 rad vision noise).
 // With drift_gain > 0 the innovations also estimate the IMU heading drift (gyro bias) as in an
 // alpha-beta filter: drift -= drift_gain * innovation / (t_c - t_c_previous), and propagation
-// subtracts drift * (t - t_c). A good choice is drift_gain = g^2 / (2 - g), g = vision_gain.
-//
-// Optionally the same is done for the distance error (a separate estimate, LateralEstimate):
-//   e(t) = e_anchor + integral_{t_c}^{t} sin(theta(tau) + kappa * d) ds(tau)
-//          + d * [sin(theta(t)) - sin(theta(t_c))],      d = lever_arm_m
-// (d: how far ahead of the point whose path the encoder measures, the rear axle, vision
-// measures e and theta, e.g. the camera's ground point; 0 treats them as one point. theta is
-// then taken against the road at that point, which has turned by kappa * d more than the road
-// at the car, hence the kappa * d in the integral).
+// uses dpsi - drift dt. A good choice is drift_gain = g^2 / (2 - g), g = vision_gain; it pays
+// with low vision gains and slow cameras, and adds noise at 30 Hz (off by default).
 //
 // Signs as in control.hpp: theta = car heading - road heading, positive = rotated left;
 // kappa positive = road turns left; e positive = car left of the midline. Headings in rad,
@@ -52,7 +59,7 @@ struct HeadingFusionConfig {
   int history_size = 256;              // samples kept per sensor (2.56 s of a 100 Hz IMU)
   double max_extrapolation_s = 0.05;   // s, beyond the newest sample, rates extrapolate this long
   double max_curvature_1pm = 5.0;      // 1/m, |kappa| from the lane fit is clamped to this
-  double lever_arm_m = 0.0;            // m, vision's reference point ahead of the encoder's
+  double lever_arm_m = 0.0;            // m, vision's measuring point ahead of the encoder's
   bool use_imu = true;                 // false: zero-order hold of the latest vision values
 };
 
@@ -162,16 +169,14 @@ class HeadingFusion {
     double theta = 0.0;   // heading error at t
     double kappa = 0.0;   // road curvature used from t on
     double drift = 0.0;   // estimated IMU heading drift, rad/s
-  };
-  struct LateralAnchor {
-    bool set = false;
-    double t = 0.0;
-    double offset = 0.0;  // distance error at t
+    bool has_offset = false;    // a distance error was received and is carried
+    double offset = 0.0;        // distance error at t
+    double offset_stamp = 0.0;  // capture stamp of the last frame with a distance error
   };
 
-  // heading error at t propagated from the anchor; false when the history does not cover it
-  bool propagate_theta(const Anchor& a, double t, double& theta) const;
-  bool propagate_lateral(const LateralAnchor& la, const Anchor& a, double t, double& e) const;
+  // heading error and offset at t propagated from the anchor; false when the history does not
+  // cover [a.t, t]
+  bool propagate(const Anchor& a, double t, double& theta, double& e) const;
   bool can_propagate() const;
 
   HeadingFusionConfig config_;
@@ -181,7 +186,6 @@ class HeadingFusion {
   double last_raw_heading_ = 0.0;
   double unwrapped_heading_ = 0.0;
   Anchor anchor_;
-  LateralAnchor lateral_;
   HeadingFusionStats stats_;
 };
 
