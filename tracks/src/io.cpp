@@ -366,11 +366,17 @@ struct Canvas {
   }
 };
 
+// the area between two polylines sampled at the same stations, as anti-aliased polygons of
+// at most 256 quads each (a loop-long strip is not a simple polygon)
 void fill_strip(cv::Mat& img, const Canvas& c, const std::vector<Eigen::Vector2d>& a,
                 const std::vector<Eigen::Vector2d>& b, const cv::Scalar& color) {
-  for (std::size_t i = 0; i + 1 < a.size() && i + 1 < b.size(); ++i) {
-    const cv::Point quad[4] = {c.px(a[i]), c.px(a[i + 1]), c.px(b[i + 1]), c.px(b[i])};
-    cv::fillConvexPoly(img, quad, 4, color, cv::LINE_8, 4);
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i0 = 0; i0 + 1 < n; i0 += 256) {
+    const std::size_t i1 = std::min(n - 1, i0 + 256);
+    std::vector<cv::Point> poly;
+    for (std::size_t i = i0; i <= i1; ++i) poly.push_back(c.px(a[i]));
+    for (std::size_t i = i1 + 1; i-- > i0;) poly.push_back(c.px(b[i]));
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, color, cv::LINE_AA, 4);
   }
 }
 
