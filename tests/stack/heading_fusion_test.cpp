@@ -39,9 +39,10 @@ void feed(HeadingFusion& f, double t0, double t1, Psi psi, S s, double dt = 0.01
 }
 
 TEST(HeadingFusion, LateFrameIsReanchoredAtItsCaptureTime) {
+  // the measuring point is the encoder's point (lever arm 0) in these unit tests, unless said
   // straight road, car turning at 0.4 rad/s: a frame captured at 0.5 s and delivered at 0.6 s
   // must give the heading error of 0.6 s, not the one seen 100 ms ago
-  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   auto psi = [](double t) { return 0.1 + 0.4 * t; };
   auto s = [](double t) { return 0.5 * t; };
   const double theta0 = 0.02;  // heading error at t = 0 (road heading = 0.08)
@@ -63,11 +64,11 @@ TEST(HeadingFusion, RoadCurvatureOverTheDistanceIsRemoved) {
   // heading error stays zero; only the kappa * distance correction keeps the estimate at 0
   auto psi = [](double t) { return 1.25 * 0.5 * t; };
   auto s = [](double t) { return 0.5 * t; };
-  HeadingFusion with(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion with(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   feed(with, 0.0, 1.0, psi, s);
   ASSERT_TRUE(with.on_vision(0.6, 0.0, 1.25, true));
   EXPECT_NEAR(with.estimate(1.0).theta_rad, 0.0, 1e-9);
-  HeadingFusion without(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion without(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   feed(without, 0.0, 1.0, psi, s);
   ASSERT_TRUE(without.on_vision(0.6, 0.0, 0.0, true));
   EXPECT_NEAR(without.estimate(1.0).theta_rad, 1.25 * 0.5 * 0.4, 1e-9);
@@ -77,7 +78,7 @@ TEST(HeadingFusion, CompassWrapDoesNotJump) {
   // heading through +-pi: the history unwraps it
   auto psi = [](double t) { return kPi - 0.05 + 0.5 * t; };
   auto s = [](double t) { return 0.5 * t; };
-  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   feed(f, 0.0, 0.4, psi, s);
   ASSERT_TRUE(f.on_vision(0.0, 0.0, 0.0, true));
   EXPECT_NEAR(f.estimate(0.4).theta_rad, 0.2, 1e-9);
@@ -85,7 +86,7 @@ TEST(HeadingFusion, CompassWrapDoesNotJump) {
 
 TEST(HeadingFusion, ComplementaryGainAveragesFrames) {
   // still car: the first frame anchors, later ones move the anchor by vision_gain
-  HeadingFusion f(HeadingFusionConfig{.vision_gain = 0.5});
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 0.5, .lever_arm_m = 0.0});
   feed(f, 0.0, 1.0, [](double) { return 0.3; }, [](double) { return 0.0; });
   ASSERT_TRUE(f.on_vision(0.1, 0.10, 0.0, true));
   EXPECT_NEAR(f.estimate(0.2).theta_rad, 0.10, 1e-12);
@@ -158,7 +159,7 @@ TEST(HeadingFusion, WithoutImuTheVisionValueIsHeld) {
 
 TEST(HeadingFusion, LateralOffsetPropagatesWithSinThetaOverDistance) {
   // straight road, heading error 0.1 rad held, 0.5 m/s: e grows by 0.5 * sin(0.1) per second
-  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0};
+  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0, .lever_arm_m = 0.0};
   HeadingFusion f(cfg);
   feed(f, 0.0, 1.0, [](double) { return 0.1; }, [](double t) { return 0.5 * t; });
   EXPECT_FALSE(f.lateral_estimate(1.0).valid);  // no distance error received yet
@@ -176,13 +177,13 @@ TEST(HeadingFusion, LateralOffsetPropagatesWithSinThetaOverDistance) {
 
 TEST(HeadingFusion, EncoderGapsAreHandled) {
   // no encoder at all: the road's turn cannot be removed, the IMU change alone is used
-  HeadingFusion imu_only(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion imu_only(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   for (int k = 0; k <= 50; ++k) imu_only.on_imu({0.01 * k, 0.3 * 0.01 * k, 0.3});
   ASSERT_TRUE(imu_only.on_vision(0.2, 0.0, 1.0, true));
   EXPECT_TRUE(imu_only.estimate(0.5).valid);
   EXPECT_NEAR(imu_only.estimate(0.5).theta_rad, 0.09, 1e-9);
   // an encoder history that does not reach back to the frame: not covered, so not valid
-  HeadingFusion late(HeadingFusionConfig{.vision_gain = 1.0});
+  HeadingFusion late(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
   for (int k = 0; k <= 50; ++k) late.on_imu({0.01 * k, 0.0, 0.0});
   for (int k = 40; k <= 50; ++k) late.on_encoder({0.01 * k, 0.005 * k, 0.5});
   ASSERT_TRUE(late.on_vision(0.2, 0.0, 1.0, true));

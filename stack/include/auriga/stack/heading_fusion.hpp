@@ -59,7 +59,9 @@ struct HeadingFusionConfig {
   int history_size = 256;              // samples kept per sensor (2.56 s of a 100 Hz IMU)
   double max_extrapolation_s = 0.05;   // s, beyond the newest sample, rates extrapolate this long
   double max_curvature_1pm = 5.0;      // 1/m, |kappa| from the lane fit is clamped to this
-  double lever_arm_m = 0.0;            // m, vision's measuring point ahead of the encoder's
+  double lever_arm_m = 0.4;            // m, vision's measuring point ahead of the encoder's
+                                       // (rear axle); 0.4 m is the controller defaults' design
+                                       // point: set it to where the lane fit is evaluated
   bool use_imu = true;                 // false: zero-order hold of the latest vision values
 };
 
