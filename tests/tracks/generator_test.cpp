@@ -79,7 +79,8 @@ TEST(Generator, MixesStraightsArcsSBendsAndHairpins) {
   // and a hairpin (one turn of more than 150 degrees)
   const GeneratorConfig cfg;
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
-    const auto& segs = generate(cfg, seed).centerline().segments();
+    const Road road = generate(cfg, seed);
+    const auto& segs = road.centerline().segments();
     int lines = 0, arcs = 0, sbends = 0, hairpins = 0;
     double turn = 0.0;
     for (std::size_t i = 0; i < segs.size(); ++i) {

@@ -242,6 +242,9 @@ struct Road::Index {
 Road::Road(Centerline centerline, LaneLayout layout, std::string name)
     : centerline_(std::move(centerline)), layout_(std::move(layout)), name_(std::move(name)) {
   if (!centerline_.segments().empty()) index_ = build_index(centerline_);
+  if (layout_.driving_lane >= 0 && layout_.driving_lane < layout_.lane_count) {
+    lane_offset_m_ = layout_.lane_center_offset_m(layout_.driving_lane);
+  }
 }
 
 std::shared_ptr<const Road::Index> Road::build_index(const Centerline& cl) {
@@ -402,7 +405,7 @@ Frenet Road::project(const Eigen::Vector2d& q, std::optional<double> hint_statio
   if (closed && station >= cl.length_m()) station -= cl.length_m();
   out.station_m = station;
   out.road_lateral_m = n.dot(q - p.position_m);
-  out.lateral_m = out.road_lateral_m - layout_.lane_center_offset_m(layout_.driving_lane);
+  out.lateral_m = out.road_lateral_m - lane_offset_m_;
   out.heading_rad = detail::wrap_angle(p.heading_rad);
   out.curvature_1pm = p.curvature_1pm;
   out.segment = best_i;
@@ -419,7 +422,7 @@ Eigen::Vector2d Road::point_at(double s, double road_lateral_m) const {
 
 Pose2 Road::lane_pose_at(double s) const {
   const Pose2 p = centerline_.pose_at(s);
-  const double d = layout_.lane_center_offset_m(layout_.driving_lane);
+  const double d = lane_offset_m_;
   return {p.position_m + d * Eigen::Vector2d(-std::sin(p.heading_rad), std::cos(p.heading_rad)), p.heading_rad};
 }
 

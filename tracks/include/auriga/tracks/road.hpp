@@ -192,6 +192,7 @@ class Road {
   Centerline centerline_;
   LaneLayout layout_;
   std::string name_ = "road";
+  double lane_offset_m_ = 0.0;  // driving lane centre from the road centre (cached)
   struct Index;  // spatial index for hint-less projection
   static std::shared_ptr<const Index> build_index(const Centerline& centerline);
   std::shared_ptr<const Index> index_;
