@@ -1,7 +1,314 @@
+// aurigasim lanes: the stack's lane pipeline on real photos or video, with an overlay per frame
+// and estimates.csv. aurigasim calibrate: chessboard photos -> OpenCV camera YAML.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "auriga/sim/archive.hpp"
+#include "auriga/stack/calibration.hpp"
+#include "auriga/stack/debug_view.hpp"
+#include "auriga/stack/lane.hpp"
+#include "auriga/tracks/io.hpp"
 #include "commands.hpp"
 
 namespace auriga::app {
 
-void register_lanes(CLI::App& /*app*/) {}
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LanesOptions {
+  std::vector<std::string> inputs;
+  std::string camera;
+  std::string birds_eye;
+  std::string config;
+  std::string tracker;
+  std::string out;
+  int max_frames = 0;
+  bool no_images = false;
+};
+
+struct CalibrateOptions {
+  std::vector<std::string> images;
+  std::string board = "9x6";
+  double square_m = 0.025;
+  std::string out;
+};
+
+bool is_video(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".mp4" || ext == ".avi" || ext == ".mov" || ext == ".mkv" || ext == ".webm" || ext == ".m4v";
+}
+
+void write_png(const fs::path& file, const cv::Mat& img) {
+  std::vector<uchar> bytes;
+  if (img.empty() || !cv::imencode(".png", img, bytes)) throw std::runtime_error("cannot encode " + file.string());
+  tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));
+}
+
+fs::path make_out_dir(const std::string& cmd, const std::string& out) {
+  const fs::path dir(out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw std::invalid_argument(cmd + ": --out = '" + out + "': cannot create the directory");
+  return dir;
+}
+
+// OpenCV's camera YAML (as written by its calibration sample and by `aurigasim calibrate`)
+void read_camera_yaml(const std::string& file, stack::CameraModel& cam) {
+  cv::FileStorage fsr;
+  try {
+    fsr.open(file, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(file + ": not an OpenCV camera YAML: " + e.what());
+  }
+  if (!fsr.isOpened()) throw std::invalid_argument(file + ": cannot open the camera file");
+  cv::Mat k, d;
+  fsr["camera_matrix"] >> k;
+  fsr["distortion_coefficients"] >> d;
+  int w = 0, h = 0;
+  fsr["image_width"] >> w;
+  fsr["image_height"] >> h;
+  if (k.empty() || k.rows != 3 || k.cols != 3) throw std::invalid_argument(file + ": camera_matrix: expected a 3x3 matrix");
+  if (w <= 0 || h <= 0) throw std::invalid_argument(file + ": image_width, image_height: expected positive sizes");
+  k.convertTo(k, CV_64F);
+  cam.width = w;
+  cam.height = h;
+  cam.fx = k.at<double>(0, 0);
+  cam.fy = k.at<double>(1, 1);
+  cam.cx = k.at<double>(0, 2);
+  cam.cy = k.at<double>(1, 2);
+  cam.distortion.clear();
+  if (!d.empty()) {
+    d.convertTo(d, CV_64F);
+    cam.distortion.assign(d.begin<double>(), d.end<double>());
+  }
+  try {
+    stack::validate(cam);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file + ": " + e.what());
+  }
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  std::string s = text;
+  std::replace(s.begin(), s.end(), ',', ' ');
+  std::istringstream in(s);
+  double x;
+  while (in >> x) v.push_back(x);
+  if (!in.eof()) throw std::invalid_argument("lanes: --birdseye " + what + " = '" + text + "': expected numbers");
+  return v;
+}
+
+// --birdseye: a YAML file with the birds_eye fields, or "u0,v0,..,u3,v3;x0,y0,..,x3,y3"
+void apply_birds_eye(const std::string& arg, stack::BirdsEyeConfig& be) {
+  if (fs::is_regular_file(arg)) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(arg);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(arg + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                                  ": " + e.msg);
+    }
+    if (root["birds_eye"]) root = root["birds_eye"];
+    try {
+      sim::YamlReader::read(root, arg, be);
+    } catch (const sim::ScenarioError& e) {
+      throw std::invalid_argument(e.what());
+    }
+    return;
+  }
+  const auto semi = arg.find(';');
+  if (semi == std::string::npos)
+    throw std::invalid_argument("lanes: --birdseye = '" + arg +
+                                "': expected a YAML file or 'u0,v0,...,u3,v3;x0,y0,...,x3,y3' (image px; ground m)");
+  be.source = stack::BirdsEyeSource::PointPairs;
+  be.image_points_px = parse_numbers(arg.substr(0, semi), "image points");
+  be.ground_points_m = parse_numbers(arg.substr(semi + 1), "ground points");
+}
+
+stack::LanePipelineConfig load_config(const LanesOptions& o) {
+  stack::LanePipelineConfig cfg;
+  if (!o.config.empty()) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(o.config);
+    } catch (const YAML::BadFile&) {
+      throw std::invalid_argument(o.config + ": cannot read the config file");
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(o.config + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                  std::to_string(e.mark.column + 1) + ": " + e.msg);
+    }
+    // a whole stack config (stack: lanes: ...), a lanes section, or the lane config itself
+    if (root.IsMap() && root["stack"]) root = root["stack"];
+    if (root.IsMap() && root["lanes"]) root = root["lanes"];
+    try {
+      sim::YamlReader::read(root, o.config, cfg);
+    } catch (const sim::ScenarioError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
+  if (!o.camera.empty()) read_camera_yaml(o.camera, cfg.preprocess.camera);
+  if (!o.birds_eye.empty()) apply_birds_eye(o.birds_eye, cfg.preprocess.birds_eye);
+  if (!o.tracker.empty()) {
+    if (o.tracker == "ribbon") cfg.tracker = stack::TrackerKind::Ribbon;
+    else if (o.tracker == "sliding_window") cfg.tracker = stack::TrackerKind::SlidingWindow;
+    else if (o.tracker == "dbscan") cfg.tracker = stack::TrackerKind::Dbscan;
+    else throw std::invalid_argument("lanes: --tracker = '" + o.tracker + "': expected ribbon, sliding_window or dbscan");
+  }
+  stack::validate(cfg);
+  return cfg;
+}
+
+std::string csv_row(int frame, const std::string& source, const stack::LaneResult& r) {
+  const stack::LaneEstimate& e = r.estimate;
+  char buf[1024];
+  auto poly = [](const stack::LanePolynomial& p, char* out, size_t n) {
+    std::snprintf(out, n, "%d,%.6g,%.6g,%.6g,%d", p.valid ? 1 : 0, p.c[0], p.c[1], p.c[2], p.pixels);
+  };
+  char l[160], rr[160], pa[160];
+  poly(e.left, l, sizeof l);
+  poly(e.right, rr, sizeof rr);
+  poly(e.path, pa, sizeof pa);
+  std::string src = source;
+  std::replace(src.begin(), src.end(), ',', '_');
+  std::snprintf(buf, sizeof buf, "%d,%s,%s,%d,%.6f,%.6f,%.4f,%.4f,%s,%s,%s\n", frame, src.c_str(), stack::to_string(e.quality),
+                e.valid ? 1 : 0, e.distance_error_m, e.angle_error_rad, e.lane_width_m, e.x_eval_m, l, rr, pa);
+  return buf;
+}
+
+void run_lanes(const LanesOptions& o) {
+  if (o.inputs.empty()) throw std::invalid_argument("lanes: give images or one video");
+  const stack::LanePipelineConfig cfg = load_config(o);
+  const fs::path dir = make_out_dir("lanes", o.out);
+  stack::LanePipeline pipeline(cfg);
+  std::string csv =
+      "frame,source,quality,valid,distance_error_m,angle_error_rad,lane_width_m,x_eval_m,"
+      "left_valid,left_c0,left_c1,left_c2,left_pixels,right_valid,right_c0,right_c1,right_c2,right_pixels,"
+      "path_valid,path_c0,path_c1,path_c2,path_pixels\n";
+  int frame = 0, valid = 0;
+  auto handle = [&](const cv::Mat& img, const std::string& source) {
+    const stack::LaneResult& r = pipeline.process(img);
+    csv += csv_row(frame, source, r);
+    valid += r.estimate.valid;
+    if (!o.no_images) {
+      char name[64];
+      std::snprintf(name, sizeof name, "overlay_%05d.png", frame);
+      write_png(dir / name, stack::draw_camera_overlay(img, pipeline));
+      std::snprintf(name, sizeof name, "birdseye_%05d.png", frame);
+      write_png(dir / name, stack::draw_birds_eye_debug(pipeline));
+    }
+    ++frame;
+  };
+  const bool video = o.inputs.size() == 1 && is_video(o.inputs.front());
+  if (video) {
+    cv::VideoCapture cap(o.inputs.front());
+    if (!cap.isOpened()) throw std::invalid_argument("lanes: " + o.inputs.front() + ": cannot open the video");
+    cv::Mat img;
+    while ((o.max_frames <= 0 || frame < o.max_frames) && cap.read(img)) handle(img, o.inputs.front() + "#" + std::to_string(frame));
+  } else {
+    for (const std::string& f : o.inputs) {
+      if (o.max_frames > 0 && frame >= o.max_frames) break;
+      if (is_video(f)) throw std::invalid_argument("lanes: " + f + ": give one video alone, not mixed with images");
+      const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+      if (img.empty()) throw std::invalid_argument("lanes: " + f + ": cannot read the image");
+      handle(img, f);
+    }
+  }
+  tracks::write_file_atomic(dir / "estimates.csv", csv);
+  std::cout << "lanes: " << frame << " frames, " << valid << " with a lane estimate (tracker "
+            << (cfg.tracker == stack::TrackerKind::Ribbon ? "ribbon"
+                : cfg.tracker == stack::TrackerKind::SlidingWindow ? "sliding_window" : "dbscan")
+            << ")\nwrote " << (dir / "estimates.csv").string() << (o.no_images ? "" : " and an overlay per frame") << "\n";
+}
+
+void run_calibrate(const CalibrateOptions& o) {
+  int cols = 0, rows = 0;
+  char x = 0;
+  std::istringstream in(o.board);
+  if (!(in >> cols >> x >> rows) || x != 'x' || !in.eof())
+    throw std::invalid_argument("calibrate: --board = '" + o.board + "': expected COLSxROWS of inner corners, e.g. 9x6");
+  std::vector<cv::Mat> images;
+  for (const std::string& f : o.images) {
+    cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+    if (img.empty()) throw std::invalid_argument("calibrate: " + f + ": cannot read the image");
+    images.push_back(img);
+  }
+  if (images.empty()) throw std::invalid_argument("calibrate: no images given");
+  // photos a pixel or two larger (JPEG padding) are cropped to the common size
+  int w = images.front().cols, h = images.front().rows;
+  for (const cv::Mat& m : images) {
+    w = std::min(w, m.cols);
+    h = std::min(h, m.rows);
+  }
+  for (size_t i = 0; i < images.size(); ++i) {
+    cv::Mat& m = images[i];
+    if (m.cols == w && m.rows == h) continue;
+    if (m.cols - w > 2 || m.rows - h > 2)
+      throw std::invalid_argument("calibrate: " + o.images[i] + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                                  ": all images must have one size (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+    std::cerr << "calibrate: " << o.images[i] << ": cropped " << m.cols << "x" << m.rows << " to " << w << "x" << h << "\n";
+    m = m(cv::Rect(0, 0, w, h)).clone();
+  }
+  const stack::CalibrationConfig cc{.board_cols = cols, .board_rows = rows, .square_m = o.square_m};
+  const stack::CalibrationResult r = stack::calibrate_camera(images, cc);
+  for (size_t i = 0; i < r.found.size(); ++i)
+    if (!r.found[i]) std::cerr << "calibrate: board not found in " << o.images[i] << "\n";
+
+  cv::FileStorage fsw(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << r.camera.fx, 0, r.camera.cx, 0, r.camera.fy, r.camera.cy, 0, 0, 1);
+  fsw << "image_width" << r.camera.width << "image_height" << r.camera.height;
+  fsw << "board_width" << cols << "board_height" << rows << "square_size" << o.square_m;
+  fsw << "nr_of_frames" << r.images_used;
+  fsw << "camera_matrix" << k;
+  fsw << "distortion_coefficients" << cv::Mat(r.camera.distortion, true).reshape(1, 1);
+  fsw << "avg_reprojection_error" << r.rms_px;
+  tracks::write_file_atomic(o.out, fsw.releaseAndGetString());
+  std::printf("calibrate: board found in %d of %zu images; RMS reprojection error %.3f px\n"
+              "fx %.2f  fy %.2f  cx %.2f  cy %.2f  k1 %.4f\nwrote %s\n",
+              r.images_used, images.size(), r.rms_px, r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy,
+              r.camera.distortion.empty() ? 0.0 : r.camera.distortion[0], o.out.c_str());
+}
+
+}  // namespace
+
+void register_lanes(CLI::App& app) {
+  auto lo = std::make_shared<LanesOptions>();
+  CLI::App* lanes = app.add_subcommand(
+      "lanes", "run the stack's lane pipeline on photos or a video; write an overlay per frame and estimates.csv");
+  lanes->add_option("inputs", lo->inputs, "images, or one video file")->required();
+  lanes->add_option("--camera", lo->camera, "OpenCV camera YAML (e.g. from aurigasim calibrate)")->check(CLI::ExistingFile);
+  lanes->add_option("--birdseye", lo->birds_eye,
+                    "bird's-eye YAML (birds_eye fields) or 'u0,v0,..,u3,v3;x0,y0,..,x3,y3' (undistorted px; ground m)");
+  lanes->add_option("--config", lo->config, "stack YAML (stack.lanes, lanes, or the lane config itself)")
+      ->check(CLI::ExistingFile);
+  lanes->add_option("--tracker", lo->tracker, "override: ribbon, sliding_window or dbscan");
+  lanes->add_option("--max-frames", lo->max_frames, "stop after this many frames (0: all)");
+  lanes->add_flag("--no-images", lo->no_images, "write estimates.csv only");
+  lanes->add_option("--out", lo->out, "output directory")->required();
+  lanes->callback([lo]() { run_lanes(*lo); });
+
+  auto co = std::make_shared<CalibrateOptions>();
+  CLI::App* cal = app.add_subcommand("calibrate", "calibrate a camera from chessboard photos; write OpenCV camera YAML");
+  cal->add_option("images", co->images, "chessboard photos")->required()->check(CLI::ExistingFile);
+  cal->add_option("--board", co->board, "inner corners, COLSxROWS")->capture_default_str();
+  cal->add_option("--square", co->square_m, "square side (m)")->capture_default_str();
+  cal->add_option("--out", co->out, "camera YAML to write")->required();
+  cal->callback([co]() { run_calibrate(*co); });
+}
 
 }  // namespace auriga::app
