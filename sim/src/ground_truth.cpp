@@ -53,7 +53,10 @@ const GroundTruth& GroundTruthTracker::update(std::int64_t tick, double t_s, con
   const double lo = road_.layout().marking_offset_m(lane_right_);
   const double hi = road_.layout().marking_offset_m(lane_left_);
   for (int w = 0; w < 4; ++w) {
-    const double d = road_.project(wheels[w], hint_).road_lateral_m;
+    // each wheel keeps its own hint: the projection then starts next to the answer
+    const tracks::Frenet fw = road_.project(wheels[w], wheel_hint_[w] ? wheel_hint_[w] : hint_);
+    wheel_hint_[w] = fw.station_m;
+    const double d = fw.road_lateral_m;
     g.wheel_road_lateral_m[w] = d;
     if (d < lo || d > hi) g.in_lane = false;
     if (first_) continue;

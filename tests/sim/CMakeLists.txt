@@ -7,3 +7,9 @@ auriga_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS auriga::sim LABEL
 auriga_add_test(actuators_test SOURCES actuators_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS auriga::sim)
+add_test(NAME aurigasim_drive_writes_trajectory
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
+set_tests_properties(aurigasim_drive_writes_trajectory PROPERTIES LABELS sim)

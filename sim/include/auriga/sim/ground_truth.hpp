@@ -74,6 +74,7 @@ class GroundTruthTracker {
   std::vector<double> marking_offsets_m_;
   int lane_right_ = 0, lane_left_ = 1;  // markings bounding the driving lane
   std::optional<double> hint_;
+  std::array<std::optional<double>, 4> wheel_hint_;
   bool first_ = true;
   GroundTruth truth_;
   std::vector<LaneDepartureEvent> new_departures_;

@@ -1,0 +1,21 @@
+# aurigasim drive writes trajectory.csv with the documented header and one row per 1/50 s.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} drive --steer-deg 10 --speed 0.3 --duration 2 --track oval --out ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "aurigasim drive failed (${rc}): ${out} ${err}")
+endif()
+file(STRINGS ${OUT}/trajectory.csv lines)
+list(LENGTH lines n)
+list(GET lines 0 header)
+if(NOT header STREQUAL "t,x,y,yaw,speed,steer")
+  message(FATAL_ERROR "unexpected header: ${header}")
+endif()
+if(NOT n EQUAL 102)
+  message(FATAL_ERROR "expected 101 rows and a header, got ${n} lines")
+endif()
+execute_process(COMMAND ${EXE} drive --steer-deg 10 --rate 7 --out ${OUT}/bad RESULT_VARIABLE rc2
+  OUTPUT_QUIET ERROR_VARIABLE err2)
+if(NOT rc2 EQUAL 2 OR NOT err2 MATCHES "must divide the physics rate 500 Hz")
+  message(FATAL_ERROR "a bad --rate must be rejected with exit code 2: ${rc2} ${err2}")
+endif()
