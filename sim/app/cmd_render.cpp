@@ -40,6 +40,7 @@ struct RenderOptions {
 };
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", image, bytes)) throw std::runtime_error("cannot encode " + file.string());
   tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));

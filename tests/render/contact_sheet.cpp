@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   shoot("straight", "oval, straight, nominal", oval, oval_signs, "nominal", lane_pose(oval, 0.2));
   shoot("curve", "oval, entering the 1.5 m turn", oval, oval_signs, "nominal", lane_pose(oval, 2.7));
   const double hairpin = sharpest_turn(sharp);
-  shoot("hairpin", "sharp_turns, 0.4 m turn", sharp, {}, "nominal", lane_pose(sharp, hairpin - 0.1));
+  shoot("hairpin", "sharp_turns, 0.4 m turn", sharp, {}, "nominal", lane_pose(sharp, hairpin - 0.3));
   shoot("dim", "oval, dim", oval, oval_signs, "dim", lane_pose(oval, 0.2));
   shoot("glare", "oval, low sun glare", oval, oval_signs, "low_sun_glare", lane_pose(oval, 0.2));
   shoot("coloured", "oval, coloured light", oval, oval_signs, "coloured", lane_pose(oval, 2.7));
