@@ -233,6 +233,21 @@ Road generate(const GeneratorConfig& config, std::uint64_t seed) {
         else against_sum += t.angle_rad;
       }
     }
+    // long loops have more turning than one lap needs: turn some against the loop instead
+    for (int flips = 0; flips < 64 && with_sum > 1.5 * (2.0 * pi + against_sum - fixed_sum); ++flips) {
+      std::vector<RawTurn*> scalable;
+      for (auto& group : turns) {
+        for (RawTurn& t : group) {
+          if (t.scaled && group.size() == 1) scalable.push_back(&t);
+        }
+      }
+      if (scalable.size() < 2) break;
+      RawTurn* t = scalable[static_cast<std::size_t>(rng.integer(0, static_cast<int>(scalable.size()) - 1))];
+      t->with_loop = false;
+      t->scaled = false;
+      with_sum -= t->angle_rad;
+      against_sum += t->angle_rad;
+    }
     const double scale = (2.0 * pi + against_sum - fixed_sum) / with_sum;
     bool ok = scale > 0.4 && scale < 2.5;
     for (auto& group : turns) {
