@@ -178,6 +178,45 @@ TEST(Generator, BadConfigRejectedNamingTheField) {
   EXPECT_NO_THROW(validate(GeneratorConfig{}));
 }
 
+// a minimal archive: records the keys the field lists visit, recursing into nested structs
+struct KeyRecorder {
+  std::vector<std::string> keys;
+  std::string prefix;
+  template <class T>
+  void operator()(const char* name, T&, const char*, double, double, const char*) {
+    keys.push_back(prefix + name);
+  }
+  void operator()(const char* name, std::string&, const char*) { keys.push_back(prefix + name); }
+  template <class T>
+  void operator()(const char* name, T& nested, const char*) {
+    const std::string saved = prefix;
+    prefix += std::string(name) + ".";
+    if constexpr (requires { nested.begin(); }) {
+      typename T::value_type item{};
+      fields(*this, item);
+    } else {
+      fields(*this, nested);
+    }
+    prefix = saved;
+  }
+  template <class E>
+  void choice(const char* name, E&, std::initializer_list<std::pair<const char*, E>>, const char*) {
+    keys.push_back(prefix + name);
+  }
+};
+
+TEST(GeneratorConfig, FieldListCoversEveryMember) {
+  KeyRecorder rec;
+  GeneratorConfig cfg;
+  fields(rec, cfg);
+  const std::vector<std::string> want = {
+      "min_radius_m", "max_radius_m", "min_length_m", "max_length_m", "min_straight_m", "max_straight_m",
+      "clothoid_length_m", "margin_m", "max_attempts", "layout.lane_count", "layout.lane_width_m",
+      "layout.driving_lane", "layout.markings.style", "layout.markings.width_m", "layout.markings.dash_on_m",
+      "layout.markings.dash_off_m"};
+  EXPECT_EQ(rec.keys, want);
+}
+
 TEST(Presets, AllCloseContinuouslyAndStayClear) {
   EXPECT_EQ(preset_names(), (std::vector<std::string>{"oval", "paper_fig8", "sharp_turns"}));
   for (const auto& name : preset_names()) {
