@@ -196,7 +196,8 @@ void check_fbo(const char* what) {
 
 int batch_mode(const Batch& b) {
   switch (b.kind) {
-    case BatchKind::Emissive: return 1;
+    case BatchKind::Emissive:
+    case BatchKind::Background: return 1;
     case BatchKind::SignFace: return b.texture_color ? 2 : 3;
     default: return 0;
   }
@@ -220,7 +221,7 @@ int draw_order(BatchKind k) {
     case BatchKind::Solid: return 2;
     case BatchKind::Emissive: return 3;
     case BatchKind::SignFace: return 4;
-    case BatchKind::Ground: return 5;
+    case BatchKind::Background: return 5;
   }
   return 6;
 }
@@ -252,6 +253,7 @@ struct Renderer::Impl {
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = config.msaa_samples > 1 ? std::min(config.msaa_samples, static_cast<int>(max_samples)) : 0;
+    add_walls();
     build_programs();
     upload_scene();
     build_framebuffers();
@@ -272,6 +274,47 @@ struct Renderer::Impl {
     GLuint rbs[] = {ms_color, ms_depth, post_color, id_color, id_depth};
     glDeleteRenderbuffers(5, rbs);
     glDeleteTextures(1, &resolve_tex);
+  }
+
+  // the room: four walls at the floor's edges in the background colour
+  void add_walls() {
+    if (!scene.has_floor) return;
+    Batch b;
+    b.kind = BatchKind::Background;
+    const double h = 0.5 * scene.floor_size_m, top = 2.0 * scene.floor_size_m;
+    const double x0 = scene.floor_center[0] - h, x1 = scene.floor_center[0] + h;
+    const double y0 = scene.floor_center[1] - h, y1 = scene.floor_center[1] + h;
+    const auto& c = config.lighting.sky_rgb;
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d corners[4] = {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d a = corners[i], d = corners[(i + 1) % 4];
+      const Eigen::Vector3d n = up.cross(d - a).normalized();
+      detail_add_quad(b, a, d, d + top * up, a + top * up, n, c);
+    }
+    scene.batches.push_back(std::move(b));
+  }
+
+  static void detail_add_quad(Batch& b, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                              const Eigen::Vector3d& p2, const Eigen::Vector3d& p3, const Eigen::Vector3d& n,
+                              const std::array<double, 3>& rgb) {
+    auto v = [&](const Eigen::Vector3d& p) {
+      return Vertex{{float(p.x()), float(p.y()), float(p.z())}, {float(n.x()), float(n.y()), float(n.z())},
+                    {0, 0}, {float(rgb[0]), float(rgb[1]), float(rgb[2])}};
+    };
+    for (const auto* p : {&p0, &p1, &p2, &p0, &p2, &p3}) b.vertices.push_back(v(*p));
+    b.triangle_ids.insert(b.triangle_ids.end(), 2, 0u);
+  }
+
+  // the floor's colour: flat, so one value under a directional light (its faint gloss ignored)
+  std::array<double, 3> background_linear() const {
+    const LightingConfig& l = config.lighting;
+    if (!scene.has_floor) return l.sky_rgb;
+    const double ndl = std::max(0.0, std::sin(l.light_elevation_deg * kDeg));
+    std::array<double, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      c[k] = scene.floor_rgb[k] * (l.ambient_rgb[k] + l.light_rgb[k] * l.light_intensity * ndl);
+    return c;
   }
 
   void build_programs() {
@@ -470,7 +513,8 @@ struct Renderer::Impl {
     glDisable(GL_CULL_FACE);
     if (samples > 0) glEnable(GL_MULTISAMPLE);
     auto tone = [&](double v) { return float(std::pow(std::clamp(v * l.exposure, 0.0, 1.0), 1.0 / l.gamma)); };
-    glClearColor(tone(l.sky_rgb[0]), tone(l.sky_rgb[1]), tone(l.sky_rgb[2]), 1.0f);
+    const auto bg = background_linear();
+    glClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw(scene_prog, pose, false, false);
 

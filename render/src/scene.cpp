@@ -199,22 +199,10 @@ void add_quad(Batch& b, const Eigen::Vector3d& a, const Eigen::Vector3d& c, cons
 }
 
 void add_ground(Scene& scene, const SceneConfig& config, const Eigen::Vector2d& center) {
-  Batch b;
-  b.kind = BatchKind::Ground;
-  b.specular = 0.05;
-  b.shininess = 8;
-  const double h = 0.5 * config.ground_size_m, z = kGroundZ;
-  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-  // a grid of tiles, so per-vertex data stays well conditioned far away
-  const int tiles = 8;
-  for (int i = 0; i < tiles; ++i) {
-    for (int j = 0; j < tiles; ++j) {
-      const double x0 = center.x() - h + 2 * h * i / tiles, x1 = center.x() - h + 2 * h * (i + 1) / tiles;
-      const double y0 = center.y() - h + 2 * h * j / tiles, y1 = center.y() - h + 2 * h * (j + 1) / tiles;
-      add_quad(b, {x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}, n, config.ground_rgb, 0);
-    }
-  }
-  scene.batches.push_back(std::move(b));
+  scene.has_floor = true;
+  scene.floor_center = {center.x(), center.y()};
+  scene.floor_size_m = config.ground_size_m;
+  scene.floor_rgb = config.ground_rgb;
 }
 
 namespace {

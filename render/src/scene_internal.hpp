@@ -19,11 +19,10 @@ void add_triangle(Batch& b, const Eigen::Vector3d& a, const Eigen::Vector3d& c, 
 void add_quad(Batch& b, const Eigen::Vector3d& a, const Eigen::Vector3d& c, const Eigen::Vector3d& d,
               const Eigen::Vector3d& e, const Eigen::Vector3d& normal, const std::array<double, 3>& rgb,
               std::uint32_t id);
-/// A square floor of side config.ground_size_m centred on `center`, `z` below the road.
+/// A square floor of side config.ground_size_m centred on `center`.
 void add_ground(Scene& scene, const SceneConfig& config, const Eigen::Vector2d& center);
 /// Boxes, signs and traffic lights.
 void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const SceneConfig& config);
 
-inline constexpr double kGroundZ = -0.003;  // floor below the mat: the mat lies on it
 
 }  // namespace auriga::render::detail

@@ -59,8 +59,9 @@ struct Vertex {
   float color[3];
 };
 
-/// What a batch is, for shading and for the ground-truth id pass.
-enum class BatchKind { Ground, Road, Marking, Solid, Emissive, SignFace };
+/// What a batch is, for shading and for the ground-truth id pass (Background: the room's
+/// walls, unlit, in the lighting's background colour).
+enum class BatchKind { Background, Road, Marking, Solid, Emissive, SignFace };
 
 /// A triangle list with one material. `object_ids` gives each triangle's truth id
 /// (see FrameTruth: 0 = nothing, marking index + 1 for markings, kPropIdBase + prop index).
@@ -87,11 +88,18 @@ struct SignFace {
 };
 
 /// CPU scene: batches, RGBA textures (CV_8UC4, BGRA order as OpenCV loads them), sign faces.
+/// The floor is not a batch: a flat floor under one directional light has one colour, so the
+/// renderer clears to it and draws only the room's walls at the floor's edges (far cheaper in
+/// a software rasterizer than a floor polygon under everything).
 struct Scene {
   std::vector<Batch> batches;
   std::vector<cv::Mat> textures;
   std::vector<SignFace> sign_faces;
-  int marking_count = 0;  // number of markings (labels 1..marking_count)
+  int marking_count = 0;                       // number of markings (labels 1..marking_count)
+  bool has_floor = false;                      // false: nothing but the background colour
+  std::array<double, 2> floor_center = {0, 0}; // world x, y of the floor square's centre
+  double floor_size_m = 0.0;                   // side of the floor square
+  std::array<double, 3> floor_rgb = {0, 0, 0}; // floor albedo, linear RGB
 };
 
 /// The built-in artwork of a BFMC sign (256x256 BGRA, transparent outside the sign),
