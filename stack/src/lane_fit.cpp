@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include <Eigen/Dense>
 
@@ -25,6 +26,7 @@ void validate(const FitConfig& c) {
   detail::check_int("fit.min_pixels", c.min_pixels, 3, 100000);
   detail::check_range("fit.min_span_m", c.min_span_m, 0.0, 5.0);
   detail::check_range("fit.quadratic_span_m", c.quadratic_span_m, 0.0, 10.0);
+  detail::check_range("fit.max_heading_rad", c.max_heading_rad, 0.1, 3.2);
   detail::check_range("fit.min_width_ratio", c.min_width_ratio, 0.0, 1.0);
   detail::check_range("fit.max_width_ratio", c.max_width_ratio, 1.0, 10.0);
 }
@@ -32,14 +34,28 @@ void validate(const FitConfig& c) {
 namespace {
 
 // least squares y(x) of degree 0..2 on the lane's pixels, in metres
+// pixels collected before the track first turned past the heading limit
+size_t usable_pixels(const LaneTrack& track, const FitConfig& config) {
+  size_t total = 0;
+  for (const TrackStep& s : track.steps) total += static_cast<size_t>(std::max(0, s.captured));
+  if (total != track.pixels.size()) return track.pixels.size();
+  size_t used = 0;
+  for (const TrackStep& s : track.steps) {
+    if (std::abs(s.heading_rad) > config.max_heading_rad) break;
+    used += static_cast<size_t>(s.captured);
+  }
+  return used;
+}
+
 LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfig& config) {
   LanePolynomial p;
-  const int n = static_cast<int>(track.pixels.size());
+  const std::span<const cv::Point> pixels(track.pixels.data(), usable_pixels(track, config));
+  const int n = static_cast<int>(pixels.size());
   p.pixels = n;
   if (n < config.min_pixels) return p;
   // sums of powers of t = x - x0 (centred for conditioning)
   double xmin = std::numeric_limits<double>::max(), xmax = -xmin, xsum = 0.0;
-  for (const cv::Point& q : track.pixels) {
+  for (const cv::Point& q : pixels) {
     const double x = g.x_of_row(q.y);
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
@@ -52,7 +68,7 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
   if (span < config.min_span_m) return p;
   const int degree = span < config.quadratic_span_m ? 1 : 2;
   double s[5] = {0, 0, 0, 0, 0}, sy[3] = {0, 0, 0};
-  for (const cv::Point& q : track.pixels) {
+  for (const cv::Point& q : pixels) {
     const double t = g.x_of_row(q.y) - x0, y = g.y_of_col(q.x);
     const double t2 = t * t;
     s[0] += 1.0;
@@ -77,7 +93,7 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
   // back to powers of x: y = k0 + k1 (x - x0) + k2 (x - x0)^2
   p.c = {k0 - k1 * x0 + k2 * x0 * x0, k1 - 2.0 * k2 * x0, k2};
   double ss = 0.0;
-  for (const cv::Point& q : track.pixels) {
+  for (const cv::Point& q : pixels) {
     const double e = g.y_of_col(q.x) - p.y(g.x_of_row(q.y));
     ss += e * e;
   }

@@ -87,6 +87,25 @@ TEST(RibbonTracker, FollowsSharpCurveThatSlidingWindowsLoses) {
   }
 }
 
+// y(x) cannot follow a marking that turns sideways: the fit keeps the part that runs forward, so
+// the lane near the car stays right on a hairpin (truth: the outer marking's circle)
+TEST(RibbonTracker, FitOfASharpCurveStaysTrueNearTheCar) {
+  const double radius = 0.4, outer = radius + 0.185;
+  Scene s(SynthRoad{.radius_m = radius});
+  RibbonTracker ribbon(RibbonConfig{}, s.g.m_per_px());
+  LaneTracks tracks;
+  ribbon.track(s.binary, s.base, tracks);
+  const LaneEstimate e = fit_lanes(tracks, s.g, FitConfig{});
+  ASSERT_TRUE(e.right.valid);
+  for (double x : {0.31, 0.35, 0.40}) {
+    const double truth = radius - std::sqrt(outer * outer - x * x);
+    EXPECT_NEAR(e.right.y(x), truth, 0.01) << "x " << x;
+  }
+  // without the heading limit the sideways part drags the parabola off near the car
+  const LaneEstimate all = fit_lanes(tracks, s.g, FitConfig{.max_heading_rad = 3.2});
+  EXPECT_GT(std::abs(all.right.y(0.31) - (radius - std::sqrt(outer * outer - 0.31 * 0.31))), 0.015);
+}
+
 // the pear prefers to go ahead: where a branch leaves sideways, it keeps the straight marking
 TEST(RibbonTracker, PrefersTheWayAheadAtABranch) {
   Scene s(SynthRoad{.left = false});

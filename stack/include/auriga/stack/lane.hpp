@@ -83,7 +83,8 @@ BasePoints find_base_points(const cv::Mat& binary, const BirdsEye& geometry, con
 struct TrackStep {
   cv::Point2f centre;           // bird's-eye px (col, row)
   float heading_rad = 0.0f;     // vehicle frame: 0 straight ahead (up the image), positive left
-  int captured = 0;             // white pixels this step assigned to the lane
+  int captured = 0;             // white pixels this step assigned to the lane (LaneTrack::pixels
+                                // holds them step after step, when the counts add up to its size)
 };
 
 /// The pixels assigned to one lane marking and the steps that found them.
@@ -224,7 +225,9 @@ class DbscanTracker {
 // Fitting: y(x) = c0 + c1 x + c2 x^2 per lane in vehicle-frame metres (lateral as a function of the
 // forward distance; the paper's x(y) in image axes). The ideal path is the mean of the two; with one
 // lane missing it is the available lane shifted by half the lane width toward the lane centre (the
-// paper's "biased translation"). If both lanes are found but their spacing at the bottom row is
+// paper's "biased translation"). y(x) is single-valued only while a marking runs forward, so on a
+// hairpin the pixels a tracker collected after its heading passed `max_heading_rad` (the part
+// turning sideways, see TrackStep) are left out of the fit. If both lanes are found but their spacing at the bottom row is
 // outside [min_width_ratio, max_width_ratio] x lane width, the lane with fewer pixels is dropped.
 // ---------------------------------------------------------------------------------------------
 
@@ -233,6 +236,7 @@ struct FitConfig {
   int min_pixels = 10;              // pixels a lane needs to be fitted
   double min_span_m = 0.05;         // m, forward extent a lane needs to be fitted at all
   double quadratic_span_m = 0.25;   // m, forward extent below which the fit is linear
+  double max_heading_rad = 1.05;    // rad, pixels of steps heading further sideways are not fitted
   double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
   double max_width_ratio = 1.5;
 };
@@ -366,6 +370,7 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
   ar("min_pixels", c.min_pixels, "px", 3, 100000, "pixels a lane needs to be fitted");
   ar("min_span_m", c.min_span_m, "m", 0.0, 5.0, "forward extent a lane needs");
   ar("quadratic_span_m", c.quadratic_span_m, "m", 0.0, 10.0, "forward extent for a quadratic fit");
+  ar("max_heading_rad", c.max_heading_rad, "rad", 0.1, 3.2, "fit only pixels of steps heading less sideways");
   ar("min_width_ratio", c.min_width_ratio, "", 0.0, 1.0, "accepted lane spacing, low, x lane width");
   ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
 }
