@@ -5,7 +5,7 @@ target_include_directories(auriga_sim_archive PUBLIC include)
 target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options)
 
 # The run's record, metrics and gnuplot figures.
-add_library(auriga_sim_report src/recorder.cpp src/plot.cpp src/sweep.cpp)
+add_library(auriga_sim_report src/recorder.cpp src/plot.cpp src/sweep.cpp src/compare.cpp)
 add_library(auriga::sim_report ALIAS auriga_sim_report)
 target_include_directories(auriga_sim_report PUBLIC include)
 target_link_libraries(auriga_sim_report PUBLIC auriga::tracks auriga::sim_archive
@@ -20,12 +20,14 @@ add_library(auriga_sim
   src/scheduler.cpp
   src/ground_truth.cpp
   src/vehicle_sim.cpp
+  src/scenario.cpp
+  src/runner.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
 target_link_libraries(auriga_sim
   PUBLIC auriga::sim_archive auriga::sim_report auriga::tracks auriga::render auriga::stack ${BULLET_LIBRARIES}
-  PRIVATE auriga::options yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
+  PRIVATE auriga::options yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 # the command line: one file per subcommand group
 add_executable(aurigasim
@@ -34,6 +36,7 @@ add_executable(aurigasim
   app/cmd_drive.cpp
   app/cmd_render.cpp
   app/cmd_lanes.cpp
+  app/cmd_run.cpp
 )
 target_link_libraries(aurigasim PRIVATE auriga::sim auriga::options CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -1,6 +1,8 @@
 // Subcommands of `aurigasim`; each group registers itself on the app.
 #pragma once
 
+#include <stdexcept>
+
 #include <CLI/CLI.hpp>
 
 namespace auriga::app {
@@ -13,9 +15,18 @@ enum ExitCode : int {
   kRuntimeError = 3 // an unexpected failure while running
 };
 
+/// Thrown by a command whose run finished but whose check failed (exit code 1).
+class CheckFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 void register_track(CLI::App& app);      // aurigasim track
 void register_drive(CLI::App& app);      // aurigasim drive
 void register_render(CLI::App& app);     // aurigasim render
 void register_lanes(CLI::App& app);      // aurigasim lanes, aurigasim calibrate
+void register_run(CLI::App& app);        // aurigasim run, plot, sweep, merge, compare, scenario-doc
+/// `aurigasim` with no arguments: the default scenario into out/default.
+int run_default();
 
 }  // namespace auriga::app

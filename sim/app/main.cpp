@@ -5,6 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "auriga/sim/archive.hpp"
+#include "auriga/tracks/generator.hpp"
+#include "auriga/tracks/io.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -14,14 +17,26 @@ int main(int argc, char** argv) {
   auriga::app::register_drive(app);
   auriga::app::register_render(app);
   auriga::app::register_lanes(app);
+  auriga::app::register_run(app);
+  app.footer("With no command, runs the default scenario into out/default.\n"
+             "Exit codes: 0 ok, 1 a check failed, 2 bad input, 3 runtime error.");
   try {
     app.parse(argc, argv);
-    if (app.get_subcommands().empty()) {
-      std::cout << app.help();
-      return auriga::app::kOk;
-    }
+    if (app.get_subcommands().empty()) return auriga::app::run_default();
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? auriga::app::kOk : auriga::app::kBadInput;
+  } catch (const auriga::app::CheckFailed& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kFailed;
+  } catch (const auriga::sim::ScenarioError& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kBadInput;
+  } catch (const auriga::tracks::RoadFileError& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kBadInput;
+  } catch (const auriga::tracks::GenerationError& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "aurigasim: " << e.what() << "\n";
     return auriga::app::kBadInput;

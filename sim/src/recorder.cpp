@@ -66,11 +66,11 @@ Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double
       sum_est_h2 += eh * eh;
       ++n_est;
     }
-    if (r.events.find("contact_begin") != std::string::npos) {
+    if (r.events.find("contact:") != std::string::npos) {
       std::size_t pos = 0;
-      while ((pos = r.events.find("contact_begin", pos)) != std::string::npos) {
+      while ((pos = r.events.find("contact:", pos)) != std::string::npos) {
         ++m.collisions;
-        pos += 13;
+        pos += 8;
       }
     }
     if (r.state == "stopped") m.stopped_by_failsafe = true;

@@ -60,20 +60,27 @@ void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
   tm.vision_stamp_s = capture_stamp_s;
   tm.lane_quality = est.quality;
   tm.lane_valid = est.valid;
-  double curvature = 0.0;
+  double curvature = 0.0, distance = est.distance_error_m, angle = est.angle_error_rad;
   if (est.valid) {
-    // curvature of the path y(x) where it is evaluated; y left and x forward, so a path
-    // bending left (c2 > 0) is a positive, left-turning curvature
-    const double s = est.path.slope(est.x_eval_m);
-    curvature = 2.0 * est.path.c[2] / std::pow(1.0 + s * s, 1.5);
+    // read the errors where asked: the path's offset and direction there, in the sign
+    // convention of LaneEstimate (car left of the path / rotated left of it is positive)
+    const double x = config_.measure_at_x_m >= 0.0 ? config_.measure_at_x_m : est.x_eval_m;
+    const double slope = est.path.slope(x);
+    if (config_.measure_at_x_m >= 0.0) {
+      distance = -est.path.y(x);
+      angle = -std::atan(slope);
+    }
+    // curvature of the path y(x); y left and x forward, so a path bending left (c2 > 0)
+    // is a positive, left-turning curvature
+    curvature = 2.0 * est.path.c[2] / std::pow(1.0 + slope * slope, 1.5);
     ++tm.frames_valid;
     last_valid_lane_t_ = capture_stamp_s;
     ever_valid_ = true;
-    tm.vision_distance_m = est.distance_error_m;
-    tm.vision_angle_rad = est.angle_error_rad;
+    tm.vision_distance_m = distance;
+    tm.vision_angle_rad = angle;
   }
   tm.vision_curvature_1pm = curvature;
-  fusion_.on_vision(capture_stamp_s, est.angle_error_rad, curvature, est.valid, est.distance_error_m);
+  fusion_.on_vision(capture_stamp_s, angle, curvature, est.valid, distance);
 }
 
 void Pipeline::on_imu(const ImuSample& s) { fusion_.on_imu(s); }

@@ -3,10 +3,12 @@ auriga_add_test(archive_test SOURCES archive_test.cpp LIBS auriga::sim_archive L
 auriga_add_test(recorder_test SOURCES recorder_test.cpp LIBS auriga::sim_report LABELS sim)
 # vehicle physics, actuators, sensors, scheduler and ground truth (issue 3)
 auriga_add_test(vehicle_test SOURCES vehicle_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(scenario_test SOURCES scenario_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(actuators_test SOURCES actuators_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS auriga::sim)
 add_test(NAME aurigasim_drive_writes_trajectory

@@ -56,6 +56,10 @@ struct PipelineConfig {
   FailsafeConfig failsafe;
   FeedbackSource feedback = FeedbackSource::Fused;
   double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
+  /// Vehicle-frame x (m) where the distance and angle errors are taken from the fitted path.
+  /// < 0: the bottom row of the bird's-eye image (the paper's "bottommost point"). The
+  /// simulator sets it to the camera's ground point, where its ground truth is measured.
+  double measure_at_x_m = -1.0;
 };
 void validate(const PipelineConfig& c);
 template <class Ar>
@@ -67,6 +71,8 @@ void fields(Ar& ar, PipelineConfig& c) {
   ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
             "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
   ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
+  ar("measure_at_x_m", c.measure_at_x_m, "m", -1.0, 10.0,
+     "vehicle-frame x where e and theta are read off the fitted path (< 0: bottom row)");
 }
 
 /// The behaviour state.

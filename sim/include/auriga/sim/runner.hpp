@@ -1,0 +1,122 @@
+// The closed loop: one scenario, deterministic.
+//
+// Every physics tick:   Bullet step, actuators, sensors (sim::VehicleSim)
+// sensor deliveries:    IMU / encoder / range samples -> stack::Pipeline
+// camera deliveries:    render::Renderer draws the pose at capture -> Pipeline::on_camera
+// every control tick:   Pipeline::step -> Command -> the actuators; one TickRecord of truth
+//                       beside the stack's telemetry
+//
+// Nothing here reads a clock except the stage timings, which go to Metrics::timing only.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/render/renderer.hpp"
+#include "auriga/sim/recorder.hpp"
+#include "auriga/sim/scenario.hpp"
+#include "auriga/sim/vehicle_sim.hpp"
+#include "auriga/stack/pipeline.hpp"
+#include "auriga/tracks/road.hpp"
+
+namespace auriga::sim {
+
+/// Stage timings, seconds of wall clock.
+struct StageTimes {
+  double physics_s = 0.0;
+  double render_s = 0.0;
+  double perception_s = 0.0;
+  double control_s = 0.0;
+  double recording_s = 0.0;
+};
+
+/// A closed-loop run in progress. Tests drive it step by step; `run_scenario` drives it to the end.
+class Runner {
+ public:
+  /// `base_dir` resolves relative files named by the scenario (a road file).
+  explicit Runner(const Scenario& scenario, const std::filesystem::path& base_dir = {});
+  ~Runner();
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
+
+  /// Advances the loop by `seconds` of simulated time (whole physics ticks).
+  void run_for(double seconds);
+  /// Runs to the scenario's duration.
+  void run_to_end();
+  double t() const;
+  bool finished() const;
+
+  /// Called with each delivered camera frame (after the stack saw it), for videos and tests.
+  using FrameHook = std::function<void(double stamp_s, const cv::Mat& frame, const stack::Pipeline& stack)>;
+  void on_frame(FrameHook hook) { frame_hook_ = std::move(hook); }
+  /// Replaces every rendered frame by `frame` from time t on (a dark or broken camera).
+  void override_camera_from(double t_s, cv::Mat frame);
+
+  const Scenario& scenario() const { return scenario_; }
+  const tracks::Road& road() const { return road_; }
+  const std::vector<tracks::Prop>& props() const { return props_; }
+  const std::vector<TickRecord>& records() const { return records_; }
+  const stack::Pipeline& stack() const { return *pipeline_; }
+  const VehicleSim& vehicle_sim() const { return *sim_; }
+  const StageTimes& times() const { return times_; }
+  /// Metrics of the record so far (timing included).
+  Metrics metrics() const;
+
+ private:
+  void tick();
+  void record();
+
+  Scenario scenario_;
+  tracks::Road road_;
+  std::vector<tracks::Prop> props_;
+  std::unique_ptr<VehicleSim> sim_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<stack::Pipeline> pipeline_;
+  std::int64_t control_period_ticks_ = 1;
+  std::int64_t end_tick_ = 0;
+  std::uint64_t frame_index_ = 0;
+  stack::Command command_;
+  std::vector<TickRecord> records_;
+  std::string pending_events_;
+  double station_unwrapped_ = 0.0;
+  double last_station_ = 0.0;
+  bool have_station_ = false;
+  FrameHook frame_hook_;
+  std::optional<std::pair<double, cv::Mat>> camera_override_;
+  StageTimes times_;
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
+/// Options of a whole run.
+struct RunOptions {
+  std::filesystem::path out_dir;           // outputs go here; empty = nothing written
+  std::filesystem::path base_dir;          // resolves relative files named by the scenario
+  bool progress = false;                   // a progress line on stderr (a terminal)
+  std::optional<bool> video;               // overrides scenario.outputs.video
+};
+
+struct RunResult {
+  Metrics metrics;
+  std::vector<TickRecord> records;
+  std::filesystem::path out_dir;
+};
+
+/// Runs a scenario to its end and writes the outputs of ARCHITECTURE.md into out_dir:
+/// scenario.yaml, timeseries.csv, metrics.json, midline_error.png (+ .gp), track.png and
+/// optionally camera.mp4. Every file appears atomically.
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+/// The paper's Fig. 8 figure: distance from the midline of several runs over time, with the
+/// curves and straights of the first run shaded. Writes `png` and its .gp script.
+void write_midline_figure(const std::vector<std::pair<std::string, std::filesystem::path>>& runs,
+                          const std::vector<TickRecord>& shading_from, const std::filesystem::path& png,
+                          const std::string& title);
+
+}  // namespace auriga::sim

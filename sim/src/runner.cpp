@@ -1,0 +1,288 @@
+#include "auriga/sim/runner.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "auriga/sim/plot.hpp"
+#include "auriga/stack/debug_view.hpp"
+#include "auriga/tracks/io.hpp"
+
+namespace auriga::sim {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+render::VehiclePose to_render_pose(const Eigen::Isometry3d& base) {
+  const Eigen::Matrix3d r = base.linear();
+  render::VehiclePose p;
+  p.x_m = base.translation().x();
+  p.y_m = base.translation().y();
+  p.z_m = base.translation().z();
+  p.yaw_rad = std::atan2(r(1, 0), r(0, 0));
+  p.pitch_rad = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  p.roll_rad = std::atan2(r(2, 1), r(2, 2));
+  return p;
+}
+
+tracks::Pose2 start_pose(const Scenario& s, const tracks::Road& road) {
+  const double st = road.centerline().normalize_station(s.start.station_m);
+  const double d = road.layout().lane_center_offset_m(road.layout().driving_lane) + s.start.lateral_m;
+  tracks::Pose2 p;
+  p.position_m = road.point_at(st, d);
+  p.heading_rad = road.centerline().heading_at(st) + s.start.heading_deg * M_PI / 180.0;
+  return p;
+}
+
+}  // namespace
+
+Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
+    : scenario_(scenario), road_(build_road(scenario, base_dir)), props_(place_props(scenario.props, road_)) {
+  validate(scenario_);
+  sim_ = std::make_unique<VehicleSim>(scenario_.sim, road_, props_, start_pose(scenario_, road_), scenario_.seed);
+  if (scenario_.sim.sensors.camera.enabled)
+    renderer_ = std::make_unique<render::Renderer>(renderer_config(scenario_), road_, props_);
+  pipeline_ = std::make_unique<stack::Pipeline>(pipeline_config(scenario_));
+  control_period_ticks_ = std::llround(scenario_.sim.physics_rate_hz / scenario_.stack.controller.rate_hz);
+  end_tick_ = std::llround(scenario_.duration_s * scenario_.sim.physics_rate_hz);
+  records_.reserve(static_cast<std::size_t>(end_tick_ / control_period_ticks_ + 1));
+  wall_start_ = Clock::now();
+}
+
+Runner::~Runner() = default;
+
+double Runner::t() const { return sim_->t(); }
+bool Runner::finished() const { return sim_->tick() >= end_tick_; }
+
+void Runner::override_camera_from(double t_s, cv::Mat frame) { camera_override_.emplace(t_s, std::move(frame)); }
+
+void Runner::tick() {
+  auto t0 = Clock::now();
+  sim_->set_command(command_);
+  sim_->step();
+  times_.physics_s += seconds_since(t0);
+
+  // the stack sees what the sensors delivered this tick, in the robot's order
+  t0 = Clock::now();
+  const SensorDeliveries& d = sim_->delivered();
+  for (const auto& s : d.imu) pipeline_->on_imu(s);
+  for (const auto& s : d.encoder) pipeline_->on_encoder(s);
+  for (const auto& s : d.range) pipeline_->on_range(s);
+  times_.control_s += seconds_since(t0);
+  for (const auto& cap : d.camera) {
+    if (!renderer_) break;
+    t0 = Clock::now();
+    cv::Mat frame;
+    if (camera_override_ && cap.stamp_s >= camera_override_->first) {
+      frame = camera_override_->second;
+    } else {
+      frame = renderer_->render(to_render_pose(cap.base_pose), frame_index_);
+    }
+    ++frame_index_;
+    times_.render_s += seconds_since(t0);
+    t0 = Clock::now();
+    pipeline_->on_camera(cap.stamp_s, frame);
+    times_.perception_s += seconds_since(t0);
+    if (frame_hook_) frame_hook_(cap.stamp_s, frame, *pipeline_);
+  }
+
+  for (const auto& c : sim_->new_contacts()) pending_events_ += (pending_events_.empty() ? "" : ";") + std::string("contact:") + std::to_string(c.prop_id);
+  for (const auto& e : sim_->new_departures())
+    pending_events_ += (pending_events_.empty() ? "" : ";") + std::string("departure:w") + std::to_string(e.wheel) +
+                       "m" + std::to_string(e.marking);
+
+  // the control tick: the microcontroller's loop
+  if (sim_->tick() % control_period_ticks_ == 0) {
+    t0 = Clock::now();
+    command_ = pipeline_->step(sim_->t());
+    times_.control_s += seconds_since(t0);
+    t0 = Clock::now();
+    record();
+    times_.recording_s += seconds_since(t0);
+  }
+}
+
+void Runner::record() {
+  const TruthState truth = sim_->truth();
+  const GroundTruth& gt = sim_->ground_truth();
+  const stack::Telemetry& tm = pipeline_->telemetry();
+  // unwrapped station: a closed loop wraps at its length
+  if (!have_station_) {
+    station_unwrapped_ = gt.station_m;
+    have_station_ = true;
+  } else {
+    double ds = gt.station_m - last_station_;
+    const double len = road_.length_m();
+    if (road_.centerline().closed()) {
+      if (ds < -0.5 * len) ds += len;
+      if (ds > 0.5 * len) ds -= len;
+    }
+    station_unwrapped_ += ds;
+  }
+  last_station_ = gt.station_m;
+
+  TickRecord r;
+  r.t_s = sim_->t();
+  r.x_m = truth.vehicle.x_m;
+  r.y_m = truth.vehicle.y_m;
+  r.yaw_rad = truth.vehicle.yaw_rad;
+  r.speed_mps = truth.vehicle.speed_mps;
+  r.steer_rad = truth.steer_rad;
+  r.station_m = station_unwrapped_;
+  r.lateral_m = gt.lateral_m;
+  r.heading_error_rad = gt.heading_error_rad;
+  r.curvature_1pm = gt.curvature_1pm;
+  r.in_lane = gt.in_lane;
+  r.est_distance_m = tm.distance_m;
+  r.est_heading_rad = tm.heading_rad;
+  r.est_vision_angle_rad = tm.vision_angle_rad;
+  r.lane_valid = tm.feedback_valid;
+  r.cmd_steer_rad = tm.command.steer_rad;
+  r.cmd_speed_mps = tm.command.speed_mps;
+  r.state = stack::to_string(tm.state);
+  r.events = std::move(pending_events_);
+  pending_events_.clear();
+  records_.push_back(std::move(r));
+}
+
+void Runner::run_for(double seconds) {
+  const std::int64_t target =
+      std::min<std::int64_t>(end_tick_, sim_->tick() + std::llround(seconds * scenario_.sim.physics_rate_hz));
+  while (sim_->tick() < target) tick();
+}
+
+void Runner::run_to_end() {
+  while (!finished()) tick();
+}
+
+Metrics Runner::metrics() const {
+  Metrics m = compute_metrics(records_, 1.0 / scenario_.stack.controller.rate_hz, road_.length_m());
+  const double wall = seconds_since(wall_start_);
+  m.timing.wall_s = wall;
+  m.timing.real_time_factor = wall > 0 ? sim_->t() / wall : 0.0;
+  m.timing.physics_s = times_.physics_s;
+  m.timing.render_s = times_.render_s;
+  m.timing.perception_s = times_.perception_s;
+  m.timing.control_s = times_.control_s;
+  m.timing.recording_s = times_.recording_s;
+  return m;
+}
+
+void write_midline_figure(const std::vector<std::pair<std::string, fs::path>>& runs,
+                          const std::vector<TickRecord>& shading_from, const fs::path& png, const std::string& title) {
+  static const char* colours[] = {"#d62728", "#1f4e9c", "#2ca02c", "#9467bd", "#ff7f0e"};
+  PlotSpec spec;
+  spec.title = title;
+  spec.bands = curve_bands(shading_from);
+  spec.y_lines = {0.0};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    spec.curves.push_back(Curve{.title = runs[i].first,
+                                .csv = runs[i].second,
+                                .x_column = "t_s",
+                                .y_column = "lateral_m",
+                                .y_scale = 100.0,
+                                .color = colours[i % 5],
+                                .line_width = 1.8});
+  }
+  write_plot(spec, png);
+}
+
+namespace {
+
+// camera view with the stack's overlay beside the bird's-eye debug view, one video frame
+cv::Mat video_frame(const cv::Mat& frame, const stack::Pipeline& p) {
+  cv::Mat cam = stack::draw_camera_overlay(frame, p.lanes());
+  cv::Mat bev = stack::draw_birds_eye_debug(p.lanes());
+  if (bev.empty()) bev = cv::Mat(cam.rows, cam.rows, CV_8UC3, cv::Scalar::all(0));
+  cv::Mat bev_scaled;
+  const double k = static_cast<double>(cam.rows) / bev.rows;
+  cv::resize(bev, bev_scaled, cv::Size(static_cast<int>(std::lround(bev.cols * k)) & ~1, cam.rows), 0, 0,
+             cv::INTER_NEAREST);
+  cv::Mat out;
+  cv::hconcat(cam, bev_scaled, out);
+  char text[160];
+  const auto& tm = p.telemetry();
+  std::snprintf(text, sizeof text, "t %.2f s  %s  e %.1f cm  theta %.1f deg  steer %.1f deg", tm.stamp_s,
+                stack::to_string(tm.state), 100.0 * tm.distance_m, tm.heading_rad * 180.0 / M_PI,
+                tm.command.steer_rad * 180.0 / M_PI);
+  cv::putText(out, text, {8, out.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 255, 255}, 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
+  Runner runner(scenario, opt.base_dir);
+  const bool video = opt.video.value_or(scenario.outputs.video) && !opt.out_dir.empty();
+  std::unique_ptr<cv::VideoWriter> writer;
+  fs::path video_tmp;
+  int frame_count = 0;
+  if (video) {
+    fs::create_directories(opt.out_dir);
+    video_tmp = opt.out_dir / "camera.tmp.mp4";
+    runner.on_frame([&](double, const cv::Mat& frame, const stack::Pipeline& p) {
+      if (frame_count++ % scenario.outputs.video_every != 0) return;
+      cv::Mat vf = video_frame(frame, p);
+      if (!writer) {
+        const double fps = static_cast<double>(scenario.sim.sensors.camera.rate_hz) / scenario.outputs.video_every;
+        writer = std::make_unique<cv::VideoWriter>(video_tmp.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                                                   fps, vf.size());
+        if (!writer->isOpened()) throw std::runtime_error("cannot open a video writer for " + video_tmp.string());
+      }
+      writer->write(vf);
+    });
+  }
+
+  const bool tty = opt.progress && isatty(STDERR_FILENO);
+  const double chunk = std::max(0.5, scenario.duration_s / 100.0);
+  while (!runner.finished()) {
+    runner.run_for(chunk);
+    if (tty) {
+      const Metrics m = runner.metrics();
+      std::fprintf(stderr, "\r%s: %5.1f / %.1f s  rms %.2f cm  %.1fx real time   ", scenario.name.c_str(),
+                   runner.t(), scenario.duration_s, 100.0 * m.rms_lateral_m, m.timing.real_time_factor);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+
+  RunResult result;
+  result.metrics = runner.metrics();
+  result.records = runner.records();
+  result.out_dir = opt.out_dir;
+  if (opt.out_dir.empty()) return result;
+
+  fs::create_directories(opt.out_dir);
+  tracks::write_file_atomic(opt.out_dir / "scenario.yaml", save_scenario(scenario));
+  tracks::write_file_atomic(opt.out_dir / "timeseries.csv", timeseries_csv(result.records));
+  if (scenario.outputs.plot) {
+    write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
+                         opt.out_dir / "midline_error.png",
+                         scenario.name + ": distance from the midline (camera ground point)");
+  }
+  if (scenario.outputs.track_png) {
+    tracks::MapOptions map;
+    map.title = scenario.name;
+    for (const auto& r : result.records) map.trajectory.emplace_back(r.x_m, r.y_m);
+    tracks::write_map_png(runner.road(), opt.out_dir / "track.png", map);
+  }
+  if (writer) {
+    writer->release();
+    fs::rename(video_tmp, opt.out_dir / "camera.mp4");
+  }
+  // metrics last: its presence marks a finished run (sweeps resume on it)
+  result.metrics = runner.metrics();
+  tracks::write_file_atomic(opt.out_dir / "metrics.json", metrics_json(result.metrics));
+  return result;
+}
+
+}  // namespace auriga::sim

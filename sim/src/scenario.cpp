@@ -1,0 +1,221 @@
+#include "auriga/sim/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "auriga/render/camera.hpp"
+#include "auriga/render/lighting.hpp"
+#include "auriga/tracks/io.hpp"
+
+namespace auriga::sim {
+
+namespace fs = std::filesystem;
+
+Scenario default_scenario() {
+  Scenario s;
+  s.name = "default";
+  s.duration_s = 20.0;
+  // 600 Hz physics: the 30 Hz camera, 100 Hz control and IMU, 50 Hz range sensors all divide it
+  s.sim.physics_rate_hz = 600;
+  s.sim.sensors.camera.rate_hz = 30;
+  s.sim.sensors.camera.latency_s = 0.05;
+  // the camera sits 0.2 m ahead of the rear axle; the midline error is measured below it
+  s.camera.mount_x_m = 0.20;
+  s.sim.ground_truth.camera_x_m = s.camera.mount_x_m;
+  s.stack.cruise_speed_mps = 0.5;
+  // the stack reads its errors at the camera's ground point, where the truth is measured, and
+  // its bird's-eye view starts 0.3 m ahead of the camera (the nearest ground it sees)
+  s.stack.measure_at_x_m = s.camera.mount_x_m;
+  s.stack.lanes.preprocess.birds_eye.x_min_m = s.camera.mount_x_m + 0.30;
+  s.stack.lanes.preprocess.birds_eye.x_max_m = s.camera.mount_x_m + 1.50;
+  s.stack.fusion.lever_arm_m = s.camera.mount_x_m;
+  // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
+  // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
+  // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles
+  // (s + w)^2 (s + w/4), w = 1/0.7 s give Ki = 0.758, Kd = 2.880, Ka = 1.095
+  s.stack.controller.k_distance = 2.880;
+  s.stack.controller.k_integral = 0.758;
+  s.stack.controller.k_angle = 1.095;
+  return s;
+}
+
+namespace {
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string() + ": cannot read the scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool divides(double rate_hz, int physics_hz) {
+  const double ticks = physics_hz / rate_hz;
+  return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  auto section = [&](const std::string& name, auto&& check) {
+    try {
+      check();
+    } catch (const ScenarioError&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      // messages that already carry the full key path need no section label
+      const std::string msg = e.what();
+      const bool has_path = msg.rfind(name + ".", 0) == 0;
+      throw ScenarioError(s.name + ": " + (has_path ? msg : name + ": " + msg));
+    }
+  };
+  section("sim", [&] { validate(s.sim, "sim"); });
+  section("camera", [&] { render::validate(s.camera); });
+  section("lighting", [&] {
+    if (s.lighting.custom) render::validate(s.lighting.settings);
+    else (void)render::lighting_preset(s.lighting.preset);
+  });
+  section("scene", [&] { render::validate(s.scene); });
+  section("stack", [&] { stack::validate(s.stack); });
+  section("track", [&] {
+    if (s.track.source == TrackSource::Generated) tracks::validate(s.track.generator);
+    if (s.track.source == TrackSource::Preset) {
+      bool known = false;
+      for (const auto& n : tracks::preset_names()) known |= n == s.track.preset;
+      if (!known) {
+        std::string names;
+        for (const auto& n : tracks::preset_names()) names += (names.empty() ? "" : ", ") + n;
+        throw ScenarioError(s.name + ": track.preset = \"" + s.track.preset + "\": must be one of {" + names + "}");
+      }
+    }
+    if (s.track.source == TrackSource::File && s.track.file.empty())
+      throw ScenarioError(s.name + ": track.file: required with track.source = file");
+  });
+  const int hz = s.sim.physics_rate_hz;
+  if (!divides(s.stack.controller.rate_hz, hz)) {
+    std::ostringstream m;
+    m << s.name << ": stack.controller.rate_hz = " << s.stack.controller.rate_hz
+      << ": must divide the physics rate " << hz << " Hz (sim.physics_rate_hz)";
+    throw ScenarioError(m.str());
+  }
+  if (s.camera.mount_x_m != s.sim.ground_truth.camera_x_m || s.camera.mount_y_m != s.sim.ground_truth.camera_y_m) {
+    // the paper's midline error is at the camera: keep the two in step
+    std::ostringstream m;
+    m << s.name << ": sim.ground_truth.camera_x_m/_y_m = (" << s.sim.ground_truth.camera_x_m << ", "
+      << s.sim.ground_truth.camera_y_m << "): must equal camera.mount_x_m/_y_m = (" << s.camera.mount_x_m << ", "
+      << s.camera.mount_y_m << ")";
+    throw ScenarioError(m.str());
+  }
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < s.props.size(); ++i) {
+    for (int id : ids)
+      if (id == s.props[i].id)
+        throw ScenarioError(s.name + ": props[" + std::to_string(i) + "].id = " + std::to_string(id) +
+                            ": must be unique");
+    ids.push_back(s.props[i].id);
+  }
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& source,
+                            const std::vector<std::string>& overrides, const fs::path& base_dir) {
+  YAML::Node root = parse_yaml(text, source);
+  OverrideSources sources;
+  for (const auto& o : overrides) apply_override(root, o, sources);
+  Scenario s = default_scenario();
+  YamlReader::read(root, source, s, &sources);
+  // the truth point follows the camera unless the file sets it itself
+  if (!root["sim"] || !root["sim"]["ground_truth"]) {
+    s.sim.ground_truth.camera_x_m = s.camera.mount_x_m;
+    s.sim.ground_truth.camera_y_m = s.camera.mount_y_m;
+  }
+  if (s.track.source == TrackSource::File && !s.track.file.empty()) {
+    fs::path f = s.track.file;
+    if (f.is_relative()) f = base_dir / f;
+    s.track.file = fs::absolute(f).lexically_normal().string();
+  }
+  try {
+    validate(s);
+  } catch (const ScenarioError& e) {
+    // name the file, not just the run
+    std::string msg = e.what();
+    if (msg.rfind(s.name + ": ", 0) == 0) msg = msg.substr(s.name.size() + 2);
+    throw ScenarioError(source + ": " + msg);
+  }
+  return s;
+}
+
+Scenario load_scenario(const fs::path& file, const std::vector<std::string>& overrides) {
+  return load_scenario_text(slurp(file), file.string(), overrides, file.parent_path());
+}
+
+std::string save_scenario(const Scenario& s) {
+  return "# resolved AurigaSim scenario: every key, defaults filled in\n" + YamlWriter::write(s);
+}
+
+tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
+  switch (s.track.source) {
+    case TrackSource::Preset: return tracks::preset(s.track.preset);
+    case TrackSource::Generated: return tracks::generate(s.track.generator, s.track.seed);
+    case TrackSource::File: {
+      fs::path f = s.track.file;
+      if (f.is_relative()) f = base_dir / f;
+      try {
+        return tracks::load_road(f);
+      } catch (const tracks::RoadFileError& e) {
+        throw ScenarioError(e.what());
+      }
+    }
+  }
+  throw ScenarioError("track.source: unknown");
+}
+
+std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road) {
+  std::vector<tracks::Prop> out = props;
+  for (auto& p : out) {
+    if (p.station_m < 0.0) continue;
+    const double s = road.centerline().normalize_station(p.station_m);
+    const Eigen::Vector2d xy = road.point_at(s, p.offset_m);
+    p.x_m = xy.x();
+    p.y_m = xy.y();
+    p.yaw_rad = road.centerline().heading_at(s) + p.yaw_rad;
+    p.station_m = -1.0;  // resolved
+  }
+  return out;
+}
+
+render::RendererConfig renderer_config(const Scenario& s) {
+  render::RendererConfig r;
+  r.camera = s.camera;
+  r.lighting = s.lighting.custom ? s.lighting.settings : render::lighting_preset(s.lighting.preset);
+  r.scene = s.scene;
+  r.msaa_samples = s.msaa_samples;
+  r.noise_seed = s.seed * 0x9E3779B97F4A7C15ULL + 0x52454E44ULL;  // "REND" stream
+  return r;
+}
+
+stack::PipelineConfig pipeline_config(const Scenario& s) {
+  stack::PipelineConfig p = s.stack;
+  if (s.stack_camera_from_render) {
+    const render::CameraModel cam(s.camera);
+    auto& c = p.lanes.preprocess.camera;
+    c.width = cam.width();
+    c.height = cam.height();
+    c.fx = cam.fx();
+    c.fy = cam.fy();
+    c.cx = cam.cx();
+    c.cy = cam.cy();
+    c.distortion.assign(s.camera.distortion.begin(), s.camera.distortion.end());
+    c.mount.height_m = s.camera.mount_z_m;
+    c.mount.pitch_rad = s.camera.pitch_deg * M_PI / 180.0;
+    c.mount.x_m = s.camera.mount_x_m;
+    c.mount.y_m = s.camera.mount_y_m;
+  }
+  return p;
+}
+
+std::string scenario_reference_markdown() {
+  return doc_table_markdown(DocWriter::collect(default_scenario()));
+}
+
+}  // namespace auriga::sim

@@ -1,0 +1,72 @@
+// Closed-loop runs: the car stays in its lane, the failsafe stops it, runs are deterministic.
+#include "auriga/sim/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim_fixture.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+using test::SimFixture;
+
+TEST(ClosedLoop, FullControllerStaysInLaneOnTheOval) {
+  SimFixture f(R"(
+name: oval_full
+track: {source: preset, preset: oval}
+outputs: {plot: false, track_png: false}
+)");
+  f.run_for(10.0);
+  const Metrics m = f.metrics();
+  EXPECT_EQ(m.lane_departures, 0);
+  EXPECT_LT(m.rms_lateral_m, 0.03);
+  EXPECT_GT(m.distance_m, 4.0) << "0.5 m/s for 10 s, less the start";
+  EXPECT_EQ(f.last().state, "drive");
+}
+
+TEST(ClosedLoop, FailsafeStopsTheCarWhenTheCameraGoesDark) {
+  // why: a robot whose camera fails must stop, not drive on blind
+  SimFixture f(R"(
+name: dark
+track: {source: preset, preset: oval}
+stack: {failsafe: {lost_timeout_s: 0.5, decel_mps2: 1.0}}
+)");
+  f.run_for(3.0);
+  ASSERT_EQ(f.last().state, "drive");
+  ASSERT_GT(f.last().speed_mps, 0.3);
+  const auto& cam = f.scenario().camera;
+  f.runner().override_camera_from(f.runner().t(), cv::Mat(cam.height_px, cam.width_px, CV_8UC3, cv::Scalar::all(0)));
+  f.run_for(3.0);
+  EXPECT_EQ(f.last().state, "stopped");
+  EXPECT_LT(std::abs(f.last().speed_mps), 0.02);
+  bool saw_failsafe = false;
+  for (const auto& r : f.records()) saw_failsafe |= r.state == "failsafe";
+  EXPECT_TRUE(saw_failsafe);
+}
+
+TEST(ClosedLoop, SameScenarioTwiceGivesIdenticalTimeseries) {
+  const std::string yaml = "name: twice\ntrack: {preset: paper_fig8}\nseed: 9\n";
+  SimFixture a(yaml), b(yaml);
+  a.run_for(3.0);
+  b.run_for(3.0);
+  const std::string ca = timeseries_csv(a.records()), cb = timeseries_csv(b.records());
+  ASSERT_EQ(ca.size(), cb.size());
+  EXPECT_TRUE(ca == cb) << "the closed loop is not deterministic";
+}
+
+TEST(ClosedLoop, RunWritesEveryOutput) {
+  const auto dir = ::auriga::test::temp_dir("run");
+  Scenario s = load_scenario_text("name: outputs\nduration_s: 2\ntrack: {preset: oval}\n", "<test>");
+  run_scenario(s, RunOptions{.out_dir = dir});
+  for (const char* f : {"scenario.yaml", "timeseries.csv", "metrics.json", "midline_error.png", "midline_error.gp",
+                        "track.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  // the resolved scenario loads back to the same run
+  const Scenario back = load_scenario(dir / "scenario.yaml");
+  EXPECT_EQ(save_scenario(back), save_scenario(s));
+}
+
+}  // namespace
+}  // namespace auriga::sim

@@ -1,0 +1,92 @@
+// Scenario files: loading with precise errors, overrides, the resolved round trip, and the
+// key reference in docs/scenarios.md.
+#include "auriga/sim/scenario.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& set = {}) {
+  try {
+    load_scenario_text(text, "s.yaml", set);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scenario, EveryShippedScenarioLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(load_scenario(e.path()));
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
+
+TEST(Scenario, UnknownKeyWrongTypeAndRangeAreReportedWithLineColumnAndPath) {
+  EXPECT_EQ(error_of("name: x\nstack:\n  controler: {}\n").rfind("s.yaml:3:3: stack.controler: unknown key", 0), 0u)
+      << error_of("name: x\nstack:\n  controler: {}\n");
+  EXPECT_EQ(error_of("duration_s: long\n"), "s.yaml:1:13: duration_s: expected a number, got \"long\"");
+  EXPECT_EQ(error_of("stack:\n  controller:\n    k_angle: -1\n"),
+            "s.yaml:3:14: stack.controller.k_angle: expected a number in [0.0, 100.0], got -1");
+  EXPECT_EQ(error_of("track: {source: moon}\n"),
+            "s.yaml:1:17: track.source: expected one of {preset, generated, file}, got \"moon\"");
+}
+
+TEST(Scenario, CrossFieldRulesNameTheField) {
+  const std::string e = error_of("sim:\n  physics_rate_hz: 500\n  sensors: {camera: {rate_hz: 30}}\n");
+  EXPECT_NE(e.find("sim.sensors.camera.rate_hz"), std::string::npos) << e;
+  EXPECT_NE(e.find("must divide the physics rate 500"), std::string::npos) << e;
+  const std::string c = error_of("stack: {controller: {rate_hz: 70}}\n");
+  EXPECT_NE(c.find("stack.controller.rate_hz = 70: must divide the physics rate 600 Hz"), std::string::npos) << c;
+  const std::string p = error_of("track: {preset: nowhere}\n");
+  EXPECT_NE(p.find("track.preset = \"nowhere\": must be one of"), std::string::npos) << p;
+}
+
+TEST(Scenario, OverridesApplyAndTheirErrorsNameTheOverride) {
+  const Scenario s = load_scenario_text("name: x\n", "s.yaml", {"stack.controller.k_angle=2.5", "duration_s=3"});
+  EXPECT_EQ(s.stack.controller.k_angle, 2.5);
+  EXPECT_EQ(s.duration_s, 3.0);
+  EXPECT_EQ(error_of("name: x\n", {"stack.controller.k_angle=abc"}),
+            "--set stack.controller.k_angle=abc: stack.controller.k_angle: expected a number, got \"abc\"");
+  EXPECT_NE(error_of("name: x\n", {"stack.controler.k_angle=1"}).find("stack.controler: unknown key"),
+            std::string::npos);
+}
+
+TEST(Scenario, ResolvedScenarioLoadsBackIdentical) {
+  const Scenario s = load_scenario(test::source_dir() / "scenarios" / "props_and_sensors.yaml");
+  const std::string text = save_scenario(s);
+  const Scenario back = load_scenario_text(text, "resolved.yaml");
+  EXPECT_EQ(save_scenario(back), text);
+}
+
+TEST(Scenario, ReferenceDocMatchesTheCode) {
+  // why: docs/scenarios.md is the users' reference; it must not drift from the field lists
+  const std::string doc = test::read_file(test::source_dir() / "docs" / "scenarios.md");
+  const std::string table = scenario_reference_markdown();
+  EXPECT_NE(doc.find(table), std::string::npos)
+      << "docs/scenarios.md is stale: regenerate its table with `aurigasim scenario-doc`";
+}
+
+TEST(Scenario, PropsPlacedByStationSitBesideTheRoad) {
+  const Scenario s = load_scenario(test::source_dir() / "scenarios" / "props_and_sensors.yaml");
+  const tracks::Road road = build_road(s);
+  const auto props = place_props(s.props, road);
+  ASSERT_EQ(props.size(), s.props.size());
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const auto f = road.project({props[i].x_m, props[i].y_m});
+    EXPECT_NEAR(f.road_lateral_m, s.props[i].offset_m, 1e-6);
+    EXPECT_NEAR(f.station_m, s.props[i].station_m, 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace auriga::sim
