@@ -101,6 +101,32 @@ TEST(RangeSensor, SeesAcrossTheFieldOfViewOnly) {
   EXPECT_EQ(close.range_m, rc.min_range_m);
 }
 
+// a sign is a face on a pole: the pole is what a ToF ray hits and what the car bumps into
+TEST(RangeSensor, SeesTheSignPoleNotItsFace) {
+  WorldConfig wc;
+  tracks::Prop sign;
+  sign.kind = tracks::PropKind::Sign;
+  sign.id = 5;
+  sign.x_m = 1.0;
+  sign.y_m = 0.0;
+  sign.length_m = 0.3;  // the face, much wider than the pole
+  sign.height_m = 0.3;
+  World w(wc, {sign});
+  RangeSensorConfig rc;
+  rc.x_m = 0.0;
+  rc.noise_m = 0.0;
+  RangeSensor s(rc, 0, 1);
+  const auto r = s.true_range(Eigen::Isometry3d::Identity(), w);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(*r, 1.0 - 0.5 * wc.pole_width_m, 1e-3);
+  // 10 cm to the side the face would be, but the pole is not there (a single axis ray)
+  rc.rays = 1;
+  RangeSensor one(rc, 0, 1);
+  Eigen::Isometry3d shifted = Eigen::Isometry3d::Identity();
+  shifted.translation().y() = 0.1;
+  EXPECT_FALSE(one.true_range(shifted, w).has_value());
+}
+
 TEST(Imu, NoiseBiasAndDriftHaveTheirConfiguredSizes) {
   ImuConfig c;
   c.heading_noise_rad = 0.01;

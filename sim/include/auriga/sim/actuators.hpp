@@ -31,8 +31,8 @@ void validate(const ServoConfig& c, std::string_view section = "servo");
 /// driven wheels; braking force used when the output opposes the motion.
 struct SpeedLoopConfig {
   int rate_hz = 100;                 // loop rate; must divide the physics rate
-  double kp_n_per_mps = 16.0;        // proportional gain, N per m/s of speed error
-  double ki_n_per_m = 20.0;          // integral gain, N per m of integrated speed error
+  double kp_n_per_mps = 24.0;        // proportional gain, N per m/s of speed error
+  double ki_n_per_m = 10.0;          // integral gain, N per m of integrated speed error
   double max_drive_force_n = 6.0;    // motor force limit (traction or reverse)
   double max_brake_force_n = 8.0;    // force limit when opposing the motion
   double feedforward_n = 0.0;        // constant force in the direction of the command (friction comp.)
