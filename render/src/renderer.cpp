@@ -48,14 +48,14 @@ void main() {
 }
 )";
 
-// modes: 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha
-const char* kSceneFs = R"(#version 330 core
+// MODE (a compile-time define, one program each, no per-fragment branching in llvmpipe):
+// 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha
+const char* kSceneFs = R"(
 in vec3 v_pos;
 in vec3 v_nrm;
 in vec2 v_uv;
 in vec3 v_col;
 flat in uint v_id;
-uniform int u_mode;
 uniform sampler2D u_tex;
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;
@@ -69,41 +69,44 @@ uniform float u_inv_gamma;
 out vec4 o_color;
 void main() {
   vec3 albedo = v_col;
-  if (u_mode >= 2) {
-    vec4 t = texture(u_tex, v_uv);
-    if (t.a < 0.5) discard;
-    if (u_mode == 2) albedo = t.rgb;
-  }
-  vec3 c;
-  if (u_mode == 1) {
-    c = albedo;
-  } else {
-    vec3 n = normalize(v_nrm);
-    vec3 v = normalize(u_eye - v_pos);
-    if (dot(n, v) < 0.0) n = -n;
-    float ndl = max(dot(n, u_light_dir), 0.0);
-    vec3 h = normalize(u_light_dir + v);
-    float ndv = max(dot(n, v), 0.0);
-    float fresnel = 0.04 + 0.96 * pow(1.0 - ndv, 5.0);
-    float blinn = (u_shin + 8.0) / 25.1327 * pow(max(dot(n, h), 0.0), u_shin);
-    c = albedo * (u_ambient + u_light * ndl)
-      + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
-      + u_spec * fresnel * u_sky * 0.2;
-  }
+#if MODE >= 2
+  vec4 t = texture(u_tex, v_uv);
+  if (t.a < 0.5) discard;
+#if MODE == 2
+  albedo = t.rgb;
+#endif
+#endif
+#if MODE == 1
+  vec3 c = albedo;
+#else
+  vec3 n = normalize(v_nrm);
+  vec3 v = normalize(u_eye - v_pos);
+  if (dot(n, v) < 0.0) n = -n;
+  float ndl = max(dot(n, u_light_dir), 0.0);
+  vec3 h = normalize(u_light_dir + v);
+  float m = 1.0 - max(dot(n, v), 0.0);
+  float m2 = m * m;
+  float fresnel = 0.04 + 0.96 * m2 * m2 * m;
+  float blinn = (u_shin + 8.0) / 25.1327 * pow(max(dot(n, h), 0.0), u_shin);
+  vec3 c = albedo * (u_ambient + u_light * ndl)
+    + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
+    + u_spec * fresnel * u_sky * 0.2;
+#endif
   c = pow(clamp(c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma));
   o_color = vec4(c, 1.0);
 }
 )";
 
-const char* kIdFs = R"(#version 330 core
+const char* kIdFs = R"(
 in vec2 v_uv;
 flat in uint v_id;
-uniform int u_mode;
 uniform sampler2D u_tex;
 uniform uint u_flag;
 out uint o_id;
 void main() {
-  if (u_mode >= 2 && texture(u_tex, v_uv).a < 0.5) discard;
+#if MODE >= 2
+  if (texture(u_tex, v_uv).a < 0.5) discard;
+#endif
   o_id = v_id | u_flag;
 }
 )";
@@ -156,9 +159,11 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-GLuint compile(GLenum type, const char* src) {
+GLuint compile(GLenum type, const char* src, int mode) {
   GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
+  const char* parts[2] = {head.c_str(), src};
+  glShaderSource(s, 2, parts, nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -170,8 +175,8 @@ GLuint compile(GLenum type, const char* src) {
   return s;
 }
 
-GLuint link(const char* vs, const char* fs) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+GLuint link(const char* vs, const char* fs, int mode = -1) {
+  GLuint v = compile(GL_VERTEX_SHADER, vs, -1), f = compile(GL_FRAGMENT_SHADER, fs, mode);
   GLuint p = glCreateProgram();
   glAttachShader(p, v);
   glAttachShader(p, f);
@@ -237,7 +242,7 @@ struct Renderer::Impl {
   cv::Size size;  // ideal render size
   int samples = 0;
 
-  GLuint scene_prog = 0, id_prog = 0, post_prog = 0;
+  GLuint scene_prog[4] = {}, id_prog[4] = {}, post_prog = 0;
   GLuint vao = 0, vbo = 0, id_vbo = 0, post_vao = 0;
   std::vector<GLuint> textures;
   std::vector<DrawRange> ranges;
@@ -261,8 +266,10 @@ struct Renderer::Impl {
 
   ~Impl() {
     context->make_current();
-    glDeleteProgram(scene_prog);
-    glDeleteProgram(id_prog);
+    for (int m = 0; m < 4; ++m) {
+      glDeleteProgram(scene_prog[m]);
+      glDeleteProgram(id_prog[m]);
+    }
     glDeleteProgram(post_prog);
     glDeleteVertexArrays(1, &vao);
     glDeleteVertexArrays(1, &post_vao);
@@ -318,8 +325,10 @@ struct Renderer::Impl {
   }
 
   void build_programs() {
-    scene_prog = link(kSceneVs, kSceneFs);
-    id_prog = link(kSceneVs, kIdFs);
+    for (int m = 0; m < 4; ++m) {
+      scene_prog[m] = link(kSceneVs, kSceneFs, m);
+      id_prog[m] = link(kSceneVs, kIdFs, m);
+    }
     post_prog = link(kPostVs, kPostFs);
   }
 
@@ -455,44 +464,47 @@ struct Renderer::Impl {
     return out;
   }
 
-  void draw(GLuint prog, const VehiclePose& pose, bool ids, bool signs_only) {
-    Eigen::Vector3d eye;
-    const auto m = mvp(pose, &eye);
+  // per-program uniforms that do not change within a pass
+  void set_pass_uniforms(GLuint prog, const std::array<float, 16>& m, const Eigen::Vector3d& eye, bool ids) {
     glUseProgram(prog);
     glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
     glUniform1i(glGetUniformLocation(prog, "u_tex"), 0);
-    const GLint mode_loc = glGetUniformLocation(prog, "u_mode");
-    GLint spec_loc = -1, shin_loc = -1, flag_loc = -1;
-    if (!ids) {
-      const LightingConfig& l = config.lighting;
-      const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
-      glUniform3f(glGetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
-      glUniform3f(glGetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
-                  float(std::cos(el) * std::sin(az)), float(std::sin(el)));
-      glUniform3f(glGetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
-                  float(l.light_rgb[1] * l.light_intensity), float(l.light_rgb[2] * l.light_intensity));
-      glUniform3f(glGetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
-                  float(l.ambient_rgb[2]));
-      glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
-      glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
-      glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
-      spec_loc = glGetUniformLocation(prog, "u_spec");
-      shin_loc = glGetUniformLocation(prog, "u_shin");
-    } else {
-      flag_loc = glGetUniformLocation(prog, "u_flag");
-    }
+    if (ids) return;
+    const LightingConfig& l = config.lighting;
+    const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
+    glUniform3f(glGetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+    glUniform3f(glGetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
+                float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+    glUniform3f(glGetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
+                float(l.light_rgb[1] * l.light_intensity), float(l.light_rgb[2] * l.light_intensity));
+    glUniform3f(glGetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
+                float(l.ambient_rgb[2]));
+    glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
+    glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
+    glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
+  }
+
+  void draw(const GLuint (&progs)[4], const VehiclePose& pose, bool ids, bool signs_only) {
+    Eigen::Vector3d eye;
+    const auto m = mvp(pose, &eye);
+    bool used[4] = {false, false, false, false};
+    for (const DrawRange& r : ranges) used[r.mode] = true;
+    for (int k = 0; k < 4; ++k)
+      if (used[k]) set_pass_uniforms(progs[k], m, eye, ids);
     glBindVertexArray(vao);
     glActiveTexture(GL_TEXTURE0);
+    GLuint current = 0;
     for (const DrawRange& r : ranges) {
       if (signs_only && !r.sign_front) continue;
-      glUniform1i(mode_loc, r.mode);
+      const GLuint prog = progs[r.mode];
+      if (prog != current) glUseProgram(current = prog);
       if (!ids) {
-        glUniform1f(spec_loc, r.specular);
-        glUniform1f(shin_loc, r.shininess);
+        glUniform1f(glGetUniformLocation(prog, "u_spec"), r.specular);
+        glUniform1f(glGetUniformLocation(prog, "u_shin"), r.shininess);
       } else {
-        glUniform1ui(flag_loc, r.sign_front ? kSignFaceFlag : 0u);
+        glUniform1ui(glGetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
       }
-      glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.mode >= 2) glBindTexture(GL_TEXTURE_2D, r.texture);
       if (r.marking) {
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(-1.0f, -4.0f);
