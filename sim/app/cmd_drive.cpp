@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numeric>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -38,12 +39,13 @@ void run_drive(const DriveOptions& o) {
   config.physics_rate_hz = o.physics_rate_hz;
   sim::check_physics_rate("drive: --physics-rate", o.physics_rate_hz);
   sim::check_rate_divides("drive: --rate", o.rate_hz, o.physics_rate_hz);
-  // the rates of the default sensors may not divide a custom physics rate: keep the drive simple
-  if (o.physics_rate_hz != 500) {
-    config.sensors.range.clear();
-    config.sensors.camera.enabled = false;
-    config.sensors.imu.rate_hz = config.sensors.encoder.rate_hz = config.vehicle.speed_loop.rate_hz = o.rate_hz;
-  }
+  // the default rates may not divide a custom physics rate: use the largest rate that does
+  const int p = o.physics_rate_hz;
+  config.vehicle.speed_loop.rate_hz = std::gcd(p, config.vehicle.speed_loop.rate_hz);
+  config.sensors.imu.rate_hz = std::gcd(p, config.sensors.imu.rate_hz);
+  config.sensors.encoder.rate_hz = std::gcd(p, config.sensors.encoder.rate_hz);
+  config.sensors.camera.rate_hz = std::gcd(p, config.sensors.camera.rate_hz);
+  for (auto& r : config.sensors.range) r.rate_hz = std::gcd(p, r.rate_hz);
   const double limit_deg = config.vehicle.servo.max_angle_rad * 180.0 / std::numbers::pi;
   if (std::abs(o.steer_deg) > limit_deg)
     throw std::invalid_argument("drive: --steer-deg = " + std::to_string(o.steer_deg) +
