@@ -2,6 +2,10 @@
 #include "auriga/render/renderer.hpp"
 
 #include <cmath>
+#include <initializer_list>
+#include <string>
+#include <type_traits>
+#include <vector>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -179,6 +183,45 @@ TEST(CameraModel, DefaultsAreTheBfmcCamera) {
   // pitched 15 deg down: the forward direction lies fy * tan(15 deg) above the centre
   EXPECT_NEAR(cam.forward_vanishing_point().y(), cam.cy() - cam.fy() * std::tan(15 * std::numbers::pi / 180), 1e-9);
   EXPECT_NEAR(cam.vehicle_from_camera().translation().z(), 0.2, 1e-12);
+}
+
+// a field visitor like the scenario loader's: every field named once, numbers with ranges
+// that hold the defaults
+struct FieldCounter {
+  int numbers = 0, nested = 0, choices = 0;
+  std::vector<std::string> bad;
+  template <class T>
+  void operator()(const char* name, T& v, const char*, double lo, double hi, const char*) {
+    ++numbers;
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (double(v) < lo || double(v) > hi) bad.push_back(name);
+    } else {
+      for (double x : v)
+        if (x < lo || x > hi) bad.push_back(name);
+    }
+  }
+  template <class T>
+  void operator()(const char*, T& v, const char*) {
+    ++nested;
+    fields(*this, v);
+  }
+  template <class E>
+  void choice(const char*, E&, std::initializer_list<std::pair<const char*, E>>, const char*) { ++choices; }
+};
+
+TEST(Config, FieldListsCoverTheConfigsAndHoldTheDefaults) {
+  RendererConfig c;
+  FieldCounter f;
+  fields(f, c);
+  EXPECT_EQ(f.nested, 3);
+  EXPECT_EQ(f.numbers, 16 + 11 + 13 + 2);
+  EXPECT_TRUE(f.bad.empty()) << f.bad.front();
+  for (const auto& n : lighting_preset_names()) {
+    LightingConfig l = lighting_preset(n);
+    FieldCounter g;
+    fields(g, l);
+    EXPECT_TRUE(g.bad.empty()) << n;
+  }
 }
 
 TEST(Config, ValidateNamesFieldValueAndRule) {
