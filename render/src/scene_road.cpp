@@ -12,15 +12,22 @@
 namespace auriga::render {
 namespace {
 
-// stations along the road: segment ends, and every 2 cm on curved segments
-std::vector<double> surface_stations(const tracks::Road& road) {
+// stations along the road: segment ends, and on curved segments steps that keep the chord
+// error of the edges below 0.25 mm (fewer, larger triangles are cheaper for llvmpipe)
+std::vector<double> surface_stations(const tracks::Road& road, double half_width_m) {
   const auto& cl = road.centerline();
   std::vector<double> s;
   for (std::size_t i = 0; i < cl.segments().size(); ++i) {
     const auto& seg = cl.segments()[i];
     const double s0 = cl.segment_start_m(i);
-    const bool curved = seg.curvature_start_1pm != 0.0 || seg.curvature_end_1pm != 0.0;
-    const int n = curved ? std::max(1, static_cast<int>(std::ceil(seg.length_m / 0.02))) : 1;
+    const double k = std::max(std::abs(seg.curvature_start_1pm), std::abs(seg.curvature_end_1pm));
+    int n = 1;
+    if (k > 0) {
+      // the outer edge has radius 1/k + half width: chord error = step^2 / (8 R)
+      const double outer = 1.0 / k + half_width_m;
+      const double step = std::min(0.25, std::sqrt(8.0 * 0.00025 * outer) / (outer * k));
+      n = std::max(1, static_cast<int>(std::ceil(seg.length_m / step)));
+    }
     for (int k = 0; k < n; ++k) s.push_back(s0 + seg.length_m * k / n);
   }
   s.push_back(cl.length_m());
@@ -38,7 +45,8 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
   Scene scene;
 
   // floor centred on the road's bounding box
-  const auto stations = surface_stations(road);
+  const double half = road.layout().half_width_m() + config.road_margin_m;
+  const auto stations = surface_stations(road, half);
   Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
   for (double s : stations) {
     const Eigen::Vector2d p = road.point_at(s, 0.0);
@@ -52,7 +60,6 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
   mat.kind = BatchKind::Road;
   mat.specular = config.road_specular;
   mat.shininess = config.road_shininess;
-  const double half = road.layout().half_width_m() + config.road_margin_m;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   for (std::size_t i = 0; i + 1 < stations.size(); ++i) {
     const Eigen::Vector2d r0 = road.point_at(stations[i], -half), l0 = road.point_at(stations[i], half);
