@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -111,47 +112,6 @@ void main() {
 }
 )";
 
-const char* kPostVs = R"(#version 330 core
-void main() {
-  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
-  gl_Position = vec4(p, 0.0, 1.0);
-}
-)";
-
-// vignetting and seeded Gaussian sensor noise in 8-bit levels
-const char* kPostFs = R"(#version 330 core
-uniform sampler2D u_src;
-uniform uvec2 u_seed;
-uniform float u_sigma;
-uniform float u_vignetting;
-uniform vec2 u_center;
-uniform float u_radius;
-out vec4 o_color;
-uint hash(uint x) {
-  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
-  return x;
-}
-void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy);
-  vec3 c = texelFetch(u_src, p, 0).rgb * 255.0;
-  if (u_vignetting > 0.0) {
-    float r = length(gl_FragCoord.xy - vec2(0.5) - u_center) / u_radius;
-    c *= 1.0 - u_vignetting * r * r * (0.6 + 0.4 * r * r);
-  }
-  if (u_sigma > 0.0) {
-    // per channel: the sum of four uniform bytes of one hash (Irwin-Hall, near Gaussian,
-    // standard deviation 147.80 before scaling), cheaper than Box-Muller in llvmpipe
-    uint base = hash(hash((uint(p.y) << 16) ^ uint(p.x) ^ u_seed.x) ^ u_seed.y);
-    for (int k = 0; k < 3; ++k) {
-      uint h = hash(base + uint(k) * 0x9e3779b9u);
-      float s = float(h & 255u) + float((h >> 8) & 255u) + float((h >> 16) & 255u) + float(h >> 24);
-      c[k] += u_sigma * (s - 510.0) / 147.80;
-    }
-  }
-  o_color = vec4(clamp(c, 0.0, 255.0) / 255.0, 1.0);
-}
-)";
-
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -242,13 +202,16 @@ struct Renderer::Impl {
   cv::Size size;  // ideal render size
   int samples = 0;
 
-  GLuint scene_prog[4] = {}, id_prog[4] = {}, post_prog = 0;
-  GLuint vao = 0, vbo = 0, id_vbo = 0, post_vao = 0;
+  GLuint scene_prog[4] = {}, id_prog[4] = {};
+  GLuint vao = 0, vbo = 0, id_vbo = 0;
   std::vector<GLuint> textures;
   std::vector<DrawRange> ranges;
   GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
-  GLuint resolve_fbo = 0, resolve_tex = 0;
-  GLuint post_fbo = 0, post_color = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0;  // only with multisampling
+  // sensor post-processing on the CPU (see apply_sensor): a seeded table of noise values,
+  // read per image row from an offset hashed from (noise_seed, frame_index, row)
+  std::vector<std::int16_t> noise_table;
+  std::vector<std::uint16_t> vignette_gain;  // per pixel, 1/65536 units (empty: no vignetting)
   GLuint id_fbo = 0, id_color = 0, id_depth = 0;
 
   Impl(const RendererConfig& c, Scene s)
@@ -262,6 +225,7 @@ struct Renderer::Impl {
     build_programs();
     upload_scene();
     build_framebuffers();
+    build_sensor_tables();
   }
 
   ~Impl() {
@@ -270,17 +234,14 @@ struct Renderer::Impl {
       glDeleteProgram(scene_prog[m]);
       glDeleteProgram(id_prog[m]);
     }
-    glDeleteProgram(post_prog);
     glDeleteVertexArrays(1, &vao);
-    glDeleteVertexArrays(1, &post_vao);
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &id_vbo);
     if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-    GLuint fbos[] = {ms_fbo, resolve_fbo, post_fbo, id_fbo};
-    glDeleteFramebuffers(4, fbos);
-    GLuint rbs[] = {ms_color, ms_depth, post_color, id_color, id_depth};
+    GLuint fbos[] = {ms_fbo, resolve_fbo, id_fbo};
+    glDeleteFramebuffers(3, fbos);
+    GLuint rbs[] = {ms_color, ms_depth, resolve_color, id_color, id_depth};
     glDeleteRenderbuffers(5, rbs);
-    glDeleteTextures(1, &resolve_tex);
   }
 
   // the room: four walls at the floor's edges in the background colour
@@ -329,7 +290,6 @@ struct Renderer::Impl {
       scene_prog[m] = link(kSceneVs, kSceneFs, m);
       id_prog[m] = link(kSceneVs, kIdFs, m);
     }
-    post_prog = link(kPostVs, kPostFs);
   }
 
   void upload_scene() {
@@ -393,7 +353,6 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(4);
     glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
     glBindVertexArray(0);
-    glGenVertexArrays(1, &post_vao);
   }
 
   void build_framebuffers() {
@@ -410,23 +369,15 @@ struct Renderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
     check_fbo("scene");
 
-    glGenFramebuffers(1, &resolve_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
-    glGenTextures(1, &resolve_tex);
-    glBindTexture(GL_TEXTURE_2D, resolve_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, resolve_tex, 0);
-    check_fbo("resolve");
-
-    glGenFramebuffers(1, &post_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
-    glGenRenderbuffers(1, &post_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, post_color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, post_color);
-    check_fbo("post");
+    if (samples > 0) {
+      glGenFramebuffers(1, &resolve_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+      glGenRenderbuffers(1, &resolve_color);
+      glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+      check_fbo("resolve");
+    }
 
     glGenFramebuffers(1, &id_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
@@ -530,37 +481,80 @@ struct Renderer::Impl {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw(scene_prog, pose, false, false);
 
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-
-    // post: vignetting and noise, seeded by (noise_seed, frame_index) only
-    glBindFramebuffer(GL_FRAMEBUFFER, post_fbo);
-    glDisable(GL_DEPTH_TEST);
-    glUseProgram(post_prog);
-    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
-    glUniform2ui(glGetUniformLocation(post_prog, "u_seed"), static_cast<GLuint>(seed & 0xffffffffu),
-                 static_cast<GLuint>(seed >> 32));
-    glUniform1f(glGetUniformLocation(post_prog, "u_sigma"), float(l.noise_sigma));
-    glUniform1f(glGetUniformLocation(post_prog, "u_vignetting"), float(l.vignetting));
-    const Eigen::Vector2d c = distorter.ideal_principal_point();
-    glUniform2f(glGetUniformLocation(post_prog, "u_center"), float(c.x()), float(c.y()));
-    glUniform1f(glGetUniformLocation(post_prog, "u_radius"),
-                float(0.5 * std::hypot(camera.width(), camera.height())));
-    glUniform1i(glGetUniformLocation(post_prog, "u_src"), 0);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, resolve_tex);
-    glBindVertexArray(post_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindVertexArray(0);
-
+    GLuint read_fbo = ms_fbo;
+    if (samples > 0) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      read_fbo = resolve_fbo;
+    }
     cv::Mat ideal(h, w, CV_8UC3);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    apply_sensor(ideal, frame_index);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_LINEAR);
     return out;
+  }
+
+  static constexpr int kNoiseTableSize = 1 << 16;  // table entries a row window starts in
+
+  // The noise table: Irwin-Hall values (the sum of four uniform bytes of mt19937_64 draws,
+  // standard deviation 147.80 before scaling: near Gaussian, bounded at 3.45 sigma) scaled
+  // to noise_sigma and rounded to 8-bit levels; integer arithmetic and one IEEE multiply,
+  // so the same on every platform. The vignetting gain per pixel from the image centre.
+  void build_sensor_tables() {
+    const LightingConfig& l = config.lighting;
+    const int row_values = 3 * size.width;
+    if (l.noise_sigma > 0) {
+      std::mt19937_64 rng(splitmix64(config.noise_seed ^ 0x6e6f697365ull));
+      noise_table.resize(kNoiseTableSize + row_values);
+      const double scale = l.noise_sigma / 147.80;
+      for (auto& v : noise_table) {
+        const std::uint64_t r = rng();
+        const int sum = int(r & 255u) + int((r >> 8) & 255u) + int((r >> 16) & 255u) + int((r >> 24) & 255u);
+        v = static_cast<std::int16_t>(std::lround((sum - 510) * scale));
+      }
+    }
+    if (l.vignetting > 0) {
+      const Eigen::Vector2d c = distorter.ideal_principal_point();
+      const double radius = 0.5 * std::hypot(camera.width(), camera.height());
+      vignette_gain.resize(static_cast<std::size_t>(size.width) * size.height);
+      for (int v = 0; v < size.height; ++v)
+        for (int u = 0; u < size.width; ++u) {
+          const double r = std::hypot(u - c.x(), v - c.y()) / radius;
+          const double g = std::clamp(1.0 - l.vignetting * r * r * (0.6 + 0.4 * r * r), 0.0, 1.0);
+          vignette_gain[static_cast<std::size_t>(v) * size.width + u] = static_cast<std::uint16_t>(std::lround(g * 65535.0));
+        }
+    }
+  }
+
+  // vignetting, then noise, in place on the BGR8 frame. Row r of frame f takes the noise
+  // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
+  void apply_sensor(cv::Mat& img, std::uint64_t frame_index) const {
+    if (noise_table.empty() && vignette_gain.empty()) return;
+    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
+    const int w = img.cols, n = 3 * w;
+    for (int v = 0; v < img.rows; ++v) {
+      std::uint8_t* px = img.ptr<std::uint8_t>(v);
+      if (!vignette_gain.empty()) {
+        const std::uint16_t* g = vignette_gain.data() + static_cast<std::size_t>(v) * w;
+        for (int u = 0; u < w; ++u) {
+          const std::uint32_t gu = g[u];
+          for (int k = 0; k < 3; ++k)
+            px[3 * u + k] = static_cast<std::uint8_t>((px[3 * u + k] * gu + 32767u) / 65535u);
+        }
+      }
+      if (!noise_table.empty()) {
+        const std::int16_t* t = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
+        for (int i = 0; i < n; ++i) {
+          const int x = px[i] + t[i];
+          px[i] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
+        }
+      }
+    }
   }
 
   cv::Mat id_pass(const VehiclePose& pose, bool signs_only) {
