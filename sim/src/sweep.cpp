@@ -378,6 +378,8 @@ void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcome
      << "set xlabel '" << c.vary[0].key << "' noenhanced\nset ylabel '" << c.vary[1].key << "' noenhanced\n"
      << "set cblabel '" << c.metric << "' noenhanced\nset palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')\n"
      << "set view map\nset key off\n"
+     // keep the outer squares and their labels inside the frame, clear of the colour box
+     << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\nset tics out nomirror\n"
      << "plot 'heatmap.csv' every ::1 using 1:2:3 with points pt 5 ps 6 palette, \\\n"
      << "     '' every ::1 using 1:2:(sprintf('%.3g', $3)) with labels font 'Sans,8'\n";
   tracks::write_file_atomic(out_dir / "heatmap.gp", gp.str());

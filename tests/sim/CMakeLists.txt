@@ -15,3 +15,19 @@ add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
     -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
 set_tests_properties(aurigasim_drive_writes_trajectory PROPERTIES LABELS sim)
+add_executable(scratch scratch.cpp)
+target_link_libraries(scratch PRIVATE auriga::sim opencv_imgcodecs)
+# sweeps, shards, merge and regression comparison (issue 7); the CLI tests spawn aurigasim
+auriga_add_test(sweep_test SOURCES sweep_test.cpp LIBS auriga::sim LABELS sim sweep)
+target_compile_definitions(sweep_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
+add_dependencies(sweep_test aurigasim)
+auriga_add_test(compare_test SOURCES compare_test.cpp LIBS auriga::sim LABELS sim sweep)
+target_compile_definitions(compare_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
+add_dependencies(compare_test aurigasim)
+# golden baselines of the paper scenarios (scripts/update-golden regenerates them)
+foreach(name paper_fig8_full paper_fig8_distance_only)
+  add_test(NAME golden_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR} -DNAME=${name}
+      -DOUT=${CMAKE_BINARY_DIR}/test-golden/${name} -DTOL=5% -P ${PROJECT_SOURCE_DIR}/tests/golden/check_golden.cmake)
+  set_tests_properties(golden_${name} PROPERTIES LABELS "golden" TIMEOUT 900 ENVIRONMENT CI=1)
+endforeach()

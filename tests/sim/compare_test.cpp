@@ -1,0 +1,141 @@
+// Regression comparison: metric differences, the rms / departures gate, the table, and the
+// aurigasim compare CLI (exit 1 on a worse gain set, 0 on itself, overlay plots).
+#include "auriga/sim/compare.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_text(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+}
+
+std::string metrics(double rms, int departures, int collisions) {
+  return "{\"rms_lateral_m\": " + std::to_string(rms) + ", \"max_lateral_m\": 0.05, \"lane_departures\": " +
+         std::to_string(departures) + ", \"collisions\": " + std::to_string(collisions) +
+         ", \"completed\": true, \"name\": \"x\", \"real_time_factor\": 1.1, \"timing\": {\"wall_s\": 3}}";
+}
+
+const MetricDiff* find(const CompareResult& r, const std::string& name) {
+  for (const auto& d : r.metrics)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+TEST(Compare, DiffsEveryNumericMetricButTimings) {
+  const fs::path dir = test::temp_dir("compare_diffs");
+  write_text(dir / "b.json", metrics(0.020, 0, 0));
+  write_text(dir / "c.json", metrics(0.021, 0, 0));
+  const auto r = compare_runs(dir / "b.json", dir / "c.json", {});
+  EXPECT_TRUE(r.passed);
+  const auto* rms = find(r, "rms_lateral_m");
+  ASSERT_NE(rms, nullptr);
+  EXPECT_DOUBLE_EQ(rms->baseline, 0.020);
+  EXPECT_DOUBLE_EQ(rms->candidate, 0.021);
+  EXPECT_NEAR(rms->change, 0.001, 1e-12);
+  EXPECT_NEAR(rms->relative, 0.05, 1e-9);
+  ASSERT_NE(find(r, "completed"), nullptr);  // booleans as 0/1
+  EXPECT_EQ(find(r, "real_time_factor"), nullptr);
+  EXPECT_EQ(find(r, "timing"), nullptr);
+  EXPECT_EQ(find(r, "name"), nullptr);
+  EXPECT_NE(r.table_markdown.find("| rms_lateral_m | 0.02 | 0.021 | 0.001 | 5 |"), std::string::npos)
+      << r.table_markdown;
+  EXPECT_NE(r.table_markdown.find("PASS"), std::string::npos);
+}
+
+TEST(Compare, GateOnRmsIncreaseDeparturesAndCollisions) {
+  const fs::path dir = test::temp_dir("compare_gate");
+  write_text(dir / "b" / "metrics.json", metrics(0.020, 1, 0));  // a run folder works too
+  write_text(dir / "worse.json", metrics(0.0231, 1, 0));
+  write_text(dir / "better.json", metrics(0.010, 0, 0));
+  write_text(dir / "departs.json", metrics(0.020, 2, 0));
+  write_text(dir / "hits.json", metrics(0.019, 1, 1));
+  CompareOptions opt;
+  opt.max_rms_increase = 0.10;
+  const auto worse = compare_runs(dir / "b", dir / "worse.json", opt);
+  EXPECT_FALSE(worse.passed);
+  ASSERT_EQ(worse.failures.size(), 1u);
+  EXPECT_NE(worse.failures[0].find("rms_lateral_m rose"), std::string::npos);
+  EXPECT_NE(worse.table_markdown.find("FAIL"), std::string::npos);
+  opt.max_rms_increase = 0.20;
+  EXPECT_TRUE(compare_runs(dir / "b", dir / "worse.json", opt).passed);
+  EXPECT_TRUE(compare_runs(dir / "b", dir / "better.json", opt).passed);
+  EXPECT_TRUE(compare_runs(dir / "b", dir / "b", opt).passed);
+  const auto departs = compare_runs(dir / "b", dir / "departs.json", opt);
+  EXPECT_FALSE(departs.passed);
+  EXPECT_NE(departs.failures.at(0).find("lane_departures"), std::string::npos);
+  EXPECT_FALSE(compare_runs(dir / "b", dir / "hits.json", opt).passed);
+  opt.gate_departures = false;
+  EXPECT_TRUE(compare_runs(dir / "b", dir / "hits.json", opt).passed);
+}
+
+TEST(Compare, MissingOrBrokenMetricsAreErrors) {
+  const fs::path dir = test::temp_dir("compare_missing");
+  write_text(dir / "ok.json", metrics(0.02, 0, 0));
+  write_text(dir / "broken.json", "{\"rms_lateral_m\": ");
+  write_text(dir / "norms.json", "{\"max_lateral_m\": 0.1}");
+  EXPECT_THROW(compare_runs(dir / "nope", dir / "ok.json", {}), std::invalid_argument);
+  EXPECT_THROW(compare_runs(dir / "ok.json", dir / "broken.json", {}), std::invalid_argument);
+  const auto r = compare_runs(dir / "ok.json", dir / "norms.json", {});
+  EXPECT_FALSE(r.passed);  // nothing to gate on is not a pass
+}
+
+int run(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Two short closed-loop runs at 320x240: the shipped gains and a far weaker distance gain.
+TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
+  const fs::path dir = test::temp_dir("compare_cli");
+  const std::string exe = AURIGASIM_EXE;
+  const std::string base = (test::source_dir() / "scenarios" / "paper_fig8_full.yaml").string();
+  const std::string tiny =
+      " --quiet --set duration_s=8 --set camera.width_px=320 --set camera.height_px=240 "
+      "--set outputs.plot=false --set outputs.track_png=false";
+  ASSERT_EQ(run("CI=1 " + exe + " run " + base + " --out " + (dir / "good").string() + tiny), 0);
+  ASSERT_EQ(run("CI=1 " + exe + " run " + base + " --out " + (dir / "worse").string() + tiny +
+                " --set stack.controller.k_distance=0.3 --set stack.controller.k_angle=0.1"),
+            0);
+  const std::string log = (dir / "log.txt").string();
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "good").string() + " --out " +
+                (dir / "self").string() + " > " + log + " 2>&1"),
+            0)
+      << test::read_file(log);
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "worse").string() + " --out " +
+                (dir / "cmp").string() + " > " + log + " 2>&1"),
+            1)
+      << test::read_file(log);
+  const std::string out = test::read_file(log);
+  EXPECT_NE(out.find("rms_lateral_m rose"), std::string::npos) << out;
+  EXPECT_NE(out.find("regressed"), std::string::npos) << out;
+  for (const char* png : {"lateral_vs_time.png", "lateral_vs_station.png", "steering_vs_time.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "cmp" / png)) << png;
+    EXPECT_GT(fs::file_size(dir / "cmp" / png), 2000u) << png;
+  }
+  EXPECT_EQ(test::read_file(dir / "cmp" / "compare.md").substr(0, 9), "| metric ");
+  // a huge allowance still fails on the worse run only if it departs more; bad threshold text is input error
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "worse").string() +
+                " --max-rms-increase abc > " + log + " 2>&1"),
+            2);
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "nothing").string() + " > " + log +
+                " 2>&1"),
+            2);
+}
+
+}  // namespace
+}  // namespace auriga::sim
