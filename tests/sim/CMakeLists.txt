@@ -15,8 +15,6 @@ add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
     -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
 set_tests_properties(aurigasim_drive_writes_trajectory PROPERTIES LABELS sim)
-add_executable(scratch scratch.cpp)
-target_link_libraries(scratch PRIVATE auriga::sim opencv_imgcodecs)
 # sweeps, shards, merge and regression comparison (issue 7); the CLI tests spawn aurigasim
 auriga_add_test(sweep_test SOURCES sweep_test.cpp LIBS auriga::sim LABELS sim sweep)
 target_compile_definitions(sweep_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
