@@ -44,8 +44,9 @@ void write_plot(const PlotSpec& spec, const std::filesystem::path& png) {
   s << "if (!exists(\"outfile\")) outfile = " << quoted(png_name) << "\n";
   s << "set output outfile\n";
   s << "set datafile separator ','\n";
-  s << "set title " << quoted(spec.title) << "\n";
-  s << "set xlabel " << quoted(spec.x_label) << "\nset ylabel " << quoted(spec.y_label) << "\n";
+  s << "set title " << quoted(spec.title) << " noenhanced\n";
+  s << "set xlabel " << quoted(spec.x_label) << " noenhanced\nset ylabel " << quoted(spec.y_label)
+    << " noenhanced\n";
   s << "set grid lc rgb '#dddddd'\nset key outside bottom center horizontal\n";
   int obj = 1;
   for (const auto& b : spec.bands) {
@@ -66,7 +67,7 @@ void write_plot(const PlotSpec& spec, const std::filesystem::path& png) {
     if (rel.empty()) rel = fs::absolute(c.csv);
     s << (i ? ", \\\n     " : "") << quoted(rel.string()) << " using (column(" << quoted(c.x_column)
       << ")):(column(" << quoted(c.y_column) << ")*" << c.y_scale << ") with lines lw " << c.line_width
-      << " lc rgb " << quoted(c.color) << " title " << quoted(c.title);
+      << " lc rgb " << quoted(c.color) << " title " << quoted(c.title) << " noenhanced";
   }
   s << "\n";
   tracks::write_file_atomic(gp, s.str());

@@ -30,6 +30,9 @@ Scenario default_scenario() {
   s.stack.lanes.preprocess.birds_eye.x_min_m = s.camera.mount_x_m + 0.30;
   s.stack.lanes.preprocess.birds_eye.x_max_m = s.camera.mount_x_m + 1.50;
   s.stack.fusion.lever_arm_m = s.camera.mount_x_m;
+  // reading the errors 0.3 m below the nearest lane pixels needs a fit that follows the near
+  // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
+  s.stack.lanes.fit.near_weight_m = 0.15;
   // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
   // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
   // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles

@@ -29,6 +29,7 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.max_heading_rad", c.max_heading_rad, 0.1, 3.2);
   detail::check_range("fit.min_width_ratio", c.min_width_ratio, 0.0, 1.0);
   detail::check_range("fit.max_width_ratio", c.max_width_ratio, 1.0, 10.0);
+  detail::check_range("fit.near_weight_m", c.near_weight_m, 0.0, 100.0);
 }
 
 namespace {
@@ -68,17 +69,20 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
   if (span < config.min_span_m) return p;
   const int degree = span < config.quadratic_span_m ? 1 : 2;
   double s[5] = {0, 0, 0, 0, 0}, sy[3] = {0, 0, 0};
+  const double inv_near = config.near_weight_m > 0.0 ? 1.0 / config.near_weight_m : 0.0;
   for (const cv::Point& q : pixels) {
-    const double t = g.x_of_row(q.y) - x0, y = g.y_of_col(q.x);
+    const double x = g.x_of_row(q.y);
+    const double t = x - x0, y = g.y_of_col(q.x);
+    const double w = inv_near > 0.0 ? std::exp(-(x - xmin) * inv_near) : 1.0;
     const double t2 = t * t;
-    s[0] += 1.0;
-    s[1] += t;
-    s[2] += t2;
-    s[3] += t2 * t;
-    s[4] += t2 * t2;
-    sy[0] += y;
-    sy[1] += y * t;
-    sy[2] += y * t2;
+    s[0] += w;
+    s[1] += w * t;
+    s[2] += w * t2;
+    s[3] += w * t2 * t;
+    s[4] += w * t2 * t2;
+    sy[0] += w * y;
+    sy[1] += w * y * t;
+    sy[2] += w * y * t2;
   }
   const int m = degree + 1;
   Eigen::Matrix3d a = Eigen::Matrix3d::Zero();

@@ -239,6 +239,10 @@ struct FitConfig {
   double max_heading_rad = 1.05;    // rad, pixels of steps heading further sideways are not fitted
   double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
   double max_width_ratio = 1.5;
+  /// m, 0 = plain least squares (the paper). > 0: each pixel weighs exp(-(x - x_near) / this),
+  /// x_near the lane's nearest data: the fit follows the near road, where the errors are read,
+  /// instead of bending to the far part of a curve (a circle is no parabola over a long view).
+  double near_weight_m = 0.0;
 };
 
 /// y = c[0] + c[1] x + c[2] x^2 in vehicle-frame metres (y left, x forward).
@@ -373,6 +377,8 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
   ar("max_heading_rad", c.max_heading_rad, "rad", 0.1, 3.2, "fit only pixels of steps heading less sideways");
   ar("min_width_ratio", c.min_width_ratio, "", 0.0, 1.0, "accepted lane spacing, low, x lane width");
   ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
+  ar("near_weight_m", c.near_weight_m, "m", 0.0, 100.0,
+     "decay length of the weights favouring near pixels (0 = plain least squares)");
 }
 
 template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
