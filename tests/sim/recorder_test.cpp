@@ -40,9 +40,10 @@ TEST(Metrics, SineLateralErrorHasKnownRmsMaxAndPercentile) {
   EXPECT_NEAR(m.max_lateral_m, a, 1e-6);
   // |sin| exceeds sin(0.45 pi) 10 % of the time... the 95th percentile is sin(0.475 pi) * a
   EXPECT_NEAR(m.p95_lateral_m, a * std::sin(0.475 * M_PI), 2e-5);
-  // out of lane when |sin| > 0.9: twice a period, 8 periods in 20 s
+  // out of lane when |sin| > 0.9: two humps a period, 4 periods in 20 s
   EXPECT_EQ(m.lane_departures, 8);
-  EXPECT_NEAR(m.time_out_of_lane_s, 20.0 * (1.0 - 2.0 * std::asin(0.9) / M_PI), 0.05);
+  // each hump is sampled to within one tick at each end: 8 humps, at most 8 ticks short
+  EXPECT_NEAR(m.time_out_of_lane_s, 20.0 * (1.0 - 2.0 * std::asin(0.9) / M_PI), 8 * dt);
   EXPECT_NEAR(m.distance_m, 0.5 * (20.0 - dt), 1e-9);
   EXPECT_NEAR(m.mean_speed_mps, 0.5, 1e-12);
   EXPECT_NEAR(m.laps, 0.5 * (20.0 - dt) / 5.0, 1e-9);
