@@ -22,6 +22,13 @@ add_dependencies(sweep_test aurigasim)
 auriga_add_test(compare_test SOURCES compare_test.cpp LIBS auriga::sim LABELS sim sweep)
 target_compile_definitions(compare_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
 add_dependencies(compare_test aurigasim)
+find_program(GNU_PARALLEL parallel)
+if(GNU_PARALLEL)
+  add_test(NAME sweep_parallel_shards_merge
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR}
+      -DOUT=${CMAKE_BINARY_DIR}/test-sweep-parallel -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_parallel_check.cmake)
+  set_tests_properties(sweep_parallel_shards_merge PROPERTIES LABELS "sim;sweep" TIMEOUT 600 ENVIRONMENT CI=1)
+endif()
 # golden baselines of the paper scenarios (scripts/update-golden regenerates them)
 foreach(name paper_fig8_full paper_fig8_distance_only)
   add_test(NAME golden_${name}

@@ -3,6 +3,7 @@
 #include "auriga/sim/compare.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,12 @@ namespace auriga::sim {
 namespace {
 
 namespace fs = std::filesystem;
+
+// CLI tests spawn many runs: a folder per process, so the same test run from two build
+// folders at once (two engineers, one machine) does not share its scratch space.
+std::filesystem::path unique_temp_dir(const std::string& name) {
+  return test::temp_dir(name + "." + std::to_string(::getpid()));
+}
 
 void write_text(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
@@ -101,7 +108,7 @@ int run(const std::string& cmd) {
 
 // Two short closed-loop runs at 320x240: the shipped gains and a far weaker distance gain.
 TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
-  const fs::path dir = test::temp_dir("compare_cli");
+  const fs::path dir = unique_temp_dir("compare_cli");
   const std::string exe = AURIGASIM_EXE;
   const std::string base = (test::source_dir() / "scenarios" / "paper_fig8_full.yaml").string();
   const std::string tiny =
@@ -135,6 +142,7 @@ TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
   EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "nothing").string() + " > " + log +
                 " 2>&1"),
             2);
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace

@@ -30,6 +30,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// CLI tests spawn many runs: a folder per process, so the same test run from two build
+// folders at once (two engineers, one machine) does not share its scratch space.
+std::filesystem::path unique_temp_dir(const std::string& name) {
+  return test::temp_dir(name + "." + std::to_string(::getpid()));
+}
+
 void write_text(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
   std::ofstream out(file, std::ios::binary);
@@ -318,7 +324,7 @@ int finished_runs(const fs::path& out) {
 
 TEST(SweepCli, GridOf25WithHeatmapAndTwoShardsMergedAreIdentical) {
   setenv("CI", "1", 1);
-  const fs::path dir = test::temp_dir("sweep_cli_grid");
+  const fs::path dir = unique_temp_dir("sweep_cli_grid");
   const fs::path sweep = write_grid_sweep(dir);
   // the single-machine sweep on two jobs
   ASSERT_EQ(run({exe(), "sweep", sweep.string(), "--jobs", "2", "--out", (dir / "single").string()},
@@ -360,11 +366,12 @@ TEST(SweepCli, GridOf25WithHeatmapAndTwoShardsMergedAreIdentical) {
   EXPECT_EQ(test::read_file(dir / "merged" / "heatmap.csv"), test::read_file(dir / "single" / "heatmap.csv"));
   EXPECT_EQ(test::read_file(dir / "merged" / "best.yaml"), test::read_file(dir / "single" / "best.yaml"));
   EXPECT_TRUE(fs::exists(dir / "merged" / "heatmap.png"));
+  if (!HasFailure()) fs::remove_all(dir);  // 25 runs of outputs
 }
 
 TEST(SweepCli, FailedRunIsRecordedAndResumeAfterSigkillLosesNothing) {
   setenv("CI", "1", 1);
-  const fs::path dir = test::temp_dir("sweep_cli_resume");
+  const fs::path dir = unique_temp_dir("sweep_cli_resume");
   // 8 runs; k_distance = -1 is out of range, so r0002 and r0003 fail at load time
   write_text(dir / "list.yaml", "name: tiny_list\nbase: " + base_scenario().string() + "\n" + kTinySet +
                                     "vary:\n  - {key: stack.controller.k_distance, values: [\"1.5\", \"-1\", "
@@ -407,10 +414,11 @@ TEST(SweepCli, FailedRunIsRecordedAndResumeAfterSigkillLosesNothing) {
   // the skipped runs were not run again: their first line of output is not in the log
   EXPECT_EQ(log.find("r0000 ok"), std::string::npos) << log;
   EXPECT_EQ(test::read_file(out / "results.csv"), full);  // and --jobs 1 == --jobs 2
+  if (!HasFailure()) fs::remove_all(dir);  // 25 runs of outputs
 }
 
 TEST(SweepCli, BadArgumentsExitWithStatus2) {
-  const fs::path dir = test::temp_dir("sweep_cli_bad");
+  const fs::path dir = unique_temp_dir("sweep_cli_bad");
   const fs::path sweep = write_grid_sweep(dir);
   EXPECT_EQ(run({exe(), "sweep", sweep.string(), "--shard", "3/2", "--out", (dir / "o").string()}, dir / "a.log"), 2);
   EXPECT_EQ(run({exe(), "sweep", sweep.string(), "--shard", "x", "--out", (dir / "o").string()}, dir / "b.log"), 2);
