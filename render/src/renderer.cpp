@@ -50,7 +50,9 @@ void main() {
 )";
 
 // MODE (a compile-time define, one program each, no per-fragment branching in llvmpipe):
-// 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha
+// 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha,
+// 4 lit vertex colour of an up-facing horizontal surface (mat and paint: the normal is a
+// constant, so its interpolation, normalisation and two dot products are gone)
 const char* kSceneFs = R"(
 in vec3 v_pos;
 in vec3 v_nrm;
@@ -70,7 +72,7 @@ uniform float u_inv_gamma;
 out vec4 o_color;
 void main() {
   vec3 albedo = v_col;
-#if MODE >= 2
+#if MODE == 2 || MODE == 3
   vec4 t = texture(u_tex, v_uv);
   if (t.a < 0.5) discard;
 #if MODE == 2
@@ -80,8 +82,13 @@ void main() {
 #if MODE == 1
   vec3 c = albedo;
 #else
+#if MODE == 4
+  vec3 v = normalize(u_eye - v_pos);
+  vec3 n = vec3(0.0, 0.0, v.z < 0.0 ? -1.0 : 1.0);
+#else
   vec3 n = normalize(v_nrm);
   vec3 v = normalize(u_eye - v_pos);
+#endif
   if (dot(n, v) < 0.0) n = -n;
   float ndl = max(dot(n, u_light_dir), 0.0);
   vec3 h = normalize(u_light_dir + v);
@@ -105,7 +112,7 @@ uniform sampler2D u_tex;
 uniform uint u_flag;
 out uint o_id;
 void main() {
-#if MODE >= 2
+#if MODE == 2 || MODE == 3
   if (texture(u_tex, v_uv).a < 0.5) discard;
 #endif
   o_id = v_id | u_flag;
@@ -164,9 +171,13 @@ int batch_mode(const Batch& b) {
     case BatchKind::Emissive:
     case BatchKind::Background: return 1;
     case BatchKind::SignFace: return b.texture_color ? 2 : 3;
+    case BatchKind::Road:
+    case BatchKind::Marking: return 4;  // flat, facing up (scene_road.cpp)
     default: return 0;
   }
 }
+
+constexpr int kModes = 5;  // shader variants (MODE above)
 
 struct DrawRange {
   GLint first = 0;
@@ -202,7 +213,7 @@ struct Renderer::Impl {
   cv::Size size;  // ideal render size
   int samples = 0;
 
-  GLuint scene_prog[4] = {}, id_prog[4] = {};
+  GLuint scene_prog[kModes] = {}, id_prog[kModes] = {};
   GLuint vao = 0, vbo = 0, id_vbo = 0;
   std::vector<GLuint> textures;
   std::vector<DrawRange> ranges;
@@ -230,7 +241,7 @@ struct Renderer::Impl {
 
   ~Impl() {
     context->make_current();
-    for (int m = 0; m < 4; ++m) {
+    for (int m = 0; m < kModes; ++m) {
       glDeleteProgram(scene_prog[m]);
       glDeleteProgram(id_prog[m]);
     }
@@ -286,7 +297,7 @@ struct Renderer::Impl {
   }
 
   void build_programs() {
-    for (int m = 0; m < 4; ++m) {
+    for (int m = 0; m < kModes; ++m) {
       scene_prog[m] = link(kSceneVs, kSceneFs, m);
       id_prog[m] = link(kSceneVs, kIdFs, m);
     }
@@ -435,12 +446,12 @@ struct Renderer::Impl {
     glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
   }
 
-  void draw(const GLuint (&progs)[4], const VehiclePose& pose, bool ids, bool signs_only) {
+  void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
     Eigen::Vector3d eye;
     const auto m = mvp(pose, &eye);
-    bool used[4] = {false, false, false, false};
+    bool used[kModes] = {};
     for (const DrawRange& r : ranges) used[r.mode] = true;
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < kModes; ++k)
       if (used[k]) set_pass_uniforms(progs[k], m, eye, ids);
     glBindVertexArray(vao);
     glActiveTexture(GL_TEXTURE0);
@@ -455,7 +466,7 @@ struct Renderer::Impl {
       } else {
         glUniform1ui(glGetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
       }
-      if (r.mode >= 2) glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.mode == 2 || r.mode == 3) glBindTexture(GL_TEXTURE_2D, r.texture);
       if (r.marking) {
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(-1.0f, -4.0f);
