@@ -365,6 +365,7 @@ std::map<std::vector<std::string>, std::pair<double, int>> point_means(const std
 void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes, const fs::path& out_dir) {
   const auto& c = plan.config;
   const auto means = point_means(outcomes, c.metric);
+  if (means.empty()) return;  // no run finished: nothing to plot (gnuplot fails on empty data)
   std::ostringstream data;
   data << c.vary[0].key << "," << c.vary[1].key << "," << c.metric << "\n";
   for (const auto& [vals, a] : means) data << vals[0] << "," << vals[1] << "," << a.first / a.second << "\n";
@@ -391,6 +392,7 @@ void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcome
 void write_line_plot(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes, const fs::path& out_dir) {
   const auto& c = plan.config;
   const auto means = point_means(outcomes, c.metric);
+  if (means.empty()) return;  // no run finished: nothing to plot
   std::vector<std::pair<double, double>> pts;
   for (const auto& [vals, a] : means) {
     try {

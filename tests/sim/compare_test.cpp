@@ -106,7 +106,7 @@ int run(const std::string& cmd) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Two short closed-loop runs at 320x240: the shipped gains and a far weaker distance gain.
+// Two short closed-loop runs at 320x240: the shipped gains and far too high ones (oscillation).
 TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
   const fs::path dir = unique_temp_dir("compare_cli");
   const std::string exe = AURIGASIM_EXE;
@@ -116,7 +116,7 @@ TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
       "--set outputs.plot=false --set outputs.track_png=false";
   ASSERT_EQ(run("CI=1 " + exe + " run " + base + " --out " + (dir / "good").string() + tiny), 0);
   ASSERT_EQ(run("CI=1 " + exe + " run " + base + " --out " + (dir / "worse").string() + tiny +
-                " --set stack.controller.k_distance=0.3 --set stack.controller.k_angle=0.1"),
+                " --set stack.controller.k_distance=20 --set stack.controller.k_angle=8"),
             0);
   const std::string log = (dir / "log.txt").string();
   EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "good").string() + " --out " +

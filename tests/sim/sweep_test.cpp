@@ -258,6 +258,83 @@ TEST(SweepResults, MaximizeGoalPicksTheLargest) {
   EXPECT_FALSE(fs::exists(dir / "heatmap.png"));
 }
 
+// A stand-in for `aurigasim run`: writes metrics.json = k_distance, crashes (SIGSEGV) on
+// k_distance 2.0, exits 2 with a message on 3.0, and counts its calls per run folder.
+fs::path fake_runner(const fs::path& dir) {
+  const fs::path exe = dir / "fake-aurigasim";
+  write_text(exe,
+             "#!/bin/bash\nout=''; kd=''\n"
+             "while [ $# -gt 0 ]; do case \"$1\" in --out) out=\"$2\"; shift 2;;\n"
+             "  --set) case \"$2\" in stack.controller.k_distance=*) kd=\"${2#*=}\";; esac; shift 2;;\n"
+             "  *) shift;; esac; done\n"
+             "mkdir -p \"$out\"; echo x >> \"$out/calls\"\n"
+             "if [ \"$kd\" = 2.0 ]; then echo 'about to crash'; kill -SEGV $$; fi\n"
+             "if [ \"$kd\" = 3.0 ]; then echo 'k_distance = 3.0: rejected, really' >&2; exit 2; fi\n"
+             "echo 'name: fake' > \"$out/scenario.yaml\"\n"
+             "echo \"{\\\"rms_lateral_m\\\": $kd, \\\"real_time_factor\\\": 9}\" > \"$out/metrics.json\"\n");
+  fs::permissions(exe, fs::perms::owner_all);
+  return exe;
+}
+
+int calls(const fs::path& out, const std::string& id) {
+  return static_cast<int>(lines_of(test::read_file(out / "runs" / id / "calls")).size());
+}
+
+TEST(SweepRun, CrashAndErrorAreRecordedTheSweepGoesOnAndResumeRerunsOnlyThose) {
+  const fs::path dir = test::temp_dir("sweep_run_fake");
+  write_text(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n"
+                             "  - {key: stack.controller.k_distance, from: 1, to: 5, count: 5}\n");
+  const SweepPlan plan = load_sweep(dir / "s.yaml");
+  SweepOptions opt;
+  opt.out_dir = dir / "out";
+  opt.executable = fake_runner(dir);
+  opt.jobs = 2;
+  const auto outcomes = run_sweep(plan, opt);
+  ASSERT_EQ(outcomes.size(), 5u);
+  EXPECT_TRUE(outcomes[0].ok);
+  EXPECT_FALSE(outcomes[1].ok);
+  EXPECT_EQ(outcomes[1].error, "crashed with signal 11: about to crash");
+  EXPECT_FALSE(outcomes[2].ok);
+  EXPECT_EQ(outcomes[2].error, "exit status 2: k_distance = 3.0: rejected, really");
+  EXPECT_TRUE(outcomes[3].ok);
+  EXPECT_TRUE(outcomes[4].ok);
+  const std::string first = test::read_file(opt.out_dir / "results.csv");
+  EXPECT_NE(first.find("r0001,2.0,0,1,failed,crashed with signal 11"), std::string::npos) << first;
+  EXPECT_NE(first.find("r0004,5.0,0,1,ok,,5.0"), std::string::npos) << first;
+  EXPECT_NE(first.find("failed,exit status 2: k_distance = 3.0: rejected; really,"), std::string::npos)
+      << first;  // no commas inside a cell
+  EXPECT_EQ(first.find("real_time_factor"), std::string::npos);
+  EXPECT_TRUE(fs::exists(opt.out_dir / "line.png"));
+  EXPECT_NE(test::read_file(opt.out_dir / "best.yaml").find("r0000"), std::string::npos);
+
+  // --resume: finished runs are skipped, the failed ones run again, same table
+  opt.resume = true;
+  opt.jobs = 1;
+  run_sweep(plan, opt);
+  for (const char* id : {"r0000", "r0003", "r0004"}) EXPECT_EQ(calls(opt.out_dir, id), 1) << id;
+  for (const char* id : {"r0001", "r0002"}) EXPECT_EQ(calls(opt.out_dir, id), 2) << id;
+  EXPECT_EQ(test::read_file(opt.out_dir / "results.csv"), first);
+  // without --resume everything runs again
+  opt.resume = false;
+  run_sweep(plan, opt);
+  EXPECT_EQ(calls(opt.out_dir, "r0000"), 2);
+  EXPECT_EQ(test::read_file(opt.out_dir / "results.csv"), first);
+}
+
+TEST(SweepRun, AMissingExecutableIsAFailedRunNotACrashOfTheSweep) {
+  const fs::path dir = test::temp_dir("sweep_run_noexe");
+  write_text(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n  - {key: a, values: [\"1\", \"2\"]}\n");
+  SweepOptions opt;
+  opt.out_dir = dir / "out";
+  opt.executable = dir / "does-not-exist";
+  const auto outcomes = run_sweep(load_sweep(dir / "s.yaml"), opt);
+  ASSERT_EQ(outcomes.size(), 2u);
+  for (const auto& o : outcomes) {
+    EXPECT_FALSE(o.ok);
+    EXPECT_NE(o.error.find("cannot start"), std::string::npos) << o.error;
+  }
+}
+
 // ---------------------------------------------------------------- the CLI on tiny closed-loop runs
 
 // Tiny runs: 1.5 s at 320x240, no plots. 5 x 5 = 25 runs.
