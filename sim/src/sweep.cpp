@@ -198,6 +198,8 @@ void execute(const SweepPlan& plan, const SweepOptions& opt, const PlannedRun& r
   const fs::path dir = opt.out_dir / "runs" / run.id;
   fs::create_directories(dir);
   fs::remove(dir / "error.txt");
+  // a stale metrics.json would mark this run finished if it is interrupted now
+  fs::remove(dir / "metrics.json");
   const fs::path log = dir / "run.log";
   std::vector<std::string> args = {opt.executable.string(), "run", plan.base_scenario.string(), "--out",
                                    dir.string(), "--quiet"};
@@ -255,7 +257,11 @@ std::vector<RunOutcome> run_sweep(const SweepPlan& plan, const SweepOptions& opt
   const auto mine = shard_runs(plan.runs, opt.shard_index, opt.shard_count);
   fs::create_directories(opt.out_dir / "runs");
   // the resolved sweep beside its results, so merge needs nothing else
-  tracks::write_file_atomic(opt.out_dir / "sweep.yaml", YamlWriter::write(plan.config));
+  const std::string resolved = YamlWriter::write(plan.config);
+  if (opt.resume && fs::exists(opt.out_dir / "sweep.yaml") && slurp(opt.out_dir / "sweep.yaml") != resolved)
+    throw std::invalid_argument("--resume: " + (opt.out_dir / "sweep.yaml").string() +
+                                " is another sweep (the sweep file changed); use another --out or drop --resume");
+  tracks::write_file_atomic(opt.out_dir / "sweep.yaml", resolved);
 
   std::vector<PlannedRun> todo;
   for (const auto& r : mine)

@@ -319,6 +319,11 @@ TEST(SweepRun, CrashAndErrorAreRecordedTheSweepGoesOnAndResumeRerunsOnlyThose) {
   run_sweep(plan, opt);
   EXPECT_EQ(calls(opt.out_dir, "r0000"), 2);
   EXPECT_EQ(test::read_file(opt.out_dir / "results.csv"), first);
+  // --resume into the folder of another sweep is refused (its finished runs would be stale)
+  write_text(dir / "t.yaml", "name: f\nbase: x.yaml\nvary:\n"
+                             "  - {key: stack.controller.k_distance, from: 1, to: 5, count: 4}\n");
+  opt.resume = true;
+  EXPECT_THROW(run_sweep(load_sweep(dir / "t.yaml"), opt), std::invalid_argument);
 }
 
 TEST(SweepRun, AMissingExecutableIsAFailedRunNotACrashOfTheSweep) {
