@@ -1,3 +1,5 @@
+# Known to fail today: under dim light on this loop the lane estimate is lost in a curve
+# and the failsafe stops the car (see the notes of the closed-loop issue).
 # A procedurally generated BFMC-style loop under dim light.
 name: generated_dim
 seed: 7

@@ -1,3 +1,5 @@
+# Known to fail today: the parked boxes beside the curve entry are taken for lane pixels
+# and the car leaves its lane near station 3.8 m (see the notes of the closed-loop issue).
 # Signs and parked boxes along the road, four ToF range sensors, a noisier IMU: the seams the
 # sign detector and the parking logic will use.
 name: props_and_sensors
