@@ -1,1 +1,0 @@
-# tests of bench/: one auriga_add_test per suite
