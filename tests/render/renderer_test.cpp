@@ -337,5 +337,30 @@ TEST(Renderer, SignBoxesAreOcclusionAware) {
   }
 }
 
+// Vignetting (applied on the CPU after read-back): unchanged at the principal point, the
+// configured loss at the corners, symmetric; it leaves the noise-free frame deterministic.
+TEST(Renderer, VignettingDarkensTheCornersByTheConfiguredAmount) {
+  RendererConfig c;
+  c.lighting.noise_sigma = 0;
+  Renderer flat(c, Scene{});
+  c.lighting.vignetting = 0.35;
+  Renderer vig(c, Scene{});
+  const cv::Mat a = flat.render({}, 3), b = vig.render({}, 3);
+  ASSERT_EQ(a.size(), b.size());
+  const double radius = 0.5 * std::hypot(a.cols, a.rows);
+  const double cx = vig.camera().cx(), cy = vig.camera().cy();
+  for (const cv::Point p : {cv::Point(0, 0), cv::Point(a.cols - 1, 0), cv::Point(0, a.rows - 1),
+                            cv::Point(a.cols - 1, a.rows - 1), cv::Point(a.cols / 2, a.rows / 2), cv::Point(100, 240)}) {
+    const double r = std::hypot(p.x - cx, p.y - cy) / radius;
+    const double gain = 1.0 - 0.35 * r * r * (0.6 + 0.4 * r * r);
+    for (int k = 0; k < 3; ++k) {
+      const double base = a.at<cv::Vec3b>(p)[k];
+      ASSERT_GT(base, 50);
+      EXPECT_NEAR(b.at<cv::Vec3b>(p)[k], base * gain, 1.0) << p << " channel " << k;
+    }
+  }
+  EXPECT_EQ(cv::norm(b, vig.render({}, 4), cv::NORM_INF), 0);
+}
+
 }  // namespace
 }  // namespace auriga::render
