@@ -14,6 +14,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
+#include "auriga/sim/scenario.hpp"
 #include "commands.hpp"
 
 namespace auriga::app {
@@ -64,22 +65,35 @@ cv::Mat truth_picture(const cv::Mat& frame, const render::FrameTruth& t) {
   return out;
 }
 
-void run(const RenderOptions& o) {
-  if (!o.scenario.empty())
-    throw std::invalid_argument("render: a SCENARIO file ('" + o.scenario +
-                                "') is not yet supported: scenario files do not exist yet; use --preset NAME");
-  if (o.preset.empty()) throw std::invalid_argument("render: give --preset NAME (known: oval, paper_fig8, sharp_turns)");
-  const tracks::Road road = tracks::preset(o.preset);
-
+void run(const RenderOptions& o, bool lighting_given, bool size_given) {
+  if (o.scenario.empty() == o.preset.empty())
+    throw std::invalid_argument("render: give a SCENARIO file or --preset NAME (known: oval, paper_fig8, sharp_turns)");
+  tracks::Road road;
   render::RendererConfig config;
-  config.lighting = render::lighting_preset(o.lighting);
-  config.camera.width_px = o.width;
-  config.camera.height_px = o.height;
+  std::vector<tracks::Prop> props;
+  if (!o.scenario.empty()) {
+    // the scenario's road, props, camera, lighting and materials; flags given override them
+    const sim::Scenario sc = sim::load_scenario(o.scenario);
+    road = sim::build_road(sc, std::filesystem::path(o.scenario).parent_path());
+    props = sim::place_props(sc.props, road);
+    config = sim::renderer_config(sc);
+    if (lighting_given) config.lighting = render::lighting_preset(o.lighting);
+    if (size_given) {
+      config.camera.width_px = o.width;
+      config.camera.height_px = o.height;
+    }
+  } else {
+    road = tracks::preset(o.preset);
+    config.lighting = render::lighting_preset(o.lighting);
+    config.camera.width_px = o.width;
+    config.camera.height_px = o.height;
+  }
   if (!o.distortion.empty()) {
     if (o.distortion.size() != 5) throw std::invalid_argument("render: --distortion needs k1,k2,p1,p2,k3");
     for (int i = 0; i < 5; ++i) config.camera.distortion[i] = o.distortion[i];
   }
-  const auto props = render::roadside_signs(road, o.signs, o.first_sign_m, 0.0, o.sign_dir);
+  const auto signs = render::roadside_signs(road, o.signs, o.first_sign_m, 0.0, o.sign_dir);
+  props.insert(props.end(), signs.begin(), signs.end());
   render::Renderer renderer(config, road, props);
 
   // the pose: in the driving lane at the station, shifted left by lateral, turned by heading
@@ -114,12 +128,13 @@ void run(const RenderOptions& o) {
 void register_render(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render one camera frame from a pose on a road");
-  cmd->add_option("scenario", opts->scenario, "scenario file (not yet supported)");
+  cmd->add_option("scenario", opts->scenario, "scenario file (its road, props, camera and lighting)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--preset", opts->preset, "built-in road: oval, paper_fig8, sharp_turns");
   cmd->add_option("--station", opts->station_m, "station along the road (m)")->required();
   cmd->add_option("--lateral", opts->lateral_m, "offset left of the driving lane centre (m)");
   cmd->add_option("--heading-deg", opts->heading_deg, "heading relative to the road (deg, left positive)");
-  cmd->add_option("--lighting", opts->lighting, "lighting preset: nominal, dim, bright, low_sun_glare, coloured");
+  auto* lighting = cmd->add_option("--lighting", opts->lighting, "lighting preset: nominal, dim, bright, low_sun_glare, coloured");
   cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png and <out>_truth.png, print sign boxes");
   cmd->add_option("--out", opts->out, "output PNG")->required();
   cmd->add_option("--signs", opts->signs, "place N signs beside the road (cycling the nine types)");
@@ -127,9 +142,11 @@ void register_render(CLI::App& app) {
   cmd->add_option("--first-sign", opts->first_sign_m, "station of the first sign (m)");
   cmd->add_option("--frame", opts->frame, "frame index (seeds the sensor noise)");
   cmd->add_option("--distortion", opts->distortion, "k1 k2 p1 p2 k3")->expected(5);
-  cmd->add_option("--width", opts->width, "image width (px)");
-  cmd->add_option("--height", opts->height, "image height (px)");
-  cmd->callback([opts]() { run(*opts); });
+  auto* width = cmd->add_option("--width", opts->width, "image width (px)");
+  auto* height = cmd->add_option("--height", opts->height, "image height (px)");
+  cmd->callback([opts, lighting, width, height]() {
+    run(*opts, lighting->count() > 0, width->count() > 0 || height->count() > 0);
+  });
 }
 
 }  // namespace auriga::app
