@@ -5,7 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

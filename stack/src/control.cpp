@@ -5,23 +5,20 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "check.hpp"
 
 namespace auriga::stack {
 
 namespace {
 
-[[noreturn]] void fail(const char* field, double value, const char* rule) {
-  std::ostringstream os;
-  os << "controller." << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(os.str());
+void check_range(const char* field, double value, double lo, double hi) {
+  detail::check_range(std::string("controller.") + field, value, lo, hi);
 }
 
-void check_range(const char* field, double value, double lo, double hi) {
-  if (!std::isfinite(value) || value < lo || value > hi) {
-    std::ostringstream rule;
-    rule << "must be in [" << lo << ", " << hi << "]";
-    fail(field, value, rule.str().c_str());
-  }
+[[noreturn]] void fail(const char* field, double value, const char* rule) {
+  detail::fail(std::string("controller.") + field, value, rule);
 }
 
 }  // namespace

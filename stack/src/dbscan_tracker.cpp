@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "auriga/stack/lane.hpp"
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

@@ -7,7 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

@@ -5,23 +5,16 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "check.hpp"
 
 namespace auriga::stack {
 
 namespace {
 
-[[noreturn]] void fail(const char* field, double value, const char* rule) {
-  std::ostringstream os;
-  os << "fusion." << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(os.str());
-}
-
 void check_range(const char* field, double value, double lo, double hi) {
-  if (!std::isfinite(value) || value < lo || value > hi) {
-    std::ostringstream rule;
-    rule << "must be in [" << lo << ", " << hi << "]";
-    fail(field, value, rule.str().c_str());
-  }
+  detail::check_range(std::string("fusion.") + field, value, lo, hi);
 }
 
 double wrap_pi(double a) {

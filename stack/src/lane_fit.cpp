@@ -6,7 +6,7 @@
 #include <Eigen/Dense>
 
 #include "auriga/stack/lane.hpp"
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

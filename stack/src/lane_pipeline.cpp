@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/stack/lane.hpp"
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

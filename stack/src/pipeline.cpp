@@ -5,19 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "check.hpp"
+
 namespace auriga::stack {
 
-namespace {
-
-[[noreturn]] void broken(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
-}
-
-}  // namespace
-
 void validate(const FailsafeConfig& c) {
-  if (!(c.lost_timeout_s > 0.0)) broken("failsafe.lost_timeout_s", c.lost_timeout_s, "must be > 0");
-  if (!(c.decel_mps2 > 0.0)) broken("failsafe.decel_mps2", c.decel_mps2, "must be > 0");
+  if (!(c.lost_timeout_s > 0.0)) detail::fail("failsafe.lost_timeout_s", c.lost_timeout_s, "must be > 0");
+  if (!(c.decel_mps2 > 0.0)) detail::fail("failsafe.decel_mps2", c.decel_mps2, "must be > 0");
 }
 
 void validate(const PipelineConfig& c) {
@@ -25,7 +19,7 @@ void validate(const PipelineConfig& c) {
   validate(c.controller);
   validate(c.fusion);
   validate(c.failsafe);
-  if (!(c.cruise_speed_mps >= 0.0)) broken("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
+  if (!(c.cruise_speed_mps >= 0.0)) detail::fail("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
 }
 
 const char* to_string(DriveState s) {

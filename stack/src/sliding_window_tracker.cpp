@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "auriga/stack/lane.hpp"
-#include "lane_common.hpp"
+#include "check.hpp"
 
 namespace auriga::stack {
 

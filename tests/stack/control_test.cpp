@@ -257,7 +257,7 @@ TEST(LateralController, ValidateNamesTheFieldAndTheRule) {
     validate(ControllerConfig{.k_distance = -1.0});
     FAIL() << "negative gain accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "controller.k_distance = -1: must be in [0, 100]");
+    EXPECT_EQ(std::string(e.what()), "controller.k_distance = -1: must be within [0, 100]");
   }
   EXPECT_THROW(validate(ControllerConfig{.steer_limit_rad = 0.0}), std::invalid_argument);
   EXPECT_THROW(validate(ControllerConfig{.rate_hz = std::numeric_limits<double>::quiet_NaN()}),

@@ -196,7 +196,7 @@ TEST(HeadingFusion, ValidateNamesTheFieldAndTheRule) {
     validate(HeadingFusionConfig{.vision_gain = 0.0});
     FAIL() << "zero gain accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "fusion.vision_gain = 0: must be in [0.001, 1]");
+    EXPECT_EQ(std::string(e.what()), "fusion.vision_gain = 0: must be within [0.001, 1]");
   }
   EXPECT_THROW(validate(HeadingFusionConfig{.history_size = 2}), std::invalid_argument);
   EXPECT_THROW(validate(HeadingFusionConfig{.max_age_s = std::nan("")}), std::invalid_argument);

@@ -1,4 +1,4 @@
-// Internal helpers shared by the lane sources (validation messages).
+// Validation helpers of the stack: "key = value: rule" messages for std::invalid_argument.
 #pragma once
 
 #include <cmath>
