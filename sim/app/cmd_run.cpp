@@ -158,7 +158,9 @@ struct BenchOpts {
 
 // Real-time factor of the closed loop at 640x480 and 320x240, with each stage's share.
 void bench_cmd(const BenchOpts& o) {
-  std::printf("closed-loop benchmark: %.0f s simulated per resolution, one core\n", o.seconds);
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  std::printf("closed-loop benchmark: %.0f s simulated per resolution, one scenario; llvmpipe threads: %s\n",
+              o.seconds, lp ? lp : "default (one per core; LP_NUM_THREADS=0 renders on the calling thread)");
   std::printf("%-9s %8s %9s %9s %9s %9s %9s %9s %14s\n", "camera", "RTF", "physics", "render", "percep.",
               "control", "record", "other", "beyond/render");
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{640, 480}, {320, 240}}) {
