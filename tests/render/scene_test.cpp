@@ -71,7 +71,9 @@ TEST(RoadScene, StraightRoadLinesMeetAtTheVanishingPoint) {
     const double u = right[0] * v + right[1];
     EXPECT_NEAR(u, vp.x(), 1.0) << "yaw " << yaw;
     EXPECT_NEAR(v, vp.y(), 1.0) << "yaw " << yaw;
-    if (yaw == 0.0) EXPECT_LT((r.camera().forward_vanishing_point() - vp).norm(), 1e-9);
+    if (yaw == 0.0) {
+      EXPECT_LT((r.camera().forward_vanishing_point() - vp).norm(), 1e-9);
+    }
   }
 }
 
@@ -131,8 +133,12 @@ TEST(RoadScene, OfficialSignArtworkLoadsWithAlpha) {
   ASSERT_EQ(t.signs.size(), 3u);
   for (const SignBox& b : t.signs) {
     const double fill = double(b.visible_pixels) / b.box.area();
-    if (b.type == tracks::SignType::Priority) EXPECT_NEAR(fill, 0.5, 0.12);
-    if (b.type == tracks::SignType::Parking) EXPECT_GT(fill, 0.85);
+    if (b.type == tracks::SignType::Priority) {
+      EXPECT_NEAR(fill, 0.5, 0.12);
+    }
+    if (b.type == tracks::SignType::Parking) {
+      EXPECT_GT(fill, 0.85);
+    }
   }
 }
 

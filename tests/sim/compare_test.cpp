@@ -19,18 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// CLI tests spawn many runs: a folder per process, so the same test run from two build
-// folders at once (two engineers, one machine) does not share its scratch space.
-std::filesystem::path unique_temp_dir(const std::string& name) {
-  return test::temp_dir(name + "." + std::to_string(::getpid()));
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  fs::create_directories(file.parent_path());
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-}
-
 std::string metrics(double rms, int departures, int collisions) {
   return "{\"rms_lateral_m\": " + std::to_string(rms) + ", \"max_lateral_m\": 0.05, \"lane_departures\": " +
          std::to_string(departures) + ", \"collisions\": " + std::to_string(collisions) +
@@ -45,8 +33,8 @@ const MetricDiff* find(const CompareResult& r, const std::string& name) {
 
 TEST(Compare, DiffsEveryNumericMetricButTimings) {
   const fs::path dir = test::temp_dir("compare_diffs");
-  write_text(dir / "b.json", metrics(0.020, 0, 0));
-  write_text(dir / "c.json", metrics(0.021, 0, 0));
+  test::write_file(dir / "b.json", metrics(0.020, 0, 0));
+  test::write_file(dir / "c.json", metrics(0.021, 0, 0));
   const auto r = compare_runs(dir / "b.json", dir / "c.json", {});
   EXPECT_TRUE(r.passed);
   const auto* rms = find(r, "rms_lateral_m");
@@ -66,11 +54,11 @@ TEST(Compare, DiffsEveryNumericMetricButTimings) {
 
 TEST(Compare, GateOnRmsIncreaseDeparturesAndCollisions) {
   const fs::path dir = test::temp_dir("compare_gate");
-  write_text(dir / "b" / "metrics.json", metrics(0.020, 1, 0));  // a run folder works too
-  write_text(dir / "worse.json", metrics(0.0231, 1, 0));
-  write_text(dir / "better.json", metrics(0.010, 0, 0));
-  write_text(dir / "departs.json", metrics(0.020, 2, 0));
-  write_text(dir / "hits.json", metrics(0.019, 1, 1));
+  test::write_file(dir / "b" / "metrics.json", metrics(0.020, 1, 0));  // a run folder works too
+  test::write_file(dir / "worse.json", metrics(0.0231, 1, 0));
+  test::write_file(dir / "better.json", metrics(0.010, 0, 0));
+  test::write_file(dir / "departs.json", metrics(0.020, 2, 0));
+  test::write_file(dir / "hits.json", metrics(0.019, 1, 1));
   CompareOptions opt;
   opt.max_rms_increase = 0.10;
   const auto worse = compare_runs(dir / "b", dir / "worse.json", opt);
@@ -92,9 +80,9 @@ TEST(Compare, GateOnRmsIncreaseDeparturesAndCollisions) {
 
 TEST(Compare, MissingOrBrokenMetricsAreErrors) {
   const fs::path dir = test::temp_dir("compare_missing");
-  write_text(dir / "ok.json", metrics(0.02, 0, 0));
-  write_text(dir / "broken.json", "{\"rms_lateral_m\": ");
-  write_text(dir / "norms.json", "{\"max_lateral_m\": 0.1}");
+  test::write_file(dir / "ok.json", metrics(0.02, 0, 0));
+  test::write_file(dir / "broken.json", "{\"rms_lateral_m\": ");
+  test::write_file(dir / "norms.json", "{\"max_lateral_m\": 0.1}");
   EXPECT_THROW(compare_runs(dir / "nope", dir / "ok.json", {}), std::invalid_argument);
   EXPECT_THROW(compare_runs(dir / "ok.json", dir / "broken.json", {}), std::invalid_argument);
   const auto r = compare_runs(dir / "ok.json", dir / "norms.json", {});
@@ -108,7 +96,7 @@ int run(const std::string& cmd) {
 
 // Two short closed-loop runs at 320x240: the shipped gains and far too high ones (oscillation).
 TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
-  const fs::path dir = unique_temp_dir("compare_cli");
+  const fs::path dir = test::temp_dir("compare_cli");
   const std::string exe = AURIGASIM_EXE;
   const std::string base = (test::source_dir() / "scenarios" / "paper_fig8_full.yaml").string();
   const std::string tiny =

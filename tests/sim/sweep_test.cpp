@@ -30,18 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// CLI tests spawn many runs: a folder per process, so the same test run from two build
-// folders at once (two engineers, one machine) does not share its scratch space.
-std::filesystem::path unique_temp_dir(const std::string& name) {
-  return test::temp_dir(name + "." + std::to_string(::getpid()));
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  fs::create_directories(file.parent_path());
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);
@@ -65,7 +53,7 @@ fs::path base_scenario() { return test::source_dir() / "scenarios" / "paper_fig8
 
 TEST(SweepPlan, GridCrossesKeysLastFastestWithRepeatsAndSeeds) {
   const fs::path dir = test::temp_dir("sweep_plan_grid");
-  write_text(dir / "s.yaml", "name: g\nbase: " + base_scenario().string() +
+  test::write_file(dir / "s.yaml", "name: g\nbase: " + base_scenario().string() +
                                  "\nset: [\"duration_s=2\"]\nseed: 7\nrepeats: 2\n"
                                  "vary:\n  - {key: stack.controller.k_distance, from: 1, to: 2, count: 3}\n"
                                  "  - {key: stack.controller.k_angle, values: [\"0.5\", \"0.7\"]}\n");
@@ -96,8 +84,8 @@ TEST(SweepPlan, RandomSamplesAreSeededInRangeAndCrossedWithLists) {
                            "  - {key: sim.sensors.camera.rate_hz, values: [\"10\", \"30\"]}\n"
                            "  - {key: stack.controller.k_distance, random: true, min: 1, max: 3}\n"
                            "  - {key: stack.controller.k_angle, random: true, min: 0.2, max: 0.4}\n";
-  write_text(dir / "a.yaml", text);
-  write_text(dir / "b.yaml", text);
+  test::write_file(dir / "a.yaml", text);
+  test::write_file(dir / "b.yaml", text);
   const SweepPlan a = load_sweep(dir / "a.yaml");
   const SweepPlan b = load_sweep(dir / "b.yaml");
   EXPECT_EQ(a.base_scenario, (dir / "x.yaml").lexically_normal());  // relative to the sweep file
@@ -118,7 +106,7 @@ TEST(SweepPlan, RandomSamplesAreSeededInRangeAndCrossedWithLists) {
   EXPECT_EQ(a.runs[0].values[0], "10");
   EXPECT_EQ(a.runs[4].values[0], "30");
   // another seed, other draws
-  write_text(dir / "c.yaml", "name: r\nbase: x.yaml\nsamples: 4\nseed: 4\nvary:\n"
+  test::write_file(dir / "c.yaml", "name: r\nbase: x.yaml\nsamples: 4\nseed: 4\nvary:\n"
                              "  - {key: stack.controller.k_distance, random: true, min: 1, max: 3}\n");
   EXPECT_NE(load_sweep(dir / "c.yaml").runs[0].values[0], a.runs[0].values[1]);
 }
@@ -126,7 +114,7 @@ TEST(SweepPlan, RandomSamplesAreSeededInRangeAndCrossedWithLists) {
 TEST(SweepPlan, BadFilesAreRejectedWithTheField) {
   const fs::path dir = test::temp_dir("sweep_plan_bad");
   auto message = [&](const std::string& body) -> std::string {
-    write_text(dir / "bad.yaml", body);
+    test::write_file(dir / "bad.yaml", body);
     try {
       load_sweep(dir / "bad.yaml");
     } catch (const std::exception& e) {
@@ -165,7 +153,7 @@ TEST(SweepPlan, ShardsAreDisjointAndCoverThePlan) {
 // ---------------------------------------------------------------- outcomes, results.csv, merge
 
 SweepPlan two_key_plan(const fs::path& dir) {
-  write_text(dir / "s.yaml", "name: fake\nbase: " + base_scenario().string() +
+  test::write_file(dir / "s.yaml", "name: fake\nbase: " + base_scenario().string() +
                                  "\nvary:\n  - {key: stack.controller.k_distance, from: 1, to: 3, count: 3}\n"
                                  "  - {key: stack.controller.k_angle, from: 0.5, to: 1.0, count: 2}\n");
   return load_sweep(dir / "s.yaml");
@@ -175,14 +163,14 @@ SweepPlan two_key_plan(const fs::path& dir) {
 void fake_run(const fs::path& out, const PlannedRun& r, bool fail) {
   const fs::path d = out / "runs" / r.id;
   if (fail) {
-    write_text(d / "error.txt", "exit status 2: stack.controller.k_distance = -1: must be >= 0\nmore\n");
+    test::write_file(d / "error.txt", "exit status 2: stack.controller.k_distance = -1: must be >= 0\nmore\n");
     return;
   }
   const double rms = 0.01 * (r.index + 1);
-  write_text(d / "metrics.json", "{\"rms_lateral_m\": " + std::to_string(rms) +
+  test::write_file(d / "metrics.json", "{\"rms_lateral_m\": " + std::to_string(rms) +
                                      ", \"lane_departures\": 0, \"completed\": true, \"real_time_factor\": 1.3, "
                                      "\"timing\": {\"wall_s\": 2.5}}");
-  write_text(d / "scenario.yaml", "name: fake_" + r.id + "\n");
+  test::write_file(d / "scenario.yaml", "name: fake_" + r.id + "\n");
 }
 
 TEST(SweepResults, CsvHasValuesStatusErrorAndDeterministicMetricsOnly) {
@@ -224,7 +212,7 @@ TEST(SweepResults, MergeOfShardFoldersEqualsTheSingleSummary) {
   // two shards, each with its copy of sweep.yaml, as run_sweep writes it
   for (int s = 1; s <= 2; ++s) {
     const fs::path sd = dir / ("shard" + std::to_string(s));
-    write_text(sd / "sweep.yaml", YamlWriter::write(plan.config));
+    test::write_file(sd / "sweep.yaml", YamlWriter::write(plan.config));
     for (const auto& r : shard_runs(plan.runs, s, 2)) fake_run(sd, r, r.index == 3);
   }
   merge_sweeps({dir / "shard2", dir / "shard1"}, dir / "merged");  // order does not matter
@@ -237,14 +225,14 @@ TEST(SweepResults, MergeOfShardFoldersEqualsTheSingleSummary) {
   EXPECT_NE(best.find("name: fake_r0000"), std::string::npos);
   EXPECT_EQ(best, test::read_file(dir / "single" / "best.yaml"));
   // a shard of another sweep is refused
-  write_text(dir / "other" / "sweep.yaml", "name: other\nbase: x.yaml\n");
+  test::write_file(dir / "other" / "sweep.yaml", "name: other\nbase: x.yaml\n");
   EXPECT_THROW(merge_sweeps({dir / "shard1", dir / "other"}, dir / "bad"), std::invalid_argument);
   EXPECT_THROW(merge_sweeps({}, dir / "bad"), std::invalid_argument);
 }
 
 TEST(SweepResults, MaximizeGoalPicksTheLargest) {
   const fs::path dir = test::temp_dir("sweep_best_max");
-  write_text(dir / "s.yaml", "name: m\nbase: x.yaml\nmetric: rms_lateral_m\ngoal: maximize\n"
+  test::write_file(dir / "s.yaml", "name: m\nbase: x.yaml\nmetric: rms_lateral_m\ngoal: maximize\n"
                              "vary:\n  - {key: stack.controller.k_distance, values: [\"1\", \"2\", \"3\"]}\n");
   const SweepPlan plan = load_sweep(dir / "s.yaml");
   std::vector<RunOutcome> outcomes;
@@ -262,7 +250,7 @@ TEST(SweepResults, MaximizeGoalPicksTheLargest) {
 // k_distance 2.0, exits 2 with a message on 3.0, and counts its calls per run folder.
 fs::path fake_runner(const fs::path& dir) {
   const fs::path exe = dir / "fake-aurigasim";
-  write_text(exe,
+  test::write_file(exe,
              "#!/bin/bash\nout=''; kd=''\n"
              "while [ $# -gt 0 ]; do case \"$1\" in --out) out=\"$2\"; shift 2;;\n"
              "  --set) case \"$2\" in stack.controller.k_distance=*) kd=\"${2#*=}\";; esac; shift 2;;\n"
@@ -282,7 +270,7 @@ int calls(const fs::path& out, const std::string& id) {
 
 TEST(SweepRun, CrashAndErrorAreRecordedTheSweepGoesOnAndResumeRerunsOnlyThose) {
   const fs::path dir = test::temp_dir("sweep_run_fake");
-  write_text(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n"
+  test::write_file(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n"
                              "  - {key: stack.controller.k_distance, from: 1, to: 5, count: 5}\n");
   const SweepPlan plan = load_sweep(dir / "s.yaml");
   SweepOptions opt;
@@ -320,7 +308,7 @@ TEST(SweepRun, CrashAndErrorAreRecordedTheSweepGoesOnAndResumeRerunsOnlyThose) {
   EXPECT_EQ(calls(opt.out_dir, "r0000"), 2);
   EXPECT_EQ(test::read_file(opt.out_dir / "results.csv"), first);
   // --resume into the folder of another sweep is refused (its finished runs would be stale)
-  write_text(dir / "t.yaml", "name: f\nbase: x.yaml\nvary:\n"
+  test::write_file(dir / "t.yaml", "name: f\nbase: x.yaml\nvary:\n"
                              "  - {key: stack.controller.k_distance, from: 1, to: 5, count: 4}\n");
   opt.resume = true;
   EXPECT_THROW(run_sweep(load_sweep(dir / "t.yaml"), opt), std::invalid_argument);
@@ -328,7 +316,7 @@ TEST(SweepRun, CrashAndErrorAreRecordedTheSweepGoesOnAndResumeRerunsOnlyThose) {
 
 TEST(SweepRun, AMissingExecutableIsAFailedRunNotACrashOfTheSweep) {
   const fs::path dir = test::temp_dir("sweep_run_noexe");
-  write_text(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n  - {key: a, values: [\"1\", \"2\"]}\n");
+  test::write_file(dir / "s.yaml", "name: f\nbase: x.yaml\nvary:\n  - {key: a, values: [\"1\", \"2\"]}\n");
   SweepOptions opt;
   opt.out_dir = dir / "out";
   opt.executable = dir / "does-not-exist";
@@ -348,7 +336,7 @@ const char* kTinySet =
     "\"outputs.track_png=false\"]\n";
 
 fs::path write_grid_sweep(const fs::path& dir) {
-  write_text(dir / "grid.yaml", "name: tiny_grid\nbase: " + base_scenario().string() + "\n" + kTinySet +
+  test::write_file(dir / "grid.yaml", "name: tiny_grid\nbase: " + base_scenario().string() + "\n" + kTinySet +
                                     "vary:\n  - {key: stack.controller.k_distance, from: 1.0, to: 5.0, count: 5}\n"
                                     "  - {key: stack.controller.k_angle, from: 0.5, to: 2.5, count: 5}\n");
   return dir / "grid.yaml";
@@ -406,7 +394,7 @@ int finished_runs(const fs::path& out) {
 
 TEST(SweepCli, GridOf25WithHeatmapAndTwoShardsMergedAreIdentical) {
   setenv("CI", "1", 1);
-  const fs::path dir = unique_temp_dir("sweep_cli_grid");
+  const fs::path dir = test::temp_dir("sweep_cli_grid");
   const fs::path sweep = write_grid_sweep(dir);
   // the single-machine sweep on two jobs
   ASSERT_EQ(run({exe(), "sweep", sweep.string(), "--jobs", "2", "--out", (dir / "single").string()},
@@ -453,9 +441,9 @@ TEST(SweepCli, GridOf25WithHeatmapAndTwoShardsMergedAreIdentical) {
 
 TEST(SweepCli, FailedRunIsRecordedAndResumeAfterSigkillLosesNothing) {
   setenv("CI", "1", 1);
-  const fs::path dir = unique_temp_dir("sweep_cli_resume");
+  const fs::path dir = test::temp_dir("sweep_cli_resume");
   // 8 runs; k_distance = -1 is out of range, so r0002 and r0003 fail at load time
-  write_text(dir / "list.yaml", "name: tiny_list\nbase: " + base_scenario().string() + "\n" + kTinySet +
+  test::write_file(dir / "list.yaml", "name: tiny_list\nbase: " + base_scenario().string() + "\n" + kTinySet +
                                     "vary:\n  - {key: stack.controller.k_distance, values: [\"1.5\", \"-1\", "
                                     "\"2.5\", \"3.5\"]}\n  - {key: stack.controller.k_angle, values: [\"0.6\", "
                                     "\"1.2\"]}\n");
@@ -500,7 +488,7 @@ TEST(SweepCli, FailedRunIsRecordedAndResumeAfterSigkillLosesNothing) {
 }
 
 TEST(SweepCli, BadArgumentsExitWithStatus2) {
-  const fs::path dir = unique_temp_dir("sweep_cli_bad");
+  const fs::path dir = test::temp_dir("sweep_cli_bad");
   const fs::path sweep = write_grid_sweep(dir);
   EXPECT_EQ(run({exe(), "sweep", sweep.string(), "--shard", "3/2", "--out", (dir / "o").string()}, dir / "a.log"), 2);
   EXPECT_EQ(run({exe(), "sweep", sweep.string(), "--shard", "x", "--out", (dir / "o").string()}, dir / "b.log"), 2);

@@ -1,6 +1,8 @@
 #include "test_support.hpp"
 
 #include <cstdlib>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -24,7 +26,7 @@ std::filesystem::path temp_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string id = name;
   if (info) id = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
-  auto dir = std::filesystem::temp_directory_path() / "aurigasim-tests" / id;
+  auto dir = std::filesystem::temp_directory_path() / "aurigasim-tests" / (id + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -35,6 +37,12 @@ std::string read_file(const std::filesystem::path& file) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary);
+  out << text;
 }
 
 }  // namespace auriga::test

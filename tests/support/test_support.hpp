@@ -10,9 +10,12 @@ namespace auriga::test {
 std::filesystem::path source_dir();
 /// ../shared/data next to the source tree (reference data); empty if absent.
 std::filesystem::path shared_data_dir();
-/// A fresh empty directory under the build's temp area, unique per test.
+/// A fresh empty directory under the system's temp area, unique per test and per process (the
+/// same test run from two build folders at once does not share its scratch space).
 std::filesystem::path temp_dir(const std::string& name);
 /// Whole file as bytes.
 std::string read_file(const std::filesystem::path& file);
+/// Writes `text` to `file`, creating its folder.
+void write_file(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace auriga::test
