@@ -72,6 +72,13 @@ void write_plot(const PlotSpec& spec, const std::filesystem::path& png) {
   s << "\n";
   tracks::write_file_atomic(gp, s.str());
 
+  run_gnuplot(gp, png);
+}
+
+void run_gnuplot(const std::filesystem::path& gp, const std::filesystem::path& png) {
+  namespace fs = std::filesystem;
+  const fs::path dir = gp.parent_path().empty() ? fs::path(".") : gp.parent_path();
+  const std::string png_name = png.filename().string();
   const std::string tmp = png_name + ".tmp";
   const std::string cmd = "cd " + shell_quoted(dir.string()) + " && gnuplot -e " +
                           shell_quoted("outfile='" + tmp + "'") + " " + shell_quoted(gp.filename().string()) +

@@ -96,10 +96,9 @@ void Runner::tick() {
     if (frame_hook_) frame_hook_(cap.stamp_s, frame, *pipeline_);
   }
 
-  for (const auto& c : sim_->new_contacts()) pending_events_ += (pending_events_.empty() ? "" : ";") + std::string("contact:") + std::to_string(c.prop_id);
+  for (const auto& c : sim_->new_contacts()) add_event("contact:" + std::to_string(c.prop_id));
   for (const auto& e : sim_->new_departures())
-    pending_events_ += (pending_events_.empty() ? "" : ";") + std::string("departure:w") + std::to_string(e.wheel) +
-                       "m" + std::to_string(e.marking);
+    add_event("departure:w" + std::to_string(e.wheel) + "m" + std::to_string(e.marking));
 
   // the control tick: the microcontroller's loop
   if (sim_->tick() % control_period_ticks_ == 0) {
@@ -110,6 +109,11 @@ void Runner::tick() {
     record();
     times_.recording_s += seconds_since(t0);
   }
+}
+
+void Runner::add_event(const std::string& event) {
+  if (!pending_events_.empty()) pending_events_ += ';';
+  pending_events_ += event;
 }
 
 void Runner::record() {

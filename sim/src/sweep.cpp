@@ -390,9 +390,7 @@ void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcome
      << "plot 'heatmap.csv' every ::1 using 1:2:3 with points pt 5 ps 6 palette, \\\n"
      << "     '' every ::1 using 1:2:(sprintf('%.3g', $3)) with labels font 'Sans,8'\n";
   tracks::write_file_atomic(out_dir / "heatmap.gp", gp.str());
-  const std::string cmd = "cd '" + out_dir.string() + "' && gnuplot -e \"outfile='heatmap.png.tmp'\" heatmap.gp";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + (out_dir / "heatmap.gp").string());
-  fs::rename(out_dir / "heatmap.png.tmp", out_dir / "heatmap.png");
+  run_gnuplot(out_dir / "heatmap.gp", out_dir / "heatmap.png");
 }
 
 void write_line_plot(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes, const fs::path& out_dir) {

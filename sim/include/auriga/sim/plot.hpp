@@ -44,6 +44,11 @@ struct PlotSpec {
 /// gnuplot fails. The PNG appears atomically (rendered to a temporary name, then renamed).
 void write_plot(const PlotSpec& spec, const std::filesystem::path& png);
 
+/// Runs the gnuplot script `gp` in its folder with `outfile` set to a temporary name, then
+/// renames that to `png` (which must be in the same folder). Throws std::runtime_error with
+/// gnuplot's messages when it fails.
+void run_gnuplot(const std::filesystem::path& gp, const std::filesystem::path& png);
+
 /// The paper's Fig. 8 highlights: curves alternately blue and yellow, straights green,
 /// from the road curvature seen along a run (|curvature| above `threshold_1pm` is a curve).
 std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm = 0.2,

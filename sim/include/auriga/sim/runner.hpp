@@ -72,6 +72,8 @@ class Runner {
  private:
   void tick();
   void record();
+  /// Appends an event of this control period (';'-separated in the record).
+  void add_event(const std::string& event);
 
   Scenario scenario_;
   tracks::Road road_;
