@@ -49,10 +49,50 @@ void main() {
 }
 )";
 
+// The paint of one marking (MODE 5), shared by the colour and the id shaders. v_uv is
+// (station - begin, lateral offset - centre) in metres; u_strip = (half width, dash on,
+// dash period, painted run length); u_loop: a solid line without ends. Across the line the
+// coverage is the exact area fraction of the pixel's footprint (locally affine, so the
+// offset over the pixel is the sum of two uniform variables of widths |dd/dx| and |dd/dy|,
+// whose CDF is paint_cdf); along it a box of the footprint's equal-variance length
+// integrates the dash pattern in closed form (paint_run: painted length in [a, b]).
+const char* kPaintGlsl = R"(
+uniform vec4 u_strip;
+uniform bool u_loop;
+float paint_cdf(float x, float w1, float w2) {  // w1 >= w2 > 0
+  float a = 0.5 * (w1 + w2), b = 0.5 * (w1 - w2), ax = abs(x);
+  float t = max(a - ax, 0.0);
+  float half_mass = ax <= b ? ax / w1 : 0.5 - t * t / (2.0 * w1 * w2);
+  return 0.5 + sign(x) * half_mass;
+}
+float paint_run(float a, float b) {
+  if (u_loop) return b - a;
+  a = clamp(a, 0.0, u_strip.w);
+  b = clamp(b, 0.0, u_strip.w);
+  float ka = floor(a / u_strip.z), kb = floor(b / u_strip.z);
+  return (kb - ka) * u_strip.y + min(b - kb * u_strip.z, u_strip.y) - min(a - ka * u_strip.z, u_strip.y);
+}
+float paint_coverage(vec2 sd) {
+  vec2 gx = dFdx(sd), gy = dFdy(sd);
+  float w1 = max(max(abs(gx.y), abs(gy.y)), 1e-6);
+  float w2 = max(min(abs(gx.y), abs(gy.y)), 1e-4 * w1);
+  float ws = max(sqrt(gx.x * gx.x + gy.x * gy.x), 1e-6);
+  float across = paint_cdf(u_strip.x - sd.y, w1, w2) - paint_cdf(-u_strip.x - sd.y, w1, w2);
+  return across * paint_run(sd.x - 0.5 * ws, sd.x + 0.5 * ws) / ws;
+}
+bool paint_at_centre(vec2 sd) {
+  if (abs(sd.y) >= u_strip.x) return false;
+  if (u_loop) return true;
+  if (sd.x < 0.0 || sd.x >= u_strip.w) return false;
+  return sd.x - floor(sd.x / u_strip.z) * u_strip.z < u_strip.y;
+}
+)";
+
 // MODE (a compile-time define, one program each, no per-fragment branching in llvmpipe):
 // 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha,
-// 4 lit vertex colour of an up-facing horizontal surface (mat and paint: the normal is a
-// constant, so its interpolation, normalisation and two dot products are gone)
+// 4 lit vertex colour of an up-facing horizontal surface (the mat: the normal is a constant,
+// so its interpolation, normalisation and two dot products are gone), 5 a marking's strip:
+// the lit paint (vertex colour) mixed by its coverage with the lit mat (u_mat_*)
 const char* kSceneFs = R"(
 in vec3 v_pos;
 in vec3 v_nrm;
@@ -69,6 +109,9 @@ uniform float u_spec;
 uniform float u_shin;
 uniform float u_exposure;
 uniform float u_inv_gamma;
+uniform vec3 u_mat_rgb;
+uniform float u_mat_spec;
+uniform float u_mat_shin;
 out vec4 o_color;
 void main() {
   vec3 albedo = v_col;
@@ -80,9 +123,10 @@ void main() {
 #endif
 #endif
 #if MODE == 1
+  // unlit: the vertex colour is already exposed and gamma-encoded (upload_scene)
   vec3 c = albedo;
 #else
-#if MODE == 4
+#if MODE >= 4
   vec3 v = normalize(u_eye - v_pos);
   vec3 n = vec3(0.0, 0.0, v.z < 0.0 ? -1.0 : 1.0);
 #else
@@ -95,16 +139,34 @@ void main() {
   float m = 1.0 - max(dot(n, v), 0.0);
   float m2 = m * m;
   float fresnel = 0.04 + 0.96 * m2 * m2 * m;
-  float blinn = (u_shin + 8.0) / 25.1327 * pow(max(dot(n, h), 0.0), u_shin);
+  float ndh = max(dot(n, h), 0.0);
+#if MODE == 5
+  // the paint's exponent is 12: by multiplication
+  float p2 = ndh * ndh, p4 = p2 * p2;
+  float blinn = (20.0 / 25.1327) * p4 * p4 * p4;
+#else
+  float blinn = (u_shin + 8.0) / 25.1327 * pow(ndh, u_shin);
+#endif
   vec3 c = albedo * (u_ambient + u_light * ndl)
     + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
     + u_spec * fresnel * u_sky * 0.2;
+#if MODE == 5
+  float mat_blinn = (u_mat_shin + 8.0) / 25.1327 * pow(ndh, u_mat_shin);
+  vec3 mat = u_mat_rgb * (u_ambient + u_light * ndl)
+    + u_mat_spec * u_light * mat_blinn * ndl * (0.3 + fresnel)
+    + u_mat_spec * fresnel * u_sky * 0.2;
+  c = mix(mat, c, paint_coverage(v_uv));
 #endif
+#endif
+#if MODE != 1
   c = pow(clamp(c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma));
+#endif
   o_color = vec4(c, 1.0);
 }
 )";
 
+// ids: a marking's strip gives its id where the pixel centre is paint and the mat's (0)
+// elsewhere
 const char* kIdFs = R"(
 in vec2 v_uv;
 flat in uint v_id;
@@ -115,7 +177,11 @@ void main() {
 #if MODE == 2 || MODE == 3
   if (texture(u_tex, v_uv).a < 0.5) discard;
 #endif
+#if MODE == 5
+  o_id = paint_at_centre(v_uv) ? v_id : 0u;
+#else
   o_id = v_id | u_flag;
+#endif
 }
 )";
 
@@ -129,8 +195,8 @@ std::uint64_t splitmix64(std::uint64_t x) {
 GLuint compile(GLenum type, const char* src, int mode) {
   GLuint s = glCreateShader(type);
   const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
-  const char* parts[2] = {head.c_str(), src};
-  glShaderSource(s, 2, parts, nullptr);
+  const char* parts[3] = {head.c_str(), mode == 5 ? kPaintGlsl : "", src};
+  glShaderSource(s, 3, parts, nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -171,19 +237,20 @@ int batch_mode(const Batch& b) {
     case BatchKind::Emissive:
     case BatchKind::Background: return 1;
     case BatchKind::SignFace: return b.texture_color ? 2 : 3;
-    case BatchKind::Road:
-    case BatchKind::Marking: return 4;  // flat, facing up (scene_road.cpp)
+    case BatchKind::Road: return 4;     // flat, facing up (scene_road.cpp)
+    case BatchKind::Marking: return 5;  // flat, facing up, painted by coverage
     default: return 0;
   }
 }
 
-constexpr int kModes = 5;  // shader variants (MODE above)
+constexpr int kModes = 6;  // shader variants (MODE above)
 
 struct DrawRange {
   GLint first = 0;
   GLsizei count = 0;
   int mode = 0;
   bool marking = false;
+  int paint = -1;  // index into Scene::paint
   bool sign_front = false;
   GLuint texture = 0;
   float specular = 0, shininess = 1;
@@ -330,11 +397,23 @@ struct Renderer::Impl {
       r.count = static_cast<GLsizei>(b.vertices.size());
       r.mode = batch_mode(b);
       r.marking = b.kind == BatchKind::Marking;
+      r.paint = r.marking ? b.paint : -1;
+      if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
+        throw std::invalid_argument("render: a marking batch without its paint strip");
       r.sign_front = b.kind == BatchKind::SignFace && b.texture_color;
       r.texture = b.texture >= 0 ? textures.at(b.texture) : 0;
       r.specular = static_cast<float>(b.specular * config.lighting.specular_scale);
       r.shininess = static_cast<float>(b.shininess);
+      const auto first = verts.size();
       verts.insert(verts.end(), b.vertices.begin(), b.vertices.end());
+      if (r.mode == 1) {
+        // unlit colours toned once here rather than per fragment (a flat colour is the same
+        // interpolated before or after the curve)
+        const LightingConfig& l = config.lighting;
+        for (auto it = verts.begin() + static_cast<std::ptrdiff_t>(first); it != verts.end(); ++it)
+          for (float& ch : it->color)
+            ch = static_cast<float>(std::pow(std::clamp(double(ch) * l.exposure, 0.0, 1.0), 1.0 / l.gamma));
+      }
       for (std::size_t t = 0; t < b.vertices.size() / 3; ++t) {
         const std::uint32_t id = t < b.triangle_ids.size() ? b.triangle_ids[t] : 0u;
         ids.insert(ids.end(), 3, id);
@@ -444,6 +523,10 @@ struct Renderer::Impl {
     glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
     glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
     glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
+    glUniform3f(glGetUniformLocation(prog, "u_mat_rgb"), float(scene.mat_rgb[0]), float(scene.mat_rgb[1]),
+                float(scene.mat_rgb[2]));
+    glUniform1f(glGetUniformLocation(prog, "u_mat_spec"), float(scene.mat_specular * l.specular_scale));
+    glUniform1f(glGetUniformLocation(prog, "u_mat_shin"), float(scene.mat_shininess));
   }
 
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
@@ -467,6 +550,12 @@ struct Renderer::Impl {
         glUniform1ui(glGetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
       }
       if (r.mode == 2 || r.mode == 3) glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.paint >= 0) {
+        const PaintStrip& p = scene.paint[static_cast<std::size_t>(r.paint)];
+        glUniform4f(glGetUniformLocation(prog, "u_strip"), float(p.half_width_m), float(p.dash_on_m),
+                    float(p.dash_period_m), float(p.end_m - p.begin_m));
+        glUniform1i(glGetUniformLocation(prog, "u_loop"), p.loop ? 1 : 0);
+      }
       if (r.marking) {
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(-1.0f, -4.0f);
@@ -544,7 +633,9 @@ struct Renderer::Impl {
 
   // vignetting, then noise, in place on the BGR8 frame. Row r of frame f takes the noise
   // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
-  void apply_sensor(cv::Mat& img, std::uint64_t frame_index) const {
+  cv::Mat wide;  // a row in 16 bits (apply_sensor)
+
+  void apply_sensor(cv::Mat& img, std::uint64_t frame_index) {
     if (noise_table.empty() && vignette_gain.empty()) return;
     const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
     const int w = img.cols, n = 3 * w;
@@ -559,11 +650,12 @@ struct Renderer::Impl {
         }
       }
       if (!noise_table.empty()) {
+        // saturating px + t in 16 bits, with OpenCV's SIMD conversions
         const std::int16_t* t = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
-        for (int i = 0; i < n; ++i) {
-          const int x = px[i] + t[i];
-          px[i] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
-        }
+        const cv::Mat row(1, n, CV_8U, px), noise(1, n, CV_16S, const_cast<std::int16_t*>(t));
+        row.convertTo(wide, CV_16S);
+        wide += noise;
+        wide.convertTo(row, CV_8U);
       }
     }
   }

@@ -28,7 +28,7 @@ std::vector<double> surface_stations(const tracks::Road& road, double half_width
       const double step = std::min(0.25, std::sqrt(8.0 * 0.00025 * outer) / (outer * k));
       n = std::max(1, static_cast<int>(std::ceil(seg.length_m / step)));
     }
-    for (int k = 0; k < n; ++k) s.push_back(s0 + seg.length_m * k / n);
+    for (int j = 0; j < n; ++j) s.push_back(s0 + seg.length_m * j / n);
   }
   s.push_back(cl.length_m());
   return s;
@@ -37,6 +37,44 @@ std::vector<double> surface_stations(const tracks::Road& road, double half_width
 // file names of the official artwork, in SignType order (as tracks::sign_type_names())
 constexpr const char* kSignFileNames[9] = {"stop", "parking", "priority", "crosswalk", "highway_entrance",
                                            "highway_exit", "roundabout", "one_way", "no_entry"};
+
+constexpr double kPaintMargin_m = 0.015;
+
+// The paint strips, read from tracks' own marking pieces so that the paint is exactly
+// where tracks places it: a solid line is one piece, a dashed one a periodic run of pieces.
+std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
+  const auto pieces = road.marking_pieces();
+  const auto marks = road.layout().resolved_markings();
+  std::vector<PaintStrip> out;
+  for (int m = 0; m <= road.layout().lane_count; ++m) {
+    std::vector<const tracks::MarkingPiece*> mine;
+    for (const auto& p : pieces)
+      if (p.marking == m) mine.push_back(&p);
+    if (mine.empty()) continue;
+    const tracks::Marking& mk = marks[static_cast<std::size_t>(m)];
+    PaintStrip strip;
+    strip.marking = m;
+    strip.offset_m = road.layout().marking_offset_m(m);
+    strip.half_width_m = 0.5 * mk.width_m;
+    strip.begin_m = mine.front()->station_begin_m;
+    strip.end_m = mine.back()->station_end_m;
+    strip.dash_on_m = strip.dash_period_m = strip.end_m - strip.begin_m;
+    strip.loop = mk.style == tracks::MarkingStyle::Solid && road.centerline().closed();
+    if (mk.style == tracks::MarkingStyle::Dashed) {
+      strip.dash_on_m = mine.front()->station_end_m - mine.front()->station_begin_m;
+      strip.dash_period_m = mine.size() > 1 ? mine[1]->station_begin_m - mine[0]->station_begin_m
+                                            : 2.0 * strip.dash_on_m + (strip.end_m - strip.begin_m);
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        const double a = strip.begin_m + static_cast<double>(k) * strip.dash_period_m;
+        const double b = std::min(a + strip.dash_on_m, strip.end_m);
+        if (std::abs(mine[k]->station_begin_m - a) > 1e-9 || std::abs(mine[k]->station_end_m - b) > 1e-9)
+          throw std::logic_error("render: marking " + std::to_string(m) + " is not a periodic dash pattern");
+      }
+    }
+    out.push_back(strip);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -68,26 +106,45 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
                      config.road_rgb, 0);
   }
   scene.batches.push_back(std::move(mat));
+  scene.mat_rgb = config.road_rgb;
+  scene.mat_specular = config.road_specular;
+  scene.mat_shininess = config.road_shininess;
 
-  // paint: one strip per piece, dashes exactly where tracks places them
-  Batch paint;
-  paint.kind = BatchKind::Marking;
-  paint.specular = config.marking_specular;
-  paint.shininess = 12;
-  const double z = config.marking_lift_m;
-  for (const tracks::MarkingPiece& piece : road.marking_pieces()) {
-    const auto id = static_cast<std::uint32_t>(piece.marking + 1);
-    for (std::size_t k = 0; k + 1 < piece.left_edge.size() && k + 1 < piece.right_edge.size(); ++k) {
-      const auto& a = piece.right_edge[k];
-      const auto& b = piece.right_edge[k + 1];
-      const auto& c = piece.left_edge[k + 1];
-      const auto& d = piece.left_edge[k];
-      detail::add_quad(paint, {a.x(), a.y(), z}, {b.x(), b.y(), z}, {c.x(), c.y(), z}, {d.x(), d.y(), z}, up,
-                       config.marking_rgb, id);
+  // paint: one strip per marking, `kPaintMargin` wider than the paint on each side so that
+  // the footprint of a pixel at the line's edge lies on it up to ~8 m away; it never leaves
+  // the mat (margin <= road_margin_m), and on an open road it stops at the road's ends
+  scene.paint = paint_strips(road);
+  const double length = road.length_m();
+  const bool closed = road.centerline().closed();
+  for (std::size_t k = 0; k < scene.paint.size(); ++k) {
+    const PaintStrip& p = scene.paint[k];
+    const double margin = std::min(kPaintMargin_m, config.road_margin_m);
+    const double w = p.half_width_m + margin;
+    const double a = p.loop ? 0.0 : (closed ? p.begin_m - kPaintMargin_m : std::max(0.0, p.begin_m - kPaintMargin_m));
+    const double b = p.loop ? length : (closed ? p.end_m + kPaintMargin_m : std::min(length, p.end_m + kPaintMargin_m));
+    Batch paint;
+    paint.kind = BatchKind::Marking;
+    paint.paint = static_cast<int>(k);
+    paint.specular = config.marking_specular;
+    paint.shininess = 12;
+    const auto id = static_cast<std::uint32_t>(p.marking + 1);
+    const double z = config.marking_lift_m;
+    const auto st = road.sample_stations(a, b, 0.00025, std::abs(p.offset_m) + w);
+    for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+      auto at = [&](double s, double d) {
+        const Eigen::Vector2d q = road.point_at(road.centerline().normalize_station(s), p.offset_m + d);
+        return Eigen::Vector3d(q.x(), q.y(), z);
+      };
+      const Eigen::Vector2d t00(st[i] - p.begin_m, -w), t10(st[i + 1] - p.begin_m, -w),
+          t11(st[i + 1] - p.begin_m, w), t01(st[i] - p.begin_m, w);
+      detail::add_triangle(paint, at(st[i], -w), at(st[i + 1], -w), at(st[i + 1], w), up, config.marking_rgb, id,
+                           {t00, t10, t11});
+      detail::add_triangle(paint, at(st[i], -w), at(st[i + 1], w), at(st[i], w), up, config.marking_rgb, id,
+                           {t00, t11, t01});
     }
+    scene.batches.push_back(std::move(paint));
   }
   scene.marking_count = road.layout().lane_count + 1;
-  scene.batches.push_back(std::move(paint));
 
   detail::add_props(scene, props, config);
   return scene;

@@ -38,6 +38,7 @@ struct RenderOptions {
   std::uint64_t frame = 0;
   std::vector<double> distortion;
   int width = 640, height = 480;
+  int msaa = -1;  // -1: the scenario's or the default
 };
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {
@@ -92,6 +93,7 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
     if (o.distortion.size() != 5) throw std::invalid_argument("render: --distortion needs k1,k2,p1,p2,k3");
     for (int i = 0; i < 5; ++i) config.camera.distortion[i] = o.distortion[i];
   }
+  if (o.msaa >= 0) config.msaa_samples = o.msaa;
   const auto signs = render::roadside_signs(road, o.signs, o.first_sign_m, 0.0, o.sign_dir);
   props.insert(props.end(), signs.begin(), signs.end());
   render::Renderer renderer(config, road, props);
@@ -142,6 +144,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("--first-sign", opts->first_sign_m, "station of the first sign (m)");
   cmd->add_option("--frame", opts->frame, "frame index (seeds the sensor noise)");
   cmd->add_option("--distortion", opts->distortion, "k1 k2 p1 p2 k3")->expected(5);
+  cmd->add_option("--msaa", opts->msaa, "multisample anti-aliasing samples (0 = off)")->check(CLI::Range(0, 16));
   auto* width = cmd->add_option("--width", opts->width, "image width (px)");
   auto* height = cmd->add_option("--height", opts->height, "image height (px)");
   cmd->callback([opts, lighting, width, height]() {

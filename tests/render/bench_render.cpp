@@ -49,11 +49,13 @@ void run(benchmark::State& state, bool with_scene, bool truth) {
 }
 
 // both scenes alternately in one loop, so a loaded machine slows both alike; medians of
-// the per-frame wall times give the counters default_fps, empty_fps and their ratio
+// the per-frame wall times give the counters default_fps, empty_fps and their ratio.
+// Arguments: width, multisampling samples (0 is the default).
 void BM_DefaultVsEmpty(benchmark::State& state) {
   render::RendererConfig c;
   c.camera.width_px = static_cast<int>(state.range(0));
   c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
+  c.msaa_samples = static_cast<int>(state.range(1));
   const tracks::Road road = tracks::preset("oval");
   render::Renderer full(c, road, render::roadside_signs(road, 10));
   render::Renderer empty(c, render::Scene{});
@@ -91,7 +93,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 
 }  // namespace
 
-BENCHMARK(BM_DefaultVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmptyScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultSceneTruth)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();

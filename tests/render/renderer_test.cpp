@@ -45,6 +45,7 @@ std::vector<Prop> marker_grid() {
 
 RendererConfig marker_config() {
   RendererConfig c;
+  c.msaa_samples = 4;  // the far markers are a few pixels wide: centroids need their edges smooth
   c.lighting.noise_sigma = 0;
   c.scene.ground_rgb = {0.01, 0.01, 0.01};
   return c;

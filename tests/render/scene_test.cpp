@@ -104,6 +104,49 @@ TEST(RoadScene, LabelsFollowTheMarkingPieces) {
   EXPECT_GT(cv::countNonZero(t.marking_labels == 3), 300);
 }
 
+// Without multisampling the paint is anti-aliased by its own coverage: in linear light
+// (gamma 1, ambient only, no gloss) a row's summed paint fraction across a solid line equals
+// the line's projected width in pixels, near (14 px) and far (2 px) alike.
+TEST(RoadScene, PaintCoverageEqualsTheProjectedLineWidthAtEveryDistance) {
+  const tracks::Road road = straight_road();
+  RendererConfig c = quiet();
+  c.msaa_samples = 0;
+  c.lighting.gamma = 1.0;
+  c.lighting.ambient_rgb = {1, 1, 1};
+  c.lighting.light_intensity = 0;
+  c.lighting.specular_scale = 0;
+  Renderer r(c, road, {});
+  const VehiclePose pose{.x_m = 0.0, .y_m = road.layout().lane_center_offset_m(0)};
+  const cv::Mat frame = r.render(pose, 0);
+  const double mat = c.scene.road_rgb[1], paint = c.scene.marking_rgb[1];
+  const double off = road.layout().marking_offset_m(0), hw = 0.5 * road.layout().resolved_markings()[0].width_m;
+  const double z = c.scene.marking_lift_m;
+  auto edges = [&](double x, Eigen::Vector2d* a, Eigen::Vector2d* b) {
+    return r.camera().project({x, off - hw, z}, pose, a) && r.camera().project({x, off + hw, z}, pose, b);
+  };
+  int rows = 0;
+  for (double x0 : {0.45, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0}) {
+    Eigen::Vector2d a, b;
+    ASSERT_TRUE(edges(x0, &a, &b));
+    // the ground distance whose projection lies on the centre of the nearest row
+    const int v = static_cast<int>(std::lround(a.y()));
+    double lo = 0.2, hi = 20.0;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      edges(mid, &a, &b);
+      (a.y() > v ? lo : hi) = mid;
+    }
+    edges(0.5 * (lo + hi), &a, &b);
+    const double width = std::abs(b.x() - a.x()), centre = 0.5 * (a.x() + b.x());
+    double sum = 0;
+    for (int u = static_cast<int>(centre - width / 2 - 4); u <= static_cast<int>(centre + width / 2 + 4); ++u)
+      sum += (frame.at<cv::Vec3b>(v, u)[1] / 255.0 - mat) / (paint - mat);
+    EXPECT_NEAR(sum, width, 0.03 * width + 0.05) << "row " << v << " at " << x0 << " m";
+    ++rows;
+  }
+  EXPECT_EQ(rows, 9);
+}
+
 // The official artwork (../shared/data/signs) loads with its alpha: transparent corners
 // show what is behind them, and every preset builds with signs.
 TEST(RoadScene, OfficialSignArtworkLoadsWithAlpha) {

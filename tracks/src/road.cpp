@@ -471,10 +471,16 @@ std::vector<Eigen::Vector2d> Road::sample_offset(double road_lateral_m, double s
                                                  double max_chord_error_m) const {
   std::vector<Eigen::Vector2d> pts;
   if (centerline_.segments().empty()) return pts;
-  for (double s : sample_stations(centerline_, s0, s1, max_chord_error_m, std::abs(road_lateral_m))) {
+  for (double s : auriga::tracks::sample_stations(centerline_, s0, s1, max_chord_error_m, std::abs(road_lateral_m))) {
     pts.push_back(point_at(s, road_lateral_m));
   }
   return pts;
+}
+
+std::vector<double> Road::sample_stations(double s0, double s1, double max_chord_error_m,
+                                          double max_abs_offset_m) const {
+  if (centerline_.segments().empty()) return {};
+  return auriga::tracks::sample_stations(centerline_, s0, s1, max_chord_error_m, max_abs_offset_m);
 }
 
 std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
@@ -493,7 +499,7 @@ std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
       piece.marking = m;
       piece.station_begin_m = a;
       piece.station_end_m = b;
-      for (double s : sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
+      for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
         piece.left_edge.push_back(point_at(s, off + hw));
         piece.right_edge.push_back(point_at(s, off - hw));
       }

@@ -21,7 +21,8 @@ struct RendererConfig {
   CameraConfig camera;
   LightingConfig lighting;
   SceneConfig scene;
-  int msaa_samples = 4;         // multisampling samples (0 or 1 = off; clamped to GL_MAX_SAMPLES)
+  int msaa_samples = 0;         // multisampling samples (0 or 1 = off; clamped to GL_MAX_SAMPLES); the
+                                // paint is anti-aliased by the road shader either way
   std::uint64_t noise_seed = 1; // seeds the per-frame sensor noise with the frame index
 };
 

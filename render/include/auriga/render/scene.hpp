@@ -60,8 +60,27 @@ struct Vertex {
 };
 
 /// What a batch is, for shading and for the ground-truth id pass (Background: the room's
-/// walls, unlit, in the lighting's background colour).
+/// walls, unlit, in the lighting's background colour; Marking: one PaintStrip, see there).
 enum class BatchKind { Background, Road, Marking, Solid, Emissive, SignFace };
+
+/// One marking as the renderer draws it. Its batch is a strip along the road, wider than the
+/// paint by a margin on each side, whose vertices carry uv = (station - begin_m, lateral
+/// offset - offset_m). Per pixel the shader computes the fraction of the pixel's footprint
+/// that is paint, exactly across the line (the footprint's extent in the lateral offset is the
+/// sum of two uniform variables) and box-filtered along it through the dash pattern in closed
+/// form, and mixes the lit paint with the lit mat by it: lines stay crisp near and grey out
+/// correctly far away, without multisampling or a texture's mip chain, and only the strip's
+/// pixels pay for it.
+struct PaintStrip {
+  int marking = 0;               // marking index (label marking + 1)
+  double offset_m = 0.0;         // centre's offset from the road centre, left positive
+  double half_width_m = 0.01;    // half the painted width
+  double dash_on_m = 0.0;        // painted length of a dash (== dash_period_m: solid)
+  double dash_period_m = 0.0;    // dash + gap
+  double begin_m = 0.0;          // first painted station
+  double end_m = 0.0;            // last painted station (the end of the last dash)
+  bool loop = false;             // a solid line all round a closed road: no ends
+};
 
 /// A triangle list with one material. `object_ids` gives each triangle's truth id
 /// (see FrameTruth: 0 = nothing, marking index + 1 for markings, kPropIdBase + prop index).
@@ -70,6 +89,7 @@ struct Batch {
   double specular = 0.2;
   double shininess = 16.0;
   int texture = -1;                       // index into Scene::textures, -1 = none
+  int paint = -1;                         // Marking: index into Scene::paint
   bool texture_color = true;              // false: vertex colour, texture alpha only (sign backs)
   std::vector<Vertex> vertices;           // 3 per triangle
   std::vector<std::uint32_t> triangle_ids;  // one per triangle
@@ -95,6 +115,9 @@ struct Scene {
   std::vector<Batch> batches;
   std::vector<cv::Mat> textures;
   std::vector<SignFace> sign_faces;
+  std::vector<PaintStrip> paint;               // the markings' geometry (one Marking batch each)
+  std::array<double, 3> mat_rgb = {0, 0, 0};   // the mat under the paint (for the paint shader)
+  double mat_specular = 0.0, mat_shininess = 1.0;
   int marking_count = 0;                       // number of markings (labels 1..marking_count)
   bool has_floor = false;                      // false: nothing but the background colour
   std::array<double, 2> floor_center = {0, 0}; // world x, y of the floor square's centre

@@ -103,7 +103,7 @@ struct Scenario {
   render::CameraConfig camera;       // the rendered camera (the stack is calibrated to it)
   LightingSpec lighting;
   render::SceneConfig scene;         // materials
-  int msaa_samples = 4;              // renderer multisampling
+  int msaa_samples = 0;              // renderer multisampling (paint is anti-aliased without it)
   bool stack_camera_from_render = true;  // the stack's camera model = the rendered camera (ideal
                                          // calibration); false = use stack.lanes.preprocess.camera
   stack::PipelineConfig stack;

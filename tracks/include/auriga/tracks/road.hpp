@@ -180,6 +180,11 @@ class Road {
   /// with chord error below max_chord_error_m.
   std::vector<Eigen::Vector2d> sample_offset(double road_lateral_m, double s0, double s1,
                                              double max_chord_error_m = 0.0005) const;
+  /// Stations in [s0, s1] (unwrapped past the seam on a loop) fine enough that polylines at
+  /// lateral offsets up to max_abs_offset_m have chord errors below max_chord_error_m; every
+  /// segment boundary in between is included.
+  std::vector<double> sample_stations(double s0, double s1, double max_chord_error_m,
+                                      double max_abs_offset_m) const;
   /// Every painted piece of every marking; dashes placed exactly by station (a dash
   /// period starts at station 0).
   std::vector<MarkingPiece> marking_pieces(double max_chord_error_m = 0.0005) const;
