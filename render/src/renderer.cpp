@@ -114,7 +114,11 @@ uniform float u_mat_spec;
 uniform float u_mat_shin;
 out vec4 o_color;
 void main() {
+#if MODE == 4
+  vec3 albedo = u_mat_rgb;  // one colour: no varying to interpolate
+#else
   vec3 albedo = v_col;
+#endif
 #if MODE == 2 || MODE == 3
   vec4 t = texture(u_tex, v_uv);
   if (t.a < 0.5) discard;
