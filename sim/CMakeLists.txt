@@ -22,6 +22,7 @@ add_library(auriga_sim
   src/vehicle_sim.cpp
   src/scenario.cpp
   src/runner.cpp
+  src/eval_lanes.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
@@ -37,6 +38,7 @@ add_executable(aurigasim
   app/cmd_render.cpp
   app/cmd_lanes.cpp
   app/cmd_run.cpp
+  app/cmd_eval.cpp
 )
 target_link_libraries(aurigasim PRIVATE auriga::sim auriga::options CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -10,6 +10,12 @@ auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS si
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
+# the lane accuracy harness (issue 5)
+auriga_add_test(eval_lanes_test SOURCES eval_lanes_test.cpp LIBS auriga::sim LABELS sim)
+add_test(NAME aurigasim_eval_lanes_writes_results
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-lanes
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_lanes_check.cmake)
+set_tests_properties(aurigasim_eval_lanes_writes_results PROPERTIES LABELS sim ENVIRONMENT CI=1)
 auriga_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS auriga::sim)
 add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive

@@ -1,0 +1,140 @@
+// The lane-perception accuracy harness (`aurigasim eval lanes`): frames rendered with ground
+// truth over a grid of conditions (curve radius and direction, where on the curve, lighting,
+// lateral offset, heading), each run through every tracker of the stack's lane pipeline, each
+// fit compared with the true markings in the vehicle frame.
+//
+// Per frame and tracker: whether each lane of the driving lane was found and is the right
+// marking; the lateral error of each fitted lane at three look-ahead distances; the error of the
+// distance and angle the controller would get; a TuSimple-style point hit rate (truth points
+// every 2 cm of forward distance across the bird's-eye view, a hit when the fit covers that
+// distance and lies within `hit_threshold_m` of the truth).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "auriga/sim/scenario.hpp"
+#include "auriga/stack/lane.hpp"
+
+namespace auriga::sim {
+
+/// Where the camera is on a curve.
+enum class CurvePosition {
+  Entry,   // `entry_before_m` before the curve starts: straight near, curve far
+  Inside   // `inside_after_m` into the curve
+};
+const char* to_string(CurvePosition p);
+
+struct LaneEvalConfig {
+  /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
+  /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
+  /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
+  /// where the driving lane is the outer one) are left out.
+  std::vector<double> radii_m = {0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 0.0};
+  bool left_turns = true;
+  bool right_turns = true;
+  double turn_angle_deg = 180.0;
+  std::vector<CurvePosition> positions = {CurvePosition::Entry, CurvePosition::Inside};
+  double entry_before_m = 0.3;
+  double inside_after_m = 0.25;
+  std::vector<std::string> lightings = {"nominal", "dim", "bright", "low_sun_glare", "coloured"};
+  std::vector<double> laterals_m = {-0.10, -0.05, 0.0, 0.05, 0.10};   // left of the lane centre
+  std::vector<double> headings_deg = {-15.0, -7.5, 0.0, 7.5, 15.0};   // left of the road
+  std::vector<stack::TrackerKind> trackers = {stack::TrackerKind::Ribbon, stack::TrackerKind::SlidingWindow,
+                                              stack::TrackerKind::Dbscan};
+  /// Look-ahead distances as fractions of the bird's-eye view's forward span from its bottom row.
+  std::vector<double> lookahead_fractions = {0.0, 1.0 / 3.0, 2.0 / 3.0};
+  double hit_threshold_m = 0.025;     // TuSimple-style: a truth point is hit within this
+  double correct_tolerance_m = 0.05;  // a found lane is the right marking: median error below this
+  double point_step_m = 0.02;         // forward spacing of the truth points
+};
+
+/// Throws std::invalid_argument naming the field.
+void validate(const LaneEvalConfig& c);
+
+/// One lane of one frame against its truth.
+struct LaneEvalLane {
+  bool visible = false;    // its truth has >= 5 points inside the bird's-eye view
+  bool found = false;      // the tracker fitted it
+  bool correct = false;    // found, and its median error over its covered truth points is small
+  std::vector<double> error_m;   // fit - truth at each look-ahead (NaN: no truth there or no fit)
+  int points = 0;          // truth points
+  int hits = 0;            // points hit
+};
+
+/// One frame and one tracker.
+struct LaneEvalRow {
+  std::uint64_t frame = 0;
+  stack::TrackerKind tracker = stack::TrackerKind::Ribbon;
+  double radius_m = 0.0;   // 0 = straight
+  int turn = 0;            // +1 left, -1 right, 0 straight
+  CurvePosition position = CurvePosition::Inside;
+  std::string lighting;
+  double lateral_m = 0.0;
+  double heading_deg = 0.0;
+  stack::LaneQuality quality = stack::LaneQuality::NoLane;
+  LaneEvalLane left, right;
+  double measure_x_m = 0.0;         // where distance and angle are read (the pipeline's point)
+  double distance_truth_m = 0.0, distance_est_m = 0.0;  // LaneEstimate convention (car left > 0)
+  double angle_truth_rad = 0.0, angle_est_rad = 0.0;
+  bool estimate_valid = false;
+};
+
+struct LaneEvalResult {
+  std::vector<double> lookaheads_m;   // the look-ahead distances used
+  std::vector<LaneEvalRow> rows;
+};
+
+/// Progress: frames done, frames in all.
+using EvalProgress = std::function<void(std::size_t, std::size_t)>;
+
+/// Renders and evaluates every condition with the scenario's camera, lighting noise, renderer
+/// and stack lane configuration (its track and props are not used). Deterministic.
+LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& config, const EvalProgress& progress = {});
+
+/// One row per frame and tracker (see LaneEvalRow), with a header.
+std::string lanes_csv(const LaneEvalResult& result);
+
+/// Aggregate over rows sharing one level of one factor.
+struct LaneEvalSummary {
+  std::string tracker, factor, level;
+  int frames = 0;
+  double left_detection = 0, right_detection = 0;  // correct / visible
+  double false_lanes = 0;                           // found but wrong, per found lane
+  std::vector<double> mean_abs_m, rms_m, max_abs_m; // lateral error per look-ahead, both lanes
+  double distance_rms_m = 0, angle_rms_rad = 0;     // over frames with a valid estimate
+  double valid = 0;                                 // frames with a valid estimate
+  double hit_rate = 0;                              // hits / truth points, both lanes
+};
+
+/// Summaries by tracker for `factor` in {"all", "radius", "lighting", "lateral", "heading",
+/// "position", "turn"}, levels in the order of the configuration.
+std::vector<LaneEvalSummary> summarize(const LaneEvalResult& result, const std::string& factor);
+std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
+/// Markdown table of `rows` (for docs/results.md).
+std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
+
+/// Writes lanes.csv, summary.csv, summary.md, by_<factor>.csv, lanes.png (+ lanes.gp) into
+/// `dir`; returns the files written.
+std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result, const std::filesystem::path& dir);
+
+/// The paper's Fig. 7 as an image: for one condition (nominal lighting, on the lane centre,
+/// heading along the road), the camera frame and the bird's-eye debug view of each tracker in
+/// `config.trackers`, side by side, labelled.
+cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& config, double radius_m, int turn,
+                           CurvePosition position);
+
+/// Whether the BFMC road can make a turn (+1 left, -1 right) of driving-lane radius `radius_m`.
+bool eval_road_exists(double radius_m, int turn);
+
+/// The road of one condition: a 2 m straight, a turn whose driving lane has radius `radius_m`
+/// (angle as in the config), a 3 m straight; for radius 0 a straight. `curve_start_m` gets the
+/// station where the turn starts. Throws std::invalid_argument for a turn the road cannot make.
+tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m);
+
+}  // namespace auriga::sim

@@ -1,0 +1,590 @@
+#include "auriga/sim/eval_lanes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "auriga/render/renderer.hpp"
+#include "auriga/stack/debug_view.hpp"
+#include "auriga/sim/plot.hpp"
+#include "auriga/tracks/io.hpp"
+
+namespace auriga::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const char* tracker_name(stack::TrackerKind k) {
+  switch (k) {
+    case stack::TrackerKind::Ribbon: return "ribbon";
+    case stack::TrackerKind::SlidingWindow: return "sliding_window";
+    case stack::TrackerKind::Dbscan: return "dbscan";
+  }
+  return "?";
+}
+
+std::string num(double v, int precision = 5) {
+  if (std::isnan(v)) return "";
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+const char* turn_name(int turn) { return turn > 0 ? "left" : (turn < 0 ? "right" : "straight"); }
+
+// A marking's centre line in the vehicle frame, from behind the car to past the view.
+struct Polyline {
+  std::vector<Eigen::Vector2d> pts;
+
+  // the first crossing of forward distance x (walking away from the car): lateral y and the
+  // direction (dx, dy) of the crossing segment; false when the line never reaches x
+  bool at(double x, double* y, Eigen::Vector2d* dir = nullptr) const {
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const Eigen::Vector2d& a = pts[i];
+      const Eigen::Vector2d& b = pts[i + 1];
+      if (a.x() < x && b.x() >= x) {
+        const double t = (x - a.x()) / (b.x() - a.x());
+        *y = a.y() + t * (b.y() - a.y());
+        if (dir) *dir = b - a;
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+Polyline marking_in_vehicle(const tracks::Road& road, double offset_m, double station_m, const render::VehiclePose& p) {
+  Polyline line;
+  const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
+  for (const Eigen::Vector2d& w : road.sample_offset(offset_m, std::max(0.0, station_m - 0.5),
+                                                     std::min(road.length_m(), station_m + 3.5), 0.0005)) {
+    const Eigen::Vector2d d = w - Eigen::Vector2d(p.x_m, p.y_m);
+    line.pts.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  }
+  return line;
+}
+
+LaneEvalLane score_lane(const stack::LanePolynomial& fit, const Polyline& truth, const stack::BirdsEye& be,
+                        const std::vector<double>& lookaheads, const LaneEvalConfig& cfg) {
+  LaneEvalLane lane;
+  lane.found = fit.valid;
+  for (double x : lookaheads) {
+    double y = 0;
+    lane.error_m.push_back(fit.valid && truth.at(x, &y) ? fit.y(x) - y : kNaN);
+  }
+  std::vector<double> covered;  // |error| at truth points the fit covers
+  const double x0 = be.x_bottom_m(), x1 = be.x_of_row(0);
+  for (double x = x0; x <= x1 + 1e-9; x += cfg.point_step_m) {
+    double y = 0;
+    if (!truth.at(x, &y) || std::abs(y) > be.y_half_width_m()) continue;
+    ++lane.points;
+    if (!fit.valid || x < fit.x_min_m - cfg.point_step_m || x > fit.x_max_m + cfg.point_step_m) continue;
+    const double e = std::abs(fit.y(x) - y);
+    covered.push_back(e);
+    if (e < cfg.hit_threshold_m) ++lane.hits;
+  }
+  lane.visible = lane.points >= 5;
+  if (fit.valid && !covered.empty()) {
+    std::nth_element(covered.begin(), covered.begin() + covered.size() / 2, covered.end());
+    lane.correct = covered[covered.size() / 2] < cfg.correct_tolerance_m;
+  }
+  return lane;
+}
+
+void check_list(const char* name, bool empty) {
+  if (empty) throw std::invalid_argument(std::string("eval.") + name + ": must not be empty");
+}
+
+}  // namespace
+
+const char* to_string(CurvePosition p) { return p == CurvePosition::Entry ? "entry" : "inside"; }
+
+void validate(const LaneEvalConfig& c) {
+  check_list("radii_m", c.radii_m.empty());
+  for (double r : c.radii_m)
+    if (!(r == 0.0 || (r >= 0.2 && r <= 100.0)))
+      throw std::invalid_argument("eval.radii_m: " + std::to_string(r) + ": must be 0 (straight) or within [0.2, 100]");
+  if (!c.left_turns && !c.right_turns) throw std::invalid_argument("eval: left_turns or right_turns must be on");
+  if (!(c.turn_angle_deg >= 10 && c.turn_angle_deg <= 270))
+    throw std::invalid_argument("eval.turn_angle_deg: must be within [10, 270]");
+  check_list("positions", c.positions.empty());
+  check_list("lightings", c.lightings.empty());
+  for (const auto& l : c.lightings) (void)render::lighting_preset(l);  // throws on an unknown name
+  check_list("laterals_m", c.laterals_m.empty());
+  for (double d : c.laterals_m)
+    if (std::abs(d) > 0.3) throw std::invalid_argument("eval.laterals_m: must be within [-0.3, 0.3]");
+  check_list("headings_deg", c.headings_deg.empty());
+  for (double h : c.headings_deg)
+    if (std::abs(h) > 45) throw std::invalid_argument("eval.headings_deg: must be within [-45, 45]");
+  check_list("trackers", c.trackers.empty());
+  check_list("lookahead_fractions", c.lookahead_fractions.empty());
+  for (double f : c.lookahead_fractions)
+    if (!(f >= 0 && f <= 1)) throw std::invalid_argument("eval.lookahead_fractions: must be within [0, 1]");
+  if (!(c.hit_threshold_m > 0 && c.hit_threshold_m < 0.5)) throw std::invalid_argument("eval.hit_threshold_m: must be within (0, 0.5)");
+  if (!(c.correct_tolerance_m > 0 && c.correct_tolerance_m < 0.5))
+    throw std::invalid_argument("eval.correct_tolerance_m: must be within (0, 0.5)");
+  if (!(c.point_step_m >= 0.005 && c.point_step_m <= 0.2)) throw std::invalid_argument("eval.point_step_m: must be within [0.005, 0.2]");
+  if (!(c.entry_before_m >= 0 && c.entry_before_m <= 1.5)) throw std::invalid_argument("eval.entry_before_m: must be within [0, 1.5]");
+  if (!(c.inside_after_m >= 0 && c.inside_after_m <= 1.5)) throw std::invalid_argument("eval.inside_after_m: must be within [0, 1.5]");
+}
+
+bool eval_road_exists(double radius_m, int turn) {
+  if (radius_m <= 0) return true;
+  const tracks::LaneLayout layout = tracks::LaneLayout::bfmc();
+  const double lane_off = layout.lane_center_offset_m(layout.driving_lane);
+  // centerline radius from the driving lane's radius; the inner edge of the mat must stay
+  // clear of the centre of the turn
+  const double centre = radius_m + turn * lane_off;
+  const double inner = centre - layout.half_width_m() - render::SceneConfig{}.road_margin_m;
+  return inner >= 0.02;
+}
+
+tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m) {
+  const double lead = 2.0;
+  std::vector<tracks::Segment> segs{tracks::Segment::line(lead)};
+  const tracks::LaneLayout layout = tracks::LaneLayout::bfmc();
+  if (radius_m > 0) {
+    if (!eval_road_exists(radius_m, turn))
+      throw std::invalid_argument("eval: no road has a " + std::string(turn_name(turn)) + " turn of lane radius " +
+                                  num(radius_m) + " m (its inner edge would cross the turn's centre)");
+    const double centre = radius_m + turn * layout.lane_center_offset_m(layout.driving_lane);
+    const double angle = config.turn_angle_deg * kDeg;
+    segs.push_back(tracks::Segment::arc(centre * angle, turn / centre));
+    segs.push_back(tracks::Segment::line(3.0));
+  } else {
+    segs.push_back(tracks::Segment::line(3.0));
+  }
+  if (curve_start_m) *curve_start_m = lead;
+  std::ostringstream name;
+  name << "eval_" << (radius_m > 0 ? turn_name(turn) : "straight") << "_r" << radius_m;
+  return tracks::Road(tracks::Centerline(tracks::Pose2{}, segs, false), layout, name.str());
+}
+
+LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, const EvalProgress& progress) {
+  validate(cfg);
+  const stack::PipelineConfig pc = pipeline_config(base);
+  std::vector<std::unique_ptr<stack::LanePipeline>> pipelines;
+  for (stack::TrackerKind k : cfg.trackers) {
+    stack::LanePipelineConfig lc = pc.lanes;
+    lc.tracker = k;
+    pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
+  }
+  LaneEvalResult result;
+
+  // the geometries: every radius and direction, a straight once
+  struct Geometry {
+    double radius;
+    int turn;
+  };
+  // ordered by signed curvature: right turns from the tightest, the straight, left turns
+  // to the tightest; turns the BFMC road cannot make are left out
+  std::vector<double> radii;
+  bool straight = false;
+  for (double r : cfg.radii_m) {
+    if (r == 0.0)
+      straight = true;
+    else
+      radii.push_back(r);
+  }
+  std::sort(radii.begin(), radii.end());
+  radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+  std::vector<Geometry> geos;
+  if (cfg.right_turns)
+    for (double r : radii)
+      if (eval_road_exists(r, -1)) geos.push_back({r, -1});
+  if (straight) geos.push_back({0.0, 0});
+  if (cfg.left_turns)
+    for (auto it = radii.rbegin(); it != radii.rend(); ++it)
+      if (eval_road_exists(*it, 1)) geos.push_back({*it, 1});
+  if (geos.empty()) throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make");
+  std::size_t total = 0;
+  for (const Geometry& g : geos)
+    total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
+             cfg.headings_deg.size();
+
+  std::uint64_t frame = 0;
+  bool have_lookaheads = false;
+  for (const Geometry& g : geos) {
+    double curve_start = 0;
+    const tracks::Road road = eval_road(g.radius, g.turn, cfg, &curve_start);
+    const int lane = road.layout().driving_lane;
+    const double right_off = road.layout().marking_offset_m(lane);
+    const double left_off = road.layout().marking_offset_m(lane + 1);
+    const double centre_off = road.layout().lane_center_offset_m(lane);
+    for (const std::string& lighting : cfg.lightings) {
+      render::RendererConfig rc = renderer_config(base);
+      rc.lighting = render::lighting_preset(lighting);
+      render::Renderer renderer(rc, road, {});
+      const std::vector<CurvePosition> positions =
+          g.radius > 0 ? cfg.positions : std::vector<CurvePosition>{CurvePosition::Inside};
+      for (CurvePosition pos : positions) {
+        const double s = g.radius > 0 ? (pos == CurvePosition::Entry ? curve_start - cfg.entry_before_m
+                                                                      : curve_start + cfg.inside_after_m)
+                                      : curve_start;
+        const tracks::Pose2 lp = road.lane_pose_at(s);
+        const double road_heading = road.centerline().heading_at(s);
+        const Eigen::Vector2d left_dir(-std::sin(road_heading), std::cos(road_heading));
+        for (double lat : cfg.laterals_m) {
+          for (double hdg : cfg.headings_deg) {
+            const Eigen::Vector2d p = lp.position_m + lat * left_dir;
+            const render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(), .yaw_rad = lp.heading_rad + hdg * kDeg};
+            const cv::Mat image = renderer.render(pose, frame);
+            const Polyline tl = marking_in_vehicle(road, left_off, s, pose);
+            const Polyline tr = marking_in_vehicle(road, right_off, s, pose);
+            const Polyline tc = marking_in_vehicle(road, centre_off, s, pose);
+            for (std::size_t k = 0; k < pipelines.size(); ++k) {
+              stack::LanePipeline& lp_k = *pipelines[k];
+              const stack::LaneResult& res = lp_k.process(image);
+              const stack::BirdsEye& be = lp_k.preprocessor().birds_eye();
+              if (!have_lookaheads) {
+                const double x0 = be.x_bottom_m(), x1 = be.x_of_row(0);
+                for (double f : cfg.lookahead_fractions) result.lookaheads_m.push_back(x0 + f * (x1 - x0));
+                have_lookaheads = true;
+              }
+              LaneEvalRow row;
+              row.frame = frame;
+              row.tracker = cfg.trackers[k];
+              row.radius_m = g.radius;
+              row.turn = g.turn;
+              row.position = pos;
+              row.lighting = lighting;
+              row.lateral_m = lat;
+              row.heading_deg = hdg;
+              const stack::LaneEstimate& est = res.estimate;
+              row.quality = est.quality;
+              row.left = score_lane(est.left, tl, be, result.lookaheads_m, cfg);
+              row.right = score_lane(est.right, tr, be, result.lookaheads_m, cfg);
+              // distance and angle where the pipeline reads them
+              row.measure_x_m = pc.measure_at_x_m >= 0 ? pc.measure_at_x_m : be.x_bottom_m();
+              double yc = 0;
+              Eigen::Vector2d dir;
+              if (tc.at(row.measure_x_m, &yc, &dir)) {
+                row.distance_truth_m = -yc;
+                row.angle_truth_rad = -std::atan2(dir.y(), dir.x());
+              } else {
+                row.distance_truth_m = row.angle_truth_rad = kNaN;
+              }
+              row.estimate_valid = est.valid;
+              if (est.valid) {
+                row.distance_est_m = -est.path.y(row.measure_x_m);
+                row.angle_est_rad = -std::atan(est.path.slope(row.measure_x_m));
+              }
+              result.rows.push_back(std::move(row));
+            }
+            ++frame;
+            if (progress) progress(frame, total);
+          }
+        }
+      }
+    }
+  }
+  return result;
+}
+
+cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& cfg, double radius_m, int turn,
+                           CurvePosition position) {
+  double curve_start = 0;
+  const tracks::Road road = eval_road(radius_m, turn, cfg, &curve_start);
+  render::RendererConfig rc = renderer_config(base);
+  rc.lighting = render::lighting_preset("nominal");
+  render::Renderer renderer(rc, road, {});
+  const double s = radius_m > 0 ? (position == CurvePosition::Entry ? curve_start - cfg.entry_before_m
+                                                                     : curve_start + cfg.inside_after_m)
+                                : curve_start;
+  const tracks::Pose2 lp = road.lane_pose_at(s);
+  const cv::Mat frame = renderer.render({.x_m = lp.position_m.x(), .y_m = lp.position_m.y(), .yaw_rad = lp.heading_rad}, 0);
+  const stack::PipelineConfig pc = pipeline_config(base);
+  std::vector<cv::Mat> panels{frame.clone()};
+  std::vector<std::string> labels{"camera"};
+  for (stack::TrackerKind k : cfg.trackers) {
+    stack::LanePipelineConfig lc = pc.lanes;
+    lc.tracker = k;
+    stack::LanePipeline pipeline(lc);
+    pipeline.process(frame);
+    panels.push_back(stack::draw_birds_eye_debug(pipeline));
+    labels.emplace_back(tracker_name(k));
+  }
+  const int h = frame.rows;
+  std::vector<cv::Mat> scaled;
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    cv::Mat m = panels[i];
+    if (m.empty()) m = cv::Mat(h, h, CV_8UC3, cv::Scalar(40, 40, 40));
+    if (m.rows != h) cv::resize(m, m, {}, double(h) / m.rows, double(h) / m.rows, cv::INTER_NEAREST);
+    cv::copyMakeBorder(m, m, 34, 0, 0, 6, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+    cv::putText(m, labels[i], {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    scaled.push_back(m);
+  }
+  cv::Mat out;
+  cv::hconcat(scaled, out);
+  std::ostringstream title;
+  title << (radius_m > 0 ? std::string(turn_name(turn)) + " turn, radius " + num(radius_m, 3) + " m, " + to_string(position)
+                         : std::string("straight"));
+  cv::copyMakeBorder(out, out, 34, 0, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+  cv::putText(out, title.str(), {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  return out;
+}
+
+
+std::string lanes_csv(const LaneEvalResult& r) {
+  std::ostringstream os;
+  os << "frame,tracker,radius_m,turn,position,lighting,lateral_m,heading_deg,quality";
+  for (const char* side : {"left", "right"}) {
+    os << "," << side << "_visible," << side << "_found," << side << "_correct";
+    for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
+    os << "," << side << "_points," << side << "_hits";
+  }
+  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad\n";
+  for (const LaneEvalRow& w : r.rows) {
+    os << w.frame << "," << tracker_name(w.tracker) << "," << num(w.radius_m) << "," << turn_name(w.turn) << ","
+       << to_string(w.position) << "," << w.lighting << "," << num(w.lateral_m) << "," << num(w.heading_deg) << ","
+       << stack::to_string(w.quality);
+    for (const LaneEvalLane* l : {&w.left, &w.right}) {
+      os << "," << int(l->visible) << "," << int(l->found) << "," << int(l->correct);
+      for (double e : l->error_m) os << "," << num(e);
+      os << "," << l->points << "," << l->hits;
+    }
+    os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
+       << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
+       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "\n";
+  }
+  return os.str();
+}
+
+namespace {
+
+std::string level_of(const LaneEvalRow& w, const std::string& factor) {
+  if (factor == "all") return "all";
+  if (factor == "radius") return w.radius_m > 0 ? std::string(w.turn > 0 ? "L " : "R ") + num(w.radius_m) : "straight";
+  if (factor == "lighting") return w.lighting;
+  if (factor == "lateral") return num(w.lateral_m);
+  if (factor == "heading") return num(w.heading_deg);
+  if (factor == "position") return w.radius_m > 0 ? to_string(w.position) : "straight";
+  if (factor == "turn") return turn_name(w.turn);
+  throw std::invalid_argument("summarize: unknown factor '" + factor + "'");
+}
+
+}  // namespace
+
+std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::string& factor) {
+  struct Acc {
+    int frames = 0, lv = 0, lc = 0, rv = 0, rc = 0, found = 0, wrong = 0, valid = 0, nd = 0, na = 0;
+    long points = 0, hits = 0;
+    std::vector<double> sum_abs, sum_sq, max_abs;
+    std::vector<int> n;
+    double sd = 0, sa = 0;
+  };
+  std::vector<std::pair<std::string, std::string>> order;  // (tracker, level) in first-seen order
+  std::map<std::pair<std::string, std::string>, Acc> acc;
+  const std::size_t nl = r.lookaheads_m.size();
+  for (const LaneEvalRow& w : r.rows) {
+    const auto key = std::make_pair(std::string(tracker_name(w.tracker)), level_of(w, factor));
+    auto it = acc.find(key);
+    if (it == acc.end()) {
+      order.push_back(key);
+      Acc a;
+      a.sum_abs.assign(nl, 0);
+      a.sum_sq.assign(nl, 0);
+      a.max_abs.assign(nl, 0);
+      a.n.assign(nl, 0);
+      it = acc.emplace(key, a).first;
+    }
+    Acc& a = it->second;
+    ++a.frames;
+    a.lv += w.left.visible;
+    a.lc += w.left.visible && w.left.correct;
+    a.rv += w.right.visible;
+    a.rc += w.right.visible && w.right.correct;
+    for (const LaneEvalLane* l : {&w.left, &w.right}) {
+      a.found += l->found;
+      a.wrong += l->found && !l->correct;
+      a.points += l->points;
+      a.hits += l->hits;
+      for (std::size_t i = 0; i < nl && i < l->error_m.size(); ++i) {
+        const double e = l->error_m[i];
+        if (std::isnan(e)) continue;
+        a.sum_abs[i] += std::abs(e);
+        a.sum_sq[i] += e * e;
+        a.max_abs[i] = std::max(a.max_abs[i], std::abs(e));
+        ++a.n[i];
+      }
+    }
+    if (w.estimate_valid) {
+      ++a.valid;
+      if (!std::isnan(w.distance_truth_m)) {
+        const double d = w.distance_est_m - w.distance_truth_m, g = w.angle_est_rad - w.angle_truth_rad;
+        a.sd += d * d;
+        a.sa += g * g;
+        ++a.nd;
+      }
+    }
+  }
+  std::vector<LaneEvalSummary> out;
+  // trackers in their configured order, levels in first-seen order
+  std::vector<std::string> trackers;
+  for (const auto& k : order)
+    if (std::find(trackers.begin(), trackers.end(), k.first) == trackers.end()) trackers.push_back(k.first);
+  for (const auto& t : trackers)
+    for (const auto& k : order) {
+      if (k.first != t) continue;
+      const Acc& a = acc.at(k);
+      LaneEvalSummary s;
+      s.tracker = k.first;
+      s.factor = factor;
+      s.level = k.second;
+      s.frames = a.frames;
+      s.left_detection = a.lv ? double(a.lc) / a.lv : kNaN;
+      s.right_detection = a.rv ? double(a.rc) / a.rv : kNaN;
+      s.false_lanes = a.found ? double(a.wrong) / a.found : 0.0;
+      for (std::size_t i = 0; i < nl; ++i) {
+        s.mean_abs_m.push_back(a.n[i] ? a.sum_abs[i] / a.n[i] : kNaN);
+        s.rms_m.push_back(a.n[i] ? std::sqrt(a.sum_sq[i] / a.n[i]) : kNaN);
+        s.max_abs_m.push_back(a.n[i] ? a.max_abs[i] : kNaN);
+      }
+      s.distance_rms_m = a.nd ? std::sqrt(a.sd / a.nd) : kNaN;
+      s.angle_rms_rad = a.nd ? std::sqrt(a.sa / a.nd) : kNaN;
+      s.valid = a.frames ? double(a.valid) / a.frames : 0.0;
+      s.hit_rate = a.points ? double(a.hits) / double(a.points) : kNaN;
+      out.push_back(std::move(s));
+    }
+  return out;
+}
+
+std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& la) {
+  std::ostringstream os;
+  os << "tracker,factor,level,frames,left_detection,right_detection,false_lanes";
+  for (double x : la) os << ",mean_abs_cm_at_" << num(x, 3) << "m,rms_cm_at_" << num(x, 3) << "m,max_abs_cm_at_" << num(x, 3) << "m";
+  os << ",distance_rms_cm,angle_rms_deg,valid,hit_rate\n";
+  for (const auto& s : rows) {
+    os << s.tracker << "," << s.factor << "," << s.level << "," << s.frames << "," << num(s.left_detection, 4) << ","
+       << num(s.right_detection, 4) << "," << num(s.false_lanes, 4);
+    for (std::size_t i = 0; i < la.size(); ++i)
+      os << "," << num(100 * s.mean_abs_m[i], 4) << "," << num(100 * s.rms_m[i], 4) << "," << num(100 * s.max_abs_m[i], 4);
+    os << "," << num(100 * s.distance_rms_m, 4) << "," << num(s.angle_rms_rad / kDeg, 4) << "," << num(s.valid, 4) << ","
+       << num(s.hit_rate, 4) << "\n";
+  }
+  return os.str();
+}
+
+std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& la) {
+  std::ostringstream os;
+  auto fixed = [](double v, int d) {
+    if (std::isnan(v)) return std::string("-");
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(d) << v;
+    return o.str();
+  };
+  const std::string factor = rows.empty() ? "" : rows.front().factor;
+  os << "| tracker | " << factor << " | frames | left det. | right det. | false lanes |";
+  for (double x : la) os << " RMS @" << fixed(x, 2) << " m (cm) |";
+  os << " max @" << (la.empty() ? "" : fixed(la.front(), 2)) << " m (cm) | distance RMS (cm) | angle RMS (deg) | hit rate |\n|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < la.size(); ++i) os << "---|";
+  os << "---|---|---|---|\n";
+  for (const auto& s : rows) {
+    os << "| " << s.tracker << " | " << s.level << " | " << s.frames << " | " << fixed(100 * s.left_detection, 1) << " % | "
+       << fixed(100 * s.right_detection, 1) << " % | " << fixed(100 * s.false_lanes, 1) << " % |";
+    for (std::size_t i = 0; i < la.size(); ++i) os << " " << fixed(100 * s.rms_m[i], 2) << " |";
+    os << " " << (s.max_abs_m.empty() ? "-" : fixed(100 * s.max_abs_m[0], 2)) << " | " << fixed(100 * s.distance_rms_m, 2)
+       << " | " << fixed(s.angle_rms_rad / kDeg, 2) << " | " << fixed(100 * s.hit_rate, 1) << " % |\n";
+  }
+  return os.str();
+}
+
+namespace {
+
+// one CSV per factor for the chart: level, then per tracker hit rate, near RMS (cm), detection
+void write_factor_csv(const std::vector<LaneEvalSummary>& rows, const std::filesystem::path& file,
+                      std::vector<std::string>* trackers_out) {
+  std::vector<std::string> levels, trackers;
+  for (const auto& s : rows) {
+    if (std::find(levels.begin(), levels.end(), s.level) == levels.end()) levels.push_back(s.level);
+    if (std::find(trackers.begin(), trackers.end(), s.tracker) == trackers.end()) trackers.push_back(s.tracker);
+  }
+  std::ostringstream os;
+  os << "level";
+  for (const auto& t : trackers) os << "," << t << "_hit_pct," << t << "_rms_near_cm," << t << "_detection_pct";
+  os << "\n";
+  for (const auto& l : levels) {
+    os << l;
+    for (const auto& t : trackers) {
+      const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& s) { return s.level == l && s.tracker == t; });
+      if (it == rows.end()) {
+        os << ",,,";
+        continue;
+      }
+      const double det = 0.5 * (it->left_detection + it->right_detection);
+      os << "," << num(100 * it->hit_rate, 4) << "," << num(it->rms_m.empty() ? kNaN : 100 * it->rms_m[0], 4) << ","
+         << num(100 * det, 4);
+    }
+    os << "\n";
+  }
+  tracks::write_file_atomic(file, os.str());
+  *trackers_out = trackers;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> files;
+  auto put = [&](const std::string& name, const std::string& text) {
+    tracks::write_file_atomic(dir / name, text);
+    files.push_back(dir / name);
+  };
+  put("lanes.csv", lanes_csv(result));
+  std::string all_csv, md;
+  const char* factors[] = {"all", "radius", "turn", "position", "lighting", "lateral", "heading"};
+  std::vector<std::string> trackers;
+  for (const char* f : factors) {
+    const auto rows = summarize(result, f);
+    std::string csv = summary_csv(rows, result.lookaheads_m);
+    if (!all_csv.empty()) csv = csv.substr(csv.find('\n') + 1);  // one header
+    all_csv += csv;
+    md += std::string("### By ") + f + "\n\n" + summary_markdown(rows, result.lookaheads_m) + "\n";
+    if (std::string(f) != "all") {
+      write_factor_csv(rows, dir / (std::string("by_") + f + ".csv"), &trackers);
+      files.push_back(dir / (std::string("by_") + f + ".csv"));
+    }
+  }
+  put("summary.csv", all_csv);
+  put("summary.md", md);
+
+  // the chart: hit rate and near lateral RMS by radius, hit rate by lighting and by heading
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  std::ostringstream gp;
+  gp << "# lane-tracker accuracy (aurigasim eval lanes); regenerate: gnuplot lanes.gp (in this folder)\n"
+     << "set terminal pngcairo size 1400,900 enhanced font 'Sans,11'\n"
+     << "if (!exists(\"outfile\")) outfile = 'lanes.png'\nset output outfile\n"
+     << "set datafile separator ','\nset datafile missing ''\nset key top right noenhanced\nset grid ytics\n"
+     << "set style data linespoints\nset offsets 0.3, 0.3, 0, 0\n"
+     << "set multiplot layout 2,2 title 'Lane trackers against rendered ground truth' font ',14'\n";
+  auto panel = [&](const char* file, const char* xlabel, const char* ylabel, int column_offset, const char* title,
+                   const char* yrange) {
+    gp << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset yrange " << yrange
+       << "\nplot ";
+    for (std::size_t t = 0; t < trackers.size(); ++t) {
+      gp << (t ? ", \\\n     " : "") << "'" << file << "' every ::1 using 0:" << (2 + 3 * t + column_offset)
+         << ":xtic(1) title '" << trackers[t] << "' lw 2 pt 7 lc rgb '" << colours[t % 4] << "'";
+    }
+    gp << "\n";
+  };
+  panel("by_radius.csv", "curve radius (m)", "truth points hit (%)", 0, "TuSimple-style hit rate by radius", "[0:105]");
+  panel("by_radius.csv", "curve radius (m)", "lateral error RMS, nearest look-ahead (cm)", 1, "Fitted-lane error by radius",
+        "[0:*]");
+  panel("by_lighting.csv", "lighting", "truth points hit (%)", 0, "Hit rate by lighting", "[0:105]");
+  panel("by_heading.csv", "heading relative to the road (deg)", "truth points hit (%)", 0, "Hit rate by heading", "[0:105]");
+  gp << "unset multiplot\n";
+  put("lanes.gp", gp.str());
+  run_gnuplot(dir / "lanes.gp", dir / "lanes.png");
+  files.push_back(dir / "lanes.png");
+  return files;
+}
+
+}  // namespace auriga::sim

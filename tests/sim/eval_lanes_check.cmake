@@ -1,0 +1,27 @@
+# aurigasim eval lanes writes its CSVs, chart and Fig. 7 images; bad input exits with 2.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} eval lanes --quick --lightings nominal --out ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "aurigasim eval lanes failed (${rc}): ${out} ${err}")
+endif()
+foreach(f lanes.csv summary.csv summary.md by_radius.csv by_lighting.csv lanes.gp lanes.png fig7_left.png fig7_right.png)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "eval lanes did not write ${f}: ${out}")
+  endif()
+endforeach()
+file(STRINGS ${OUT}/lanes.csv lines)
+list(LENGTH lines n)
+# quick grid, one lighting: (2 radii x 2 turns - the left 0.5 the road cannot make) x 2 positions
+# + the straight = 7 geometries, x 9 poses x 3 trackers, plus the header
+if(NOT n EQUAL 190)
+  message(FATAL_ERROR "expected 189 rows and a header in lanes.csv, got ${n} lines")
+endif()
+list(GET lines 0 header)
+if(NOT header MATCHES "^frame,tracker,radius_m,turn,position,lighting,lateral_m,heading_deg,quality,left_visible")
+  message(FATAL_ERROR "unexpected header: ${header}")
+endif()
+execute_process(COMMAND ${EXE} eval lanes --radii 0.1 --out ${OUT}/bad RESULT_VARIABLE rc2 OUTPUT_QUIET ERROR_VARIABLE err2)
+if(NOT rc2 EQUAL 2 OR NOT err2 MATCHES "radii_m")
+  message(FATAL_ERROR "a bad radius must be rejected with exit code 2: ${rc2} ${err2}")
+endif()

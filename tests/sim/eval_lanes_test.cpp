@@ -1,0 +1,166 @@
+// The lane accuracy harness: its roads, its truth, its aggregation, and the paper's Fig. 7
+// claim measured with it.
+#include "auriga/sim/eval_lanes.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace auriga::sim {
+namespace {
+
+// a grid of one condition per geometry: nominal light, on the lane centre, along the road
+LaneEvalConfig one_condition(std::vector<double> radii) {
+  LaneEvalConfig c;
+  c.radii_m = std::move(radii);
+  c.lightings = {"nominal"};
+  c.laterals_m = {0.0};
+  c.headings_deg = {0.0};
+  return c;
+}
+
+double hit_rate(const LaneEvalResult& r, stack::TrackerKind k) {
+  long hits = 0, points = 0;
+  for (const auto& w : r.rows)
+    if (w.tracker == k) {
+      hits += w.left.hits + w.right.hits;
+      points += w.left.points + w.right.points;
+    }
+  return points ? double(hits) / double(points) : 0.0;
+}
+
+// why: every metric of the harness rests on the radius meaning the driving lane's radius
+TEST(EvalRoad, TheDrivingLaneHasTheAskedRadius) {
+  const LaneEvalConfig c;
+  for (int turn : {1, -1})
+    for (double r : {0.8, 1.5}) {
+      double start = 0;
+      const tracks::Road road = eval_road(r, turn, c, &start);
+      // three lane-centre points inside the turn lie on a circle of radius r
+      const double arc = r * c.turn_angle_deg * std::numbers::pi / 180.0;
+      const auto centreline_arc = (r + turn * road.layout().lane_center_offset_m(0)) / r;
+      Eigen::Vector2d p[3];
+      for (int i = 0; i < 3; ++i) p[i] = road.lane_pose_at(start + (0.2 + 0.3 * i) * arc * centreline_arc).position_m;
+      const double a = (p[1] - p[0]).norm(), b = (p[2] - p[1]).norm(), d = (p[2] - p[0]).norm();
+      const double area2 = std::abs((p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x());
+      EXPECT_NEAR(a * b * d / (2.0 * area2), r, 1e-6) << "turn " << turn << " radius " << r;
+    }
+  EXPECT_TRUE(eval_road_exists(0.4, -1));
+  EXPECT_FALSE(eval_road_exists(0.4, 1));  // the outer lane of a left turn: the inner edge would cross the centre
+  EXPECT_THROW(eval_road(0.4, 1, c, nullptr), std::invalid_argument);
+}
+
+// why: on the easiest frame every tracker must score as perfect; this pins the truth's frame,
+// signs and look-ahead evaluation against the stack's conventions
+TEST(EvalLanes, CentredOnAStraightEveryTrackerIsRight) {
+  const auto r = evaluate_lanes(default_scenario(), one_condition({0.0}));
+  ASSERT_EQ(r.rows.size(), 3u);
+  ASSERT_EQ(r.lookaheads_m.size(), 3u);
+  for (const auto& w : r.rows) {
+    EXPECT_TRUE(w.left.correct && w.right.correct);
+    EXPECT_EQ(w.quality, stack::LaneQuality::BothLanes);
+    for (const auto* l : {&w.left, &w.right}) {
+      EXPECT_GE(l->points, 50);
+      EXPECT_GE(l->hits, 0.8 * l->points);
+      for (double e : l->error_m) EXPECT_LT(std::abs(e), 0.015);
+    }
+    EXPECT_NEAR(w.distance_truth_m, 0.0, 1e-9);
+    EXPECT_NEAR(w.distance_est_m, w.distance_truth_m, 0.01);
+    EXPECT_NEAR(w.angle_est_rad, w.angle_truth_rad, 0.025);
+  }
+}
+
+// why: an offset car must see the offset in the truth, with the stack's sign (car left > 0)
+TEST(EvalLanes, TruthFollowsTheCarsOffsetAndHeading) {
+  LaneEvalConfig c = one_condition({0.0});
+  c.laterals_m = {0.05};
+  c.headings_deg = {5.0};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  const auto r = evaluate_lanes(default_scenario(), c);
+  ASSERT_EQ(r.rows.size(), 1u);
+  const auto& w = r.rows[0];
+  const double x = w.measure_x_m, h = 5.0 * std::numbers::pi / 180.0;
+  // the lane centre seen from a car 5 cm left of it, turned 5 deg left: y(x) = -x tan h - 0.05 / cos h
+  EXPECT_NEAR(w.distance_truth_m, 0.05 / std::cos(h) + x * std::tan(h), 1e-4);
+  EXPECT_NEAR(w.angle_truth_rad, h, 1e-3);
+  // the fitted lanes themselves, where the data is, are within 1.5 cm
+  for (const auto* l : {&w.left, &w.right})
+    for (double e : l->error_m) EXPECT_LT(std::abs(e), 0.015);
+}
+
+// why: the rates in docs/results.md come from summarize(); check its arithmetic on rows
+// made by hand
+TEST(EvalLanes, SummariesCountWhatTheyClaim) {
+  LaneEvalResult r;
+  r.lookaheads_m = {0.5};
+  auto row = [](double err, bool correct, int hits) {
+    LaneEvalRow w;
+    w.lighting = "nominal";
+    w.left = {true, true, correct, {err}, 10, hits};
+    w.right = {true, false, false, {std::nan("")}, 10, 0};
+    w.estimate_valid = true;
+    w.distance_truth_m = 0.0;
+    w.distance_est_m = err;
+    return w;
+  };
+  r.rows = {row(0.01, true, 10), row(-0.03, true, 6), row(0.4, false, 0)};
+  const auto s = summarize(r, "all");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].frames, 3);
+  EXPECT_NEAR(s[0].left_detection, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s[0].right_detection, 0.0, 1e-12);
+  EXPECT_NEAR(s[0].false_lanes, 1.0 / 3.0, 1e-12);  // 3 found lanes, one wrong
+  EXPECT_NEAR(s[0].rms_m[0], std::sqrt((0.01 * 0.01 + 0.03 * 0.03 + 0.4 * 0.4) / 3.0), 1e-12);
+  EXPECT_NEAR(s[0].max_abs_m[0], 0.4, 1e-12);
+  EXPECT_NEAR(s[0].mean_abs_m[0], (0.01 + 0.03 + 0.4) / 3.0, 1e-12);
+  EXPECT_NEAR(s[0].hit_rate, 16.0 / 60.0, 1e-12);
+  EXPECT_NEAR(s[0].distance_rms_m, s[0].rms_m[0], 1e-12);
+  EXPECT_NEAR(s[0].valid, 1.0, 1e-12);
+  EXPECT_THROW(summarize(r, "colour"), std::invalid_argument);
+}
+
+// The paper's Fig. 7: on sharp curves the ribbon tracker keeps the lane where sliding windows
+// lose it (they re-centre in x only, and a marking leaving a window sideways is lost).
+TEST(EvalLanes, RibbonKeepsSharpCurvesThatSlidingWindowsLose) {
+  LaneEvalConfig c = one_condition({0.8, 1.0});
+  c.right_turns = false;  // left turns: the driving lane's markings stay in view
+  c.trackers = {stack::TrackerKind::Ribbon, stack::TrackerKind::SlidingWindow};
+  const auto r = evaluate_lanes(default_scenario(), c);
+  ASSERT_EQ(r.rows.size(), 2u * 2u * 2u);  // 2 radii x 2 positions x 2 trackers
+  const double ribbon = hit_rate(r, stack::TrackerKind::Ribbon);
+  const double sliding = hit_rate(r, stack::TrackerKind::SlidingWindow);
+  EXPECT_GT(ribbon, sliding + 0.25) << "ribbon " << ribbon << " sliding " << sliding;
+  EXPECT_GT(ribbon, 0.6);
+}
+
+// why: results are compared across commits: the same grid must give the same bytes
+TEST(EvalLanes, SameGridSameBytes) {
+  LaneEvalConfig c = one_condition({0.6});
+  c.left_turns = false;
+  c.lightings = {"dim"};
+  c.headings_deg = {-7.5, 7.5};
+  const std::string a = lanes_csv(evaluate_lanes(default_scenario(), c));
+  const std::string b = lanes_csv(evaluate_lanes(default_scenario(), c));
+  EXPECT_EQ(a, b);
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 12);
+}
+
+TEST(EvalLanes, BadConfigsAreRejectedByName) {
+  LaneEvalConfig c;
+  c.radii_m = {0.1};
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = LaneEvalConfig{};
+  c.lightings = {"moonlight"};
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = LaneEvalConfig{};
+  c.laterals_m.clear();
+  try {
+    validate(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("laterals_m"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace auriga::sim
