@@ -33,6 +33,7 @@ Scenario default_scenario() {
   // reading the errors 0.3 m below the nearest lane pixels needs a fit that follows the near
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;
+  s.stack.lanes.fit.dashed_marking = stack::DashedSide::Left;  // BFMC: the right lane's centre line
   // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
   // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
   // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles

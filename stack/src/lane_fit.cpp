@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -30,6 +31,8 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.min_width_ratio", c.min_width_ratio, 0.0, 1.0);
   detail::check_range("fit.max_width_ratio", c.max_width_ratio, 1.0, 10.0);
   detail::check_range("fit.near_weight_m", c.near_weight_m, 0.0, 100.0);
+  detail::check_range("fit.dashed_continuity", c.dashed_continuity, 0.05, 1.0);
+  detail::check_range("fit.dashed_min_span_m", c.dashed_min_span_m, 0.0, 5.0);
 }
 
 namespace {
@@ -102,6 +105,15 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
     ss += e * e;
   }
   p.rms_m = std::sqrt(ss / n);
+  // painted rows over the rows of the extent
+  int rmin = pixels[0].y, rmax = pixels[0].y;
+  for (const cv::Point& q : pixels) {
+    rmin = std::min(rmin, q.y);
+    rmax = std::max(rmax, q.y);
+  }
+  std::vector<char> painted(static_cast<size_t>(rmax - rmin + 1), 0);
+  for (const cv::Point& q : pixels) painted[static_cast<size_t>(q.y - rmin)] = 1;
+  p.continuity = static_cast<double>(std::count(painted.begin(), painted.end(), 1)) / painted.size();
   p.valid = std::isfinite(p.c[0]) && std::isfinite(p.c[1]) && std::isfinite(p.c[2]);
   return p;
 }
@@ -116,6 +128,20 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
   e.left = fit_one(tracks.left, g, config);
   e.right = fit_one(tracks.right, g, config);
   const double xe = e.x_eval_m;
+  if (config.dashed_marking != DashedSide::None) {
+    // a dashed marking is the driving lane's dashed one: found on the wrong side, the pair is
+    // the neighbouring lane (its far marking is dropped), or a lone marking is the other one
+    auto dashed = [&](const LanePolynomial& p) {
+      return p.valid && p.x_max_m - p.x_min_m >= config.dashed_min_span_m && p.continuity < config.dashed_continuity;
+    };
+    if (config.dashed_marking == DashedSide::Left && dashed(e.right) && !dashed(e.left)) {
+      e.left = e.right;
+      e.right = LanePolynomial{};
+    } else if (config.dashed_marking == DashedSide::Right && dashed(e.left) && !dashed(e.right)) {
+      e.right = e.left;
+      e.left = LanePolynomial{};
+    }
+  }
   if (e.left.valid && e.right.valid) {
     // both: their spacing must look like a lane, otherwise keep the better supported one
     const double width = e.left.y(xe) - e.right.y(xe);
@@ -137,7 +163,10 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
   } else if (e.left.valid || e.right.valid) {
     const LanePolynomial& lane = e.left.valid ? e.left : e.right;
     path = lane;
-    // biased translation: half a lane toward the lane centre (right of a left marking)
+    // biased translation: half a lane toward the lane centre (right of a left marking). A shift
+    // along the marking's normal (h sqrt(1 + slope^2) at the bottom row) was tried: better on
+    // the eval grid's straights, worse in the closed loop (paper_fig8_full 1.48 -> 1.65 cm RMS,
+    // sharp_turns 3.8 -> 4.3 cm with 3 departures), so the paper's lateral shift stays
     path.c[0] += e.left.valid ? -half : half;
     e.quality = e.left.valid ? LaneQuality::LeftOnly : LaneQuality::RightOnly;
   } else {

@@ -15,6 +15,10 @@ void validate(const BasePointConfig& c) {
   detail::check_int("base_points.min_pixels", c.min_pixels, 1, 100000);
   detail::check_range("base_points.region_fraction", c.region_fraction, 0.05, 1.0);
   detail::check_range("base_points.start_band_m", c.start_band_m, 0.0, 1.0);
+  detail::check_range("base_points.shear_search_deg", c.shear_search_deg, 0.0, 60.0);
+  detail::check_range("base_points.shear_step_deg", c.shear_step_deg, 0.5, 30.0);
+  detail::check_range("base_points.own_lane_ratio", c.own_lane_ratio, 0.05, 1.0);
+  detail::check_range("base_points.min_peak_contrast", c.min_peak_contrast, 0.0, 100.0);
   if (c.marking_width_m >= c.lane_width_m)
     detail::fail("base_points.marking_width_m", c.marking_width_m, "must be narrower than base_points.lane_width_m");
 }

@@ -1,4 +1,6 @@
 // Base points (2.1.1): histogram of the lower third, lane template, split at the highest peak.
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include "auriga/stack/lane.hpp"
@@ -60,6 +62,33 @@ TEST(BasePoints, DashedGapAtTheBottomStartsAtTheFirstDash) {
   ASSERT_TRUE(b.left_found);
   EXPECT_LT(b.left_row, f.g.rows() - 4);
   EXPECT_EQ(img.at<uchar>(static_cast<int>(b.left_row), static_cast<int>(std::lround(b.left_col))), 255);
+}
+
+// A car turned to the road sees slanted markings, whose column histogram smears over many
+// columns. The histogram is taken along the markings' direction instead (found by search: the
+// most concentrated histogram), which recovers that direction and the car's markings.
+TEST(BasePoints, SlantedMarkingsAreFoundAlongTheirDirection) {
+  Fixture f;
+  for (double deg : {-15.0, -10.0, 10.0, 15.0})
+    for (double off : {-0.08, 0.0, 0.08}) {
+      const double th = deg * std::numbers::pi / 180.0;
+      const SynthRoad road{.offset_m = off, .heading_rad = th, .left_dashed = true};
+      cv::Mat labels;
+      const cv::Mat img = test::draw_birds_eye(road, f.g, &labels);
+      const BasePoints b = f.find(img);
+      ASSERT_TRUE(b.left_found && b.right_found) << deg << " " << off;
+      EXPECT_EQ(labels.at<uchar>(static_cast<int>(b.left_row), static_cast<int>(std::lround(b.left_col))), 1) << deg;
+      EXPECT_EQ(labels.at<uchar>(static_cast<int>(b.right_row), static_cast<int>(std::lround(b.right_col))), 2) << deg;
+      // columns per row up the image: a road running right (car turned left) moves right
+      EXPECT_NEAR(b.slope, -std::tan(th), 0.06) << deg;
+      // the split is the lane centre at the bottom row
+      EXPECT_NEAR(f.g.y_of_col(b.split_col), -off / std::cos(th) - f.g.x_bottom_m() * std::tan(th), 0.02) << deg;
+    }
+  // the paper's column histogram: no direction
+  BasePointConfig paper;
+  paper.shear_search_deg = 0.0;
+  const SynthRoad road{.heading_rad = 0.26};
+  EXPECT_EQ(f.find(test::draw_birds_eye(road, f.g), paper).slope, 0.0);
 }
 
 TEST(BasePoints, NothingToFind) {

@@ -81,6 +81,41 @@ TEST(LaneFit, OneLaneIsShiftedByHalfALaneWidth) {
   EXPECT_NEAR(l.distance_error_m, -(0.155 - 0.185), 0.002);
 }
 
+// dashes of 4.5 cm every 9 cm along y(x)
+LaneTrack dashed_track(const BirdsEye& g, double a) {
+  LaneTrack t = track_of(g, a, 0.0, 0.0);
+  std::erase_if(t.pixels, [&](const cv::Point& p) { return std::fmod(g.x_of_row(p.y), 0.09) >= 0.045; });
+  return t;
+}
+
+// BFMC: the right lane's left marking is the dashed centre line. A pair whose "right" marking is
+// dashed is the neighbouring lane (the car's right marking has left the view): the dashed one is
+// the car's left marking, the solid one beyond it the road's edge.
+TEST(LaneFit, ADashedRightMarkingIsTheCarsLeftOne) {
+  const BirdsEye g = geometry();
+  LaneTracks t;
+  t.left = track_of(g, 0.40, 0.0, 0.0);  // the road's left edge, solid
+  t.right = dashed_track(g, 0.03);       // the centre line
+  FitConfig c;
+  EXPECT_EQ(fit_lanes(t, g, c).quality, LaneQuality::BothLanes);  // no check by default
+  c.dashed_marking = DashedSide::Left;
+  const LaneEstimate e = fit_lanes(t, g, c);
+  ASSERT_EQ(e.quality, LaneQuality::LeftOnly);
+  EXPECT_NEAR(e.left.y(0.8), 0.03, 0.006);
+  EXPECT_LT(e.left.continuity, 0.7);
+  EXPECT_NEAR(e.distance_error_m, -(0.03 - 0.185), 0.006);
+  // the right way round nothing changes; a solid lone marking stays where it was found
+  LaneTracks ok;
+  ok.left = dashed_track(g, 0.185);
+  ok.right = track_of(g, -0.185, 0.0, 0.0);
+  const LaneEstimate k = fit_lanes(ok, g, c);
+  EXPECT_EQ(k.quality, LaneQuality::BothLanes);
+  EXPECT_GT(k.right.continuity, 0.95);
+  LaneTracks lone;
+  lone.left = track_of(g, 0.2, 0.0, 0.0);
+  EXPECT_EQ(fit_lanes(lone, g, c).quality, LaneQuality::LeftOnly);
+}
+
 TEST(LaneFit, ImplausibleSpacingKeepsTheBetterSupportedLane) {
   const BirdsEye g = geometry();
   LaneTracks t;

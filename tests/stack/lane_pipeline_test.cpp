@@ -56,7 +56,9 @@ TEST(LanePipeline, HeadingErrorsHaveRep103Sign) {
     const LaneEstimate e = p.process(test::draw_camera(road, cfg.preprocess.camera)).estimate;
     // at 15 deg the inner marking leaves the BFMC camera's narrow view: one lane may remain
     ASSERT_TRUE(e.valid) << deg;
-    if (std::abs(deg) < 10.0) EXPECT_EQ(e.quality, LaneQuality::BothLanes) << deg;
+    if (std::abs(deg) < 10.0) {
+      EXPECT_EQ(e.quality, LaneQuality::BothLanes) << deg;
+    }
     EXPECT_NEAR(e.angle_error_rad, deg * kDeg, 1.5 * kDeg) << "heading " << deg;
     EXPECT_NEAR(e.distance_error_m, expected_distance(road, e.x_eval_m), 0.01) << "heading " << deg;
   }

@@ -51,6 +51,18 @@ struct BasePointConfig {
   int min_pixels = 5;                  // white pixels a base column band needs (lower third)
   double start_band_m = 0.06;          // m, tracking starts at the lowest white pixel this near the base
   double region_fraction = 1.0 / 3.0;  // fraction of the image height used (the lower third)
+  /// deg: the histogram is taken along the markings' direction, searched within +-this (0: the
+  /// paper's column histogram). A car turned 15 deg to the road, or entering a curve, sees
+  /// slanted markings whose column histogram smears into its neighbours'.
+  double shear_search_deg = 30.0;
+  double shear_step_deg = 3.0;         // deg, step of that search
+  /// The lane is chosen among the template's peaks of at least this fraction of the highest:
+  /// the one whose centre, carried down the markings' direction to the car (x = 0), lies
+  /// nearest the car. 1 = the paper's highest peak. On a curve the car's own lane bends out of
+  /// view and its peak is weaker than the neighbouring lane's.
+  double own_lane_ratio = 1.0;
+  /// A base point's band must hold this many times the mean band of the histogram.
+  double min_peak_contrast = 3.0;
 };
 
 /// The two base points, in bird's-eye pixels: where tracking starts, the lowest white pixels within
@@ -62,13 +74,15 @@ struct BasePoints {
   double right_col = 0.0;       // px
   double left_row = 0.0;        // px
   double right_row = 0.0;       // px
-  double split_col = 0.0;       // px, highest peak of the template response
+  double split_col = 0.0;       // px, the chosen peak of the template response (bottom row)
+  double slope = 0.0;           // columns per row up the image of the markings' direction
 };
 
 /// Reusable buffers of `find_base_points` (no allocation per frame once warmed up).
 struct BasePointWorkspace {
   std::vector<int> histogram;
   std::vector<float> smooth, response;
+  std::vector<cv::Point> pixels;
 };
 
 /// Base points of the binary (0/255, CV_8U) bird's-eye image. Never throws.
@@ -231,6 +245,8 @@ class DbscanTracker {
 // outside [min_width_ratio, max_width_ratio] x lane width, the lane with fewer pixels is dropped.
 // ---------------------------------------------------------------------------------------------
 
+enum class DashedSide { None, Left, Right };
+
 struct FitConfig {
   double lane_width_m = 0.37;       // m, centre to centre of the markings (for the translation)
   int min_pixels = 10;              // pixels a lane needs to be fitted
@@ -243,6 +259,14 @@ struct FitConfig {
   /// x_near the lane's nearest data: the fit follows the near road, where the errors are read,
   /// instead of bending to the far part of a curve (a circle is no parabola over a long view).
   double near_weight_m = 0.0;
+  /// Which marking of the driving lane is dashed (BFMC, right-hand traffic in the right lane:
+  /// Left, the centre line). A fitted marking whose rows are painted less than
+  /// `dashed_continuity` of its extent is dashed; when the one labelled right is dashed it is
+  /// the driving lane's left marking (the tracker found the neighbouring lane, e.g. on a right
+  /// turn whose inner marking has left the view), and is relabelled so. None: no check.
+  DashedSide dashed_marking = DashedSide::None;
+  double dashed_continuity = 0.75;  // painted rows / rows of the extent below which it is dashed
+  double dashed_min_span_m = 0.2;   // m, extent a marking needs to be classified
 };
 
 /// y = c[0] + c[1] x + c[2] x^2 in vehicle-frame metres (y left, x forward).
@@ -252,6 +276,7 @@ struct LanePolynomial {
   double x_min_m = 0.0, x_max_m = 0.0;   // forward extent of the data
   int pixels = 0;                         // data points used
   double rms_m = 0.0;                     // lateral RMS residual of the fit
+  double continuity = 0.0;                // rows of its extent holding its pixels (solid ~1, dashed less)
   double y(double x) const { return c[0] + c[1] * x + c[2] * x * x; }
   double slope(double x) const { return c[1] + 2.0 * c[2] * x; }
 };
@@ -343,6 +368,10 @@ template <class Ar> void fields(Ar& ar, BasePointConfig& c) {
   ar("min_pixels", c.min_pixels, "px", 1, 100000, "white pixels a base point needs");
   ar("region_fraction", c.region_fraction, "", 0.05, 1.0, "fraction of the image height in the histogram");
   ar("start_band_m", c.start_band_m, "m", 0.0, 1.0, "start at the lowest white pixel this near the base");
+  ar("shear_search_deg", c.shear_search_deg, "deg", 0.0, 60.0, "histogram along the markings, searched within +-this (0: columns)");
+  ar("shear_step_deg", c.shear_step_deg, "deg", 0.5, 30.0, "step of the direction search");
+  ar("own_lane_ratio", c.own_lane_ratio, "", 0.05, 1.0, "peaks this close to the highest compete; nearest the car wins");
+  ar("min_peak_contrast", c.min_peak_contrast, "", 0.0, 100.0, "a base band holds this many times the mean band");
 }
 
 template <class Ar> void fields(Ar& ar, RibbonConfig& c) {
@@ -379,6 +408,11 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
   ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
   ar("near_weight_m", c.near_weight_m, "m", 0.0, 100.0,
      "decay length of the weights favouring near pixels (0 = plain least squares)");
+  ar.choice("dashed_marking", c.dashed_marking,
+            {{"none", DashedSide::None}, {"left", DashedSide::Left}, {"right", DashedSide::Right}},
+            "the driving lane's dashed marking: a dashed marking found on the other side is relabelled");
+  ar("dashed_continuity", c.dashed_continuity, "", 0.05, 1.0, "painted fraction of rows below which a marking is dashed");
+  ar("dashed_min_span_m", c.dashed_min_span_m, "m", 0.0, 5.0, "extent a marking needs to be classified");
 }
 
 template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
