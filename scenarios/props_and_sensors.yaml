@@ -1,5 +1,6 @@
-# Known to fail today: the parked boxes beside the curve entry are taken for lane pixels
-# and the car leaves its lane near station 3.8 m (see the notes of the closed-loop issue).
+# Session 1 lost the lane here (the parked boxes beside the curve entry were taken for lane
+# pixels); since session 2 (base points along the markings, the dashed-marking check, the fit
+# along the lanes) it stays in lane: RMS 0.97 cm.
 # Signs and parked boxes along the road, four ToF range sensors, a noisier IMU: the seams the
 # sign detector and the parking logic will use.
 name: props_and_sensors

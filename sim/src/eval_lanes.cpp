@@ -76,6 +76,7 @@ LaneEvalLane score_lane(const stack::LanePolynomial& fit, const Polyline& truth,
                         const std::vector<double>& lookaheads, const LaneEvalConfig& cfg) {
   LaneEvalLane lane;
   lane.found = fit.valid;
+  lane.continuity = fit.continuity;
   for (double x : lookaheads) {
     double y = 0;
     lane.error_m.push_back(fit.valid && truth.at(x, &y) ? fit.y(x) - y : kNaN);
@@ -339,7 +340,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
   for (const char* side : {"left", "right"}) {
     os << "," << side << "_visible," << side << "_found," << side << "_correct";
     for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
-    os << "," << side << "_points," << side << "_hits";
+    os << "," << side << "_points," << side << "_hits," << side << "_continuity";
   }
   os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad\n";
   for (const LaneEvalRow& w : r.rows) {
@@ -349,7 +350,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     for (const LaneEvalLane* l : {&w.left, &w.right}) {
       os << "," << int(l->visible) << "," << int(l->found) << "," << int(l->correct);
       for (double e : l->error_m) os << "," << num(e);
-      os << "," << l->points << "," << l->hits;
+      os << "," << l->points << "," << l->hits << "," << (l->found ? num(l->continuity, 3) : "");
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
@@ -377,9 +378,10 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
   struct Acc {
     int frames = 0, lv = 0, lc = 0, rv = 0, rc = 0, found = 0, wrong = 0, valid = 0, nd = 0, na = 0;
     long points = 0, hits = 0;
-    std::vector<double> sum_abs, sum_sq, max_abs;
-    std::vector<int> n;
-    double sd = 0, sa = 0;
+    std::vector<double> sum_abs, sum_sq, max_abs, sum_sq_ok;
+    std::vector<int> n, n_ok;
+    double sd = 0, sa = 0, sd_ok = 0, sa_ok = 0;
+    int nd_ok = 0;
   };
   std::vector<std::pair<std::string, std::string>> order;  // (tracker, level) in first-seen order
   std::map<std::pair<std::string, std::string>, Acc> acc;
@@ -394,6 +396,8 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
       a.sum_sq.assign(nl, 0);
       a.max_abs.assign(nl, 0);
       a.n.assign(nl, 0);
+      a.sum_sq_ok.assign(nl, 0);
+      a.n_ok.assign(nl, 0);
       it = acc.emplace(key, a).first;
     }
     Acc& a = it->second;
@@ -414,6 +418,10 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
         a.sum_sq[i] += e * e;
         a.max_abs[i] = std::max(a.max_abs[i], std::abs(e));
         ++a.n[i];
+        if (l->correct) {
+          a.sum_sq_ok[i] += e * e;
+          ++a.n_ok[i];
+        }
       }
     }
     if (w.estimate_valid) {
@@ -423,6 +431,11 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
         a.sd += d * d;
         a.sa += g * g;
         ++a.nd;
+        if ((!w.left.found || w.left.correct) && (!w.right.found || w.right.correct)) {
+          a.sd_ok += d * d;
+          a.sa_ok += g * g;
+          ++a.nd_ok;
+        }
       }
     }
   }
@@ -447,9 +460,12 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
         s.mean_abs_m.push_back(a.n[i] ? a.sum_abs[i] / a.n[i] : kNaN);
         s.rms_m.push_back(a.n[i] ? std::sqrt(a.sum_sq[i] / a.n[i]) : kNaN);
         s.max_abs_m.push_back(a.n[i] ? a.max_abs[i] : kNaN);
+        s.rms_correct_m.push_back(a.n_ok[i] ? std::sqrt(a.sum_sq_ok[i] / a.n_ok[i]) : kNaN);
       }
       s.distance_rms_m = a.nd ? std::sqrt(a.sd / a.nd) : kNaN;
       s.angle_rms_rad = a.nd ? std::sqrt(a.sa / a.nd) : kNaN;
+      s.distance_rms_correct_m = a.nd_ok ? std::sqrt(a.sd_ok / a.nd_ok) : kNaN;
+      s.angle_rms_correct_rad = a.nd_ok ? std::sqrt(a.sa_ok / a.nd_ok) : kNaN;
       s.valid = a.frames ? double(a.valid) / a.frames : 0.0;
       s.hit_rate = a.points ? double(a.hits) / double(a.points) : kNaN;
       out.push_back(std::move(s));
@@ -461,14 +477,17 @@ std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vec
   std::ostringstream os;
   os << "tracker,factor,level,frames,left_detection,right_detection,false_lanes";
   for (double x : la) os << ",mean_abs_cm_at_" << num(x, 3) << "m,rms_cm_at_" << num(x, 3) << "m,max_abs_cm_at_" << num(x, 3) << "m";
-  os << ",distance_rms_cm,angle_rms_deg,valid,hit_rate\n";
+  for (double x : la) os << ",rms_correct_cm_at_" << num(x, 3) << "m";
+  os << ",distance_rms_cm,angle_rms_deg,distance_rms_correct_cm,angle_rms_correct_deg,valid,hit_rate\n";
   for (const auto& s : rows) {
     os << s.tracker << "," << s.factor << "," << s.level << "," << s.frames << "," << num(s.left_detection, 4) << ","
        << num(s.right_detection, 4) << "," << num(s.false_lanes, 4);
     for (std::size_t i = 0; i < la.size(); ++i)
       os << "," << num(100 * s.mean_abs_m[i], 4) << "," << num(100 * s.rms_m[i], 4) << "," << num(100 * s.max_abs_m[i], 4);
-    os << "," << num(100 * s.distance_rms_m, 4) << "," << num(s.angle_rms_rad / kDeg, 4) << "," << num(s.valid, 4) << ","
-       << num(s.hit_rate, 4) << "\n";
+    for (std::size_t i = 0; i < la.size(); ++i) os << "," << num(100 * s.rms_correct_m[i], 4);
+    os << "," << num(100 * s.distance_rms_m, 4) << "," << num(s.angle_rms_rad / kDeg, 4) << ","
+       << num(100 * s.distance_rms_correct_m, 4) << "," << num(s.angle_rms_correct_rad / kDeg, 4) << "," << num(s.valid, 4)
+       << "," << num(s.hit_rate, 4) << "\n";
   }
   return os.str();
 }
@@ -484,15 +503,18 @@ std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std
   const std::string factor = rows.empty() ? "" : rows.front().factor;
   os << "| tracker | " << factor << " | frames | left det. | right det. | false lanes |";
   for (double x : la) os << " RMS @" << fixed(x, 2) << " m (cm) |";
-  os << " max @" << (la.empty() ? "" : fixed(la.front(), 2)) << " m (cm) | distance RMS (cm) | angle RMS (deg) | hit rate |\n|---|---|---|---|---|---|";
+  os << " max @" << (la.empty() ? "" : fixed(la.front(), 2)) << " m (cm) | RMS @" << (la.empty() ? "" : fixed(la.front(), 2))
+     << " m, right markings (cm) | distance RMS (cm) | angle RMS (deg) | distance / angle RMS, right lanes (cm / deg) | hit rate |\n|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < la.size(); ++i) os << "---|";
-  os << "---|---|---|---|\n";
+  os << "---|---|---|---|---|---|\n";
   for (const auto& s : rows) {
     os << "| " << s.tracker << " | " << s.level << " | " << s.frames << " | " << fixed(100 * s.left_detection, 1) << " % | "
        << fixed(100 * s.right_detection, 1) << " % | " << fixed(100 * s.false_lanes, 1) << " % |";
     for (std::size_t i = 0; i < la.size(); ++i) os << " " << fixed(100 * s.rms_m[i], 2) << " |";
-    os << " " << (s.max_abs_m.empty() ? "-" : fixed(100 * s.max_abs_m[0], 2)) << " | " << fixed(100 * s.distance_rms_m, 2)
-       << " | " << fixed(s.angle_rms_rad / kDeg, 2) << " | " << fixed(100 * s.hit_rate, 1) << " % |\n";
+    os << " " << (s.max_abs_m.empty() ? "-" : fixed(100 * s.max_abs_m[0], 2)) << " | "
+       << (s.rms_correct_m.empty() ? "-" : fixed(100 * s.rms_correct_m[0], 2)) << " | " << fixed(100 * s.distance_rms_m, 2)
+       << " | " << fixed(s.angle_rms_rad / kDeg, 2) << " | " << fixed(100 * s.distance_rms_correct_m, 2) << " / "
+       << fixed(s.angle_rms_correct_rad / kDeg, 2) << " | " << fixed(100 * s.hit_rate, 1) << " % |\n";
   }
   return os.str();
 }
@@ -509,7 +531,7 @@ void write_factor_csv(const std::vector<LaneEvalSummary>& rows, const std::files
   }
   std::ostringstream os;
   os << "level";
-  for (const auto& t : trackers) os << "," << t << "_hit_pct," << t << "_rms_near_cm," << t << "_detection_pct";
+  for (const auto& t : trackers) os << "," << t << "_hit_pct," << t << "_rms_near_correct_cm," << t << "_detection_pct";
   os << "\n";
   for (const auto& l : levels) {
     os << l;
@@ -520,7 +542,7 @@ void write_factor_csv(const std::vector<LaneEvalSummary>& rows, const std::files
         continue;
       }
       const double det = 0.5 * (it->left_detection + it->right_detection);
-      os << "," << num(100 * it->hit_rate, 4) << "," << num(it->rms_m.empty() ? kNaN : 100 * it->rms_m[0], 4) << ","
+      os << "," << num(100 * it->hit_rate, 4) << "," << num(it->rms_correct_m.empty() ? kNaN : 100 * it->rms_correct_m[0], 4) << ","
          << num(100 * det, 4);
     }
     os << "\n";
@@ -562,7 +584,7 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
   gp << "# lane-tracker accuracy (aurigasim eval lanes); regenerate: gnuplot lanes.gp (in this folder)\n"
      << "set terminal pngcairo size 1400,900 enhanced font 'Sans,11'\n"
      << "if (!exists(\"outfile\")) outfile = 'lanes.png'\nset output outfile\n"
-     << "set datafile separator ','\nset datafile missing ''\nset key top right noenhanced\nset grid ytics\n"
+     << "set datafile separator ','\nset datafile missing ''\nset key top right noenhanced\nset grid ytics\nset xtics noenhanced\n"
      << "set style data linespoints\nset offsets 0.3, 0.3, 0, 0\n"
      << "set multiplot layout 2,2 title 'Lane trackers against rendered ground truth' font ',14'\n";
   auto panel = [&](const char* file, const char* xlabel, const char* ylabel, int column_offset, const char* title,
@@ -576,8 +598,8 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
     gp << "\n";
   };
   panel("by_radius.csv", "curve radius (m)", "truth points hit (%)", 0, "TuSimple-style hit rate by radius", "[0:105]");
-  panel("by_radius.csv", "curve radius (m)", "lateral error RMS, nearest look-ahead (cm)", 1, "Fitted-lane error by radius",
-        "[0:*]");
+  panel("by_radius.csv", "curve radius (m)", "lateral error RMS at the nearest look-ahead (cm)", 1,
+        "Error of the fitted lanes that are the right markings", "[0:*]");
   panel("by_lighting.csv", "lighting", "truth points hit (%)", 0, "Hit rate by lighting", "[0:105]");
   panel("by_heading.csv", "heading relative to the road (deg)", "truth points hit (%)", 0, "Hit rate by heading", "[0:105]");
   gp << "unset multiplot\n";

@@ -34,6 +34,9 @@ Scenario default_scenario() {
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;
   s.stack.lanes.fit.dashed_marking = stack::DashedSide::Left;  // BFMC: the right lane's centre line
+  // fit along the lanes when they run more than 0.15 rad off the car's axis: on paper_fig8 the
+  // full controller's RMS halves (1.48 -> 0.76 cm), and sharp_turns can read at the camera
+  s.stack.lanes.fit.rotate_above_rad = 0.15;
   // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
   // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
   // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles

@@ -22,6 +22,41 @@ const char* to_string(LaneQuality q) {
   return "unknown";
 }
 
+double LanePolynomial::u_at(double x) const {
+  if (frame_rad == 0.0) return x;
+  const double cs = std::cos(frame_rad), sn = std::sin(frame_rad);
+  // Newton on x(u) = u cos - v(u) sin = x, from the straight-line guess, with bounded steps: where
+  // the curve runs across the car's axis x(u) has no root and u stays near the guess
+  double u = x * cs;
+  for (int i = 0; i < 12; ++i) {
+    const double f = u * cs - v(u) * sn - x;
+    const double d = cs - (c[1] + 2.0 * c[2] * u) * sn;
+    if (std::abs(d) < 1e-6) break;
+    const double step = std::clamp(f / d, -0.25, 0.25);
+    u -= step;
+    if (std::abs(step) < 1e-12) break;
+  }
+  return u;
+}
+
+double LanePolynomial::y(double x) const {
+  if (frame_rad == 0.0) return c[0] + c[1] * x + c[2] * x * x;
+  const double u = u_at(x);
+  return u * std::sin(frame_rad) + v(u) * std::cos(frame_rad);
+}
+
+double LanePolynomial::slope(double x) const {
+  if (frame_rad == 0.0) return c[1] + 2.0 * c[2] * x;
+  const double u = u_at(x), dv = c[1] + 2.0 * c[2] * u;
+  const double cs = std::cos(frame_rad), sn = std::sin(frame_rad);
+  return (sn + dv * cs) / (cs - dv * sn);
+}
+
+double LanePolynomial::curvature(double x) const {
+  const double dv = c[1] + 2.0 * c[2] * u_at(x);
+  return 2.0 * c[2] / std::pow(1.0 + dv * dv, 1.5);
+}
+
 void validate(const FitConfig& c) {
   detail::check_range("fit.lane_width_m", c.lane_width_m, 0.05, 5.0);
   detail::check_int("fit.min_pixels", c.min_pixels, 3, 100000);
@@ -33,6 +68,7 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.near_weight_m", c.near_weight_m, 0.0, 100.0);
   detail::check_range("fit.dashed_continuity", c.dashed_continuity, 0.05, 1.0);
   detail::check_range("fit.dashed_min_span_m", c.dashed_min_span_m, 0.0, 5.0);
+  detail::check_range("fit.rotate_above_rad", c.rotate_above_rad, 0.0, 1.5);
 }
 
 namespace {
@@ -51,31 +87,45 @@ size_t usable_pixels(const LaneTrack& track, const FitConfig& config) {
   return used;
 }
 
-LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfig& config) {
+LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfig& config, double frame_rad = 0.0) {
   LanePolynomial p;
+  p.frame_rad = frame_rad;
+  const double fc = std::cos(frame_rad), fs = std::sin(frame_rad);
+  // fit coordinates of a pixel: u along the frame, v across it
+  auto uv = [&](const cv::Point& q, double* u, double* v) {
+    const double x = g.x_of_row(q.y), y = g.y_of_col(q.x);
+    *u = x * fc + y * fs;
+    *v = -x * fs + y * fc;
+  };
   const std::span<const cv::Point> pixels(track.pixels.data(), usable_pixels(track, config));
   const int n = static_cast<int>(pixels.size());
   p.pixels = n;
   if (n < config.min_pixels) return p;
-  // sums of powers of t = x - x0 (centred for conditioning)
-  double xmin = std::numeric_limits<double>::max(), xmax = -xmin, xsum = 0.0;
+  // sums of powers of t = u - u0 (centred for conditioning)
+  double xmin = std::numeric_limits<double>::max(), xmax = -xmin, umin = xmin, umax = -xmin, usum = 0.0;
   for (const cv::Point& q : pixels) {
     const double x = g.x_of_row(q.y);
+    double u, v;
+    uv(q, &u, &v);
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
-    xsum += x;
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    usum += u;
   }
-  const double x0 = xsum / n;
+  const double x0 = usum / n;
   p.x_min_m = xmin;
   p.x_max_m = xmax;
-  const double span = xmax - xmin;
-  if (span < config.min_span_m) return p;
+  const double span = std::max(xmax - xmin, umax - umin);
+  if (xmax - xmin < config.min_span_m) return p;
   const int degree = span < config.quadratic_span_m ? 1 : 2;
   double s[5] = {0, 0, 0, 0, 0}, sy[3] = {0, 0, 0};
   const double inv_near = config.near_weight_m > 0.0 ? 1.0 / config.near_weight_m : 0.0;
   for (const cv::Point& q : pixels) {
     const double x = g.x_of_row(q.y);
-    const double t = x - x0, y = g.y_of_col(q.x);
+    double u, y;
+    uv(q, &u, &y);
+    const double t = u - x0;
     const double w = inv_near > 0.0 ? std::exp(-(x - xmin) * inv_near) : 1.0;
     const double t2 = t * t;
     s[0] += w;
@@ -101,20 +151,31 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
   p.c = {k0 - k1 * x0 + k2 * x0 * x0, k1 - 2.0 * k2 * x0, k2};
   double ss = 0.0;
   for (const cv::Point& q : pixels) {
-    const double e = g.y_of_col(q.x) - p.y(g.x_of_row(q.y));
+    double u, v;
+    uv(q, &u, &v);
+    const double e = v - p.v(u);
     ss += e * e;
   }
   p.rms_m = std::sqrt(ss / n);
-  // painted rows over the rows of the extent
-  int rmin = pixels[0].y, rmax = pixels[0].y;
-  for (const cv::Point& q : pixels) {
-    rmin = std::min(rmin, q.y);
-    rmax = std::max(rmax, q.y);
-  }
-  std::vector<char> painted(static_cast<size_t>(rmax - rmin + 1), 0);
-  for (const cv::Point& q : pixels) painted[static_cast<size_t>(q.y - rmin)] = 1;
-  p.continuity = static_cast<double>(std::count(painted.begin(), painted.end(), 1)) / painted.size();
   p.valid = std::isfinite(p.c[0]) && std::isfinite(p.c[1]) && std::isfinite(p.c[2]);
+  if (!p.valid) return p;
+  // painted fraction along the marking: pixels binned by their position along the fitted
+  // direction (one bin per pixel size), over the near 0.6 m where dashes are resolved; a slanted
+  // marking crosses rows with its width too, so rows would count its gaps as paint
+  const double dir = std::atan(p.slope(0.5 * (xmin + xmax)));
+  const double dc = std::cos(dir), ds = std::sin(dir), bin = g.m_per_px();
+  const double near_end = xmin + 0.6;
+  double amin = std::numeric_limits<double>::max(), amax = -amin;
+  auto along = [&](const cv::Point& q) { return g.x_of_row(q.y) * dc + g.y_of_col(q.x) * ds; };
+  for (const cv::Point& q : pixels)
+    if (g.x_of_row(q.y) <= near_end) {
+      amin = std::min(amin, along(q));
+      amax = std::max(amax, along(q));
+    }
+  std::vector<char> painted(static_cast<size_t>(std::max(0.0, (amax - amin) / bin)) + 1, 0);
+  for (const cv::Point& q : pixels)
+    if (g.x_of_row(q.y) <= near_end) painted[static_cast<size_t>((along(q) - amin) / bin)] = 1;
+  p.continuity = static_cast<double>(std::count(painted.begin(), painted.end(), 1)) / painted.size();
   return p;
 }
 
@@ -128,6 +189,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
   e.left = fit_one(tracks.left, g, config);
   e.right = fit_one(tracks.right, g, config);
   const double xe = e.x_eval_m;
+  const LaneTrack* left_track = &tracks.left;   // the tracks behind e.left and e.right
+  const LaneTrack* right_track = &tracks.right;
   if (config.dashed_marking != DashedSide::None) {
     // a dashed marking is the driving lane's dashed one: found on the wrong side, the pair is
     // the neighbouring lane (its far marking is dropped), or a lone marking is the other one
@@ -137,9 +200,30 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
     if (config.dashed_marking == DashedSide::Left && dashed(e.right) && !dashed(e.left)) {
       e.left = e.right;
       e.right = LanePolynomial{};
+      left_track = right_track;
     } else if (config.dashed_marking == DashedSide::Right && dashed(e.left) && !dashed(e.right)) {
       e.right = e.left;
       e.left = LanePolynomial{};
+      right_track = left_track;
+    }
+  }
+  if (config.rotate_above_rad > 0.0 && config.rotate_above_rad < 1.5 && (e.left.valid || e.right.valid)) {
+    // the lanes' mean direction over their data, from the vehicle-frame fits; both lanes are
+    // refitted in one frame so that the path stays the mean of their coefficients
+    double sum = 0.0, weight = 0.0;
+    for (const LanePolynomial* l : {&e.left, &e.right})
+      if (l->valid) {
+        sum += l->pixels * std::atan(l->slope(0.5 * (l->x_min_m + l->x_max_m)));
+        weight += l->pixels;
+      }
+    const double phi = std::clamp(sum / weight, -1.2, 1.2);
+    if (std::abs(phi) > config.rotate_above_rad) {
+      const bool l = e.left.valid, r = e.right.valid;
+      const double cl = e.left.continuity, cr = e.right.continuity;
+      if (l) e.left = fit_one(*left_track, g, config, phi);
+      if (r) e.right = fit_one(*right_track, g, config, phi);
+      e.left.continuity = cl;
+      e.right.continuity = cr;
     }
   }
   if (e.left.valid && e.right.valid) {
@@ -156,6 +240,7 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
   LanePolynomial& path = e.path;
   if (e.left.valid && e.right.valid) {
     for (int i = 0; i < 3; ++i) path.c[static_cast<size_t>(i)] = 0.5 * (e.left.c[static_cast<size_t>(i)] + e.right.c[static_cast<size_t>(i)]);
+    path.frame_rad = e.left.frame_rad;  // both fitted in one frame
     path.x_min_m = std::min(e.left.x_min_m, e.right.x_min_m);
     path.x_max_m = std::max(e.left.x_max_m, e.right.x_max_m);
     path.pixels = e.left.pixels + e.right.pixels;

@@ -66,7 +66,7 @@ void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
     }
     // curvature of the path y(x); y left and x forward, so a path bending left (c2 > 0)
     // is a positive, left-turning curvature
-    curvature = 2.0 * est.path.c[2] / std::pow(1.0 + slope * slope, 1.5);
+    curvature = est.path.curvature(x);
     ++tm.frames_valid;
     last_valid_lane_t_ = capture_stamp_s;
     ever_valid_ = true;

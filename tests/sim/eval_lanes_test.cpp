@@ -133,6 +133,33 @@ TEST(EvalLanes, RibbonKeepsSharpCurvesThatSlidingWindowsLose) {
   EXPECT_GT(ribbon, 0.6);
 }
 
+// Measured on rendered curves: the fit along the lanes (the default scenario's) reads the
+// distance and the angle at the camera better than the paper's parabola y(x).
+TEST(EvalLanes, FitAlongTheLanesReadsCurvesBetterAtTheCamera) {
+  LaneEvalConfig c = one_condition({1.0, 1.5});
+  c.headings_deg = {-7.5, 7.5};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  auto rms = [&](double rotate) {
+    Scenario s = default_scenario();
+    s.stack.lanes.fit.rotate_above_rad = rotate;
+    const auto r = evaluate_lanes(s, c);
+    double sd = 0, sa = 0;
+    int n = 0;
+    for (const auto& w : r.rows)
+      if (w.estimate_valid && !std::isnan(w.distance_truth_m) && (!w.left.found || w.left.correct) &&
+          (!w.right.found || w.right.correct)) {
+        sd += std::pow(w.distance_est_m - w.distance_truth_m, 2);
+        sa += std::pow(w.angle_est_rad - w.angle_truth_rad, 2);
+        ++n;
+      }
+    EXPECT_GT(n, 10);
+    return std::pair{std::sqrt(sd / n), std::sqrt(sa / n)};
+  };
+  const auto plain = rms(0.0), along = rms(0.15);
+  EXPECT_LT(along.first, 0.8 * plain.first) << along.first << " vs " << plain.first;
+  EXPECT_LT(along.second, 0.6 * plain.second) << along.second << " vs " << plain.second;
+}
+
 // why: results are compared across commits: the same grid must give the same bytes
 TEST(EvalLanes, SameGridSameBytes) {
   LaneEvalConfig c = one_condition({0.6});

@@ -65,6 +65,7 @@ struct LaneEvalLane {
   std::vector<double> error_m;   // fit - truth at each look-ahead (NaN: no truth there or no fit)
   int points = 0;          // truth points
   int hits = 0;            // points hit
+  double continuity = 0.0; // the fit's painted fraction of rows (stack::LanePolynomial)
 };
 
 /// One frame and one tracker.
@@ -107,7 +108,9 @@ struct LaneEvalSummary {
   double left_detection = 0, right_detection = 0;  // correct / visible
   double false_lanes = 0;                           // found but wrong, per found lane
   std::vector<double> mean_abs_m, rms_m, max_abs_m; // lateral error per look-ahead, both lanes
+  std::vector<double> rms_correct_m;                // lateral error per look-ahead, right markings only
   double distance_rms_m = 0, angle_rms_rad = 0;     // over frames with a valid estimate
+  double distance_rms_correct_m = 0, angle_rms_correct_rad = 0;  // ... whose found lanes are all right
   double valid = 0;                                 // frames with a valid estimate
   double hit_rate = 0;                              // hits / truth points, both lanes
 };

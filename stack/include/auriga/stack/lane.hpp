@@ -267,18 +267,33 @@ struct FitConfig {
   DashedSide dashed_marking = DashedSide::None;
   double dashed_continuity = 0.75;  // painted rows / rows of the extent below which it is dashed
   double dashed_min_span_m = 0.2;   // m, extent a marking needs to be classified
+  /// Fit in a frame turned to the lanes' mean direction (see LanePolynomial) when it is more than
+  /// this off the car's axis; <= 0 or >= 1.5: always the vehicle frame (the paper).
+  double rotate_above_rad = 0.0;
 };
 
-/// y = c[0] + c[1] x + c[2] x^2 in vehicle-frame metres (y left, x forward).
+/// A lane curve in vehicle-frame metres (y left, x forward): v = c[0] + c[1] u + c[2] u^2 in a
+/// frame turned by `frame_rad` (u = x cos + y sin, v = -x sin + y cos); frame_rad = 0 is the
+/// paper's y = c0 + c1 x + c2 x^2. A frame along the lane's direction keeps the slopes small
+/// where a car turned to a sharp curve sees the marking run steeply across the view (a parabola
+/// in x is a poor circle there, and worse read back at the car).
 struct LanePolynomial {
   bool valid = false;
   std::array<double, 3> c{0.0, 0.0, 0.0};
+  double frame_rad = 0.0;
   double x_min_m = 0.0, x_max_m = 0.0;   // forward extent of the data
   int pixels = 0;                         // data points used
-  double rms_m = 0.0;                     // lateral RMS residual of the fit
+  double rms_m = 0.0;                     // RMS residual of the fit, across the curve
   double continuity = 0.0;                // rows of its extent holding its pixels (solid ~1, dashed less)
-  double y(double x) const { return c[0] + c[1] * x + c[2] * x * x; }
-  double slope(double x) const { return c[1] + 2.0 * c[2] * x; }
+  double v(double u) const { return c[0] + c[1] * u + c[2] * u * u; }
+  /// Lateral position at forward distance x (y(x) = c0 + c1 x + c2 x^2 when frame_rad = 0).
+  double y(double x) const;
+  /// dy/dx at forward distance x.
+  double slope(double x) const;
+  /// Signed curvature at forward distance x (> 0 bends left).
+  double curvature(double x) const;
+ private:
+  double u_at(double x) const;  // the u whose curve point lies at forward distance x
 };
 
 enum class LaneQuality {
@@ -413,6 +428,8 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
             "the driving lane's dashed marking: a dashed marking found on the other side is relabelled");
   ar("dashed_continuity", c.dashed_continuity, "", 0.05, 1.0, "painted fraction of rows below which a marking is dashed");
   ar("dashed_min_span_m", c.dashed_min_span_m, "m", 0.0, 5.0, "extent a marking needs to be classified");
+  ar("rotate_above_rad", c.rotate_above_rad, "rad", 0.0, 1.5,
+     "fit in a frame along the lanes when their direction is this far off the car's axis (0: never)");
 }
 
 template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
