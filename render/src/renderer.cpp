@@ -112,13 +112,19 @@ uniform float u_inv_gamma;
 uniform vec3 u_mat_rgb;
 uniform float u_mat_spec;
 uniform float u_mat_shin;
+uniform sampler2D u_mat_grid;
+uniform vec2 u_grid_scale;
+uniform vec2 u_grid_offset;
+uniform float u_gamma;
 out vec4 o_color;
 void main() {
 #if MODE == 4
-  vec3 albedo = u_mat_rgb;  // one colour: no varying to interpolate
-#else
-  vec3 albedo = v_col;
+  // the mat: one albedo on one plane under a directional light, so its toned colour depends on
+  // the pixel's ray alone; the CPU evaluates it on a coarse screen grid each frame (mat_grid)
+  o_color = vec4(texture(u_mat_grid, gl_FragCoord.xy * u_grid_scale + u_grid_offset).rgb, 1.0);
+  return;
 #endif
+  vec3 albedo = v_col;
 #if MODE == 2 || MODE == 3
   vec4 t = texture(u_tex, v_uv);
   if (t.a < 0.5) discard;
@@ -155,14 +161,14 @@ void main() {
     + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
     + u_spec * fresnel * u_sky * 0.2;
 #if MODE == 5
-  float mat_blinn = (u_mat_shin + 8.0) / 25.1327 * pow(ndh, u_mat_shin);
-  vec3 mat = u_mat_rgb * (u_ambient + u_light * ndl)
-    + u_mat_spec * u_light * mat_blinn * ndl * (0.3 + fresnel)
-    + u_mat_spec * fresnel * u_sky * 0.2;
-  c = mix(mat, c, paint_coverage(v_uv));
+  // the mat under the paint: the same grid as the mat's own pixels (no seam at the strip's
+  // margin), back in exposed linear light for the mix
+  vec3 mat = pow(texture(u_mat_grid, gl_FragCoord.xy * u_grid_scale + u_grid_offset).rgb, vec3(u_gamma));
+  c = mix(mat, clamp(c * u_exposure, 0.0, 1.0), paint_coverage(v_uv));
+  c = pow(c, vec3(u_inv_gamma));
 #endif
 #endif
-#if MODE != 1
+#if MODE != 1 && MODE != 5
   c = pow(clamp(c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma));
 #endif
   o_color = vec4(c, 1.0);
@@ -308,6 +314,7 @@ struct Renderer::Impl {
     upload_scene();
     build_framebuffers();
     build_sensor_tables();
+    build_mat_grid();
   }
 
   ~Impl() {
@@ -316,6 +323,7 @@ struct Renderer::Impl {
       glDeleteProgram(scene_prog[m]);
       glDeleteProgram(id_prog[m]);
     }
+    glDeleteTextures(1, &mat_grid_tex);
     glDeleteVertexArrays(1, &vao);
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &id_vbo);
@@ -529,6 +537,13 @@ struct Renderer::Impl {
     glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
     glUniform3f(glGetUniformLocation(prog, "u_mat_rgb"), float(scene.mat_rgb[0]), float(scene.mat_rgb[1]),
                 float(scene.mat_rgb[2]));
+    glUniform1i(glGetUniformLocation(prog, "u_mat_grid"), 1);
+    glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (kGridStep * grid_w)),
+                float(1.0 / (kGridStep * grid_h)));
+    // gl_FragCoord = pixel centre + 0.5; node k sits on pixel k * step, texel centre (k + 0.5) / n
+    glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / kGridStep) / grid_w),
+                float((0.5 - 0.5 / kGridStep) / grid_h));
+    glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
     glUniform1f(glGetUniformLocation(prog, "u_mat_spec"), float(scene.mat_specular * l.specular_scale));
     glUniform1f(glGetUniformLocation(prog, "u_mat_shin"), float(scene.mat_shininess));
   }
@@ -583,6 +598,7 @@ struct Renderer::Impl {
     const auto bg = background_linear();
     glClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    fill_mat_grid(pose);
     draw(scene_prog, pose, false, false);
 
     GLuint read_fbo = ms_fbo;
@@ -638,6 +654,70 @@ struct Renderer::Impl {
   // vignetting, then noise, in place on the BGR8 frame. Row r of frame f takes the noise
   // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
   cv::Mat wide;  // a row in 16 bits (apply_sensor)
+
+  // The mat's toned colour on a screen grid (one node every kGridStep pixels, bilinear between):
+  // flat, one albedo, a directional light, so each pixel's colour is a function of its ray,
+  // smooth at this scale (the glare lobe of exponent 40 is ~9 deg wide, a grid cell 0.8 deg).
+  // Evaluated per frame on the CPU with the shader's formula; the mat's fragments then cost one
+  // texture fetch instead of the lighting and the gamma curve.
+  static constexpr int kGridStep = 8;
+  GLuint mat_grid_tex = 0;
+  int grid_w = 0, grid_h = 0;
+  std::vector<float> grid;
+
+  void build_mat_grid() {
+    grid_w = size.width / kGridStep + 2;
+    grid_h = size.height / kGridStep + 2;
+    grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 3, 0.0f);
+    glGenTextures(1, &mat_grid_tex);
+    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, grid_w, grid_h, 0, GL_RGB, GL_FLOAT, grid.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  // the shader's Blinn-Phong + Fresnel + sky term of an up-facing plane, toned, per grid node
+  void fill_mat_grid(const VehiclePose& pose) {
+    const LightingConfig& l = config.lighting;
+    const Eigen::Isometry3d wc = camera.camera_from_world(pose).inverse();
+    const Eigen::Matrix3d r = wc.linear();
+    const Eigen::Vector2d c = distorter.ideal_principal_point();
+    const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
+    const Eigen::Vector3d light_dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const double spec = scene.mat_specular * l.specular_scale, shin = scene.mat_shininess;
+    const double norm = (shin + 8.0) / 25.1327;
+    const double ndl = std::max(light_dir.z(), 0.0);
+    double diffuse[3], light[3];
+    for (int k = 0; k < 3; ++k) {
+      light[k] = l.light_rgb[k] * l.light_intensity;
+      diffuse[k] = scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl);
+    }
+    const double fx = camera.fx(), fy = camera.fy();
+    float* out = grid.data();
+    for (int j = 0; j < grid_h; ++j)
+      for (int i = 0; i < grid_w; ++i) {
+        const Eigen::Vector3d ray = r * Eigen::Vector3d((i * kGridStep - c.x()) / fx, (j * kGridStep - c.y()) / fy, 1.0);
+        const Eigen::Vector3d v = -ray.normalized();  // toward the eye
+        const double nv = std::abs(v.z());             // n = +-z facing the eye
+        const double nz = v.z() < 0 ? -1.0 : 1.0;
+        const double ndl_v = std::max(nz * light_dir.z(), 0.0);
+        const Eigen::Vector3d h = (light_dir + v).normalized();
+        const double ndh = std::max(nz * h.z(), 0.0);
+        const double m = 1.0 - nv, m2 = m * m, fresnel = 0.04 + 0.96 * m2 * m2 * m;
+        const double blinn = norm * std::pow(ndh, shin);
+        for (int k = 0; k < 3; ++k) {
+          const double d = nz > 0 ? diffuse[k] : scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl_v);
+          const double col = d + spec * light[k] * blinn * ndl_v * (0.3 + fresnel) + spec * fresnel * l.sky_rgb[k] * 0.2;
+          *out++ = static_cast<float>(std::pow(std::clamp(col * l.exposure, 0.0, 1.0), 1.0 / l.gamma));
+        }
+      }
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGB, GL_FLOAT, grid.data());
+    glActiveTexture(GL_TEXTURE0);
+  }
 
   void apply_sensor(cv::Mat& img, std::uint64_t frame_index) {
     if (noise_table.empty() && vignette_gain.empty()) return;
