@@ -24,6 +24,7 @@ void validate(const RendererConfig& c) {
   validate(c.lighting);
   validate(c.scene);
   detail::check_range("render", "msaa_samples", c.msaa_samples, 0, 16);
+  detail::check_range("render", "mat_grid_px", c.mat_grid_px, 1, 32);
 }
 
 namespace {
@@ -538,11 +539,12 @@ struct Renderer::Impl {
     glUniform3f(glGetUniformLocation(prog, "u_mat_rgb"), float(scene.mat_rgb[0]), float(scene.mat_rgb[1]),
                 float(scene.mat_rgb[2]));
     glUniform1i(glGetUniformLocation(prog, "u_mat_grid"), 1);
-    glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (kGridStep * grid_w)),
-                float(1.0 / (kGridStep * grid_h)));
+    glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
+                float(1.0 / (grid_step * grid_h)));
     // gl_FragCoord = pixel centre + 0.5; node k sits on pixel k * step, texel centre (k + 0.5) / n
-    glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / kGridStep) / grid_w),
-                float((0.5 - 0.5 / kGridStep) / grid_h));
+    const double step = grid_step;
+    glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
+                float((0.5 - 0.5 / step) / grid_h));
     glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
     glUniform1f(glGetUniformLocation(prog, "u_mat_spec"), float(scene.mat_specular * l.specular_scale));
     glUniform1f(glGetUniformLocation(prog, "u_mat_shin"), float(scene.mat_shininess));
@@ -655,19 +657,20 @@ struct Renderer::Impl {
   // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
   cv::Mat wide;  // a row in 16 bits (apply_sensor)
 
-  // The mat's toned colour on a screen grid (one node every kGridStep pixels, bilinear between):
+  // The mat's toned colour on a screen grid (a node every mat_grid_px pixels, bilinear between):
   // flat, one albedo, a directional light, so each pixel's colour is a function of its ray,
   // smooth at this scale (the glare lobe of exponent 40 is ~9 deg wide, a grid cell 0.8 deg).
   // Evaluated per frame on the CPU with the shader's formula; the mat's fragments then cost one
   // texture fetch instead of the lighting and the gamma curve.
-  static constexpr int kGridStep = 8;
+  int grid_step = 8;
   GLuint mat_grid_tex = 0;
   int grid_w = 0, grid_h = 0;
   std::vector<float> grid;
 
   void build_mat_grid() {
-    grid_w = size.width / kGridStep + 2;
-    grid_h = size.height / kGridStep + 2;
+    grid_step = config.mat_grid_px;
+    grid_w = size.width / grid_step + 2;
+    grid_h = size.height / grid_step + 2;
     grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 3, 0.0f);
     glGenTextures(1, &mat_grid_tex);
     glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
@@ -698,7 +701,7 @@ struct Renderer::Impl {
     float* out = grid.data();
     for (int j = 0; j < grid_h; ++j)
       for (int i = 0; i < grid_w; ++i) {
-        const Eigen::Vector3d ray = r * Eigen::Vector3d((i * kGridStep - c.x()) / fx, (j * kGridStep - c.y()) / fy, 1.0);
+        const Eigen::Vector3d ray = r * Eigen::Vector3d((i * grid_step - c.x()) / fx, (j * grid_step - c.y()) / fy, 1.0);
         const Eigen::Vector3d v = -ray.normalized();  // toward the eye
         const double nv = std::abs(v.z());             // n = +-z facing the eye
         const double nz = v.z() < 0 ? -1.0 : 1.0;

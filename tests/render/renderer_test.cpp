@@ -1,5 +1,6 @@
 // Renderer on prop-only scenes: the rendered image agrees with the camera model.
 #include "auriga/render/renderer.hpp"
+#include "auriga/tracks/generator.hpp"
 
 #include <cmath>
 #include <initializer_list>
@@ -104,6 +105,28 @@ TEST(Renderer, KnownPointsLandWhereTheCameraModelProjectsThem) {
       ++checked;
     }
     EXPECT_GE(checked, 8);
+  }
+}
+
+// The mat's shading on an 8 px grid (the default) against every pixel: the same frame to a
+// fraction of an 8-bit level, glare included.
+TEST(Renderer, MatShadingGridMatchesPerPixelShading) {
+  const tracks::Road road = tracks::preset("paper_fig8");
+  for (const char* lighting : {"nominal", "low_sun_glare", "bright"}) {
+    RendererConfig c;
+    c.lighting = lighting_preset(lighting);
+    c.lighting.noise_sigma = 0;
+    RendererConfig exact = c;
+    exact.mat_grid_px = 1;
+    Renderer grid(c, road, {}), pixel(exact, road, {});
+    const tracks::Pose2 p = road.lane_pose_at(12.5);
+    const VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad + 0.2};
+    cv::Mat diff;
+    cv::absdiff(grid.render(pose, 0), pixel.render(pose, 0), diff);
+    double max_diff = 0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff);
+    EXPECT_LT(cv::mean(diff)[1], 0.05) << lighting;
+    EXPECT_LE(max_diff, 3) << lighting;
   }
 }
 

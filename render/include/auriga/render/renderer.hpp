@@ -24,6 +24,7 @@ struct RendererConfig {
   int msaa_samples = 0;         // multisampling samples (0 or 1 = off; clamped to GL_MAX_SAMPLES); the
                                 // paint is anti-aliased by the road shader either way
   std::uint64_t noise_seed = 1; // seeds the per-frame sensor noise with the frame index
+  int mat_grid_px = 8;          // px between the nodes where the mat's shading is evaluated (1: every pixel)
 };
 
 template <class Ar>
@@ -33,6 +34,7 @@ void fields(Ar& ar, RendererConfig& c) {
   ar("scene", c.scene, "materials of the road, floor, markings and props");
   ar("msaa_samples", c.msaa_samples, "", 0, 16, "multisample anti-aliasing samples");
   ar("noise_seed", c.noise_seed, "", 0, 1.8e19, "seed of the sensor noise");
+  ar("mat_grid_px", c.mat_grid_px, "px", 1, 32, "spacing of the mat's shading grid (1: every pixel)");
 }
 
 /// Throws std::invalid_argument "render.field = value: rule" (nested sections included).
