@@ -100,6 +100,12 @@ LaneEvalLane score_lane(const stack::LanePolynomial& fit, const Polyline& truth,
   return lane;
 }
 
+// where the car stands for a condition: before or in the turn (on a straight: where it would start)
+double camera_station(double radius_m, CurvePosition p, double curve_start_m, const LaneEvalConfig& cfg) {
+  if (radius_m <= 0) return curve_start_m;
+  return p == CurvePosition::Entry ? curve_start_m - cfg.entry_before_m : curve_start_m + cfg.inside_after_m;
+}
+
 void check_list(const char* name, bool empty) {
   if (empty) throw std::invalid_argument(std::string("eval.") + name + ": must not be empty");
 }
@@ -227,9 +233,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
       const std::vector<CurvePosition> positions =
           g.radius > 0 ? cfg.positions : std::vector<CurvePosition>{CurvePosition::Inside};
       for (CurvePosition pos : positions) {
-        const double s = g.radius > 0 ? (pos == CurvePosition::Entry ? curve_start - cfg.entry_before_m
-                                                                      : curve_start + cfg.inside_after_m)
-                                      : curve_start;
+        const double s = camera_station(g.radius, pos, curve_start, cfg);
         const tracks::Pose2 lp = road.lane_pose_at(s);
         const double road_heading = road.centerline().heading_at(s);
         const Eigen::Vector2d left_dir(-std::sin(road_heading), std::cos(road_heading));
@@ -297,9 +301,7 @@ cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& cfg, doub
   render::RendererConfig rc = renderer_config(base);
   rc.lighting = render::lighting_preset("nominal");
   render::Renderer renderer(rc, road, {});
-  const double s = radius_m > 0 ? (position == CurvePosition::Entry ? curve_start - cfg.entry_before_m
-                                                                     : curve_start + cfg.inside_after_m)
-                                : curve_start;
+  const double s = camera_station(radius_m, position, curve_start, cfg);
   const tracks::Pose2 lp = road.lane_pose_at(s);
   const cv::Mat frame = renderer.render({.x_m = lp.position_m.x(), .y_m = lp.position_m.y(), .yaw_rad = lp.heading_rad}, 0);
   const stack::PipelineConfig pc = pipeline_config(base);
