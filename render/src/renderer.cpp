@@ -659,10 +659,10 @@ struct Renderer::Impl {
 
   // The mat's toned colour on a screen grid (a node every mat_grid_px pixels, bilinear between):
   // flat, one albedo, a directional light, so each pixel's colour is a function of its ray,
-  // smooth at this scale (the glare lobe of exponent 40 is ~9 deg wide, a grid cell 0.8 deg).
+  // smooth at this scale (the glare lobe of exponent 40 is ~9 deg wide, a 16 px cell 1.6 deg).
   // Evaluated per frame on the CPU with the shader's formula; the mat's fragments then cost one
   // texture fetch instead of the lighting and the gamma curve.
-  int grid_step = 8;
+  int grid_step = 16;
   GLuint mat_grid_tex = 0;
   int grid_w = 0, grid_h = 0;
   std::vector<float> grid;

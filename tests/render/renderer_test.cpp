@@ -108,7 +108,7 @@ TEST(Renderer, KnownPointsLandWhereTheCameraModelProjectsThem) {
   }
 }
 
-// The mat's shading on an 8 px grid (the default) against every pixel: the same frame to a
+// The mat's shading on a 16 px grid (the default) against every pixel: the same frame to a
 // fraction of an 8-bit level, glare included.
 TEST(Renderer, MatShadingGridMatchesPerPixelShading) {
   const tracks::Road road = tracks::preset("paper_fig8");

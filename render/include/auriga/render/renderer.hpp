@@ -24,7 +24,7 @@ struct RendererConfig {
   int msaa_samples = 0;         // multisampling samples (0 or 1 = off; clamped to GL_MAX_SAMPLES); the
                                 // paint is anti-aliased by the road shader either way
   std::uint64_t noise_seed = 1; // seeds the per-frame sensor noise with the frame index
-  int mat_grid_px = 8;          // px between the nodes where the mat's shading is evaluated (1: every pixel)
+  int mat_grid_px = 16;         // px between the nodes where the mat's shading is evaluated (1: every pixel)
 };
 
 template <class Ar>
