@@ -42,6 +42,11 @@ namespace auriga::stack {
 // where the car most likely is. With a single visible marking the template peaks half a lane to
 // either side of it; the tie rule again picks the side nearer the car's centre, so the marking is
 // classified left or right by where it is relative to the car.
+// Beyond the paper (measured by `aurigasim eval lanes`, each with its paper-literal setting):
+// the histogram is taken along the markings' direction (`shear_search_deg`: pixels carried down
+// to the bottom row along the slope that concentrates the histogram most), so a car turned to
+// the road does not smear its markings into the neighbours'; a base band must stand out of the
+// histogram's mean band (`min_peak_contrast`).
 // ---------------------------------------------------------------------------------------------
 
 struct BasePointConfig {
