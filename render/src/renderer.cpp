@@ -91,9 +91,9 @@ bool paint_at_centre(vec2 sd) {
 
 // MODE (a compile-time define, one program each, no per-fragment branching in llvmpipe):
 // 0 lit vertex colour, 1 emissive, 2 lit texture, 3 lit vertex colour with texture alpha,
-// 4 lit vertex colour of an up-facing horizontal surface (the mat: the normal is a constant,
-// so its interpolation, normalisation and two dot products are gone), 5 a marking's strip:
-// the lit paint (vertex colour) mixed by its coverage with the lit mat (u_mat_*)
+// 4 the mat (its lit, toned colour read from the screen grid: mat_grid), 5 a marking's strip:
+// the lit paint (vertex colour, an up-facing plane: constant normal) mixed by its coverage
+// with the mat's colour from the same grid
 const char* kSceneFs = R"(
 in vec3 v_pos;
 in vec3 v_nrm;
@@ -110,9 +110,6 @@ uniform float u_spec;
 uniform float u_shin;
 uniform float u_exposure;
 uniform float u_inv_gamma;
-uniform vec3 u_mat_rgb;
-uniform float u_mat_spec;
-uniform float u_mat_shin;
 uniform sampler2D u_mat_grid;
 uniform vec2 u_grid_scale;
 uniform vec2 u_grid_offset;
@@ -137,7 +134,7 @@ void main() {
   // unlit: the vertex colour is already exposed and gamma-encoded (upload_scene)
   vec3 c = albedo;
 #else
-#if MODE >= 4
+#if MODE == 5
   vec3 v = normalize(u_eye - v_pos);
   vec3 n = vec3(0.0, 0.0, v.z < 0.0 ? -1.0 : 1.0);
 #else
@@ -536,8 +533,6 @@ struct Renderer::Impl {
     glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
     glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
     glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
-    glUniform3f(glGetUniformLocation(prog, "u_mat_rgb"), float(scene.mat_rgb[0]), float(scene.mat_rgb[1]),
-                float(scene.mat_rgb[2]));
     glUniform1i(glGetUniformLocation(prog, "u_mat_grid"), 1);
     glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
                 float(1.0 / (grid_step * grid_h)));
@@ -546,8 +541,6 @@ struct Renderer::Impl {
     glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
                 float((0.5 - 0.5 / step) / grid_h));
     glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
-    glUniform1f(glGetUniformLocation(prog, "u_mat_spec"), float(scene.mat_specular * l.specular_scale));
-    glUniform1f(glGetUniformLocation(prog, "u_mat_shin"), float(scene.mat_shininess));
   }
 
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
