@@ -30,6 +30,9 @@ Scenario default_scenario() {
   s.stack.lanes.preprocess.birds_eye.x_min_m = s.camera.mount_x_m + 0.30;
   s.stack.lanes.preprocess.birds_eye.x_max_m = s.camera.mount_x_m + 1.50;
   s.stack.fusion.lever_arm_m = s.camera.mount_x_m;
+  // the vision blend as a time constant (0.28 s: the fixed gain 0.3 at 10 Hz): on paper_fig8
+  // 0.76 -> 0.64 cm RMS at 30 Hz, and a 4 Hz camera 1.53 -> 0.6 cm
+  s.stack.fusion.gain_time_constant_s = 0.28;
   // reading the errors 0.3 m below the nearest lane pixels needs a fit that follows the near
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;

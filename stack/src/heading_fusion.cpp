@@ -29,6 +29,7 @@ double wrap_pi(double a) {
 void validate(const HeadingFusionConfig& c) {
   check_range("vision_gain", c.vision_gain, 0.001, 1.0);
   check_range("lateral_gain", c.lateral_gain, 0.001, 1.0);
+  check_range("gain_time_constant_s", c.gain_time_constant_s, 0.0, 10.0);
   check_range("drift_gain", c.drift_gain, 0.0, 1.0);
   check_range("max_drift_radps", c.max_drift_radps, 0.0, 1.0);
   check_range("max_age_s", c.max_age_s, 0.01, 10.0);
@@ -205,9 +206,14 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   // blending only makes sense against a propagated prediction; a held value is replaced
   const HeadingEstimate before = estimate(stamp_s);
   const LateralEstimate lat_before = lateral_estimate(stamp_s);
+  // the blend's gains: fixed per frame, or from the time since the previous frame
+  double vision_gain = config_.vision_gain, lateral_gain = config_.lateral_gain;
+  if (config_.gain_time_constant_s > 0.0 && anchor_.set) {
+    vision_gain = lateral_gain = 1.0 - std::exp(-(stamp_s - anchor_.t) / config_.gain_time_constant_s);
+  }
   if (before.valid && before.propagated) {
     const double innovation = angle_rad - before.theta_rad;
-    next.theta = before.theta_rad + config_.vision_gain * innovation;
+    next.theta = before.theta_rad + vision_gain * innovation;
     next.drift = anchor_.drift;
     if (config_.drift_gain > 0.0) {
       // the IMU reads high when the prediction runs above vision
@@ -223,7 +229,7 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
     next.offset_stamp = stamp_s;
     next.offset = distance_m;
     if (lat_before.valid && lat_before.propagated)
-      next.offset = lat_before.offset_m + config_.lateral_gain * (distance_m - lat_before.offset_m);
+      next.offset = lat_before.offset_m + lateral_gain * (distance_m - lat_before.offset_m);
   } else if (lat_before.valid) {
     // a frame without a distance error carries the propagated offset along
     next.has_offset = true;

@@ -97,6 +97,28 @@ TEST(HeadingFusion, ComplementaryGainAveragesFrames) {
   EXPECT_EQ(f.stats().frames_used, 3u);
 }
 
+// With a time constant, a frame's weight follows the time since the previous one: the same
+// blend per second at any camera rate (a slow camera gets a larger gain per frame).
+TEST(HeadingFusion, GainTimeConstantWeighsByTheTimeBetweenFrames) {
+  const double tau = 0.28;
+  HeadingFusion f(HeadingFusionConfig{.vision_gain = 0.3, .gain_time_constant_s = tau, .lever_arm_m = 0.0});
+  feed(f, 0.0, 1.0, [](double) { return 0.3; }, [](double) { return 0.0; });
+  ASSERT_TRUE(f.on_vision(0.1, 0.10, 0.0, true));  // the first frame anchors
+  EXPECT_NEAR(f.estimate(0.1).theta_rad, 0.10, 1e-12);
+  ASSERT_TRUE(f.on_vision(0.133, 0.20, 0.0, true));  // 30 Hz spacing
+  const double g30 = 1.0 - std::exp(-0.033 / tau);
+  EXPECT_NEAR(f.estimate(0.133).theta_rad, 0.10 + g30 * 0.10, 1e-9);
+  const double before = f.estimate(0.383).theta_rad;
+  ASSERT_TRUE(f.on_vision(0.383, 0.0, 0.0, true));  // 4 Hz spacing
+  const double g4 = 1.0 - std::exp(-0.25 / tau);
+  EXPECT_NEAR(f.estimate(0.383).theta_rad, before + g4 * (0.0 - before), 1e-9);
+  EXPECT_GT(g4, 0.55);
+  EXPECT_LT(g30, 0.12);
+  HeadingFusionConfig bad;
+  bad.gain_time_constant_s = -1;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
 TEST(HeadingFusion, DriftEstimateConvergesToTheGyroBias) {
   // still car, true heading error 0, IMU heading creeping at 0.02 rad/s: the alpha-beta
   // drift estimate learns the creep and the propagated estimate stops drifting between frames
@@ -217,7 +239,7 @@ TEST(HeadingFusion, FieldListCoversEveryField) {
   HeadingFusionConfig c;
   CountingArchive ar;
   fields(ar, c);
-  EXPECT_EQ(ar.numbers, 9);
+  EXPECT_EQ(ar.numbers, 10);
   EXPECT_EQ(ar.flags, 1);
   EXPECT_TRUE(ar.defaults_in_range);
 }

@@ -53,6 +53,10 @@ namespace auriga::stack {
 struct HeadingFusionConfig {
   double vision_gain = 0.3;            // -, (0, 1], complementary gain on the vision angle
   double lateral_gain = 0.3;           // -, (0, 1], same for the vision distance error
+  /// s, > 0: both gains follow the time since the previous frame, 1 - exp(-dt / this), so the
+  /// blend has one time constant whatever the camera rate (a fixed per-frame gain tuned at
+  /// 30 Hz corrects a 4 Hz camera's estimate far too slowly); 0: the fixed gains above
+  double gain_time_constant_s = 0.0;
   double drift_gain = 0.0;             // -, [0, 1], beta of the IMU drift estimate (0 = off)
   double max_drift_radps = 0.1;        // rad/s, clamp of the IMU drift estimate
   double max_age_s = 0.5;              // s, estimate invalid when its anchoring frame is older
@@ -74,6 +78,8 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
      "complementary gain of a new vision angle (1 = re-anchor on every frame)");
   ar("lateral_gain", c.lateral_gain, "", 0.001, 1.0,
      "complementary gain of a new vision distance error");
+  ar("gain_time_constant_s", c.gain_time_constant_s, "s", 0.0, 10.0,
+     "> 0: gains 1 - exp(-dt / this) from the time between frames (0 = the fixed gains)");
   ar("drift_gain", c.drift_gain, "", 0.0, 1.0,
      "gain of the IMU heading drift estimate from the vision innovations (0 = off)");
   ar("max_drift_radps", c.max_drift_radps, "rad/s", 0.0, 1.0, "clamp of the drift estimate");
