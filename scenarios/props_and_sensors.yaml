@@ -1,6 +1,6 @@
 # Session 1 lost the lane here (the parked boxes beside the curve entry were taken for lane
 # pixels); since session 2 (base points along the markings, the dashed-marking check, the fit
-# along the lanes) it stays in lane: RMS 0.97 cm.
+# along the lanes, the fusion's time constant) it stays in lane: RMS 0.90 cm.
 # Signs and parked boxes along the road, four ToF range sensors, a noisier IMU: the seams the
 # sign detector and the parking logic will use.
 name: props_and_sensors
