@@ -72,23 +72,42 @@ Polyline marking_in_vehicle(const tracks::Road& road, double offset_m, double st
   return line;
 }
 
-LaneEvalLane score_lane(const stack::LanePolynomial& fit, const Polyline& truth, const stack::BirdsEye& be,
-                        const std::vector<double>& lookaheads, const LaneEvalConfig& cfg) {
-  LaneEvalLane lane;
-  lane.found = fit.valid;
-  lane.continuity = fit.continuity;
+// A marking's truth in one frame, the same for every tracker: its lateral position at each
+// look-ahead (NaN where it does not reach) and its points inside the bird's-eye view
+struct MarkingTruth {
+  std::vector<double> lookahead_x, at_lookahead;
+  std::vector<Eigen::Vector2d> points;  // (x, y), every point_step_m of forward distance
+};
+
+MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, const std::vector<double>& lookaheads,
+                          const LaneEvalConfig& cfg) {
+  MarkingTruth t;
+  t.lookahead_x = lookaheads;
   for (double x : lookaheads) {
     double y = 0;
-    lane.error_m.push_back(fit.valid && truth.at(x, &y) ? fit.y(x) - y : kNaN);
+    t.at_lookahead.push_back(truth.at(x, &y) ? y : kNaN);
   }
-  std::vector<double> covered;  // |error| at truth points the fit covers
   const double x0 = be.x_bottom_m(), x1 = be.x_of_row(0);
   for (double x = x0; x <= x1 + 1e-9; x += cfg.point_step_m) {
     double y = 0;
-    if (!truth.at(x, &y) || std::abs(y) > be.y_half_width_m()) continue;
+    if (truth.at(x, &y) && std::abs(y) <= be.y_half_width_m()) t.points.emplace_back(x, y);
+  }
+  return t;
+}
+
+LaneEvalLane score_lane(const stack::LanePolynomial& fit, const MarkingTruth& truth, const LaneEvalConfig& cfg) {
+  LaneEvalLane lane;
+  lane.found = fit.valid;
+  lane.continuity = fit.continuity;
+  for (std::size_t i = 0; i < truth.at_lookahead.size(); ++i) {
+    const double y = truth.at_lookahead[i];
+    lane.error_m.push_back(fit.valid && !std::isnan(y) ? fit.y(truth.lookahead_x[i]) - y : kNaN);
+  }
+  std::vector<double> covered;  // |error| at truth points the fit covers
+  for (const Eigen::Vector2d& q : truth.points) {
     ++lane.points;
-    if (!fit.valid || x < fit.x_min_m - cfg.point_step_m || x > fit.x_max_m + cfg.point_step_m) continue;
-    const double e = std::abs(fit.y(x) - y);
+    if (!fit.valid || q.x() < fit.x_min_m - cfg.point_step_m || q.x() > fit.x_max_m + cfg.point_step_m) continue;
+    const double e = std::abs(fit.y(q.x()) - q.y());
     covered.push_back(e);
     if (e < cfg.hit_threshold_m) ++lane.hits;
   }
@@ -244,6 +263,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
             const cv::Mat image = renderer.render(pose, frame);
             const Polyline tl = marking_in_vehicle(road, left_off, s, pose);
             const Polyline tr = marking_in_vehicle(road, right_off, s, pose);
+            MarkingTruth left_truth, right_truth;  // sampled once per frame (first tracker)
             const Polyline tc = marking_in_vehicle(road, centre_off, s, pose);
             for (std::size_t k = 0; k < pipelines.size(); ++k) {
               stack::LanePipeline& lp_k = *pipelines[k];
@@ -265,8 +285,12 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               row.heading_deg = hdg;
               const stack::LaneEstimate& est = res.estimate;
               row.quality = est.quality;
-              row.left = score_lane(est.left, tl, be, result.lookaheads_m, cfg);
-              row.right = score_lane(est.right, tr, be, result.lookaheads_m, cfg);
+              if (k == 0) {
+                left_truth = sample_truth(tl, be, result.lookaheads_m, cfg);
+                right_truth = sample_truth(tr, be, result.lookaheads_m, cfg);
+              }
+              row.left = score_lane(est.left, left_truth, cfg);
+              row.right = score_lane(est.right, right_truth, cfg);
               // distance and angle where the pipeline reads them
               row.measure_x_m = pc.measure_at_x_m >= 0 ? pc.measure_at_x_m : be.x_bottom_m();
               double yc = 0;
