@@ -15,6 +15,7 @@
 #include "auriga/sim/eval_lanes.hpp"
 #include "auriga/tracks/io.hpp"
 #include "commands.hpp"
+#include "png.hpp"
 
 namespace auriga::app {
 namespace {
@@ -36,12 +37,6 @@ stack::TrackerKind tracker_of(const std::string& name) {
   if (name == "sliding_window") return stack::TrackerKind::SlidingWindow;
   if (name == "dbscan") return stack::TrackerKind::Dbscan;
   throw std::invalid_argument("eval lanes: --trackers: '" + name + "': known: ribbon, sliding_window, dbscan");
-}
-
-void write_png(const fs::path& file, const cv::Mat& img) {
-  std::vector<uchar> bytes;
-  if (img.empty() || !cv::imencode(".png", img, bytes)) throw std::runtime_error("cannot encode " + file.string());
-  tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));
 }
 
 void run_eval_lanes(const EvalOptions& o) {

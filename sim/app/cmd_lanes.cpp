@@ -22,6 +22,7 @@
 #include "auriga/stack/lane.hpp"
 #include "auriga/tracks/io.hpp"
 #include "commands.hpp"
+#include "png.hpp"
 
 namespace auriga::app {
 
@@ -51,12 +52,6 @@ bool is_video(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".mp4" || ext == ".avi" || ext == ".mov" || ext == ".mkv" || ext == ".webm" || ext == ".m4v";
-}
-
-void write_png(const fs::path& file, const cv::Mat& img) {
-  std::vector<uchar> bytes;
-  if (img.empty() || !cv::imencode(".png", img, bytes)) throw std::runtime_error("cannot encode " + file.string());
-  tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));
 }
 
 fs::path make_out_dir(const std::string& cmd, const std::string& out) {

@@ -16,6 +16,7 @@
 #include "auriga/tracks/io.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "commands.hpp"
+#include "png.hpp"
 
 namespace auriga::app {
 namespace {
@@ -40,13 +41,6 @@ struct RenderOptions {
   int width = 640, height = 480;
   int msaa = -1;  // -1: the scenario's or the default
 };
-
-void write_png(const std::filesystem::path& file, const cv::Mat& image) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error("cannot encode " + file.string());
-  tracks::write_file_atomic(file, std::string(bytes.begin(), bytes.end()));
-}
 
 // a colour picture of the truth: markings coloured by id, sign boxes drawn
 cv::Mat truth_picture(const cv::Mat& frame, const render::FrameTruth& t) {
