@@ -25,6 +25,7 @@ void validate(const RendererConfig& c) {
   validate(c.scene);
   detail::check_range("render", "msaa_samples", c.msaa_samples, 0, 16);
   detail::check_range("render", "mat_grid_px", c.mat_grid_px, 1, 32);
+  detail::check_range("render", "lod_error_px", c.lod_error_px, 0.0, 10.0);
 }
 
 namespace {
@@ -263,6 +264,7 @@ struct DrawRange {
   GLuint texture = 0;
   float specular = 0, shininess = 1;
   int order = 0;
+  int batch = 0;  // index into Scene::batches (its chunks, if any)
 };
 
 int draw_order(BatchKind k) {
@@ -429,6 +431,7 @@ struct Renderer::Impl {
         ids.insert(ids.end(), 3, id);
       }
       r.order = draw_order(b.kind);
+      r.batch = static_cast<int>(&b - scene.batches.data());
       ranges.push_back(r);
     }
     // front to back for early depth rejection: paint, then the mat under it, then the floor
@@ -495,7 +498,7 @@ struct Renderer::Impl {
 
   // clip from world: OpenCV pixel convention (centres at integers, v down) mapped so that
   // framebuffer row 0 is image row 0, hence glReadPixels gives a top-left-origin image
-  std::array<float, 16> mvp(const VehiclePose& pose, Eigen::Vector3d* eye) const {
+  Eigen::Matrix4d clip_from_world(const VehiclePose& pose, Eigen::Vector3d* eye) const {
     const Eigen::Isometry3d cw = camera.camera_from_world(pose);
     *eye = cw.inverse().translation();
     const double w = size.width, h = size.height, n = camera.config().near_m, f = camera.config().far_m;
@@ -508,11 +511,58 @@ struct Renderer::Impl {
     p(2, 2) = (f + n) / (f - n);
     p(2, 3) = -2 * f * n / (f - n);
     p(3, 2) = 1;
-    const Eigen::Matrix4d m = p * cw.matrix();
+    return p * cw.matrix();
+  }
+
+  static std::array<float, 16> column_major(const Eigen::Matrix4d& m) {
     std::array<float, 16> out{};
     for (int col = 0; col < 4; ++col)
       for (int row = 0; row < 4; ++row) out[col * 4 + row] = static_cast<float>(m(row, col));
     return out;
+  }
+
+  // The vertex ranges of a chunked batch to draw this frame: chunks whose bounding box lies
+  // outside one plane of the view frustum are skipped; the others are drawn at the coarsest
+  // level whose chord error, at the box's smallest depth (clip w is the optical-frame depth),
+  // projects to at most lod_error_px. A box reaching the camera plane gets the finest level.
+  void select_chunks(const Batch& b, GLint base, const Eigen::Matrix4d& clip, std::vector<GLint>& first,
+                     std::vector<GLsizei>& count) {
+    first.clear();
+    count.clear();
+    const double focal = std::max(camera.fx(), camera.fy()), err = config.lod_error_px;
+    const double near = camera.config().near_m;
+    for (const BatchChunk& c : b.chunks) {
+      Eigen::Vector4d q[8];
+      for (int i = 0; i < 8; ++i)
+        q[i] = clip * Eigen::Vector4d((i & 1) ? c.hi[0] : c.lo[0], (i & 2) ? c.hi[1] : c.lo[1],
+                                      (i & 4) ? c.hi[2] : c.lo[2], 1.0);
+      bool outside = false;
+      for (int axis = 0; axis < 3 && !outside; ++axis)
+        for (double side : {-1.0, 1.0}) {
+          bool all = true;
+          for (const auto& v : q) all = all && side * v[axis] > v[3];
+          if (all) {
+            outside = true;
+            break;
+          }
+        }
+      if (outside) {
+        ++stats.chunks_culled;
+        continue;
+      }
+      double depth = q[0][3];
+      for (const auto& v : q) depth = std::min(depth, v[3]);
+      std::size_t level = 0;
+      if (depth > near)
+        for (std::size_t l = 1; l < c.first.size(); ++l)
+          if (b.lod_chord_error_m[l] * focal <= err * depth) level = l;
+      ++stats.chunks_drawn;
+      if (level > 0) ++stats.chunks_coarse;
+      if (c.count[level] == 0) continue;
+      first.push_back(base + c.first[level]);
+      count.push_back(c.count[level]);
+      stats.triangles += c.count[level] / 3;
+    }
   }
 
   // per-program uniforms that do not change within a pass
@@ -543,9 +593,14 @@ struct Renderer::Impl {
     glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
   }
 
+  DrawStats stats;
+  std::vector<GLint> chunk_first;
+  std::vector<GLsizei> chunk_count;
+
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
     Eigen::Vector3d eye;
-    const auto m = mvp(pose, &eye);
+    const Eigen::Matrix4d clip = clip_from_world(pose, &eye);
+    const auto m = column_major(clip);
     bool used[kModes] = {};
     for (const DrawRange& r : ranges) used[r.mode] = true;
     for (int k = 0; k < kModes; ++k)
@@ -574,7 +629,16 @@ struct Renderer::Impl {
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(-1.0f, -4.0f);
       }
-      glDrawArrays(GL_TRIANGLES, r.first, r.count);
+      const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
+      if (b.chunks.empty()) {
+        glDrawArrays(GL_TRIANGLES, r.first, r.count);
+        stats.triangles += r.count / 3;
+      } else {
+        select_chunks(b, r.first, clip, chunk_first, chunk_count);
+        if (!chunk_first.empty())
+          glMultiDrawArrays(GL_TRIANGLES, chunk_first.data(), chunk_count.data(),
+                            static_cast<GLsizei>(chunk_first.size()));
+      }
       if (r.marking) glDisable(GL_POLYGON_OFFSET_FILL);
     }
     glBindVertexArray(0);
@@ -582,6 +646,7 @@ struct Renderer::Impl {
 
   cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index) {
     context->make_current();
+    stats = {};
     const int w = size.width, h = size.height;
     const LightingConfig& l = config.lighting;
     glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
@@ -761,6 +826,7 @@ struct Renderer::Impl {
 
   FrameTruth truth(const VehiclePose& pose) {
     context->make_current();
+    stats = {};
     FrameTruth t;
     const cv::Mat ids = id_pass(pose, false);
     const cv::Mat alone = id_pass(pose, true);
@@ -832,5 +898,7 @@ cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index) {
 }
 
 FrameTruth Renderer::truth(const VehiclePose& pose) { return impl_->truth(pose); }
+
+const DrawStats& Renderer::last_draw_stats() const { return impl_->stats; }
 
 }  // namespace auriga::render

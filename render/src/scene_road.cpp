@@ -12,33 +12,45 @@
 namespace auriga::render {
 namespace {
 
-// stations along the road: segment ends, and on curved segments steps that keep the chord
-// error of the edges below 0.25 mm (fewer, larger triangles are cheaper for llvmpipe)
-std::vector<double> surface_stations(const tracks::Road& road, double half_width_m) {
-  const auto& cl = road.centerline();
-  std::vector<double> s;
-  for (std::size_t i = 0; i < cl.segments().size(); ++i) {
-    const auto& seg = cl.segments()[i];
-    const double s0 = cl.segment_start_m(i);
-    const double k = std::max(std::abs(seg.curvature_start_1pm), std::abs(seg.curvature_end_1pm));
-    int n = 1;
-    if (k > 0) {
-      // the outer edge has radius 1/k + half width: chord error = step^2 / (8 R)
-      const double outer = 1.0 / k + half_width_m;
-      const double step = std::min(0.25, std::sqrt(8.0 * 0.00025 * outer) / (outer * k));
-      n = std::max(1, static_cast<int>(std::ceil(seg.length_m / step)));
-    }
-    for (int j = 0; j < n; ++j) s.push_back(s0 + seg.length_m * j / n);
-  }
-  s.push_back(cl.length_m());
-  return s;
-}
-
 // file names of the official artwork, in SignType order (as tracks::sign_type_names())
 constexpr const char* kSignFileNames[9] = {"stop", "parking", "priority", "crosswalk", "highway_entrance",
                                            "highway_exit", "roundabout", "one_way", "no_entry"};
 
 constexpr double kPaintMargin_m = 0.015;
+
+// Levels of detail of the road surface and the paint: chord errors of the curves' sampling,
+// finest first (the finest is what a camera 0.3 m above the road needs right under it: 0.44 px
+// at 0.3 m depth with the default lens), and the longest chunk a frame may cull or coarsen.
+constexpr double kLodChordError_m[] = {0.00025, 0.001, 0.004, 0.016};
+constexpr double kChunkLength_m = 0.5;
+
+// Fills `b` with chunks of the stations [a, b_m] (at most kChunkLength_m long), each at every
+// level of detail: `emit(batch, stations)` appends one level's triangles between consecutive
+// stations, sampled by Road::sample_stations with the level's chord error at lateral offsets
+// up to `max_abs_offset_m`.
+template <class Emit>
+void add_chunked(Batch& b, const tracks::Road& road, double a, double b_m, double max_abs_offset_m, Emit emit) {
+  b.lod_chord_error_m.assign(std::begin(kLodChordError_m), std::end(kLodChordError_m));
+  const int n = std::max(1, static_cast<int>(std::ceil((b_m - a) / kChunkLength_m - 1e-9)));
+  for (int c = 0; c < n; ++c) {
+    const double c0 = a + (b_m - a) * c / n, c1 = c + 1 == n ? b_m : a + (b_m - a) * (c + 1) / n;
+    BatchChunk chunk;
+    chunk.lo = {1e30f, 1e30f, 1e30f};
+    chunk.hi = {-1e30f, -1e30f, -1e30f};
+    for (double tol : kLodChordError_m) {
+      const auto first = b.vertices.size();
+      emit(b, road.sample_stations(c0, c1, tol, max_abs_offset_m));
+      chunk.first.push_back(static_cast<int>(first));
+      chunk.count.push_back(static_cast<int>(b.vertices.size() - first));
+      for (auto v = b.vertices.begin() + static_cast<std::ptrdiff_t>(first); v != b.vertices.end(); ++v)
+        for (int k = 0; k < 3; ++k) {
+          chunk.lo[k] = std::min(chunk.lo[k], v->position[k]);
+          chunk.hi[k] = std::max(chunk.hi[k], v->position[k]);
+        }
+    }
+    b.chunks.push_back(std::move(chunk));
+  }
+}
 
 // The paint strips, read from tracks' own marking pieces so that the paint is exactly
 // where tracks places it: a solid line is one piece, a dashed one a periodic run of pieces.
@@ -84,7 +96,7 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
 
   // floor centred on the road's bounding box
   const double half = road.layout().half_width_m() + config.road_margin_m;
-  const auto stations = surface_stations(road, half);
+  const auto stations = road.sample_stations(0.0, road.length_m(), 0.00025, half);
   Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
   for (double s : stations) {
     const Eigen::Vector2d p = road.point_at(s, 0.0);
@@ -99,12 +111,16 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
   mat.specular = config.road_specular;
   mat.shininess = config.road_shininess;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  for (std::size_t i = 0; i + 1 < stations.size(); ++i) {
-    const Eigen::Vector2d r0 = road.point_at(stations[i], -half), l0 = road.point_at(stations[i], half);
-    const Eigen::Vector2d r1 = road.point_at(stations[i + 1], -half), l1 = road.point_at(stations[i + 1], half);
-    detail::add_quad(mat, {r0.x(), r0.y(), 0}, {r1.x(), r1.y(), 0}, {l1.x(), l1.y(), 0}, {l0.x(), l0.y(), 0}, up,
-                     config.road_rgb, 0);
-  }
+  const auto& cl = road.centerline();
+  add_chunked(mat, road, 0.0, road.length_m(), half, [&](Batch& b, const std::vector<double>& st) {
+    for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+      const double s0 = cl.normalize_station(st[i]), s1 = cl.normalize_station(st[i + 1]);
+      const Eigen::Vector2d r0 = road.point_at(s0, -half), l0 = road.point_at(s0, half);
+      const Eigen::Vector2d r1 = road.point_at(s1, -half), l1 = road.point_at(s1, half);
+      detail::add_quad(b, {r0.x(), r0.y(), 0}, {r1.x(), r1.y(), 0}, {l1.x(), l1.y(), 0}, {l0.x(), l0.y(), 0}, up,
+                       config.road_rgb, 0);
+    }
+  });
   scene.batches.push_back(std::move(mat));
   scene.mat_rgb = config.road_rgb;
   scene.mat_specular = config.road_specular;
@@ -129,19 +145,20 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
     paint.shininess = 12;
     const auto id = static_cast<std::uint32_t>(p.marking + 1);
     const double z = config.marking_lift_m;
-    const auto st = road.sample_stations(a, b, 0.00025, std::abs(p.offset_m) + w);
-    for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+    add_chunked(paint, road, a, b, std::abs(p.offset_m) + w, [&](Batch& out, const std::vector<double>& st) {
       auto at = [&](double s, double d) {
-        const Eigen::Vector2d q = road.point_at(road.centerline().normalize_station(s), p.offset_m + d);
+        const Eigen::Vector2d q = road.point_at(cl.normalize_station(s), p.offset_m + d);
         return Eigen::Vector3d(q.x(), q.y(), z);
       };
-      const Eigen::Vector2d t00(st[i] - p.begin_m, -w), t10(st[i + 1] - p.begin_m, -w),
-          t11(st[i + 1] - p.begin_m, w), t01(st[i] - p.begin_m, w);
-      detail::add_triangle(paint, at(st[i], -w), at(st[i + 1], -w), at(st[i + 1], w), up, config.marking_rgb, id,
-                           {t00, t10, t11});
-      detail::add_triangle(paint, at(st[i], -w), at(st[i + 1], w), at(st[i], w), up, config.marking_rgb, id,
-                           {t00, t11, t01});
-    }
+      for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+        const Eigen::Vector2d t00(st[i] - p.begin_m, -w), t10(st[i + 1] - p.begin_m, -w),
+            t11(st[i + 1] - p.begin_m, w), t01(st[i] - p.begin_m, w);
+        detail::add_triangle(out, at(st[i], -w), at(st[i + 1], -w), at(st[i + 1], w), up, config.marking_rgb, id,
+                             {t00, t10, t11});
+        detail::add_triangle(out, at(st[i], -w), at(st[i + 1], w), at(st[i], w), up, config.marking_rgb, id,
+                             {t00, t11, t01});
+      }
+    });
     scene.batches.push_back(std::move(paint));
   }
   scene.marking_count = road.layout().lane_count + 1;

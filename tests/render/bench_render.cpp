@@ -87,6 +87,32 @@ void BM_DefaultVsEmpty(benchmark::State& state) {
   state.counters["ratio"] = f / e;
 }
 
+// The default scene on a road of growing length (arg 0: the oval; else a generated loop of
+// at least that many metres), 10 signs: culling keeps the frame's cost to what is in view.
+void BM_TrackLength(benchmark::State& state) {
+  tracks::Road road = tracks::preset("oval");
+  if (state.range(0) > 0) {
+    tracks::GeneratorConfig g;
+    g.min_length_m = static_cast<double>(state.range(0));
+    g.max_length_m = 1.3 * g.min_length_m;
+    road = tracks::generate(g, 7);
+  }
+  render::Renderer r(render::RendererConfig{}, road, render::roadside_signs(road, 10));
+  for (int i = 0; i < 3; ++i) r.render({}, 0);
+  std::uint64_t frame = 0;
+  double triangles = 0;
+  for (auto _ : state) {
+    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(0.5 * frame / 30.0));
+    cv::Mat m = r.render({.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad}, frame);
+    benchmark::DoNotOptimize(m.data);
+    triangles += r.last_draw_stats().triangles;
+    ++frame;
+  }
+  state.counters["track_m"] = road.length_m();
+  state.counters["triangles"] = triangles / static_cast<double>(std::max<std::uint64_t>(frame, 1));
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
 void BM_EmptyScene(benchmark::State& s) { run(s, false, false); }
 void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
@@ -94,6 +120,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 }  // namespace
 
 BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TrackLength)->Arg(0)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmptyScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultSceneTruth)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -238,7 +238,7 @@ TEST(Config, FieldListsCoverTheConfigsAndHoldTheDefaults) {
   FieldCounter f;
   fields(f, c);
   EXPECT_EQ(f.nested, 3);
-  EXPECT_EQ(f.numbers, 16 + 11 + 13 + 3);  // camera, lighting, scene, msaa + seed + mat grid
+  EXPECT_EQ(f.numbers, 16 + 11 + 13 + 4);  // camera, lighting, scene, msaa + seed + mat grid + lod
   EXPECT_TRUE(f.bad.empty()) << f.bad.front();
   for (const auto& n : lighting_preset_names()) {
     LightingConfig l = lighting_preset(n);

@@ -205,3 +205,130 @@ TEST(Scene, BuiltInArtworkForEverySign) {
 
 }  // namespace
 }  // namespace auriga::render
+
+namespace auriga::render {
+namespace {
+
+// The scene with only the finest level of every chunk, drawn whole (no chunks, no culling).
+Scene finest_only(Scene s) {
+  for (Batch& b : s.batches) {
+    if (b.chunks.empty()) continue;
+    Batch whole = b;
+    whole.vertices.clear();
+    whole.triangle_ids.clear();
+    whole.chunks.clear();
+    whole.lod_chord_error_m.clear();
+    for (const BatchChunk& c : b.chunks) {
+      whole.vertices.insert(whole.vertices.end(), b.vertices.begin() + c.first[0],
+                            b.vertices.begin() + c.first[0] + c.count[0]);
+      whole.triangle_ids.insert(whole.triangle_ids.end(), b.triangle_ids.begin() + c.first[0] / 3,
+                                b.triangle_ids.begin() + (c.first[0] + c.count[0]) / 3);
+    }
+    b = std::move(whole);
+  }
+  return s;
+}
+
+std::vector<VehiclePose> poses_along(const tracks::Road& road, int n) {
+  std::vector<VehiclePose> out;
+  for (int i = 0; i < n; ++i) {
+    const tracks::Pose2 p = road.lane_pose_at(road.length_m() * i / n);
+    out.push_back({.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad});
+  }
+  return out;
+}
+
+// Every chunk's levels cover the chunk's stations: the same end vertices, and the finest level
+// is what the scene had before levels of detail (chord error 0.25 mm).
+TEST(RoadScene, ChunksHoldEveryLevelBetweenTheSameEnds) {
+  const Scene s = build_scene(tracks::preset("oval"), {});
+  int chunked = 0;
+  for (const Batch& b : s.batches) {
+    if (b.chunks.empty()) continue;
+    ++chunked;
+    ASSERT_EQ(b.lod_chord_error_m.size(), b.chunks.front().first.size());
+    EXPECT_DOUBLE_EQ(b.lod_chord_error_m.front(), 0.00025);
+    std::size_t total = 0;
+    for (const BatchChunk& c : b.chunks) {
+      for (std::size_t l = 0; l < c.first.size(); ++l) {
+        total += static_cast<std::size_t>(c.count[l]);
+        ASSERT_GT(c.count[l], 0);
+        EXPECT_LE(c.count[l], c.count[0]) << "coarser levels have no more triangles";
+        // first and last triangle start / end on the chunk's end stations at every level
+        const Vertex& a0 = b.vertices[static_cast<std::size_t>(c.first[0])];
+        const Vertex& al = b.vertices[static_cast<std::size_t>(c.first[l])];
+        for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(al.position[k], a0.position[k]);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_GE(al.position[k], c.lo[k]);
+          EXPECT_LE(al.position[k], c.hi[k]);
+        }
+      }
+    }
+    EXPECT_EQ(total, b.vertices.size()) << "the chunks' levels are all of the batch";
+  }
+  EXPECT_EQ(chunked, 1 + 3);  // the mat and the oval's three markings
+}
+
+// Culling only drops what is outside the view: at the finest level everywhere the frame is
+// byte-identical to the scene drawn whole, and far fewer triangles reach the rasterizer.
+TEST(RoadScene, CullingDropsOnlyWhatIsOutOfView) {
+  const tracks::Road road = tracks::preset("oval");
+  const auto props = roadside_signs(road, 10);
+  RendererConfig c = quiet();
+  c.lod_error_px = 0;
+  const Scene scene = build_scene(road, props, c.scene);
+  Renderer culled(c, scene), whole(c, finest_only(scene));
+  for (const VehiclePose& pose : poses_along(road, 6)) {
+    const cv::Mat a = culled.render(pose, 3), b = whole.render(pose, 3);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+    EXPECT_GT(culled.last_draw_stats().chunks_culled, 0);
+    EXPECT_EQ(culled.last_draw_stats().chunks_coarse, 0);
+    EXPECT_LT(culled.last_draw_stats().triangles, whole.last_draw_stats().triangles / 2);
+    const FrameTruth ta = culled.truth(pose), tb = whole.truth(pose);
+    EXPECT_EQ(cv::norm(ta.marking_labels, tb.marking_labels, cv::NORM_INF), 0.0);
+  }
+}
+
+// Coarser levels far away change the frame by no more than their projected chord error: the
+// same pixels are paint within a few edge pixels per frame, and the marking labels agree.
+TEST(RoadScene, LevelsOfDetailKeepTheFrame) {
+  const tracks::Road road = tracks::preset("paper_fig8");
+  RendererConfig fine = quiet(), lod = quiet();
+  fine.lod_error_px = 0;
+  lod.lod_error_px = 0.5;
+  Renderer a(fine, road, {}), b(lod, road, {});
+  int coarse = 0;
+  for (const VehiclePose& pose : poses_along(road, 8)) {
+    cv::Mat fa, fb, diff;
+    cv::cvtColor(a.render(pose, 0), fa, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(b.render(pose, 0), fb, cv::COLOR_BGR2GRAY);
+    coarse += b.last_draw_stats().chunks_coarse;
+    EXPECT_LT(b.last_draw_stats().triangles, a.last_draw_stats().triangles);
+    cv::absdiff(fa, fb, diff);
+    EXPECT_LT(cv::countNonZero(diff > 24), 40) << "pixels changed by more than 24 levels";
+    EXPECT_LT(cv::mean(diff)[0], 0.02);
+    const FrameTruth ta = a.truth(pose), tb = b.truth(pose);
+    EXPECT_LT(cv::countNonZero(ta.marking_labels != tb.marking_labels), 40);
+  }
+  EXPECT_GT(coarse, 8) << "the far road is drawn coarser";
+}
+
+// The triangles drawn per frame depend on what is in view, not on how long the track is.
+TEST(RoadScene, TrianglesPerFrameDoNotGrowWithTheTrack) {
+  tracks::GeneratorConfig g;
+  g.min_length_m = 30;
+  g.max_length_m = 40;
+  const tracks::Road small = tracks::preset("oval"), big = tracks::generate(g, 7);
+  const RendererConfig c = quiet();
+  Renderer rs(c, small, {}), rb(c, big, {});
+  double ts = 0, tb = 0;
+  for (const VehiclePose& p : poses_along(small, 10)) ts += (rs.render(p, 0), rs.last_draw_stats().triangles);
+  for (const VehiclePose& p : poses_along(big, 10)) tb += (rb.render(p, 0), rb.last_draw_stats().triangles);
+  std::size_t all_big = 0;
+  for (const Batch& b : build_scene(big, {}).batches) all_big += b.vertices.size() / 3;
+  EXPECT_LT(tb / 10, 2.0 * ts / 10) << "big track " << big.length_m() << " m vs oval " << small.length_m() << " m";
+  EXPECT_LT(tb / 10, 0.1 * static_cast<double>(all_big));
+}
+
+}  // namespace
+}  // namespace auriga::render

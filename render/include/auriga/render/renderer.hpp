@@ -25,6 +25,8 @@ struct RendererConfig {
                                 // paint is anti-aliased by the road shader either way
   std::uint64_t noise_seed = 1; // seeds the per-frame sensor noise with the frame index
   int mat_grid_px = 16;         // px between the nodes where the mat's shading is evaluated (1: every pixel)
+  double lod_error_px = 0.5;    // largest projected chord error of the road's and the paint's curves
+                                // (picks each chunk's level of detail; 0: the finest everywhere)
 };
 
 template <class Ar>
@@ -35,6 +37,7 @@ void fields(Ar& ar, RendererConfig& c) {
   ar("msaa_samples", c.msaa_samples, "", 0, 16, "multisample anti-aliasing samples");
   ar("noise_seed", c.noise_seed, "", 0, 1.8e19, "seed of the sensor noise");
   ar("mat_grid_px", c.mat_grid_px, "px", 1, 32, "spacing of the mat's shading grid (1: every pixel)");
+  ar("lod_error_px", c.lod_error_px, "px", 0, 10, "largest projected chord error of curves (0: finest)");
 }
 
 /// Throws std::invalid_argument "render.field = value: rule" (nested sections included).
@@ -59,6 +62,14 @@ struct FrameTruth {
   cv::Mat object_ids;
 };
 
+/// What the last render() or truth() submitted (for benchmarks and tests).
+struct DrawStats {
+  int triangles = 0;       // triangles handed to the rasterizer
+  int chunks_drawn = 0;    // chunks of the road and the paint in the view
+  int chunks_culled = 0;   // chunks skipped: outside the view
+  int chunks_coarse = 0;   // drawn chunks at a level coarser than the finest
+};
+
 /// Renders frames of one scene. Owns its own off-screen GL context, created on the
 /// constructing thread; use a Renderer from one thread at a time (one per thread for
 /// parallel sweeps). Several renderers may live on one thread.
@@ -81,6 +92,8 @@ class Renderer {
   cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index);
   /// Ground truth for the same pose (independent of frame_index: no noise in it).
   FrameTruth truth(const VehiclePose& pose);
+  /// What the last render() or truth() call drew.
+  const DrawStats& last_draw_stats() const;
 
  private:
   struct Impl;

@@ -82,8 +82,21 @@ struct PaintStrip {
   bool loop = false;             // a solid line all round a closed road: no ends
 };
 
+/// A piece of a batch that the renderer draws or skips per frame, at one of the batch's levels
+/// of detail: level l is the same surface sampled with a chord error of at most
+/// Batch::lod_chord_error_m[l], as the batch's vertices [first[l], first[l] + count[l]). All
+/// levels share the chunk's end stations, so neighbouring chunks at different levels meet
+/// without cracks. The renderer skips a chunk outside the view and draws the coarsest level
+/// whose chord error projects to at most RendererConfig::lod_error_px.
+struct BatchChunk {
+  std::array<float, 3> lo{}, hi{};  // world bounding box of every level's vertices
+  std::vector<int> first, count;    // per level, finest first, in vertices
+};
+
 /// A triangle list with one material. `object_ids` gives each triangle's truth id
 /// (see FrameTruth: 0 = nothing, marking index + 1 for markings, kPropIdBase + prop index).
+/// Without chunks the batch is drawn whole; with chunks (road surface, markings) its vertices
+/// are the chunks' levels and only the chosen level of each visible chunk is drawn.
 struct Batch {
   BatchKind kind = BatchKind::Solid;
   double specular = 0.2;
@@ -93,6 +106,8 @@ struct Batch {
   bool texture_color = true;              // false: vertex colour, texture alpha only (sign backs)
   std::vector<Vertex> vertices;           // 3 per triangle
   std::vector<std::uint32_t> triangle_ids;  // one per triangle
+  std::vector<double> lod_chord_error_m;    // chord error of each level, finest first (with chunks)
+  std::vector<BatchChunk> chunks;           // empty: no levels of detail, drawn whole
 };
 
 /// Truth ids: markings are 1..kPropIdBase-1, props kPropIdBase + index in the prop list.
