@@ -5,6 +5,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 #include <numbers>
@@ -294,6 +295,38 @@ TEST(Renderer, SameInputsGiveTheSameBytes) {
   cv::meanStdDev(diff.reshape(1), mean, sd);
   EXPECT_NEAR(sd[0], 3.0, 0.3);
   EXPECT_NEAR(mean[0], 0.0, 0.2);
+}
+
+// One renderer (one GL context) per thread, as parallel sweeps use them: threads rendering at
+// the same time give the bytes a single thread gives, frame for frame.
+TEST(Renderer, RenderersOnSeveralThreadsAtOnceGiveTheSingleThreadBytes) {
+  const tracks::Road road = tracks::preset("oval");
+  const auto props = roadside_signs(road, 10);
+  RendererConfig c;
+  c.lighting.noise_sigma = 2;
+  constexpr int kThreads = 3, kFrames = 6;
+  auto frames_of = [&](int worker) {
+    RendererConfig mine = c;
+    mine.lighting = lighting_preset(lighting_preset_names()[static_cast<std::size_t>(worker)]);
+    Renderer r(mine, road, props);
+    std::vector<cv::Mat> out;
+    for (int f = 0; f < kFrames; ++f) {
+      const tracks::Pose2 p = road.lane_pose_at(1.3 * f + 0.4 * worker);
+      out.push_back(r.render({.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad},
+                             static_cast<std::uint64_t>(f)));
+    }
+    return out;
+  };
+  std::vector<std::vector<cv::Mat>> serial, parallel(kThreads);
+  for (int w = 0; w < kThreads; ++w) serial.push_back(frames_of(w));
+  std::vector<std::thread> threads;
+  for (int w = 0; w < kThreads; ++w) threads.emplace_back([&, w] { parallel[w] = frames_of(w); });
+  for (auto& t : threads) t.join();
+  for (int w = 0; w < kThreads; ++w) {
+    ASSERT_EQ(parallel[w].size(), serial[w].size());
+    for (int f = 0; f < kFrames; ++f)
+      EXPECT_EQ(cv::norm(serial[w][f], parallel[w][f], cv::NORM_INF), 0) << "thread " << w << " frame " << f;
+  }
 }
 
 Prop sign_at(int id, double x, double y, tracks::SignType type) {
