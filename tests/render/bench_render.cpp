@@ -1,5 +1,6 @@
 // Frames per second of the renderer: the default scene (oval preset + 10 signs) against an
-// empty scene (nothing but the clear colour), at 640x480 and 320x240, in the same run.
+// empty scene (nothing but the clear colour), at 640x480 and 320x240, in the same run; the
+// bound on that ratio (a flat-colour road alone); the frame cost against the track's length.
 //   bench_render [--benchmark_min_time=2]
 #include <benchmark/benchmark.h>
 
@@ -113,6 +114,52 @@ void BM_TrackLength(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// The bound llvmpipe puts on the default/empty ratio: the oval's mat alone, in one flat colour
+// (the cheapest shader: no glare, no paint, no signs; the room's walls kept), against the empty
+// scene, alternately in one loop like BM_DefaultVsEmpty. No shading of the road can make the
+// default scene cheaper than this frame.
+void BM_FlatRoadVsEmpty(benchmark::State& state) {
+  render::RendererConfig c;
+  c.camera.width_px = static_cast<int>(state.range(0));
+  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
+  const tracks::Road road = tracks::preset("oval");
+  render::Scene flat = render::build_scene(road, {}, c.scene);
+  std::vector<render::Batch> keep;
+  for (render::Batch& b : flat.batches)
+    if (b.kind == render::BatchKind::Road) {
+      b.kind = render::BatchKind::Emissive;
+      keep.push_back(std::move(b));
+    }
+  flat.batches = std::move(keep);
+  render::Renderer road_only(c, std::move(flat));
+  render::Renderer empty(c, render::Scene{});
+  for (int i = 0; i < 3; ++i) road_only.render({}, 0), empty.render({}, 0);
+  std::vector<double> tf, te;
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(0.5 * frame / 30.0));
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    auto t0 = std::chrono::steady_clock::now();
+    cv::Mat a = road_only.render(pose, frame);
+    auto t1 = std::chrono::steady_clock::now();
+    cv::Mat b = empty.render(pose, frame);
+    auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(a.data);
+    benchmark::DoNotOptimize(b.data);
+    tf.push_back(std::chrono::duration<double>(t1 - t0).count());
+    te.push_back(std::chrono::duration<double>(t2 - t1).count());
+    ++frame;
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double f = 1.0 / median(tf), e = 1.0 / median(te);
+  state.counters["flat_road_fps"] = f;
+  state.counters["empty_fps"] = e;
+  state.counters["ratio"] = f / e;
+}
+
 void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
 void BM_EmptyScene(benchmark::State& s) { run(s, false, false); }
 void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
@@ -120,6 +167,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 }  // namespace
 
 BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FlatRoadVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrackLength)->Arg(0)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmptyScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
