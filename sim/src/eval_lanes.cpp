@@ -99,6 +99,7 @@ LaneEvalLane score_lane(const stack::LanePolynomial& fit, const MarkingTruth& tr
   LaneEvalLane lane;
   lane.found = fit.valid;
   lane.continuity = fit.continuity;
+  lane.lanes_shifted = fit.lanes_shifted;
   for (std::size_t i = 0; i < truth.at_lookahead.size(); ++i) {
     const double y = truth.at_lookahead[i];
     lane.error_m.push_back(fit.valid && !std::isnan(y) ? fit.y(truth.lookahead_x[i]) - y : kNaN);
@@ -366,7 +367,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
   for (const char* side : {"left", "right"}) {
     os << "," << side << "_visible," << side << "_found," << side << "_correct";
     for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
-    os << "," << side << "_points," << side << "_hits," << side << "_continuity";
+    os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
   }
   os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad\n";
   for (const LaneEvalRow& w : r.rows) {
@@ -376,7 +377,8 @@ std::string lanes_csv(const LaneEvalResult& r) {
     for (const LaneEvalLane* l : {&w.left, &w.right}) {
       os << "," << int(l->visible) << "," << int(l->found) << "," << int(l->correct);
       for (double e : l->error_m) os << "," << num(e);
-      os << "," << l->points << "," << l->hits << "," << (l->found ? num(l->continuity, 3) : "");
+      os << "," << l->points << "," << l->hits << "," << (l->found ? num(l->continuity, 3) : "") << ","
+         << (l->found ? std::to_string(l->lanes_shifted) : "");
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","

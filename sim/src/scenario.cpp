@@ -37,6 +37,8 @@ Scenario default_scenario() {
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;
   s.stack.lanes.fit.dashed_marking = stack::DashedSide::Left;  // BFMC: the right lane's centre line
+  // a solid line on the left is the road's outer edge (right turns): read a lane further right
+  s.stack.lanes.fit.edge_on_dashed_side = true;
   // fit along the lanes when they run more than 0.15 rad off the car's axis: on paper_fig8 the
   // full controller's RMS halves (1.48 -> 0.76 cm), and sharp_turns can read at the camera
   s.stack.lanes.fit.rotate_above_rad = 0.15;

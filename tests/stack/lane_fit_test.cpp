@@ -118,6 +118,52 @@ TEST(LaneFit, ADashedRightMarkingIsTheCarsLeftOne) {
   EXPECT_EQ(fit_lanes(lone, g, c).quality, LaneQuality::LeftOnly);
 }
 
+// A lone solid marking where the dashed centre line belongs: beyond a lane width out it is the
+// road's edge (a right turn: the outer edge in view, the dashes missed), read a lane inward; a
+// solid one nearer is the lane's own right marking seen left of a car turned toward it, and a
+// dashed one is the centre line itself: both left alone.
+TEST(LaneFit, ASolidMarkingOnTheDashedSideBeyondALaneIsTheRoadsEdge) {
+  PreprocessConfig wide;
+  wide.birds_eye.y_half_width_m = 0.8;  // the road's edges in view
+  const BirdsEye g = Preprocessor(wide).birds_eye();
+  FitConfig c;
+  c.dashed_marking = DashedSide::Left;
+  c.edge_on_dashed_side = true;
+  LaneTracks edge;
+  edge.left = track_of(g, 0.555 + 0.03, 0.0, 0.0);  // the left edge, the car 3 cm right of centre
+  const LaneEstimate e = fit_lanes(edge, g, c);
+  ASSERT_EQ(e.quality, LaneQuality::LeftOnly);
+  EXPECT_EQ(e.left.lanes_shifted, -1);
+  EXPECT_NEAR(e.left.y(0.8), 0.185 + 0.03, 0.006);
+  EXPECT_NEAR(e.distance_error_m, -0.03, 0.006);
+  // off (the paper): the edge is taken as the lane's left marking, a lane off
+  FitConfig paper = c;
+  paper.edge_on_dashed_side = false;
+  const LaneEstimate p = fit_lanes(edge, g, paper);
+  EXPECT_EQ(p.left.lanes_shifted, 0);
+  EXPECT_NEAR(p.distance_error_m, -0.03 - 0.37, 0.006);
+  // on the right side of the car at the evaluation row: the lane's own right marking
+  LaneTracks turned;
+  turned.left = track_of(g, -0.185, std::tan(0.26), 0.0);
+  const LaneEstimate t = fit_lanes(turned, g, c);
+  EXPECT_EQ(t.left.lanes_shifted, 0);
+  // dashed, or too short to tell: not moved
+  LaneTracks dashed;
+  dashed.left = dashed_track(g, 0.45);
+  EXPECT_EQ(fit_lanes(dashed, g, c).left.lanes_shifted, 0);
+  LaneTracks short_one;
+  short_one.left = track_of(g, 0.5, 0.0, 0.0, 0.0, g.x_bottom_m() + 0.1);
+  EXPECT_EQ(fit_lanes(short_one, g, c).left.lanes_shifted, 0);
+  // mirrored: driving in the left lane, the dashed line on the right
+  FitConfig mirror = c;
+  mirror.dashed_marking = DashedSide::Right;
+  LaneTracks right_edge;
+  right_edge.right = track_of(g, -0.555, 0.0, 0.0);
+  const LaneEstimate m = fit_lanes(right_edge, g, mirror);
+  EXPECT_EQ(m.right.lanes_shifted, 1);
+  EXPECT_NEAR(m.distance_error_m, 0.0, 0.006);
+}
+
 // pixels of a circle of radius rho about (0, centre_y), the branch in front of the car, seen from
 // a car turned by `yaw` (left positive) about its origin
 LaneTrack arc_track(const BirdsEye& g, double centre_y, double rho, double yaw) {

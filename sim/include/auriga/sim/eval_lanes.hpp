@@ -66,6 +66,7 @@ struct LaneEvalLane {
   int points = 0;          // truth points
   int hits = 0;            // points hit
   double continuity = 0.0; // the fit's painted fraction of rows (stack::LanePolynomial)
+  int lanes_shifted = 0;   // the fit is a road edge read a lane over (stack::LanePolynomial)
 };
 
 /// One frame and one tracker.

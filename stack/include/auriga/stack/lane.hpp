@@ -272,6 +272,12 @@ struct FitConfig {
   DashedSide dashed_marking = DashedSide::None;
   double dashed_continuity = 0.75;  // painted rows / rows of the extent below which it is dashed
   double dashed_min_span_m = 0.2;   // m, extent a marking needs to be classified
+  /// With `dashed_marking` set: a marking found on the dashed side that is solid (classified as
+  /// above) and lies more than `lane_width_m` out at the evaluation row is the road's edge one
+  /// lane further out (on a right turn the left view holds the outer edge, the centre line's
+  /// dashes are missed), so it is moved one `lane_width_m` inward and marked `lanes_shifted`.
+  /// false: such a marking is taken as the lane's own (the paper).
+  bool edge_on_dashed_side = false;
   /// Fit in a frame turned to the lanes' mean direction (see LanePolynomial) when it is more than
   /// this off the car's axis; <= 0 or >= 1.5: always the vehicle frame (the paper).
   double rotate_above_rad = 0.0;
@@ -290,6 +296,7 @@ struct LanePolynomial {
   int pixels = 0;                         // data points used
   double rms_m = 0.0;                     // RMS residual of the fit, across the curve
   double continuity = 0.0;                // rows of its extent holding its pixels (solid ~1, dashed less)
+  int lanes_shifted = 0;                  // 0: the marking itself; +-1: a road edge moved one lane left / right
   double v(double u) const { return c[0] + c[1] * u + c[2] * u * u; }
   /// Lateral position at forward distance x (y(x) = c0 + c1 x + c2 x^2 when frame_rad = 0).
   double y(double x) const;
@@ -433,6 +440,8 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
             "the driving lane's dashed marking: a dashed marking found on the other side is relabelled");
   ar("dashed_continuity", c.dashed_continuity, "", 0.05, 1.0, "painted fraction of rows below which a marking is dashed");
   ar("dashed_min_span_m", c.dashed_min_span_m, "m", 0.0, 5.0, "extent a marking needs to be classified");
+  ar("edge_on_dashed_side", c.edge_on_dashed_side, "", 0, 1,
+     "a solid marking on the dashed side is the road's edge: moved one lane inward");
   ar("rotate_above_rad", c.rotate_above_rad, "rad", 0.0, 1.5,
      "fit in a frame along the lanes when their direction is this far off the car's axis (0: never)");
 }
