@@ -39,6 +39,9 @@ Scenario default_scenario() {
   s.stack.lanes.fit.dashed_marking = stack::DashedSide::Left;  // BFMC: the right lane's centre line
   // a solid line on the left is the road's outer edge (right turns): read a lane further right
   s.stack.lanes.fit.edge_on_dashed_side = true;
+  // matte paint inside the mat's glare is darker than the glare: eval grid under low_sun_glare
+  // 39 -> 52 % hit rate, false lanes 23 -> 20 %
+  s.stack.lanes.preprocess.binarize.glare_contrast_min = 10.0;
   // fit along the lanes when they run more than 0.15 rad off the car's axis: on paper_fig8 the
   // full controller's RMS halves (1.48 -> 0.76 cm), and sharp_turns can read at the camera
   s.stack.lanes.fit.rotate_above_rad = 0.15;

@@ -114,6 +114,9 @@ void validate(const BinarizeConfig& c) {
   check_range("binarize.lightness_min", c.lightness_min, 0.0, 255.0);
   check_range("binarize.gradient_min", c.gradient_min, 0.0, 1020.0);
   check_range("binarize.gradient_reach_m", c.gradient_reach_m, 0.0, 0.2);
+  check_range("binarize.glare_contrast_min", c.glare_contrast_min, 0.0, 255.0);
+  check_range("binarize.glare_background_min", c.glare_background_min, 0.0, 255.0);
+  check_range("binarize.glare_contrast_max", c.glare_contrast_max, c.glare_contrast_min, 255.0);
 }
 
 void validate(const PreprocessConfig& c) {
@@ -259,6 +262,15 @@ void Preprocessor::binarize(const cv::Mat& image, double px_per_m, cv::Mat& out)
   cv::threshold(contrast_, out, b.contrast_min, 255, cv::THRESH_BINARY);
   cv::threshold(light_, tmp_, b.lightness_min, 255, cv::THRESH_BINARY);
   cv::bitwise_and(out, tmp_, out);
+  if (b.glare_contrast_min > 0.0) {
+    // matte paint in glare: a valley narrower than the window in a bright neighbourhood
+    cv::morphologyEx(light_, closed_, cv::MORPH_CLOSE, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    cv::subtract(closed_, light_, dark_);
+    cv::inRange(dark_, b.glare_contrast_min + 1.0, b.glare_contrast_max, dark_);
+    cv::threshold(closed_, tmp_, b.glare_background_min, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(dark_, tmp_, dark_);
+    cv::bitwise_or(out, dark_, out);
+  }
   if (b.use_gradient) {
     cv::Sobel(light_, gx_, CV_16S, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
     cv::Sobel(light_, gy_, CV_16S, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);

@@ -114,6 +114,31 @@ TEST(Binarize, KeepsMarkingsAndRejectsAGlareBlob) {
   EXPECT_LT(cv::countNonZero(bin(cv::Rect(30, 40, 40, 40))), 10);
 }
 
+// Matte paint inside the mat's glare is darker than the glare (BFMC mat: a mirror-like slate):
+// with the dark cue on it is a marking; a dark object on a bright floor (a deep valley) and a
+// dark line on a dark mat (no bright neighbourhood) are not.
+TEST(Binarize, DarkPaintInsideGlareIsAMarkingWithTheGlareCue) {
+  // 1 px = 1 cm: a 2 cm line 33 levels under a 245 glare (as rendered: 222 in 255), a 2 cm box
+  // side 150 under it, and a 2 cm line 33 levels under a 120 mat
+  cv::Mat light(120, 100, CV_8UC1, cv::Scalar(245));
+  light.colRange(60, 100).setTo(120);
+  cv::line(light, {20, 0}, {20, 119}, cv::Scalar(212), 2);
+  cv::line(light, {45, 0}, {45, 119}, cv::Scalar(95), 2);
+  cv::line(light, {80, 0}, {80, 119}, cv::Scalar(87), 2);
+  PreprocessConfig c;
+  Preprocessor paper(c);
+  cv::Mat bin;
+  paper.binarize(light, 100.0, bin);
+  EXPECT_EQ(cv::countNonZero(bin.colRange(15, 26)), 0) << "bright markings only by default";
+  c.binarize.glare_contrast_min = 10;
+  Preprocessor glare(c);
+  glare.binarize(light, 100.0, bin);
+  EXPECT_GT(cv::countNonZero(bin.colRange(19, 22)), 200) << "the paint in the glare";
+  EXPECT_EQ(cv::countNonZero(bin.colRange(0, 17)), 0);
+  EXPECT_EQ(cv::countNonZero(bin.colRange(40, 50)), 0) << "a deep valley is a dark thing";
+  EXPECT_EQ(cv::countNonZero(bin.colRange(75, 86)), 0) << "no bright neighbourhood";
+}
+
 TEST(Binarize, FollowsTheLightingLevel) {
   Preprocessor p(PreprocessConfig{});
   for (double gain : {0.5, 1.0, 1.2}) {

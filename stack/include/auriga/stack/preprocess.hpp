@@ -94,6 +94,13 @@ struct BinarizeConfig {
   double gradient_min = 25.0;         // lightness levels, Sobel magnitude / 4
   double gradient_reach_m = 0.015;    // m, how far from a strong edge a marking pixel may be
   bool use_gradient = true;           // false: the local threshold alone
+  /// > 0: matte paint inside specular glare, darker than the mirror-like mat around it, is a
+  /// marking too: closing(L) - L between this and `glare_contrast_max` where closing(L) >=
+  /// `glare_background_min` (a shallow valley narrower than the window in a bright neighbourhood;
+  /// dark objects on a bright floor are deeper). 0: bright markings only (the paper).
+  double glare_contrast_min = 0.0;
+  double glare_contrast_max = 60.0;     // deeper valleys are dark things, not paint
+  double glare_background_min = 200.0;  // lightness the neighbourhood needs for the dark cue
 };
 
 /// Everything the preprocessing needs.
@@ -188,7 +195,7 @@ class Preprocessor {
   cv::Mat valid_mask_, binary_mask_;     // binary_mask_: valid mask eroded past the view border
   double image_px_per_m_ = 1.0;
   // scratch
-  cv::Mat hls_, light_, background_, contrast_, gx_, gy_, grad_, gate_, tmp_, undist_, binfull_;
+  cv::Mat hls_, light_, background_, contrast_, gx_, gy_, grad_, gate_, tmp_, undist_, binfull_, closed_, dark_;
   cv::Mat kernel_cache_;
   int kernel_cache_side_ = -1;
 };
@@ -237,6 +244,10 @@ template <class Ar> void fields(Ar& ar, BinarizeConfig& c) {
   ar("gradient_min", c.gradient_min, "", 0.0, 1020.0, "Sobel magnitude / 4 near a marking pixel");
   ar("gradient_reach_m", c.gradient_reach_m, "m", 0.0, 0.2, "distance to a strong edge");
   ar("use_gradient", c.use_gradient, "", 0, 1, "combine the gradient cue");
+  ar("glare_contrast_min", c.glare_contrast_min, "", 0.0, 255.0,
+     "dark paint in glare: lightness below the closing (0: off)");
+  ar("glare_contrast_max", c.glare_contrast_max, "", 0.0, 255.0, "dark paint in glare: deepest valley taken");
+  ar("glare_background_min", c.glare_background_min, "", 0.0, 255.0, "closing's lightness needed for the dark cue");
 }
 
 template <class Ar> void fields(Ar& ar, PreprocessConfig& c) {
