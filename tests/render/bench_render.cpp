@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "auriga/render/renderer.hpp"
@@ -49,26 +50,19 @@ void run(benchmark::State& state, bool with_scene, bool truth) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// both scenes alternately in one loop, so a loaded machine slows both alike; medians of
-// the per-frame wall times give the counters default_fps, empty_fps and their ratio.
-// Arguments: width, multisampling samples (0 is the default).
-void BM_DefaultVsEmpty(benchmark::State& state) {
-  render::RendererConfig c;
-  c.camera.width_px = static_cast<int>(state.range(0));
-  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
-  c.msaa_samples = static_cast<int>(state.range(1));
+// Two renderers alternately in one loop along the oval's lane, so a loaded machine slows both
+// alike; medians of the per-frame wall times give the counters <name>_fps, empty_fps and their
+// ratio.
+void alternate(benchmark::State& state, render::Renderer& scene, render::Renderer& empty, const std::string& name) {
   const tracks::Road road = tracks::preset("oval");
-  render::Renderer full(c, road, render::roadside_signs(road, 10));
-  render::Renderer empty(c, render::Scene{});
-  for (int i = 0; i < 3; ++i) full.render({}, 0), empty.render({}, 0);
+  for (int i = 0; i < 3; ++i) scene.render({}, 0), empty.render({}, 0);
   std::vector<double> tf, te;
   std::uint64_t frame = 0;
   for (auto _ : state) {
-    const double s = road.centerline().normalize_station(0.5 * frame / 30.0);
-    const tracks::Pose2 p = road.lane_pose_at(s);
+    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(0.5 * frame / 30.0));
     const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
     auto t0 = std::chrono::steady_clock::now();
-    cv::Mat a = full.render(pose, frame);
+    cv::Mat a = scene.render(pose, frame);
     auto t1 = std::chrono::steady_clock::now();
     cv::Mat b = empty.render(pose, frame);
     auto t2 = std::chrono::steady_clock::now();
@@ -83,9 +77,27 @@ void BM_DefaultVsEmpty(benchmark::State& state) {
     return v[v.size() / 2];
   };
   const double f = 1.0 / median(tf), e = 1.0 / median(te);
-  state.counters["default_fps"] = f;
+  state.counters[name + "_fps"] = f;
   state.counters["empty_fps"] = e;
   state.counters["ratio"] = f / e;
+}
+
+render::RendererConfig config_of_width(benchmark::State& state) {
+  render::RendererConfig c;
+  c.camera.width_px = static_cast<int>(state.range(0));
+  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
+  return c;
+}
+
+// The default scene (the oval + 10 signs) against the empty scene. Arguments: width,
+// multisampling samples (0 is the default).
+void BM_DefaultVsEmpty(benchmark::State& state) {
+  render::RendererConfig c = config_of_width(state);
+  c.msaa_samples = static_cast<int>(state.range(1));
+  const tracks::Road road = tracks::preset("oval");
+  render::Renderer full(c, road, render::roadside_signs(road, 10));
+  render::Renderer empty(c, render::Scene{});
+  alternate(state, full, empty, "default");
 }
 
 // The default scene on a road of growing length (arg 0: the oval; else a generated loop of
@@ -116,14 +128,10 @@ void BM_TrackLength(benchmark::State& state) {
 
 // The bound llvmpipe puts on the default/empty ratio: the oval's mat alone, in one flat colour
 // (the cheapest shader: no glare, no paint, no signs; the room's walls kept), against the empty
-// scene, alternately in one loop like BM_DefaultVsEmpty. No shading of the road can make the
-// default scene cheaper than this frame.
+// scene like BM_DefaultVsEmpty. No shading of the road can make the default scene cheaper.
 void BM_FlatRoadVsEmpty(benchmark::State& state) {
-  render::RendererConfig c;
-  c.camera.width_px = static_cast<int>(state.range(0));
-  c.camera.height_px = static_cast<int>(state.range(0)) * 3 / 4;
-  const tracks::Road road = tracks::preset("oval");
-  render::Scene flat = render::build_scene(road, {}, c.scene);
+  const render::RendererConfig c = config_of_width(state);
+  render::Scene flat = render::build_scene(tracks::preset("oval"), {}, c.scene);
   std::vector<render::Batch> keep;
   for (render::Batch& b : flat.batches)
     if (b.kind == render::BatchKind::Road) {
@@ -133,31 +141,7 @@ void BM_FlatRoadVsEmpty(benchmark::State& state) {
   flat.batches = std::move(keep);
   render::Renderer road_only(c, std::move(flat));
   render::Renderer empty(c, render::Scene{});
-  for (int i = 0; i < 3; ++i) road_only.render({}, 0), empty.render({}, 0);
-  std::vector<double> tf, te;
-  std::uint64_t frame = 0;
-  for (auto _ : state) {
-    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(0.5 * frame / 30.0));
-    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
-    auto t0 = std::chrono::steady_clock::now();
-    cv::Mat a = road_only.render(pose, frame);
-    auto t1 = std::chrono::steady_clock::now();
-    cv::Mat b = empty.render(pose, frame);
-    auto t2 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(a.data);
-    benchmark::DoNotOptimize(b.data);
-    tf.push_back(std::chrono::duration<double>(t1 - t0).count());
-    te.push_back(std::chrono::duration<double>(t2 - t1).count());
-    ++frame;
-  }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  const double f = 1.0 / median(tf), e = 1.0 / median(te);
-  state.counters["flat_road_fps"] = f;
-  state.counters["empty_fps"] = e;
-  state.counters["ratio"] = f / e;
+  alternate(state, road_only, empty, "flat_road");
 }
 
 void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
