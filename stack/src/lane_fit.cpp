@@ -227,14 +227,15 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
     }
   }
   if (config.edge_on_dashed_side && config.dashed_marking != DashedSide::None) {
-    // a solid marking where the lane's dashed one belongs, more than a lane width out, is the
-    // road's edge a lane further out (a solid one nearer is the lane's other marking, seen on
-    // the wrong side by a car turned toward it)
+    // a solid marking where the lane's dashed one belongs, more than 3/4 of a lane width out
+    // (the centre line sits at 1/2, the road's edge at 3/2), is the road's edge a lane further
+    // out (a solid one nearer is the lane's other marking, seen on the wrong side by a car
+    // turned toward it)
     const bool left_side = config.dashed_marking == DashedSide::Left;
     LanePolynomial& m = left_side ? e.left : e.right;
     const double out = m.valid ? (left_side ? m.y(xe) : -m.y(xe)) : 0.0;
     if (m.valid && m.x_max_m - m.x_min_m >= config.dashed_min_span_m && m.continuity >= config.dashed_continuity &&
-        out > config.lane_width_m) {
+        out > 0.75 * config.lane_width_m) {
       m.c[0] += left_side ? -config.lane_width_m : config.lane_width_m;  // across the fit's frame
       m.lanes_shifted = left_side ? -1 : 1;
     }

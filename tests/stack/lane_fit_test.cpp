@@ -142,6 +142,12 @@ TEST(LaneFit, ASolidMarkingOnTheDashedSideBeyondALaneIsTheRoadsEdge) {
   const LaneEstimate p = fit_lanes(edge, g, paper);
   EXPECT_EQ(p.left.lanes_shifted, 0);
   EXPECT_NEAR(p.distance_error_m, -0.03 - 0.37, 0.006);
+  // the bound is 3/4 of a lane out (between the centre line's 1/2 and the edge's 3/2)
+  LaneTracks beyond, within;
+  beyond.left = track_of(g, 0.30, 0.0, 0.0);
+  within.left = track_of(g, 0.24, 0.0, 0.0);
+  EXPECT_EQ(fit_lanes(beyond, g, c).left.lanes_shifted, -1);
+  EXPECT_EQ(fit_lanes(within, g, c).left.lanes_shifted, 0);
   // on the right side of the car at the evaluation row: the lane's own right marking
   LaneTracks turned;
   turned.left = track_of(g, -0.185, std::tan(0.26), 0.0);

@@ -273,7 +273,8 @@ struct FitConfig {
   double dashed_continuity = 0.75;  // painted rows / rows of the extent below which it is dashed
   double dashed_min_span_m = 0.2;   // m, extent a marking needs to be classified
   /// With `dashed_marking` set: a marking found on the dashed side that is solid (classified as
-  /// above) and lies more than `lane_width_m` out at the evaluation row is the road's edge one
+  /// above) and lies more than 3/4 `lane_width_m` out at the evaluation row (the centre line
+  /// is at 1/2, the edge at 3/2) is the road's edge one
   /// lane further out (on a right turn the left view holds the outer edge, the centre line's
   /// dashes are missed), so it is moved one `lane_width_m` inward and marked `lanes_shifted`.
   /// false: such a marking is taken as the lane's own (the paper).
