@@ -33,6 +33,9 @@ Scenario default_scenario() {
   // the vision blend as a time constant (0.28 s: the fixed gain 0.3 at 10 Hz): on paper_fig8
   // 0.76 -> 0.64 cm RMS at 30 Hz, and a 4 Hz camera 1.53 -> 0.6 cm
   s.stack.fusion.gain_time_constant_s = 0.28;
+  // a vision distance error 10 cm off the propagated estimate (the car moves ~1 cm per frame)
+  // is a lane mix-up: left out for up to 0.3 s
+  s.stack.fusion.innovation_gate_m = 0.10;
   // reading the errors 0.3 m below the nearest lane pixels needs a fit that follows the near
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;

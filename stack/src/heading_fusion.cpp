@@ -37,6 +37,8 @@ void validate(const HeadingFusionConfig& c) {
   check_range("max_extrapolation_s", c.max_extrapolation_s, 0.0, 1.0);
   check_range("max_curvature_1pm", c.max_curvature_1pm, 0.0, 100.0);
   check_range("lever_arm_m", c.lever_arm_m, -2.0, 2.0);
+  check_range("innovation_gate_m", c.innovation_gate_m, 0.0, 10.0);
+  check_range("gate_max_s", c.gate_max_s, 0.0, 10.0);
 }
 
 // ---- History ----
@@ -207,6 +209,12 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   const HeadingEstimate before = estimate(stamp_s);
   const LateralEstimate lat_before = lateral_estimate(stamp_s);
   // the blend's gains: fixed per frame, or from the time since the previous frame
+  if (config_.innovation_gate_m > 0.0 && std::isfinite(distance_m) && lat_before.valid && lat_before.propagated &&
+      std::abs(distance_m - lat_before.offset_m) > config_.innovation_gate_m && stamp_s - anchor_.t < config_.gate_max_s) {
+    // an outlier (a lane mix-up): left out while the propagated estimate is young
+    ++stats_.frames_gated;
+    return false;
+  }
   double vision_gain = config_.vision_gain, lateral_gain = config_.lateral_gain;
   if (config_.gain_time_constant_s > 0.0 && anchor_.set) {
     vision_gain = lateral_gain = 1.0 - std::exp(-(stamp_s - anchor_.t) / config_.gain_time_constant_s);

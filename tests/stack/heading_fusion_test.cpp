@@ -197,6 +197,33 @@ TEST(HeadingFusion, LateralOffsetPropagatesWithSinThetaOverDistance) {
   EXPECT_NEAR(g.lateral_estimate(1.0).offset_m, 0.3 * std::sin(0.1), 1e-7);
 }
 
+// A distance error a lane away from the propagated estimate (the pipeline took the neighbouring
+// lane) is left out while the anchor is young; after gate_max_s the next frame is taken
+// (re-acquisition), and without the gate every frame is.
+TEST(HeadingFusion, InnovationGateLeavesOutLaneJumpsThenReacquires) {
+  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0, .lever_arm_m = 0.0};
+  cfg.innovation_gate_m = 0.1;
+  cfg.gate_max_s = 0.3;
+  HeadingFusion f(cfg);
+  feed(f, 0.0, 2.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(f.on_vision(0.10, 0.0, 0.0, true, 0.01));
+  ASSERT_TRUE(f.on_vision(0.13, 0.0, 0.0, true, 0.03));  // 2 cm: inside the gate
+  EXPECT_FALSE(f.on_vision(0.17, 0.0, 0.0, true, 0.03 - 0.37));
+  EXPECT_FALSE(f.on_vision(0.40, 0.0, 0.0, true, 0.03 - 0.37));
+  EXPECT_NEAR(f.lateral_estimate(0.40).offset_m, 0.03, 1e-9);
+  EXPECT_EQ(f.stats().frames_gated, 2u);
+  // 0.3 s after the last frame taken: the jump is accepted
+  ASSERT_TRUE(f.on_vision(0.44, 0.0, 0.0, true, 0.03 - 0.37));
+  EXPECT_NEAR(f.lateral_estimate(0.44).offset_m, 0.03 - 0.37, 1e-9);
+  // no gate: taken at once
+  cfg.innovation_gate_m = 0.0;
+  HeadingFusion g(cfg);
+  feed(g, 0.0, 1.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(g.on_vision(0.10, 0.0, 0.0, true, 0.01));
+  EXPECT_TRUE(g.on_vision(0.13, 0.0, 0.0, true, 0.01 - 0.37));
+  EXPECT_EQ(g.stats().frames_gated, 0u);
+}
+
 TEST(HeadingFusion, EncoderGapsAreHandled) {
   // no encoder at all: the road's turn cannot be removed, the IMU change alone is used
   HeadingFusion imu_only(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
@@ -239,7 +266,7 @@ TEST(HeadingFusion, FieldListCoversEveryField) {
   HeadingFusionConfig c;
   CountingArchive ar;
   fields(ar, c);
-  EXPECT_EQ(ar.numbers, 10);
+  EXPECT_EQ(ar.numbers, 12);
   EXPECT_EQ(ar.flags, 1);
   EXPECT_TRUE(ar.defaults_in_range);
 }

@@ -36,6 +36,11 @@
 // uses dpsi - drift dt. A good choice is drift_gain = g^2 / (2 - g), g = vision_gain; it pays
 // with low vision gains and slow cameras, and adds noise at 30 Hz (off by default).
 //
+// With innovation_gate_m > 0 a frame whose distance error lies further than the gate from the
+// propagated estimate is an outlier (a lane mix-up of the pipeline: the car itself moves about a
+// centimetre between frames) and is left out, until the anchor is gate_max_s old; the frame
+// after that is taken as it is (re-acquisition, so a wrong estimate cannot hold forever).
+//
 // Signs as in control.hpp: theta = car heading - road heading, positive = rotated left;
 // kappa positive = road turns left; e positive = car left of the midline. Headings in rad,
 // REP-103 (counter-clockwise from +x). Times on the robot's clock, s; the class never reads a
@@ -67,6 +72,13 @@ struct HeadingFusionConfig {
                                        // (rear axle); 0.4 m is the controller defaults' design
                                        // point: set it to where the lane fit is evaluated
   bool use_imu = true;                 // false: zero-order hold of the latest vision values
+  /// m, > 0: a frame whose distance error is further than this from the propagated estimate is
+  /// an outlier (the lane pipeline took the neighbouring lane or the road's edge for the lane: a
+  /// jump of about a lane width, where the car moves a centimetre between frames) and is left
+  /// out while the estimate is propagated and its anchor younger than `gate_max_s`; the first
+  /// frame after that is taken whatever its innovation (re-acquisition). 0: no gate.
+  double innovation_gate_m = 0.0;
+  double gate_max_s = 0.3;             // s, longest run of gated frames before re-acquiring
 };
 
 /// Throws std::invalid_argument "fusion.field = value: rule" for the first broken rule.
@@ -91,6 +103,9 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
   ar("lever_arm_m", c.lever_arm_m, "m", -2.0, 2.0,
      "vision's distance-error point ahead of the encoder's reference point");
   ar("use_imu", c.use_imu, "", 0, 1, "propagate with IMU and encoder between frames");
+  ar("innovation_gate_m", c.innovation_gate_m, "m", 0.0, 10.0,
+     "frames whose distance error jumps further than this from the estimate are left out (0 = off)");
+  ar("gate_max_s", c.gate_max_s, "s", 0.0, 10.0, "longest run of gated frames before re-acquiring");
 }
 
 /// The fused heading error at a time.
@@ -114,6 +129,7 @@ struct LateralEstimate {
 struct HeadingFusionStats {
   std::uint64_t frames_used = 0;       // vision frames that re-anchored or blended
   std::uint64_t frames_rejected = 0;   // invalid, non-finite, out of order or out of history
+  std::uint64_t frames_gated = 0;      // valid frames left out by the innovation gate
   std::uint64_t samples_rejected = 0;  // IMU/encoder samples non-finite or not newer than the last
 };
 
