@@ -40,6 +40,9 @@ Scenario default_scenario() {
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;
   s.stack.lanes.fit.dashed_marking = stack::DashedSide::Left;  // BFMC: the right lane's centre line
+  // classify from 0.15 m of a marking (1.7 dash periods): in tight right turns only two or three
+  // dashes of the centre line are in view; generated 0.5 m loops no longer leave the road
+  s.stack.lanes.fit.dashed_min_span_m = 0.15;
   // a solid line on the left is the road's outer edge (right turns): read a lane further right
   s.stack.lanes.fit.edge_on_dashed_side = true;
   // matte paint inside the mat's glare is darker than the glare: eval grid under low_sun_glare
