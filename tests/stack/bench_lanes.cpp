@@ -87,6 +87,21 @@ void BM_BinarizeBirdsEye(benchmark::State& st) {
   }
 }
 
+// the same with the dark cue for paint inside glare (binarize.glare_contrast_min, as the
+// simulator's default scenario runs it)
+void BM_BinarizeBirdsEyeGlareCue(benchmark::State& st) {
+  Setup s(static_cast<int>(st.range(0)));
+  PreprocessConfig c = s.config.preprocess;
+  c.binarize.glare_contrast_min = 10.0;
+  Preprocessor p(c);
+  cv::Mat bev, out;
+  p.warp_raw(s.frame, bev);
+  for (auto _ : st) {
+    p.binarize(bev, 1.0 / p.birds_eye().m_per_px(), out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+
 void BM_BasePoints(benchmark::State& st) {
   Setup s(static_cast<int>(st.range(0)));
   LanePipeline p(s.config);
@@ -152,6 +167,7 @@ BENCHMARK(BM_BinarizeFullFrame) SIZES;
 BENCHMARK(BM_WarpUndistortedToBirdsEye) SIZES;
 BENCHMARK(BM_WarpRawFused) SIZES;
 BENCHMARK(BM_BinarizeBirdsEye) SIZES;
+BENCHMARK(BM_BinarizeBirdsEyeGlareCue) SIZES;
 BENCHMARK(BM_BasePoints) SIZES;
 BENCHMARK(BM_RibbonTracker) SIZES;
 BENCHMARK(BM_SlidingWindowTracker) SIZES;
