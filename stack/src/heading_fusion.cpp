@@ -208,13 +208,13 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   // blending only makes sense against a propagated prediction; a held value is replaced
   const HeadingEstimate before = estimate(stamp_s);
   const LateralEstimate lat_before = lateral_estimate(stamp_s);
-  // the blend's gains: fixed per frame, or from the time since the previous frame
   if (config_.innovation_gate_m > 0.0 && std::isfinite(distance_m) && lat_before.valid && lat_before.propagated &&
       std::abs(distance_m - lat_before.offset_m) > config_.innovation_gate_m && stamp_s - anchor_.t < config_.gate_max_s) {
     // an outlier (a lane mix-up): left out while the propagated estimate is young
     ++stats_.frames_gated;
     return false;
   }
+  // the blend's gains: fixed per frame, or from the time since the previous frame
   double vision_gain = config_.vision_gain, lateral_gain = config_.lateral_gain;
   if (config_.gain_time_constant_s > 0.0 && anchor_.set) {
     vision_gain = lateral_gain = 1.0 - std::exp(-(stamp_s - anchor_.t) / config_.gain_time_constant_s);

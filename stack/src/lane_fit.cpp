@@ -233,9 +233,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
     // turned toward it)
     const bool left_side = config.dashed_marking == DashedSide::Left;
     LanePolynomial& m = left_side ? e.left : e.right;
-    const double out = m.valid ? (left_side ? m.y(xe) : -m.y(xe)) : 0.0;
     if (m.valid && m.x_max_m - m.x_min_m >= config.dashed_min_span_m && m.continuity >= config.dashed_continuity &&
-        out > 0.75 * config.lane_width_m) {
+        (left_side ? m.y(xe) : -m.y(xe)) > 0.75 * config.lane_width_m) {
       m.c[0] += left_side ? -config.lane_width_m : config.lane_width_m;  // across the fit's frame
       m.lanes_shifted = left_side ? -1 : 1;
     }

@@ -266,9 +266,11 @@ void Preprocessor::binarize(const cv::Mat& image, double px_per_m, cv::Mat& out)
     // matte paint in glare: a valley narrower than the window in a bright neighbourhood
     cv::morphologyEx(light_, closed_, cv::MORPH_CLOSE, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
     cv::subtract(closed_, light_, dark_);
-    cv::inRange(dark_, b.glare_contrast_min + 1.0, b.glare_contrast_max, dark_);
-    cv::threshold(closed_, tmp_, b.glare_background_min, 255, cv::THRESH_BINARY);
+    cv::threshold(closed_, closed_, b.glare_background_min, 255, cv::THRESH_BINARY);  // bright neighbourhood
+    cv::threshold(dark_, tmp_, b.glare_contrast_max, 255, cv::THRESH_BINARY_INV);      // not deeper than max
+    cv::threshold(dark_, dark_, b.glare_contrast_min, 255, cv::THRESH_BINARY);         // deeper than min
     cv::bitwise_and(dark_, tmp_, dark_);
+    cv::bitwise_and(dark_, closed_, dark_);
     cv::bitwise_or(out, dark_, out);
   }
   if (b.use_gradient) {

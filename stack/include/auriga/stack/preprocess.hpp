@@ -95,7 +95,7 @@ struct BinarizeConfig {
   double gradient_reach_m = 0.015;    // m, how far from a strong edge a marking pixel may be
   bool use_gradient = true;           // false: the local threshold alone
   /// > 0: matte paint inside specular glare, darker than the mirror-like mat around it, is a
-  /// marking too: closing(L) - L between this and `glare_contrast_max` where closing(L) >=
+  /// marking too: closing(L) - L above this and at most `glare_contrast_max` where closing(L) >
   /// `glare_background_min` (a shallow valley narrower than the window in a bright neighbourhood;
   /// dark objects on a bright floor are deeper). 0: bright markings only (the paper).
   double glare_contrast_min = 0.0;
