@@ -15,7 +15,7 @@ if(PROJECT_IS_TOP_LEVEL)
     target_compile_options(auriga_options INTERFACE -Wall -Wextra -ffp-contract=off)
   endif()
   find_package(Eigen3 REQUIRED NO_MODULE)
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d ml objdetect dnn)
 endif()
 
 add_library(auriga_stack
@@ -31,6 +31,9 @@ add_library(auriga_stack
   src/control.cpp
   src/heading_fusion.cpp
   src/pipeline.cpp
+  src/signs/signs.cpp
+  src/signs/classic.cpp
+  src/signs/yolo_onnx.cpp
 )
 add_library(auriga::stack ALIAS auriga_stack)
 set_target_properties(auriga_stack PROPERTIES EXPORT_NAME stack)
@@ -40,7 +43,7 @@ target_include_directories(auriga_stack PUBLIC
 target_compile_features(auriga_stack PUBLIC cxx_std_20)
 # the layering rule: OpenCV and Eigen, nothing else
 target_link_libraries(auriga_stack
-  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_ml opencv_objdetect opencv_dnn
   PRIVATE $<BUILD_INTERFACE:auriga_options>)
 
 include(GNUInstallDirs)

@@ -5,6 +5,7 @@ add_library(auriga_tracks
   src/generator.cpp
   src/presets.cpp
   src/io.cpp
+  src/props.cpp
 )
 add_library(auriga::tracks ALIAS auriga_tracks)
 target_include_directories(auriga_tracks PUBLIC include)

@@ -16,6 +16,11 @@ enum class SignType {
 /// File-name style names ("stop", "highway_entrance", ...), in SignType order.
 const std::array<const char*, 9>& sign_type_names();
 
+/// The lit lamp of a traffic light.
+enum class LightState { Red, Yellow, Green };
+/// How a traffic light chooses its lamp: fixed, or a timed cycle red -> green -> yellow -> red.
+enum class LightMode { Red, Yellow, Green, Cycle };
+
 /// What a prop is.
 enum class PropKind {
   Box,           // an obstacle: a parked car, a wall, a block (collides, reflects ToF rays)
@@ -38,6 +43,10 @@ struct Prop {
   std::array<double, 3> color_rgb = {0.8, 0.2, 0.1};  // linear RGB 0..1 (boxes)
   SignType sign = SignType::Stop;    // Sign only
   std::string texture;               // Sign only: an RGBA image file; empty = built-in artwork
+  // TrafficLight only: the lit lamp, fixed or cycling (red, then green, then yellow, repeat).
+  LightMode light = LightMode::Red;
+  std::array<double, 3> cycle_s = {4.0, 4.0, 1.0};  // s: red, green, yellow durations of the cycle
+  double cycle_offset_s = 0.0;       // s: time into the cycle at t = 0
   // Placement along a road instead of world coordinates: when station_m >= 0, the scenario
   // puts the prop at this station and lateral offset from the road's centre, and yaw_rad is
   // taken relative to the road's heading there (x_m and y_m are then computed).
@@ -67,6 +76,15 @@ void fields(Ar& ar, Prop& c) {
              {"one_way", SignType::OneWay}, {"no_entry", SignType::NoEntry}},
             "sign type (sign props)");
   ar("texture", c.texture, "sign artwork: an RGBA image file; empty = built-in");
+  ar.choice("light", c.light,
+            {{"red", LightMode::Red}, {"yellow", LightMode::Yellow}, {"green", LightMode::Green},
+             {"cycle", LightMode::Cycle}},
+            "traffic light: the lit lamp, or a timed cycle red -> green -> yellow");
+  ar("cycle_s", c.cycle_s, "s", 0.01, 3600, "traffic light cycle: red, green, yellow durations");
+  ar("cycle_offset_s", c.cycle_offset_s, "s", 0, 1e6, "traffic light: time into the cycle at t = 0");
 }
+
+/// The lit lamp of a traffic light at time t (s) of the run.
+LightState light_state_at(const Prop& p, double t_s);
 
 }  // namespace auriga::tracks

@@ -1,0 +1,31 @@
+// Prop helpers: sign names and traffic-light timing.
+#include <cmath>
+
+#include "auriga/tracks/props.hpp"
+
+namespace auriga::tracks {
+
+const std::array<const char*, 9>& sign_type_names() {
+  static const std::array<const char*, 9> names = {"stop",         "parking",    "priority",
+                                                   "crosswalk",    "highway_entrance", "highway_exit",
+                                                   "roundabout",   "one_way",    "no_entry"};
+  return names;
+}
+
+LightState light_state_at(const Prop& p, double t_s) {
+  switch (p.light) {
+    case LightMode::Red: return LightState::Red;
+    case LightMode::Yellow: return LightState::Yellow;
+    case LightMode::Green: return LightState::Green;
+    case LightMode::Cycle: break;
+  }
+  // red -> green -> yellow -> red
+  const double period = p.cycle_s[0] + p.cycle_s[1] + p.cycle_s[2];
+  double u = std::fmod(t_s + p.cycle_offset_s, period);
+  if (u < 0) u += period;
+  if (u < p.cycle_s[0]) return LightState::Red;
+  if (u < p.cycle_s[0] + p.cycle_s[1]) return LightState::Green;
+  return LightState::Yellow;
+}
+
+}  // namespace auriga::tracks
