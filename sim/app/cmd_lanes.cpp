@@ -299,11 +299,15 @@ void register_lanes(CLI::App& app) {
 
   auto co = std::make_shared<CalibrateOptions>();
   CLI::App* cal = app.add_subcommand("calibrate", "calibrate a camera from chessboard photos; write OpenCV camera YAML");
-  cal->add_option("images", co->images, "chessboard photos")->required()->check(CLI::ExistingFile);
+  cal->add_option("images", co->images, "chessboard photos")->check(CLI::ExistingFile);
   cal->add_option("--board", co->board, "inner corners, COLSxROWS")->capture_default_str();
   cal->add_option("--square", co->square_m, "square side (m)")->capture_default_str();
-  cal->add_option("--out", co->out, "camera YAML to write")->required();
-  cal->callback([co]() { run_calibrate(*co); });
+  cal->add_option("--out", co->out, "camera YAML to write (required)");
+  cal->callback([co, cal]() {
+    if (!cal->get_subcommands().empty()) return;  // calibrate sign-distance
+    if (co->out.empty()) throw std::invalid_argument("calibrate: --out is required");
+    run_calibrate(*co);
+  });
 }
 
 }  // namespace auriga::app

@@ -1,5 +1,6 @@
 // aurigasim: the headless closed-loop simulator's command line.
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   auriga::app::register_render(app);
   auriga::app::register_lanes(app);
   auriga::app::register_eval(app);
+  auriga::app::register_signs(app);
   auriga::app::register_run(app);
   app.footer("With no command, runs the default scenario into out/default.\n"
              "Exit codes: 0 ok, 1 a check failed, 2 bad input, 3 runtime error.");
@@ -36,6 +38,9 @@ int main(int argc, char** argv) {
     std::cerr << "aurigasim: " << e.what() << "\n";
     return auriga::app::kBadInput;
   } catch (const auriga::tracks::GenerationError& e) {
+    std::cerr << "aurigasim: " << e.what() << "\n";
+    return auriga::app::kBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "aurigasim: " << e.what() << "\n";
     return auriga::app::kBadInput;
   } catch (const std::invalid_argument& e) {

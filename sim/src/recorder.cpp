@@ -12,7 +12,7 @@ const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = {
       "t_s", "x_m", "y_m", "yaw_rad", "speed_mps", "steer_rad", "station_m", "lateral_m",
       "heading_error_rad", "curvature_1pm", "in_lane", "est_distance_m", "est_heading_rad",
-      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "events"};
+      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "sign_truth", "signs_seen", "events"};
   return cols;
 }
 
@@ -33,6 +33,10 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
         r.lane_valid ? 1 : 0, r.cmd_steer_rad, r.cmd_speed_mps);
     out.append(buf, static_cast<std::size_t>(n));
     out += r.state;
+    out += ',';
+    out += r.sign_truth;
+    out += ',';
+    out += r.signs_seen;
     out += ',';
     out += r.events;
     out += '\n';
@@ -117,7 +121,19 @@ std::string metrics_json(const Metrics& m) {
   j["real_time_factor"] = m.timing.real_time_factor;
   j["timing"] = {{"wall_s", m.timing.wall_s},           {"physics_s", m.timing.physics_s},
                  {"render_s", m.timing.render_s},       {"perception_s", m.timing.perception_s},
-                 {"control_s", m.timing.control_s},     {"recording_s", m.timing.recording_s}};
+                 {"control_s", m.timing.control_s},     {"recording_s", m.timing.recording_s},
+                 {"signs_s", m.timing.signs_s},         {"sign_frames", m.timing.sign_frames},
+                 {"signs_ms_per_frame", m.timing.sign_frames ? 1e3 * m.timing.signs_s / m.timing.sign_frames : 0.0}};
+  if (m.signs.enabled) {
+    j["signs"] = {{"events", m.signs.events},
+                  {"detected", m.signs.detected},
+                  {"recall", m.signs.recall},
+                  {"false_events", m.signs.false_events},
+                  {"precision", m.signs.precision},
+                  {"observations", m.signs.observations},
+                  {"first_detection_error_median_rel", m.signs.first_error_median_rel},
+                  {"first_detection_error_p95_rel", m.signs.first_error_p95_rel}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -19,6 +19,7 @@ void validate(const PipelineConfig& c) {
   validate(c.controller);
   validate(c.fusion);
   validate(c.failsafe);
+  validate(c.signs);
   if (!(c.cruise_speed_mps >= 0.0)) detail::fail("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
 }
 
@@ -33,7 +34,17 @@ const char* to_string(DriveState s) {
 }
 
 Pipeline::Pipeline(const PipelineConfig& config)
-    : config_(config), lanes_(config.lanes), fusion_(config.fusion), controller_(config.controller) {}
+    : config_(config), lanes_(config.lanes), fusion_(config.fusion), controller_(config.controller) {
+  validate(config.signs);
+  if (config.signs.enabled) {
+    signs_ = make_sign_detector(config.signs);
+    for (const auto& n : signs_->class_names()) sign_class_of_model_.push_back(sign_class_id(n));
+    if (!config.signs.distance.file.empty()) {
+      distance_ = load_sign_distance(config.signs.distance.file);
+      have_distance_ = true;
+    }
+  }
+}
 
 void Pipeline::reset() {
   fusion_.reset();
@@ -45,9 +56,45 @@ void Pipeline::reset() {
   last_valid_lane_t_ = 0.0;
   wanted_speed_ = 0.0;
   encoder_speed_ = 0.0;
+  last_signs_stamp_ = -1e300;
 }
 
 void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
+  on_camera_lanes(capture_stamp_s, frame_bgr);
+  on_camera_signs(capture_stamp_s, frame_bgr);
+}
+
+bool Pipeline::on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
+  if (!signs_) return false;
+  // due once per period; half a frame of slack so a 30 Hz camera gives a steady 10 Hz
+  const double period = 1.0 / config_.signs.rate_hz;
+  if (capture_stamp_s - last_signs_stamp_ < period - 1e-6) return false;
+  last_signs_stamp_ = capture_stamp_s;
+  Telemetry& tm = telemetry_;
+  ++tm.sign_frames;
+  tm.signs_stamp_s = capture_stamp_s;
+  tm.signs.clear();
+  for (SignDetection d : signs_->detect(frame_bgr, capture_stamp_s)) {
+    const int cls = d.class_id >= 0 && d.class_id < static_cast<int>(sign_class_of_model_.size())
+                        ? sign_class_of_model_[static_cast<std::size_t>(d.class_id)]
+                        : -1;
+    if (cls < 0) continue;
+    d.class_id = cls;
+    if (have_distance_) estimate_distance(distance_, frame_bgr.size(), d);
+    SignObservation o;
+    o.stamp_s = capture_stamp_s;
+    o.class_id = cls;
+    o.score = d.score;
+    o.box = d.box;
+    o.has_distance = d.has_distance;
+    o.distance_m = d.distance_m;
+    o.lateral_m = d.lateral_m;
+    tm.signs.push_back(o);
+  }
+  return true;
+}
+
+void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
   const LaneEstimate& est = lanes_.process(frame_bgr).estimate;
   Telemetry& tm = telemetry_;
   ++tm.frames;

@@ -11,3 +11,4 @@ auriga_add_test(stack_preprocess_test SOURCES preprocess_test.cpp LIBS auriga::s
 auriga_add_test(stack_calibration_test SOURCES calibration_test.cpp LIBS auriga::stack opencv_imgcodecs LABELS stack)
 auriga_add_test(stack_lane_config_test SOURCES lane_config_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_lanes SOURCES bench_lanes.cpp LIBS auriga::stack)
+auriga_add_test(stack_signs_test SOURCES signs_test.cpp LIBS auriga::stack LABELS stack)

@@ -1,12 +1,411 @@
-// The classic backend (being written).
+// The classic backend: colour proposals, HOG + colour descriptor, random forest, box correction.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ml.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "auriga/stack/signs_classic.hpp"
 #include "signs_internal.hpp"
 
-namespace auriga::stack::detail {
+namespace auriga::stack {
+namespace {
 
-std::unique_ptr<SignDetector> make_classic_detector(const SignsConfig& c) {
-  throw std::invalid_argument(c.model + ": signs.backend classic is not available in this build yet");
+constexpr int kWindow = 32;                  // px, descriptor window
+constexpr double kCropScale = 1.4;           // crop side / proposal's longer side
+constexpr int kSatMin = 70, kValMin = 40;    // a pixel is paint when this saturated and this bright
+
+const cv::HOGDescriptor& hog() {
+  static const cv::HOGDescriptor h(cv::Size(kWindow, kWindow), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
+  return h;
 }
 
-}  // namespace auriga::stack::detail
+// the hue ranges (OpenCV hue 0..179) of the four paint channels; red wraps around 0
+void channel_mask(const cv::Mat& hsv, int channel, cv::Mat& mask) {
+  switch (static_cast<PaintChannel>(channel)) {
+    case PaintChannel::Red: {
+      cv::Mat hi;
+      cv::inRange(hsv, cv::Scalar(0, kSatMin, kValMin), cv::Scalar(10, 255, 255), mask);
+      cv::inRange(hsv, cv::Scalar(165, kSatMin, kValMin), cv::Scalar(179, 255, 255), hi);
+      mask |= hi;
+      break;
+    }
+    case PaintChannel::Yellow:
+      cv::inRange(hsv, cv::Scalar(14, kSatMin, kValMin + 40), cv::Scalar(36, 255, 255), mask);
+      break;
+    case PaintChannel::Green:
+      cv::inRange(hsv, cv::Scalar(40, kSatMin, kValMin), cv::Scalar(95, 255, 255), mask);
+      break;
+    case PaintChannel::Blue:
+      cv::inRange(hsv, cv::Scalar(100, kSatMin, kValMin), cv::Scalar(135, 255, 255), mask);
+      break;
+  }
+}
+
+// the frame's pixels of `r`, padded by replication where r leaves the frame
+cv::Mat crop_replicate(const cv::Mat& img, const cv::Rect& r) {
+  const cv::Rect inside = r & cv::Rect(0, 0, img.cols, img.rows);
+  if (inside.empty()) return cv::Mat(std::max(1, r.height), std::max(1, r.width), img.type(), cv::Scalar::all(0));
+  cv::Mat out;
+  cv::copyMakeBorder(img(inside), out, inside.y - r.y, r.y + r.height - inside.y - inside.height, inside.x - r.x,
+                     r.x + r.width - inside.x - inside.width, cv::BORDER_REPLICATE);
+  return out;
+}
+
+double mean_grey(const cv::Mat& grey, const cv::Rect& r) {
+  const cv::Rect inside = r & cv::Rect(0, 0, grey.cols, grey.rows);
+  if (inside.area() == 0) return 0.5;
+  return cv::mean(grey(inside))[0] / 255.0;
+}
+
+double median(std::vector<float> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+[[noreturn]] void bad_model(const std::string& file, const std::string& what) {
+  throw std::invalid_argument(file + ": " + what);
+}
+
+class ClassicDetector final : public SignDetector {
+ public:
+  ClassicDetector(ClassicSignModel model, const SignsConfig& c) : model_(std::move(model)), config_(c) {}
+  std::vector<SignDetection> detect(const cv::Mat& frame_bgr, Seconds) override {
+    return classic_detect(model_, frame_bgr, config_);
+  }
+  const std::vector<std::string>& class_names() const override { return model_.names; }
+  const char* backend() const override { return "classic"; }
+
+ private:
+  ClassicSignModel model_;
+  SignsConfig config_;
+};
+
+}  // namespace
+
+std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame, const ClassicSignConfig& c) {
+  std::vector<ClassicSignProposal> out;
+  if (frame.empty() || frame.type() != CV_8UC3) return out;
+  const int r0 = std::clamp(static_cast<int>(std::floor(c.roi_top * frame.rows)), 0, frame.rows);
+  const int r1 = std::clamp(static_cast<int>(std::ceil(c.roi_bottom * frame.rows)), r0, frame.rows);
+  if (r1 - r0 < 2) return out;
+  const cv::Mat roi = frame(cv::Rect(0, r0, frame.cols, r1 - r0));
+  cv::Mat small;
+  const double s = c.work_scale;
+  if (s < 1.0)
+    cv::resize(roi, small, cv::Size(), s, s, cv::INTER_AREA);
+  else
+    small = roi;
+  const double sx = static_cast<double>(roi.cols) / small.cols, sy = static_cast<double>(roi.rows) / small.rows;
+  cv::Mat hsv, mask, labels, stats, centroids;
+  cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  for (int ch = 0; ch < kPaintChannels; ++ch) {
+    channel_mask(hsv, ch, mask);
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    for (int i = 1; i < n; ++i) {
+      const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+      const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+      const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+      ClassicSignProposal p;
+      p.box = cv::Rect(static_cast<int>(std::floor(x * sx)), r0 + static_cast<int>(std::floor(y * sy)),
+                       static_cast<int>(std::ceil(w * sx)), static_cast<int>(std::ceil(h * sy)));
+      if (std::max(p.box.width, p.box.height) < c.min_box_px) continue;
+      const double aspect = static_cast<double>(w) / h;
+      if (aspect < 0.2 || aspect > 5.0) continue;
+      p.fill = static_cast<float>(area) / static_cast<float>(w * h);
+      if (p.fill < 0.15f) continue;
+      p.channel = ch;
+      out.push_back(p);
+    }
+  }
+  // largest first; ties by position and channel, so the order is a function of the frame
+  std::sort(out.begin(), out.end(), [](const ClassicSignProposal& a, const ClassicSignProposal& b) {
+    if (a.box.area() != b.box.area()) return a.box.area() > b.box.area();
+    if (a.box.y != b.box.y) return a.box.y < b.box.y;
+    if (a.box.x != b.box.x) return a.box.x < b.box.x;
+    return a.channel < b.channel;
+  });
+  if (static_cast<int>(out.size()) > c.max_proposals) out.resize(static_cast<std::size_t>(c.max_proposals));
+  return out;
+}
+
+void classic_sign_features(const cv::Mat& frame, const ClassicSignProposal& p, float* out) {
+  const int side = std::max(2, static_cast<int>(std::lround(kCropScale * std::max(p.box.width, p.box.height))));
+  const int cx = p.box.x + p.box.width / 2, cy = p.box.y + p.box.height / 2;
+  const cv::Mat crop = crop_replicate(frame, cv::Rect(cx - side / 2, cy - side / 2, side, side));
+  cv::Mat win, grey, hsv;
+  cv::resize(crop, win, cv::Size(kWindow, kWindow), 0, 0, side > kWindow ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::cvtColor(win, grey, cv::COLOR_BGR2GRAY);
+  std::vector<float> h;
+  hog().compute(grey, h);
+  std::copy(h.begin(), h.end(), out);
+  float* o = out + 324;
+  // hue histogram of the window's paint pixels
+  cv::cvtColor(win, hsv, cv::COLOR_BGR2HSV);
+  std::array<float, 12> hist{};
+  int paint = 0;
+  for (int r = 0; r < hsv.rows; ++r) {
+    const auto* px = hsv.ptr<cv::Vec3b>(r);
+    for (int k = 0; k < hsv.cols; ++k) {
+      if (px[k][1] < kSatMin || px[k][2] < kValMin) continue;
+      hist[static_cast<std::size_t>(std::min(11, px[k][0] / 15))] += 1.0f;
+      ++paint;
+    }
+  }
+  for (int k = 0; k < 12; ++k) o[k] = paint > 0 ? hist[static_cast<std::size_t>(k)] / paint : 0.0f;
+  o += 12;
+  for (int k = 0; k < kPaintChannels; ++k) o[k] = k == p.channel ? 1.0f : 0.0f;
+  o += kPaintChannels;
+  o[0] = static_cast<float>(std::log(static_cast<double>(p.box.width) / std::max(1, p.box.height)));
+  o[1] = p.fill;
+  // brightness just above and below: a lamp sits in a dark housing, a sign face on a thin pole
+  cv::Mat frame_grey;
+  const cv::Rect band(p.box.x, p.box.y - p.box.height, p.box.width, 3 * p.box.height);
+  const cv::Mat band_img = crop_replicate(frame, band);
+  cv::cvtColor(band_img, frame_grey, cv::COLOR_BGR2GRAY);
+  o[2] = static_cast<float>(mean_grey(frame_grey, cv::Rect(0, 0, p.box.width, p.box.height)));
+  o[3] = static_cast<float>(mean_grey(frame_grey, cv::Rect(0, 2 * p.box.height, p.box.width, p.box.height)));
+}
+
+std::vector<SignDetection> classic_detect(const ClassicSignModel& m, const cv::Mat& frame, const SignsConfig& c) {
+  std::vector<SignDetection> dets;
+  if (!m.forest || frame.empty() || frame.type() != CV_8UC3) return dets;
+  ClassicSignConfig pc = c.classic;
+  const auto proposals = classic_sign_proposals(frame, pc);
+  if (proposals.empty()) return dets;
+  cv::Mat features(static_cast<int>(proposals.size()), kClassicFeatureSize, CV_32F);
+  for (int i = 0; i < features.rows; ++i) classic_sign_features(frame, proposals[static_cast<std::size_t>(i)], features.ptr<float>(i));
+  cv::Mat votes;
+  m.forest->getVotes(features, votes, 0);
+  // row 0 holds the class labels of the columns
+  const int nc = static_cast<int>(m.names.size());
+  const int trees = std::max(1, m.forest->getRoots().empty() ? 1 : static_cast<int>(m.forest->getRoots().size()));
+  for (int i = 0; i < features.rows; ++i) {
+    int best = -1, best_votes = -1;
+    for (int k = 0; k < votes.cols; ++k) {
+      const int v = votes.at<int>(i + 1, k);
+      if (v > best_votes) {
+        best_votes = v;
+        best = votes.at<int>(0, k);
+      }
+    }
+    if (best < 0 || best >= nc) continue;  // background
+    const auto& p = proposals[static_cast<std::size_t>(i)];
+    const auto& cor = m.correction[static_cast<std::size_t>(best)];
+    const double w = p.box.width * std::exp(cor[2]), h = p.box.height * std::exp(cor[3]);
+    const double bx = p.box.x + p.box.width / 2.0 + cor[0] * p.box.width;
+    const double by = p.box.y + p.box.height / 2.0 + cor[1] * p.box.height;
+    SignDetection d;
+    d.class_id = best;
+    d.score = static_cast<float>(best_votes) / static_cast<float>(trees);
+    d.box = cv::Rect2f(static_cast<float>(bx - w / 2), static_cast<float>(by - h / 2), static_cast<float>(w),
+                       static_cast<float>(h));
+    dets.push_back(d);
+  }
+  return suppress_per_class(std::move(dets), static_cast<float>(c.score_threshold), static_cast<float>(c.nms_iou),
+                            c.max_detections);
+}
+
+// ---------------------------------------------------------------------------------------------
+// model file
+// ---------------------------------------------------------------------------------------------
+
+void save_classic_sign_model(const ClassicSignModel& m, const std::string& file) {
+  cv::FileStorage fs(file, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw std::runtime_error(file + ": cannot write the model");
+  fs << "kind" << "auriga_classic_signs";
+  fs << "version" << 1;
+  fs << "names" << "[";
+  for (const auto& n : m.names) fs << n;
+  fs << "]";
+  fs << "proposals" << "{"
+     << "roi_top" << m.proposals.roi_top << "roi_bottom" << m.proposals.roi_bottom << "work_scale"
+     << m.proposals.work_scale << "min_box_px" << m.proposals.min_box_px << "max_proposals"
+     << m.proposals.max_proposals << "}";
+  cv::Mat cor(static_cast<int>(m.correction.size()), 4, CV_32F);
+  for (int i = 0; i < cor.rows; ++i)
+    for (int k = 0; k < 4; ++k) cor.at<float>(i, k) = m.correction[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+  fs << "correction" << cor;
+  fs << "forest" << "{";
+  m.forest->write(fs);
+  fs << "}";
+}
+
+ClassicSignModel load_classic_sign_model(const std::string& file) {
+  {
+    std::ifstream probe(file);
+    if (!probe) bad_model(file, "cannot open the sign model");
+  }
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(file, cv::FileStorage::READ)) bad_model(file, "not an OpenCV YAML/XML file");
+  } catch (const cv::Exception& e) {
+    bad_model(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
+  }
+  const cv::FileNode kind = fs["kind"];
+  if (kind.empty() || !kind.isString() || static_cast<std::string>(kind) != "auriga_classic_signs")
+    bad_model(file, "kind: expected auriga_classic_signs (is this a classic sign model? a .onnx goes with "
+                    "signs.backend yolo_onnx)");
+  ClassicSignModel m;
+  const cv::FileNode names = fs["names"];
+  if (!names.isSeq() || names.size() == 0) bad_model(file, "names: expected a list of class names");
+  for (const auto& n : names) {
+    if (!n.isString()) bad_model(file, "names: every entry must be a string");
+    m.names.push_back(static_cast<std::string>(n));
+  }
+  const cv::FileNode p = fs["proposals"];
+  if (!p.isMap()) bad_model(file, "proposals: expected a map");
+  p["roi_top"] >> m.proposals.roi_top;
+  p["roi_bottom"] >> m.proposals.roi_bottom;
+  p["work_scale"] >> m.proposals.work_scale;
+  p["min_box_px"] >> m.proposals.min_box_px;
+  p["max_proposals"] >> m.proposals.max_proposals;
+  cv::Mat cor;
+  fs["correction"] >> cor;
+  if (cor.rows != static_cast<int>(m.names.size()) || cor.cols != 4 || cor.type() != CV_32F)
+    bad_model(file, "correction: expected a " + std::to_string(m.names.size()) + "x4 float matrix (one row per name)");
+  for (int i = 0; i < cor.rows; ++i)
+    m.correction.push_back({cor.at<float>(i, 0), cor.at<float>(i, 1), cor.at<float>(i, 2), cor.at<float>(i, 3)});
+  const cv::FileNode forest = fs["forest"];
+  if (!forest.isMap()) bad_model(file, "forest: expected the trained random forest");
+  try {
+    m.forest = cv::ml::RTrees::create();
+    m.forest->read(forest);
+  } catch (const cv::Exception& e) {
+    bad_model(file, std::string("forest: unreadable (") + e.msg + ")");
+  }
+  if (!m.forest->isTrained() || !m.forest->isClassifier()) bad_model(file, "forest: not a trained classifier");
+  if (m.forest->getVarCount() != kClassicFeatureSize)
+    bad_model(file, "forest: expects " + std::to_string(m.forest->getVarCount()) + " features, this build computes " +
+                        std::to_string(kClassicFeatureSize));
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// training
+// ---------------------------------------------------------------------------------------------
+
+ClassicSignTrainer::ClassicSignTrainer(std::vector<std::string> names, const ClassicTrainConfig& config)
+    : names_(std::move(names)), config_(config), offsets_(names_.size()) {
+  report_.per_class.assign(names_.size(), 0);
+}
+
+void ClassicSignTrainer::add_image(const cv::Mat& frame, const std::vector<LabelledBox>& boxes) {
+  ++report_.images;
+  const auto proposals = classic_sign_proposals(frame, config_.proposals);
+  // each proposal's box: the truth box whose centre test and area ratio it passes (largest first)
+  std::vector<int> match(proposals.size(), -1);
+  std::vector<int> best(boxes.size(), -1);
+  for (std::size_t i = 0; i < proposals.size(); ++i) {
+    const auto& p = proposals[i];
+    const cv::Point2f c(p.box.x + p.box.width / 2.0f, p.box.y + p.box.height / 2.0f);
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      const auto& t = boxes[b].box;
+      if (!t.contains(c)) continue;
+      const double ratio = static_cast<double>(p.box.area()) / std::max(1.0f, t.area());
+      if (ratio < config_.match_min_area || ratio > config_.match_max_area) continue;
+      match[i] = static_cast<int>(b);
+      if (!boxes[b].ignore && (best[b] < 0 || p.box.area() > proposals[static_cast<std::size_t>(best[b])].box.area()))
+        best[b] = static_cast<int>(i);
+      break;
+    }
+  }
+  for (const auto& b : boxes)
+    if (!b.ignore) ++report_.truth_boxes;
+  std::vector<float> f(kClassicFeatureSize);
+  for (std::size_t i = 0; i < proposals.size(); ++i) {
+    const auto& p = proposals[i];
+    if (match[i] >= 0) {
+      const auto& t = boxes[static_cast<std::size_t>(match[i])];
+      if (best[static_cast<std::size_t>(match[i])] != static_cast<int>(i) || t.class_id < 0 ||
+          t.class_id >= static_cast<int>(names_.size())) {
+        ++report_.ignored_proposals;
+        continue;
+      }
+      classic_sign_features(frame, p, f.data());
+      positive_features_.insert(positive_features_.end(), f.begin(), f.end());
+      positive_labels_.push_back(t.class_id);
+      ++report_.per_class[static_cast<std::size_t>(t.class_id)];
+      ++report_.boxes_with_proposal;
+      const float pcx = p.box.x + p.box.width / 2.0f, pcy = p.box.y + p.box.height / 2.0f;
+      offsets_[static_cast<std::size_t>(t.class_id)].push_back(
+          {(t.box.x + t.box.width / 2 - pcx) / p.box.width, (t.box.y + t.box.height / 2 - pcy) / p.box.height,
+           std::log(t.box.width / p.box.width), std::log(t.box.height / p.box.height)});
+    } else {
+      classic_sign_features(frame, p, f.data());
+      negative_features_.insert(negative_features_.end(), f.begin(), f.end());
+    }
+  }
+}
+
+ClassicSignModel ClassicSignTrainer::train(ClassicTrainReport* report) {
+  const int np = static_cast<int>(positive_labels_.size());
+  if (np == 0) throw std::invalid_argument("training: no proposal matched a labelled box (no positive sample)");
+  const int nn_all = static_cast<int>(negative_features_.size() / kClassicFeatureSize);
+  const int nn = std::min(nn_all, static_cast<int>(std::ceil(config_.max_negatives_per_positive * np)));
+  cv::Mat samples(np + nn, kClassicFeatureSize, CV_32F);
+  cv::Mat labels(np + nn, 1, CV_32S);
+  for (int i = 0; i < np; ++i) {
+    std::copy_n(positive_features_.data() + static_cast<std::size_t>(i) * kClassicFeatureSize, kClassicFeatureSize,
+                samples.ptr<float>(i));
+    labels.at<int>(i) = positive_labels_[static_cast<std::size_t>(i)];
+  }
+  // background samples evenly spaced over everything seen (deterministic)
+  for (int j = 0; j < nn; ++j) {
+    const std::size_t src = static_cast<std::size_t>(static_cast<long long>(j) * nn_all / std::max(1, nn));
+    std::copy_n(negative_features_.data() + src * kClassicFeatureSize, kClassicFeatureSize, samples.ptr<float>(np + j));
+    labels.at<int>(np + j) = static_cast<int>(names_.size());
+  }
+  ClassicSignModel m;
+  m.names = names_;
+  m.proposals = config_.proposals;
+  m.forest = cv::ml::RTrees::create();
+  m.forest->setMaxDepth(config_.max_depth);
+  m.forest->setMinSampleCount(config_.min_sample_count);
+  m.forest->setCalculateVarImportance(false);
+  m.forest->setActiveVarCount(0);
+  m.forest->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, config_.trees, 0));
+  cv::Mat var_type(kClassicFeatureSize + 1, 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
+  var_type.at<uchar>(kClassicFeatureSize) = cv::ml::VAR_CATEGORICAL;
+  m.forest->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, labels, cv::noArray(), cv::noArray(),
+                                            cv::noArray(), var_type));
+  m.correction.assign(names_.size(), {0, 0, 0, 0});
+  for (std::size_t c = 0; c < names_.size(); ++c) {
+    for (int k = 0; k < 4; ++k) {
+      std::vector<float> v;
+      v.reserve(offsets_[c].size());
+      for (const auto& o : offsets_[c]) v.push_back(o[static_cast<std::size_t>(k)]);
+      m.correction[c][static_cast<std::size_t>(k)] = static_cast<float>(median(std::move(v)));
+    }
+  }
+  report_.positives = np;
+  report_.negatives = nn;
+  cv::Mat pred;
+  m.forest->predict(samples, pred);
+  int right = 0;
+  for (int i = 0; i < samples.rows; ++i) right += static_cast<int>(std::lround(pred.at<float>(i))) == labels.at<int>(i);
+  report_.train_accuracy = static_cast<double>(right) / samples.rows;
+  if (report) *report = report_;
+  return m;
+}
+
+namespace detail {
+
+std::unique_ptr<SignDetector> make_classic_detector(const SignsConfig& c) {
+  ClassicSignModel m = load_classic_sign_model(c.model);
+  SignsConfig cc = c;
+  // the proposal stage the model was trained with, unless the config narrows the band itself
+  cc.classic.work_scale = m.proposals.work_scale;
+  return std::make_unique<ClassicDetector>(std::move(m), cc);
+}
+
+}  // namespace detail
+}  // namespace auriga::stack

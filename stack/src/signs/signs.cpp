@@ -150,8 +150,12 @@ SignDistanceModel load_sign_distance(const std::string& file) {
   m.fx = read_number(root, "fx", file, "");
   m.cx = read_number(root, "cx", file, "");
   if (!(m.fx > 0)) bad_file(file, "fx: must be > 0");
-  m.sign = read_curve(root["sign"], file, "sign");
-  m.light = read_curve(root["light"], file, "light");
+  const cv::FileNode curves = root["curves"];
+  if (curves.empty() || !curves.isMap()) bad_file(file, "curves: expected a map of class name -> {a, b, c}");
+  for (int k = 0; k < kSignClassCount; ++k) {
+    const std::string name(sign_class_names()[static_cast<std::size_t>(k)]);
+    m.curves[static_cast<std::size_t>(k)] = read_curve(curves[name], file, "curves." + name);
+  }
   m.min_distance_m = read_number(root, "min_distance_m", file, "");
   m.max_distance_m = read_number(root, "max_distance_m", file, "");
   if (!(m.min_distance_m >= 0 && m.max_distance_m > m.min_distance_m))
@@ -165,11 +169,13 @@ void save_sign_distance(const SignDistanceModel& m, const std::string& file) {
   fs << "kind" << "auriga_sign_distance";
   fs << "calibration_height_px" << m.calibration_height_px;
   fs << "fx" << m.fx << "cx" << m.cx;
-  auto curve = [&](const char* key, const SignDistanceCurve& c) {
-    fs << key << "{" << "a" << c.a << "b" << c.b << "c" << c.c << "}";
-  };
-  curve("sign", m.sign);
-  curve("light", m.light);
+  fs << "curves" << "{";
+  for (int k = 0; k < kSignClassCount; ++k) {
+    const auto& c = m.curves[static_cast<std::size_t>(k)];
+    fs << std::string(sign_class_names()[static_cast<std::size_t>(k)]) << "{" << "a" << c.a << "b" << c.b << "c" << c.c
+       << "}";
+  }
+  fs << "}";
   fs << "min_distance_m" << m.min_distance_m << "max_distance_m" << m.max_distance_m;
 }
 
@@ -183,12 +189,13 @@ void estimate_distance(const SignDistanceModel& m, cv::Size frame_size, SignDete
   if (frame_size.height <= 0) return;
   const double s = static_cast<double>(m.calibration_height_px) / frame_size.height;
   const double h = d.box.height * s;
-  const SignDistanceCurve& curve = is_traffic_light(d.class_id) ? m.light : m.sign;
-  d.distance_m = invert_sign_height(curve, h, m);
-  // bearing of the box centre (the frame scaled to the calibration size)
+  if (d.class_id < 0 || d.class_id >= kSignClassCount) return;
+  const SignDistanceCurve& curve = m.curves[static_cast<std::size_t>(d.class_id)];
+  const double z = invert_sign_height(curve, h, m);
+  // bearing of the box centre (the frame scaled to the calibration size), left positive
   const double u = (d.box.x + d.box.width / 2.0) * s;
-  const double bearing = std::atan2(-(u - m.cx), m.fx);  // left positive
-  d.lateral_m = d.distance_m * std::sin(bearing);
+  d.lateral_m = z * (-(u - m.cx) / m.fx);
+  d.distance_m = std::hypot(z, d.lateral_m);
   d.has_distance = true;
 }
 

@@ -31,6 +31,9 @@ struct TickRecord {
   double cmd_steer_rad = 0.0;
   double cmd_speed_mps = 0.0;
   std::string state;               // the stack's behaviour state ("drive", "failsafe", "stopped")
+  std::string sign_truth;          // nearest sign or light in view ahead: "class:distance_m" ("" none)
+  std::string signs_seen;          // the stack's sign observations published since the last tick:
+                                   // "class:distance_m" ('|'-separated; distance "-" when unknown)
   std::string events;              // ';'-separated events of this tick ("departure", "contact:3", ...)
 };
 
@@ -62,7 +65,17 @@ struct Metrics {
     double real_time_factor = 0.0;  // simulated seconds per wall second
     double wall_s = 0.0;
     double physics_s = 0.0, render_s = 0.0, perception_s = 0.0, control_s = 0.0, recording_s = 0.0;
+    double signs_s = 0.0;           // sign detection (part of perception_s)
+    long long sign_frames = 0;      // frames the detector ran on
   } timing;
+  /// Sign events (present when the stack's detector is on): a sign counts as detected when it
+  /// was observed at least once while 1.5 m to 0.3 m ahead (sim/eval_signs.hpp).
+  struct Signs {
+    bool enabled = false;
+    int events = 0, detected = 0, false_events = 0, observations = 0;
+    double recall = 0.0, precision = 0.0;
+    double first_error_median_rel = 0.0, first_error_p95_rel = 0.0;  // distance error at first detection
+  } signs;
 };
 
 /// Metrics of a record. `dt_s` is the control period; `road_length_m` 0 for no laps.

@@ -5,6 +5,7 @@
 //   on_camera(stamp, frame)   lane pipeline -> vision distance / angle / curvature -> fusion
 //   on_imu / on_encoder       fusion history (heading and distance travelled)
 //   on_range                  latest range per sensor (parking, later)
+//   on_camera (signs)         every 1 / signs.rate_hz: SignDetector -> distance -> SignObservation
 //   step(t)                   fused errors -> LateralController -> Command; failsafe
 //
 // No clock, no file I/O, no exceptions in the per-frame path: every input carries its stamp,
@@ -18,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,7 @@
 #include "auriga/stack/control.hpp"
 #include "auriga/stack/heading_fusion.hpp"
 #include "auriga/stack/lane.hpp"
+#include "auriga/stack/signs.hpp"
 #include "auriga/stack/types.hpp"
 
 namespace auriga::stack {
@@ -54,6 +57,7 @@ struct PipelineConfig {
   ControllerConfig controller;        // lateral control
   HeadingFusionConfig fusion;         // multi-rate heading (and distance) fusion
   FailsafeConfig failsafe;
+  SignsConfig signs;                  // traffic-sign detection (off by default)
   FeedbackSource feedback = FeedbackSource::Fused;
   double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
   /// Vehicle-frame x (m) where the distance and angle errors are taken from the fitted path.
@@ -68,6 +72,7 @@ void fields(Ar& ar, PipelineConfig& c) {
   ar("controller", c.controller, "lateral controller (paper section 2.2)");
   ar("fusion", c.fusion, "multi-rate heading fusion");
   ar("failsafe", c.failsafe, "lane-loss failsafe");
+  ar("signs", c.signs, "traffic-sign detection (paper section 3.3)");
   ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
             "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
   ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
@@ -99,6 +104,10 @@ struct Telemetry {
   double lane_lost_for_s = 0.0;        // time since the last valid lane estimate
   std::uint64_t frames = 0;            // frames processed
   std::uint64_t frames_valid = 0;      // frames with a valid lane estimate
+  // signs
+  std::uint64_t sign_frames = 0;       // frames the sign detector ran on
+  Seconds signs_stamp_s = -1.0;        // capture stamp of the last frame it ran on
+  std::vector<SignObservation> signs;  // what it saw there (class ids of the SignClass table)
 };
 
 /// The robot's stack behind one facade.
@@ -106,8 +115,14 @@ class Pipeline {
  public:
   explicit Pipeline(const PipelineConfig& config);
 
-  /// A camera frame (BGR8, the camera's native size) captured at `capture_stamp_s`.
+  /// A camera frame (BGR8, the camera's native size) captured at `capture_stamp_s`: the lane
+  /// pipeline, then the sign detector when it is due. The two halves are public too, so that a
+  /// caller can time them apart or run them on two threads.
   void on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr);
+  void on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr);
+  /// Runs the detector if signs are enabled and 1 / rate_hz has passed since its last run;
+  /// returns whether it ran.
+  bool on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr);
   void on_imu(const ImuSample& s);
   void on_encoder(const EncoderSample& s);
   void on_range(const RangeSample& s);
@@ -122,6 +137,8 @@ class Pipeline {
   const LaneResult& lane_result() const { return lanes_.result(); }
   const LanePipeline& lanes() const { return lanes_; }
   const PipelineConfig& config() const { return config_; }
+  /// The sign detector (null when signs are off).
+  const SignDetector* sign_detector() const { return signs_.get(); }
   /// Latest reading of each range sensor (index = RangeSample::sensor).
   const std::vector<RangeSample>& ranges() const { return ranges_; }
 
@@ -132,6 +149,11 @@ class Pipeline {
   LateralController controller_;
   Telemetry telemetry_;
   std::vector<RangeSample> ranges_;
+  std::unique_ptr<SignDetector> signs_;
+  bool have_distance_ = false;
+  SignDistanceModel distance_;
+  std::vector<int> sign_class_of_model_;   // model class index -> SignClass id (-1: not in the table)
+  Seconds last_signs_stamp_ = -1e300;
   double last_step_t_ = 0.0;
   bool stepped_ = false;
   Seconds last_valid_lane_t_ = 0.0;

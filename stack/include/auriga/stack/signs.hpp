@@ -65,8 +65,8 @@ struct SignDetection {
   cv::Rect2f box;              // px, top-left origin
   // filled by SignDistance (when a distance model is configured)
   bool has_distance = false;
-  double distance_m = 0.0;     // camera to the sign face, along the optical axis's ground direction
-  double lateral_m = 0.0;      // left of the camera's optical axis, REP-103 (left positive)
+  double distance_m = 0.0;     // m, camera to the sign face centre (ground-plane distance)
+  double lateral_m = 0.0;      // m, left of the camera's forward axis, REP-103 (left positive)
 };
 
 /// What the pipeline publishes per detection, on the robot's clock.
@@ -133,9 +133,11 @@ void fields(Ar& ar, YoloSignConfig& c) {
 }
 
 /// Single-camera distance (paper 3.3.2): the box height h (px, at the calibration's image
-/// height) against the distance d (m) follows h = a / (d + b) + c, per object kind; inverted:
-/// d = a / (h - c) - b. Heights are scaled by calibration_height_px / frame height first, so
-/// one file serves a camera at any resolution of the same field of view.
+/// height) against the sign's forward distance z (m, along the camera's ground direction)
+/// follows h = a / (z + b) + c, per object kind; inverted: z = a / (h - c) - b. The box centre's
+/// bearing gives the lateral offset (z tan bearing) and the distance sqrt(z^2 + lateral^2).
+/// Heights are scaled by calibration_height_px / frame height first, so one file serves a camera
+/// at any resolution of the same field of view.
 struct SignDistanceCurve {
   double a = 0.0;              // px m
   double b = 0.0;              // m
@@ -182,12 +184,12 @@ void fields(Ar& ar, SignsConfig& c) {
 // Distance, factory
 // ---------------------------------------------------------------------------------------------
 
-/// The fitted box-height curves of one camera (sign faces, traffic-light housings).
+/// The fitted box-height curves of one camera, one per class (the signs' shapes fill their
+/// 6 x 6 cm faces differently: a portrait rectangle is taller than a diamond's box is not).
 struct SignDistanceModel {
   int calibration_height_px = 480;   // image height the curves were fitted at
   double fx = 530.2, cx = 319.5;     // px, at calibration_height_px: bearing of a box centre
-  SignDistanceCurve sign;            // the 6 x 6 cm sign faces
-  SignDistanceCurve light;           // traffic-light housings
+  std::array<SignDistanceCurve, kSignClassCount> curves{};  // by SignClass id
   double min_distance_m = 0.1;       // inversions are clamped to this range
   double max_distance_m = 5.0;
 };
@@ -196,7 +198,7 @@ struct SignDistanceModel {
 SignDistanceModel load_sign_distance(const std::string& file);
 /// Writes it (atomically: a temporary file, then rename is the caller's business).
 void save_sign_distance(const SignDistanceModel& m, const std::string& file);
-/// d = a / (h - c) - b, clamped; h in px at the calibration height.
+/// z = a / (h - c) - b, clamped; h in px at the calibration height.
 double invert_sign_height(const SignDistanceCurve& curve, double height_px, const SignDistanceModel& m);
 /// Fills has_distance / distance_m / lateral_m of a detection in a frame `frame_size` large.
 void estimate_distance(const SignDistanceModel& m, cv::Size frame_size, SignDetection& d);
