@@ -23,6 +23,7 @@ add_library(auriga_sim
   src/scenario.cpp
   src/runner.cpp
   src/eval_lanes.cpp
+  src/eval_signs.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
