@@ -25,6 +25,7 @@ add_library(auriga_sim
   src/eval_lanes.cpp
   src/signs/yolo_dataset.cpp
   src/signs/sign_tools.cpp
+  src/eval_signs.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
