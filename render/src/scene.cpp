@@ -248,7 +248,7 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
   std::map<int, int> builtin_textures;
 
   for (std::size_t i = 0; i < props.size(); ++i) {
-    const tracks::Prop& p = props[i];
+    const tracks::Prop p = tracks::resolve_prop_sizes(props[i]);
     const auto id = kPropIdBase + static_cast<std::uint32_t>(i);
     const Eigen::Vector3d foot(p.x_m, p.y_m, 0.0);
     const Eigen::Vector3d n(std::cos(p.yaw_rad), std::sin(p.yaw_rad), 0.0);  // facing direction

@@ -52,7 +52,15 @@ Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
   sim_ = std::make_unique<VehicleSim>(scenario_.sim, road_, props_, start_pose(scenario_, road_), scenario_.seed);
   if (scenario_.sim.sensors.camera.enabled)
     renderer_ = std::make_unique<render::Renderer>(renderer_config(scenario_), road_, props_);
-  pipeline_ = std::make_unique<stack::Pipeline>(pipeline_config(scenario_));
+  stack::PipelineConfig pc = pipeline_config(scenario_);
+  // model and calibration files are relative to the scenario file
+  auto resolve = [&](std::string& f) {
+    if (!f.empty() && fs::path(f).is_relative() && !base_dir.empty()) f = (base_dir / f).lexically_normal().string();
+  };
+  resolve(pc.signs.model);
+  resolve(pc.signs.distance.file);
+  resolve(pc.signs.yolo.names);
+  pipeline_ = std::make_unique<stack::Pipeline>(pc);
   control_period_ticks_ = std::llround(scenario_.sim.physics_rate_hz / scenario_.stack.controller.rate_hz);
   end_tick_ = std::llround(scenario_.duration_s * scenario_.sim.physics_rate_hz);
   records_.reserve(static_cast<std::size_t>(end_tick_ / control_period_ticks_ + 1));
@@ -91,7 +99,13 @@ void Runner::tick() {
     ++frame_index_;
     times_.render_s += seconds_since(t0);
     t0 = Clock::now();
-    pipeline_->on_camera(cap.stamp_s, frame);
+    pipeline_->on_camera_lanes(cap.stamp_s, frame);
+    const auto t1 = Clock::now();
+    if (pipeline_->on_camera_signs(cap.stamp_s, frame)) {
+      times_.signs_s += seconds_since(t1);
+      const auto& obs = pipeline_->telemetry().signs;
+      pending_signs_.insert(pending_signs_.end(), obs.begin(), obs.end());
+    }
     times_.perception_s += seconds_since(t0);
     if (frame_hook_) frame_hook_(cap.stamp_s, frame, *pipeline_);
   }
@@ -109,6 +123,39 @@ void Runner::tick() {
     record();
     times_.recording_s += seconds_since(t0);
   }
+}
+
+std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
+  std::vector<SignTickTruth> out;
+  const TruthState truth = sim_->truth();
+  const auto& cam = scenario_.camera;
+  const double c = std::cos(truth.vehicle.yaw_rad), s = std::sin(truth.vehicle.yaw_rad);
+  const double ex = truth.vehicle.x_m + c * cam.mount_x_m - s * cam.mount_y_m;
+  const double ey = truth.vehicle.y_m + s * cam.mount_x_m + c * cam.mount_y_m;
+  const double cam_yaw = truth.vehicle.yaw_rad + cam.yaw_deg * M_PI / 180.0;
+  const render::CameraModel model(cam);
+  const double half_fov = std::atan2(0.5 * cam.width_px, model.fx());
+  for (const auto& p : props_) {
+    if (p.kind == tracks::PropKind::Box) continue;
+    const double dx = p.x_m - ex, dy = p.y_m - ey;
+    const double fwd = std::cos(cam_yaw) * dx + std::sin(cam_yaw) * dy;
+    const double left = -std::sin(cam_yaw) * dx + std::cos(cam_yaw) * dy;
+    const double d = std::hypot(dx, dy);
+    // ahead within the field of view, its face turned to the camera
+    const bool facing = std::cos(p.yaw_rad) * -dx + std::sin(p.yaw_rad) * -dy > 0.0;
+    if (!facing || d > 3.0 || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov) continue;
+    SignTickTruth st;
+    st.id = p.id;
+    st.class_id = p.kind == tracks::PropKind::Sign
+                      ? static_cast<int>(p.sign)
+                      : static_cast<int>(stack::SignClass::TrafficLightRed) + static_cast<int>(tracks::light_state_at(p, t));
+    st.distance_ahead_m = fwd > 0.0 ? d : -d;
+    out.push_back(st);
+  }
+  std::sort(out.begin(), out.end(), [](const SignTickTruth& a, const SignTickTruth& b) {
+    return std::abs(a.distance_ahead_m) < std::abs(b.distance_ahead_m);
+  });
+  return out;
 }
 
 void Runner::add_event(const std::string& event) {
@@ -154,6 +201,30 @@ void Runner::record() {
   r.cmd_steer_rad = tm.command.steer_rad;
   r.cmd_speed_mps = tm.command.speed_mps;
   r.state = stack::to_string(tm.state);
+  if (pipeline_->sign_detector() || !props_.empty()) {
+    SignTick st;
+    st.t_s = r.t_s;
+    st.truth = signs_in_view(r.t_s);
+    char buf[64];
+    if (!st.truth.empty()) {
+      std::snprintf(buf, sizeof buf, "%s:%.3f",
+                    std::string(stack::sign_class_names()[static_cast<std::size_t>(st.truth[0].class_id)]).c_str(),
+                    st.truth[0].distance_ahead_m);
+      r.sign_truth = buf;
+    }
+    for (const auto& o : pending_signs_) {
+      if (!r.signs_seen.empty()) r.signs_seen += '|';
+      if (o.has_distance)
+        std::snprintf(buf, sizeof buf, "%s:%.3f", std::string(stack::sign_class_names()[static_cast<std::size_t>(o.class_id)]).c_str(),
+                      o.distance_m);
+      else
+        std::snprintf(buf, sizeof buf, "%s:-", std::string(stack::sign_class_names()[static_cast<std::size_t>(o.class_id)]).c_str());
+      r.signs_seen += buf;
+      st.observed.push_back({.class_id = o.class_id, .has_distance = o.has_distance, .distance_m = o.distance_m});
+    }
+    pending_signs_.clear();
+    if (pipeline_->sign_detector()) sign_ticks_.push_back(std::move(st));
+  }
   r.events = std::move(pending_events_);
   pending_events_.clear();
   records_.push_back(std::move(r));
@@ -179,6 +250,21 @@ Metrics Runner::metrics() const {
   m.timing.perception_s = times_.perception_s;
   m.timing.control_s = times_.control_s;
   m.timing.recording_s = times_.recording_s;
+  m.timing.signs_s = times_.signs_s;
+  m.timing.sign_frames = static_cast<long long>(pipeline_->telemetry().sign_frames);
+  if (pipeline_->sign_detector()) {
+    const SignEventMetrics e = sign_event_metrics(sign_ticks_);
+    m.signs.enabled = true;
+    m.signs.events = e.events;
+    m.signs.detected = e.detected;
+    m.signs.false_events = e.false_events;
+    m.signs.observations = e.observations;
+    auto num = [](double v) { return std::isfinite(v) ? v : 0.0; };
+    m.signs.recall = num(e.recall);
+    m.signs.precision = num(e.precision);
+    m.signs.first_error_median_rel = num(e.first_error_median_rel);
+    m.signs.first_error_p95_rel = num(e.first_error_p95_rel);
+  }
   return m;
 }
 

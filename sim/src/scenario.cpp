@@ -194,6 +194,7 @@ tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road) {
   std::vector<tracks::Prop> out = props;
   for (auto& p : out) {
+    p = tracks::resolve_prop_sizes(p);
     if (p.station_m < 0.0) continue;
     const double s = road.centerline().normalize_station(p.station_m);
     const Eigen::Vector2d xy = road.point_at(s, p.offset_m);

@@ -76,7 +76,7 @@ World::World(const WorldConfig& config, const std::vector<tracks::Prop>& props)
   m.world->addRigidBody(m.ground.get(), kGroundGroup, kVehicleGroup);
 
   for (std::size_t i = 0; i < props.size(); ++i) {
-    const auto& p = props[i];
+    const tracks::Prop p = tracks::resolve_prop_sizes(props[i]);
     check_prop(p, i);
     double lx = p.length_m, ly = p.width_m, lz = p.height_m;
     if (p.kind != tracks::PropKind::Box) {

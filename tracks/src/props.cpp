@@ -12,6 +12,27 @@ const std::array<const char*, 9>& sign_type_names() {
   return names;
 }
 
+Prop resolve_prop_sizes(Prop p) {
+  switch (p.kind) {
+    case PropKind::Box:
+      if (p.length_m <= 0) p.length_m = 0.40;
+      if (p.width_m <= 0) p.width_m = 0.20;
+      if (p.height_m <= 0) p.height_m = 0.15;
+      break;
+    case PropKind::Sign:
+      if (p.length_m <= 0) p.length_m = 0.06;
+      if (p.width_m <= 0) p.width_m = 0.06;
+      if (p.height_m <= 0) p.height_m = 0.20;
+      break;
+    case PropKind::TrafficLight:
+      if (p.length_m <= 0) p.length_m = 0.05;
+      if (p.width_m <= 0) p.width_m = 0.05;
+      if (p.height_m <= 0) p.height_m = 0.24;  // BFMC: 24 cm tall
+      break;
+  }
+  return p;
+}
+
 LightState light_state_at(const Prop& p, double t_s) {
   switch (p.light) {
     case LightMode::Red: return LightState::Red;

@@ -54,12 +54,12 @@ YoloDataset load_yolo_dataset(const fs::path& dir_or_yaml) {
                        std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw DatasetError(where(d.data_yaml, root) + ": expected a map with path, train, val, names");
-  const fs::path base = d.data_yaml.parent_path();
+  const fs::path base = d.data_yaml.parent_path().empty() ? fs::path(".") : d.data_yaml.parent_path();
   d.root = base;
   if (const auto p = root["path"]) {
     if (!p.IsScalar()) throw DatasetError(where(d.data_yaml, p) + ": path: expected a folder name");
     const fs::path rp = p.as<std::string>();
-    d.root = rp.is_absolute() ? rp : base / rp;
+    d.root = (rp.is_absolute() ? rp : base / rp).lexically_normal();
     // Ultralytics resolves a relative path against its datasets folder; ours, against data.yaml,
     // falling back to data.yaml's own folder when that does not exist
     if (!fs::is_directory(d.root)) d.root = base;

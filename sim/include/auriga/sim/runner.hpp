@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/eval_signs.hpp"
 #include "auriga/sim/recorder.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
@@ -35,6 +36,7 @@ struct StageTimes {
   double perception_s = 0.0;
   double control_s = 0.0;
   double recording_s = 0.0;
+  double signs_s = 0.0;        // sign detection (inside perception_s)
 };
 
 /// A closed-loop run in progress. Tests drive it step by step; `run_scenario` drives it to the end.
@@ -66,6 +68,8 @@ class Runner {
   const stack::Pipeline& stack() const { return *pipeline_; }
   const VehicleSim& vehicle_sim() const { return *sim_; }
   const StageTimes& times() const { return times_; }
+  /// Per control tick: the signs in view ahead and what the stack observed (for sign events).
+  const std::vector<SignTick>& sign_ticks() const { return sign_ticks_; }
   /// Metrics of the record so far (timing included).
   Metrics metrics() const;
 
@@ -74,6 +78,8 @@ class Runner {
   void record();
   /// Appends an event of this control period (';'-separated in the record).
   void add_event(const std::string& event);
+  /// Signs and lights in the camera's view ahead, nearest first (class at time t).
+  std::vector<SignTickTruth> signs_in_view(double t) const;
 
   Scenario scenario_;
   tracks::Road road_;
@@ -87,6 +93,9 @@ class Runner {
   stack::Command command_;
   std::vector<TickRecord> records_;
   std::string pending_events_;
+  std::vector<stack::SignObservation> pending_signs_;
+  std::vector<SignTick> sign_ticks_;
+  std::uint64_t last_sign_frames_ = 0;
   double station_unwrapped_ = 0.0;
   double last_station_ = 0.0;
   bool have_station_ = false;

@@ -36,10 +36,13 @@ struct Prop {
   double x_m = 0.0;                  // world position of the footprint centre
   double y_m = 0.0;
   double yaw_rad = 0.0;              // from +x, counter-clockwise
-  // Box: full extents; Sign / TrafficLight: the face size (length x height) and pole height.
-  double length_m = 0.4;             // along the prop's x axis
-  double width_m = 0.2;              // along the prop's y axis
-  double height_m = 0.15;            // box height; sign: height of the face centre above the ground
+  // Box: full extents; Sign: the face size (length x height) and the face centre's height.
+  // 0 = the kind's default (resolve_prop_sizes): a box 0.40 x 0.20 x 0.15 m (a parked car's
+  // size), a BFMC sign face 6 x 6 cm with its centre 20 cm above the ground, a traffic light
+  // 24 cm tall.
+  double length_m = 0.0;             // along the prop's x axis
+  double width_m = 0.0;              // along the prop's y axis
+  double height_m = 0.0;             // box height; sign: height of the face centre above the ground
   std::array<double, 3> color_rgb = {0.8, 0.2, 0.1};  // linear RGB 0..1 (boxes)
   SignType sign = SignType::Stop;    // Sign only
   std::string texture;               // Sign only: an RGBA image file; empty = built-in artwork
@@ -65,9 +68,9 @@ void fields(Ar& ar, Prop& c) {
   ar("x_m", c.x_m, "m", -1e6, 1e6, "world x of the footprint centre (when station_m < 0)");
   ar("y_m", c.y_m, "m", -1e6, 1e6, "world y of the footprint centre (when station_m < 0)");
   ar("yaw_rad", c.yaw_rad, "rad", -7, 7, "orientation (relative to the road heading with station_m)");
-  ar("length_m", c.length_m, "m", 0.001, 100, "box length / sign face width");
-  ar("width_m", c.width_m, "m", 0.001, 100, "box width / sign face height");
-  ar("height_m", c.height_m, "m", 0.001, 100, "box height / sign face centre height");
+  ar("length_m", c.length_m, "m", 0, 100, "box length / sign face width (0: box 0.40, sign 0.06)");
+  ar("width_m", c.width_m, "m", 0, 100, "box width / sign face height (0: box 0.20, sign 0.06)");
+  ar("height_m", c.height_m, "m", 0, 100, "box height / sign face centre height (0: box 0.15, sign 0.20)");
   ar("color_rgb", c.color_rgb, "", 0, 1, "box colour, linear RGB");
   ar.choice("sign", c.sign,
             {{"stop", SignType::Stop}, {"parking", SignType::Parking}, {"priority", SignType::Priority},
@@ -83,6 +86,9 @@ void fields(Ar& ar, Prop& c) {
   ar("cycle_s", c.cycle_s, "s", 0.01, 3600, "traffic light cycle: red, green, yellow durations");
   ar("cycle_offset_s", c.cycle_offset_s, "s", 0, 1e6, "traffic light: time into the cycle at t = 0");
 }
+
+/// The prop with every 0 size replaced by its kind's default.
+Prop resolve_prop_sizes(Prop p);
 
 /// The lit lamp of a traffic light at time t (s) of the run.
 LightState light_state_at(const Prop& p, double t_s);

@@ -1,0 +1,153 @@
+// Sign perception against the renderer: the classic detector trained on rendered frames finds
+// every sign class and nothing on a sign-free road; the distance calibration's inverse holds
+// on distances it did not fit; the YOLO dataset reader rejects bad labels with file:line.
+#include "auriga/sim/signs.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "auriga/render/lighting.hpp"
+#include "auriga/render/renderer.hpp"
+#include "auriga/sim/scenario.hpp"
+#include "auriga/tracks/generator.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+struct Frame {
+  cv::Mat bgr;
+  std::vector<stack::LabelledBox> boxes;
+};
+
+// frames from random poses in the driving lane of the oval with signs along its right edge
+std::vector<Frame> sign_frames(int n, std::uint64_t seed, const std::string& lighting, bool with_signs = true) {
+  const tracks::Road road = tracks::preset("oval");
+  const auto props = with_signs ? render::roadside_signs(road, 18, 0.5, 0.0) : std::vector<tracks::Prop>{};
+  render::RendererConfig rc;
+  rc.lighting = render::lighting_preset(lighting);
+  render::Renderer r(rc, road, props);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> st(0.0, road.length_m()), lat(-0.06, 0.06), head(-0.15, 0.15);
+  std::vector<Frame> out;
+  const double lane = road.layout().lane_center_offset_m(road.layout().driving_lane);
+  for (int i = 0; i < n; ++i) {
+    const double s = st(rng);
+    const Eigen::Vector2d p = road.point_at(s, lane + lat(rng));
+    render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(), .yaw_rad = road.centerline().heading_at(s) + head(rng)};
+    Frame f;
+    f.bgr = r.render(pose, static_cast<std::uint64_t>(i));
+    for (const auto& b : r.truth(pose).signs) {
+      stack::LabelledBox lb{.class_id = stack_class_of(b), .box = cv::Rect2f(b.box)};
+      lb.ignore = b.box.height < 10 || b.box.x <= 0 || b.box.y <= 0 || b.box.br().x >= rc.camera.width_px ||
+                  b.box.br().y >= rc.camera.height_px || b.visible_pixels < 0.6 * b.projected_pixels;
+      f.boxes.push_back(lb);
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::vector<std::string> nine_names() {
+  std::vector<std::string> n;
+  for (int i = 0; i < 9; ++i) n.emplace_back(stack::sign_class_names()[static_cast<std::size_t>(i)]);
+  return n;
+}
+
+TEST(ClassicSignsRendered, TrainedOnRenderedFramesFindsEveryClassAndNothingOnABareRoad) {
+  stack::ClassicTrainConfig tc;
+  tc.trees = 60;
+  stack::ClassicSignTrainer trainer(nine_names(), tc);
+  for (const auto& lighting : {"nominal", "dim", "low_sun_glare"})
+    for (const auto& f : sign_frames(60, 1, lighting)) trainer.add_image(f.bgr, f.boxes);
+  stack::ClassicTrainReport rep;
+  const stack::ClassicSignModel m = trainer.train(&rep);
+  EXPECT_GT(rep.boxes_with_proposal, 0.9 * rep.truth_boxes) << "proposals missed labelled signs";
+  stack::SignsConfig sc;
+  std::vector<int> found(9, 0), seen(9, 0);
+  int false_pos = 0;
+  for (const auto& f : sign_frames(40, 77, "nominal")) {
+    const auto dets = stack::classic_detect(m, f.bgr, sc);
+    for (const auto& b : f.boxes) {
+      if (b.ignore) continue;
+      ++seen[static_cast<std::size_t>(b.class_id)];
+      for (const auto& d : dets)
+        if (d.class_id == b.class_id && (d.box & b.box).area() / (d.box | b.box).area() > 0.5f) {
+          ++found[static_cast<std::size_t>(b.class_id)];
+          break;
+        }
+    }
+    for (const auto& d : dets) {
+      bool on_sign = false;
+      for (const auto& b : f.boxes) on_sign |= (d.box & b.box).area() > 0;
+      false_pos += !on_sign;
+    }
+  }
+  for (int c = 0; c < 9; ++c) {
+    if (seen[static_cast<std::size_t>(c)] == 0) continue;
+    EXPECT_GE(found[static_cast<std::size_t>(c)], 0.8 * seen[static_cast<std::size_t>(c)])
+        << stack::sign_class_names()[static_cast<std::size_t>(c)] << ": " << found[static_cast<std::size_t>(c)]
+        << " of " << seen[static_cast<std::size_t>(c)];
+  }
+  EXPECT_LE(false_pos, 2);
+  int bare_fp = 0;
+  for (const auto& f : sign_frames(20, 5, "nominal", false)) bare_fp += static_cast<int>(stack::classic_detect(m, f.bgr, sc).size());
+  EXPECT_EQ(bare_fp, 0);
+}
+
+TEST(SignDistanceCalibration, InverseHoldsOnDistancesItDidNotFit) {
+  render::RendererConfig rc;
+  SignDistanceCalibrationOptions o;
+  o.step_m = 0.1;
+  o.laterals_m = {-0.2, 0.0};
+  const SignDistanceCalibration cal = calibrate_sign_distance(rc, o);
+  // the paper's target over 0.3-1.5 m: median <= 5 %, p95 <= 10 % (truth boxes: pixel rounding)
+  std::vector<double> err;
+  for (std::size_t i = 0; i < cal.samples.size(); ++i) {
+    const auto& s = cal.samples[i];
+    if (s.fit || s.distance_m < 0.3 || s.distance_m > 1.5) continue;
+    err.push_back(std::abs(cal.estimate_m[i] - s.distance_m) / s.distance_m);
+  }
+  ASSERT_GT(err.size(), 20u);
+  std::sort(err.begin(), err.end());
+  EXPECT_LE(err[err.size() / 2], 0.05);
+  EXPECT_LE(err[static_cast<std::size_t>(0.95 * (err.size() - 1))], 0.10);
+}
+
+TEST(YoloDataset, LabelsOutOfRangeOrBeyondTheNamesNameFileAndLine) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_yolo_labels(text, "a.txt", 12);
+    } catch (const DatasetError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(parse_yolo_labels("0 0.5 0.5 0.1 0.2\n\n11 0.1 0.1 0.05 0.05\n", "a.txt", 12).size(), 2u);
+  EXPECT_NE(message("0 0.5 0.5 0.1 0.2\n3 1.5 0.5 0.1 0.1\n").find("a.txt:2:"), std::string::npos);
+  EXPECT_NE(message("12 0.5 0.5 0.1 0.1\n").find("beyond the 12 names"), std::string::npos);
+  EXPECT_NE(message("x 0.5 0.5 0.1 0.1\n").find("a.txt:1:"), std::string::npos);
+  EXPECT_NE(message("1 0.5 0.5 0.1\n").find("four numbers"), std::string::npos);
+  EXPECT_NE(message("1 0.5 0.5 0.0 0.1\n").find("> 0"), std::string::npos);
+  const auto dir = test::temp_dir("yolo_dataset");
+  test::write_file(dir / "data.yaml", "path: .\ntrain: images/train\nnames: {0: a, 2: c}\n");
+  std::filesystem::create_directories(dir / "images" / "train");
+  EXPECT_THROW(load_yolo_dataset(dir), DatasetError);
+  test::write_file(dir / "data.yaml", "path: .\ntrain: images/train\nnames: [a, b]\n");
+  test::write_file(dir / "images" / "train" / "x.png", "not a png");
+  const YoloDataset d = load_yolo_dataset(dir);
+  ASSERT_EQ(d.splits.at("train").size(), 1u);
+  EXPECT_EQ(d.splits.at("train")[0].label.lexically_normal(), (dir / "labels" / "train" / "x.txt").lexically_normal());
+  ClassicTrainOptions o;
+  try {
+    train_classic_signs(d, o);
+    ADD_FAILURE() << "an undecodable image must be an error";
+  } catch (const DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.png"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace auriga::sim
