@@ -265,6 +265,9 @@ struct DrawRange {
   float specular = 0, shininess = 1;
   int order = 0;
   int batch = 0;  // index into Scene::batches (its chunks, if any)
+  int light = -1;  // a traffic light's lamp: drawn when (state of light == lamp) == lamp_lit
+  tracks::LightState lamp = tracks::LightState::Red;
+  bool lamp_lit = false;
 };
 
 int draw_order(BatchKind k) {
@@ -412,7 +415,12 @@ struct Renderer::Impl {
       r.paint = r.marking ? b.paint : -1;
       if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
         throw std::invalid_argument("render: a marking batch without its paint strip");
-      r.sign_front = b.kind == BatchKind::SignFace && b.texture_color;
+      r.sign_front = (b.kind == BatchKind::SignFace && b.texture_color) || b.truth_face;
+      r.light = b.light;
+      r.lamp = b.lamp;
+      r.lamp_lit = b.lamp_lit;
+      if (r.light >= static_cast<int>(scene.light_faces.size()))
+        throw std::invalid_argument("render: a lamp batch without its traffic light");
       r.texture = b.texture >= 0 ? textures.at(b.texture) : 0;
       r.specular = static_cast<float>(b.specular * config.lighting.specular_scale);
       r.shininess = static_cast<float>(b.shininess);
@@ -597,6 +605,14 @@ struct Renderer::Impl {
   std::vector<GLint> chunk_first;
   std::vector<GLsizei> chunk_count;
 
+  // the lit lamp of each traffic light at time_s
+  std::vector<tracks::LightState> light_states;
+  void set_time(double time_s) {
+    light_states.resize(scene.light_faces.size());
+    for (std::size_t i = 0; i < light_states.size(); ++i)
+      light_states[i] = tracks::light_state_at(scene.light_faces[i].prop, time_s);
+  }
+
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
     Eigen::Vector3d eye;
     const Eigen::Matrix4d clip = clip_from_world(pose, &eye);
@@ -610,6 +626,7 @@ struct Renderer::Impl {
     GLuint current = 0;
     for (const DrawRange& r : ranges) {
       if (signs_only && !r.sign_front) continue;
+      if (r.light >= 0 && (light_states[static_cast<std::size_t>(r.light)] == r.lamp) != r.lamp_lit) continue;
       const GLuint prog = progs[r.mode];
       if (prog != current) glUseProgram(current = prog);
       if (!ids) {
@@ -644,9 +661,10 @@ struct Renderer::Impl {
     glBindVertexArray(0);
   }
 
-  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index) {
+  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index, double time_s) {
     context->make_current();
     stats = {};
+    set_time(time_s);
     const int w = size.width, h = size.height;
     const LightingConfig& l = config.lighting;
     glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
@@ -824,17 +842,20 @@ struct Renderer::Impl {
     return out;
   }
 
-  FrameTruth truth(const VehiclePose& pose) {
+  FrameTruth truth(const VehiclePose& pose, double time_s) {
     context->make_current();
     stats = {};
+    set_time(time_s);
     FrameTruth t;
     const cv::Mat ids = id_pass(pose, false);
     const cv::Mat alone = id_pass(pose, true);
-    const int n = static_cast<int>(scene.sign_faces.size());
+    // faces: the signs', then the traffic lights' (index n_signs + light)
+    const int n_signs = static_cast<int>(scene.sign_faces.size());
+    const int n = n_signs + static_cast<int>(scene.light_faces.size());
     std::vector<int> x0(n, INT32_MAX), y0(n, INT32_MAX), x1(n, -1), y1(n, -1), vis(n, 0), proj(n, 0);
     std::vector<int> face_of_prop;
     for (int i = 0; i < n; ++i) {
-      const int pi = scene.sign_faces[i].prop_index;
+      const int pi = i < n_signs ? scene.sign_faces[i].prop_index : scene.light_faces[i - n_signs].prop_index;
       if (pi >= static_cast<int>(face_of_prop.size())) face_of_prop.resize(pi + 1, -1);
       face_of_prop[pi] = i;
     }
@@ -869,15 +890,24 @@ struct Renderer::Impl {
     const Eigen::Vector3d eye = camera.camera_from_world(pose).inverse().translation();
     for (int i = 0; i < n; ++i) {
       if (vis[i] == 0) continue;
-      const SignFace& f = scene.sign_faces[i];
+      const bool light = i >= n_signs;
+      const auto& corners = light ? scene.light_faces[i - n_signs].corners : scene.sign_faces[i].corners;
       SignBox b;
-      b.prop_id = f.prop_id;
-      b.type = f.type;
+      if (light) {
+        const LightFace& f = scene.light_faces[static_cast<std::size_t>(i - n_signs)];
+        b.prop_id = f.prop_id;
+        b.kind = SignBox::Kind::Light;
+        b.light = light_states[static_cast<std::size_t>(i - n_signs)];
+      } else {
+        b.prop_id = scene.sign_faces[i].prop_id;
+        b.type = scene.sign_faces[i].type;
+      }
       b.box = cv::Rect(cv::Point(x0[i], y0[i]), cv::Point(x1[i] + 1, y1[i] + 1));
+      b.truncated = x0[i] == 0 || y0[i] == 0 || x1[i] == ids.cols - 1 || y1[i] == ids.rows - 1;
       b.visible_pixels = vis[i];
       b.projected_pixels = proj[i];
       Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      for (const auto& c : f.corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
+      for (const auto& c : corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
       b.distance_m = (centre - eye).norm();
       t.signs.push_back(b);
     }
@@ -893,11 +923,11 @@ Renderer::~Renderer() = default;
 const RendererConfig& Renderer::config() const { return impl_->config; }
 const CameraModel& Renderer::camera() const { return impl_->camera; }
 
-cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index) {
-  return impl_->render(pose, frame_index);
+cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index, double time_s) {
+  return impl_->render(pose, frame_index, time_s);
 }
 
-FrameTruth Renderer::truth(const VehiclePose& pose) { return impl_->truth(pose); }
+FrameTruth Renderer::truth(const VehiclePose& pose, double time_s) { return impl_->truth(pose, time_s); }
 
 const DrawStats& Renderer::last_draw_stats() const { return impl_->stats; }
 

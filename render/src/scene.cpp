@@ -29,6 +29,7 @@ void validate(const SceneConfig& c) {
   check_range(s, "pole_rgb", c.pole_rgb, 0, 1);
   check_range(s, "sign_face_m", c.sign_face_m, 0.01, 1);
   check_range(s, "traffic_light_height_m", c.traffic_light_height_m, 0.05, 2);
+  check_range(s, "traffic_lamp_m", c.traffic_lamp_m, 0.005, 0.2);
 }
 
 namespace {
@@ -224,7 +225,7 @@ void add_box(Batch& b, const Eigen::Vector3d& base, double yaw, double lx, doubl
 
 void add_disc(Batch& b, const Eigen::Vector3d& c, const Eigen::Vector3d& right, const Eigen::Vector3d& up,
               const Eigen::Vector3d& n, double r, const std::array<double, 3>& rgb, std::uint32_t id) {
-  const int k = 12;
+  const int k = 24;
   for (int i = 0; i < k; ++i) {
     const double a0 = 2 * std::numbers::pi * i / k, a1 = 2 * std::numbers::pi * (i + 1) / k;
     const Eigen::Vector2d z = Eigen::Vector2d::Zero();
@@ -240,8 +241,12 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
   solids.kind = BatchKind::Solid;
   solids.specular = 0.25;
   solids.shininess = 24;
-  Batch lamps;
-  lamps.kind = BatchKind::Emissive;
+  Batch housings;  // traffic-light housings: their pixels make the lights' truth boxes
+  housings.kind = BatchKind::Solid;
+  housings.specular = 0.25;
+  housings.shininess = 24;
+  housings.truth_face = true;
+  std::vector<Batch> lamps;  // per light and lamp: lit and unlit
   // one front and one back batch per texture
   std::map<int, std::pair<Batch, Batch>> faces;
   std::map<std::string, int> file_textures;
@@ -279,7 +284,7 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
           const int key = static_cast<int>(p.sign);
           auto it = builtin_textures.find(key);
           if (it == builtin_textures.end()) {
-            scene.textures.push_back(builtin_sign_texture(p.sign));
+            scene.textures.push_back(sign_texture(p.sign, config.sign_artwork));
             it = builtin_textures.emplace(key, static_cast<int>(scene.textures.size()) - 1).first;
           }
           tex = it->second;
@@ -303,21 +308,51 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
         break;
       }
       case tracks::PropKind::TrafficLight: {
-        // a pole and a dark housing with three lamps (red lit) facing yaw
-        const double total = config.traffic_light_height_m, hh = 0.12, hw = 0.05, hd = 0.04;
+        // BFMC: 24 cm tall, three 4.5 cm lamps; a pole, then a dark housing fitting the three
+        // lamps with a 5 mm rim, facing yaw. Each lamp is a lit (emissive) and an unlit (dark
+        // lens) disc, of which the renderer draws one per frame by the light's state then.
+        const double d = config.traffic_lamp_m, gap = 0.005, total = config.traffic_light_height_m;
+        const double hh = 3 * d + 4 * gap, hw = d + 2 * gap, hd = 0.04;
+        if (!(total > hh + 0.01))
+          throw std::invalid_argument("prop " + std::to_string(p.id) + ": traffic light height " +
+                                      std::to_string(total) + " m leaves no pole under a housing of " +
+                                      std::to_string(hh) + " m (3 lamps of scene.traffic_lamp_m)");
+        const int light = static_cast<int>(scene.light_faces.size());
         add_box(solids, foot, p.yaw_rad, pole, pole, total - hh, config.pole_rgb, id);
-        add_box(solids, foot + up * (total - hh), p.yaw_rad, hd, hw, hh, {0.03, 0.03, 0.03}, id);
-        const std::array<std::array<double, 3>, 3> rgb = {{{1.6, 0.10, 0.05}, {0.25, 0.18, 0.02}, {0.02, 0.15, 0.05}}};
-        for (int k = 0; k < 3; ++k) {
-          const Eigen::Vector3d lc = foot + n * (hd / 2 + 0.001) + up * (total - 0.02 - 0.04 * k);
-          add_disc(lamps, lc, right, up, n, 0.0225 * 0.8, rgb[k], id);
+        add_box(housings, foot + up * (total - hh), p.yaw_rad, hd, hw, hh, {0.03, 0.03, 0.03}, id);
+        static const std::array<std::array<double, 3>, 3> lit = {{{1.6, 0.10, 0.05}, {1.5, 0.85, 0.05}, {0.10, 1.3, 0.45}}};
+        static const std::array<std::array<double, 3>, 3> dark = {{{0.10, 0.015, 0.01}, {0.10, 0.07, 0.01}, {0.01, 0.08, 0.04}}};
+        for (int k = 0; k < 3; ++k) {  // red on top, yellow, green
+          const Eigen::Vector3d lc = foot + n * (hd / 2 + 0.001) + up * (total - gap - d / 2 - (d + gap) * k);
+          for (bool on : {true, false}) {
+            Batch b;
+            b.kind = on ? BatchKind::Emissive : BatchKind::Solid;
+            b.specular = 0.6;
+            b.shininess = 60;
+            b.truth_face = true;
+            b.light = light;
+            b.lamp = static_cast<tracks::LightState>(k);
+            b.lamp_lit = on;
+            add_disc(b, lc, right, up, n, d / 2, on ? lit[k] : dark[k], id);
+            lamps.push_back(std::move(b));
+          }
         }
+        LightFace f;
+        f.prop_index = static_cast<int>(i);
+        f.prop_id = p.id;
+        f.prop = p;
+        const Eigen::Vector3d c = foot + n * (hd / 2) + up * (total - hh / 2);
+        const Eigen::Vector3d corners[4] = {c - right * (hw / 2) + up * (hh / 2), c + right * (hw / 2) + up * (hh / 2),
+                                            c + right * (hw / 2) - up * (hh / 2), c - right * (hw / 2) - up * (hh / 2)};
+        for (int k = 0; k < 4; ++k) f.corners[k] = {corners[k].x(), corners[k].y(), corners[k].z()};
+        scene.light_faces.push_back(f);
         break;
       }
     }
   }
   if (!solids.vertices.empty()) scene.batches.push_back(std::move(solids));
-  if (!lamps.vertices.empty()) scene.batches.push_back(std::move(lamps));
+  if (!housings.vertices.empty()) scene.batches.push_back(std::move(housings));
+  for (Batch& b : lamps) scene.batches.push_back(std::move(b));
   for (auto& [tex, fb] : faces) {
     fb.first.kind = BatchKind::SignFace;
     fb.first.texture = tex;

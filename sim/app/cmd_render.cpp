@@ -134,7 +134,7 @@ void register_render(CLI::App& app) {
   cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png and <out>_truth.png, print sign boxes");
   cmd->add_option("--out", opts->out, "output PNG")->required();
   cmd->add_option("--signs", opts->signs, "place N signs beside the road (cycling the nine types)");
-  cmd->add_option("--sign-dir", opts->sign_dir, "folder of <type>.png sign artwork (default: built-in)");
+  cmd->add_option("--sign-dir", opts->sign_dir, "folder of <type>.png sign artwork (default: the embedded official artwork)");
   cmd->add_option("--first-sign", opts->first_sign_m, "station of the first sign (m)");
   cmd->add_option("--frame", opts->frame, "frame index (seeds the sensor noise)");
   cmd->add_option("--distortion", opts->distortion, "k1 k2 p1 p2 k3")->expected(5);

@@ -86,7 +86,7 @@ void Runner::tick() {
     if (camera_override_ && cap.stamp_s >= camera_override_->first) {
       frame = camera_override_->second;
     } else {
-      frame = renderer_->render(to_render_pose(cap.base_pose), frame_index_);
+      frame = renderer_->render(to_render_pose(cap.base_pose), frame_index_, cap.stamp_s);
     }
     ++frame_index_;
     times_.render_s += seconds_since(t0);

@@ -1,6 +1,7 @@
 // Renders the contact sheet of docs/render.md: frames of the BFMC-style presets under
-// several lightings, with built-in and official sign artwork.
-//   render_contact_sheet OUT_DIR [SIGN_DIR]
+// several lightings, the official sign artwork (the embedded default) and the built-in one,
+// traffic lights with their truth boxes.
+//   render_contact_sheet OUT_DIR
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -52,11 +53,10 @@ struct Shot {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: render_contact_sheet OUT_DIR [SIGN_DIR]\n";
+    std::cerr << "usage: render_contact_sheet OUT_DIR\n";
     return 2;
   }
   const std::filesystem::path out = argv[1];
-  const std::string sign_dir = argc > 2 ? argv[2] : "";
   std::filesystem::create_directories(out);
   const tracks::Road oval = tracks::preset("oval");
   const tracks::Road sharp = tracks::preset("sharp_turns");
@@ -64,9 +64,10 @@ int main(int argc, char** argv) {
 
   auto shoot = [&](const std::string& name, const std::string& caption, const tracks::Road& road,
                    const std::vector<tracks::Prop>& props, const std::string& lighting, const render::VehiclePose& pose,
-                   bool truth = false) {
+                   bool truth = false, render::SignArtwork artwork = render::SignArtwork::Official) {
     render::RendererConfig c;
     c.lighting = render::lighting_preset(lighting);
+    c.scene.sign_artwork = artwork;
     render::Renderer r(c, road, props);
     Shot s{name, caption, r.render(pose, 1)};
     save(out / (name + ".png"), s.frame);
@@ -93,13 +94,28 @@ int main(int argc, char** argv) {
   shoot("glare", "oval, low sun glare", oval, oval_signs, "low_sun_glare", lane_pose(oval, 0.2));
   shoot("coloured", "oval, coloured light", oval, oval_signs, "coloured", lane_pose(oval, 2.7));
   shoot("bright", "oval, bright", oval, oval_signs, "bright", lane_pose(oval, 0.2));
-  if (!sign_dir.empty()) {
-    // the nine official signs, one every 0.35 m on the first straight
-    const auto official = render::roadside_signs(oval, 9, 0.6, 0.3, sign_dir);
-    shoot("official_signs", "official BFMC artwork", oval, official, "nominal", lane_pose(oval, 0.0), true);
+  // the nine signs, one every 0.3 m on the first straight: the official artwork (embedded,
+  // the default) and the built-in drawings
+  const auto nine = render::roadside_signs(oval, 9, 0.6, 0.3);
+  shoot("official_signs", "official BFMC artwork (default)", oval, nine, "nominal", lane_pose(oval, 0.0), true);
+  shoot("builtin_signs", "built-in artwork", oval, nine, "nominal", lane_pose(oval, 0.0), true,
+        render::SignArtwork::Builtin);
+  // traffic lights (24 cm, 4.5 cm lamps): red, yellow, green beside the lane
+  std::vector<tracks::Prop> lights;
+  for (int k = 0; k < 3; ++k) {
+    const double s = 0.7 + 0.35 * k;
+    const Eigen::Vector2d p = oval.point_at(s, -(oval.layout().half_width_m() + 0.06));
+    tracks::Prop l;
+    l.kind = tracks::PropKind::TrafficLight;
+    l.id = 20 + k;
+    l.x_m = p.x();
+    l.y_m = p.y();
+    l.yaw_rad = oval.centerline().heading_at(s) + std::numbers::pi;
+    l.light = static_cast<tracks::LightMode>(k);
+    lights.push_back(l);
   }
-  const auto builtin = render::roadside_signs(oval, 9, 0.6, 0.3);
-  shoot("builtin_signs", "built-in artwork", oval, builtin, "nominal", lane_pose(oval, 0.0), true);
+  shoot("traffic_lights", "traffic lights: red, yellow, green", oval, lights, "nominal", lane_pose(oval, 0.0), true);
+  shoot("traffic_lights_dim", "traffic lights, dim", oval, lights, "dim", lane_pose(oval, 0.0));
 
   // contact sheet: 3 columns of half-size tiles with captions
   const int tw = 320, th = 240, cols = 3;

@@ -239,7 +239,7 @@ TEST(Config, FieldListsCoverTheConfigsAndHoldTheDefaults) {
   FieldCounter f;
   fields(f, c);
   EXPECT_EQ(f.nested, 3);
-  EXPECT_EQ(f.numbers, 16 + 11 + 13 + 4);  // camera, lighting, scene, msaa + seed + mat grid + lod
+  EXPECT_EQ(f.numbers, 16 + 11 + 14 + 4);  // camera, lighting, scene, msaa + seed + mat grid + lod
   EXPECT_TRUE(f.bad.empty()) << f.bad.front();
   for (const auto& n : lighting_preset_names()) {
     LightingConfig l = lighting_preset(n);
@@ -390,6 +390,173 @@ TEST(Renderer, SignBoxesAreOcclusionAware) {
     } else {
       EXPECT_LT(b.visible_pixels, 0.8 * b.projected_pixels);
       EXPECT_GT(b.visible_pixels, 0);
+    }
+  }
+}
+
+Prop light_at(int id, double x, double y, tracks::LightMode mode) {
+  Prop p;
+  p.kind = PropKind::TrafficLight;
+  p.id = id;
+  p.x_m = x;
+  p.y_m = y;
+  p.yaw_rad = std::numbers::pi;  // facing the camera at the origin
+  p.light = mode;
+  p.cycle_s = {2.0, 1.5, 0.5};   // red [0, 2), green [2, 3.5), yellow [3.5, 4)
+  return p;
+}
+
+// centre of lamp k (0 red, 1 yellow, 2 green) of a light facing -x, as the scene places it
+Eigen::Vector3d lamp_centre(const Prop& p, const SceneConfig& s, int k) {
+  const double d = s.traffic_lamp_m, gap = 0.005;
+  return {p.x_m - 0.021, p.y_m, s.traffic_light_height_m - gap - d / 2 - (d + gap) * k};
+}
+
+// The lit lamp follows the prop's cycle at the frame's time; the two others stay dark; the
+// truth box reports the same state.
+TEST(Renderer, TrafficLightLitLampFollowsTheCycleAtTheFrameTime) {
+  RendererConfig c = marker_config();
+  c.msaa_samples = 0;
+  const Prop p = light_at(3, 0.8, 0.0, tracks::LightMode::Cycle);
+  Renderer r(c, build_props_scene({p}, c.scene));
+  const VehiclePose pose{};
+  cv::Point px[3];
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector2d q;
+    ASSERT_TRUE(r.camera().project(lamp_centre(p, c.scene, k), pose, &q));
+    px[k] = cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+  }
+  // BGR of a lit lamp: red, yellow (red + green), green
+  auto lit = [](const cv::Vec3b& v, int k) {
+    switch (k) {
+      case 0: return v[2] > 200 && v[1] < 120;
+      case 1: return v[2] > 200 && v[1] > 180;
+      default: return v[1] > 200 && v[2] < 120;
+    }
+  };
+  const std::pair<double, tracks::LightState> times[] = {{0.5, tracks::LightState::Red},
+                                                         {2.5, tracks::LightState::Green},
+                                                         {3.7, tracks::LightState::Yellow},
+                                                         {4.2, tracks::LightState::Red}};
+  for (const auto& [t, state] : times) {
+    const cv::Mat f = r.render(pose, 0, t);
+    for (int k = 0; k < 3; ++k) {
+      const cv::Vec3b v = f.at<cv::Vec3b>(px[k]);
+      if (k == static_cast<int>(state)) {
+        EXPECT_TRUE(lit(v, k)) << "t = " << t << " lamp " << k << " should be lit: " << v;
+      } else {
+        EXPECT_LT(std::max({v[0], v[1], v[2]}), 90) << "t = " << t << " lamp " << k << " should be dark: " << v;
+      }
+    }
+    const FrameTruth truth = r.truth(pose, t);
+    ASSERT_EQ(truth.signs.size(), 1u);
+    EXPECT_EQ(truth.signs[0].kind, SignBox::Kind::Light);
+    EXPECT_EQ(truth.signs[0].light, state) << "t = " << t;
+    EXPECT_EQ(truth.signs[0].prop_id, 3);
+  }
+  // a fixed mode ignores the time
+  const Prop green = light_at(4, 0.8, 0.0, tracks::LightMode::Green);
+  Renderer g(c, build_props_scene({green}, c.scene));
+  EXPECT_EQ(cv::norm(g.render(pose, 0, 0.0), g.render(pose, 0, 3.7), cv::NORM_INF), 0);
+  EXPECT_TRUE(lit(g.render(pose, 0, 0.5).at<cv::Vec3b>(px[2]), 2));
+}
+
+// Scenes without lights do not depend on the time at all.
+TEST(Renderer, FramesWithoutLightsIgnoreTheTime) {
+  RendererConfig c = marker_config();
+  Renderer r(c, build_props_scene({sign_at(5, 1.0, 0.0, tracks::SignType::Stop)}, c.scene));
+  EXPECT_EQ(cv::norm(r.render({}, 2), r.render({}, 2, 7.25), cv::NORM_INF), 0);
+}
+
+// The light's truth box covers its housing (lamps included, pole excluded) as projected, the
+// object ids inside it are the light's, and its distance is to the housing's front.
+TEST(Renderer, TrafficLightTruthBoxLandsOnTheRenderedLight) {
+  RendererConfig c = marker_config();
+  const Prop p = light_at(7, 0.7, -0.05, tracks::LightMode::Red);
+  Renderer r(c, build_props_scene({p}, c.scene));
+  const VehiclePose pose{};
+  const FrameTruth t = r.truth(pose, 0.0);
+  ASSERT_EQ(t.signs.size(), 1u);
+  const SignBox& b = t.signs[0];
+  const double d = c.scene.traffic_lamp_m, hh = 3 * d + 4 * 0.005, hw = d + 0.01, top = c.scene.traffic_light_height_m;
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (double dy : {-hw / 2, hw / 2})
+    for (double z : {top - hh, top})
+      for (double dx : {-0.02, 0.02}) {  // front and back of the housing
+        Eigen::Vector2d q;
+        ASSERT_TRUE(r.camera().project({p.x_m + dx, p.y_m + dy, z}, pose, &q));
+        u0 = std::min(u0, q.x()), u1 = std::max(u1, q.x()), v0 = std::min(v0, q.y()), v1 = std::max(v1, q.y());
+      }
+  EXPECT_NEAR(b.box.x, u0, 2.0);
+  EXPECT_NEAR(b.box.br().x, u1, 2.0);
+  EXPECT_NEAR(b.box.y, v0, 2.0);
+  EXPECT_NEAR(b.box.br().y, v1, 2.0);
+  EXPECT_FALSE(b.truncated);
+  EXPECT_EQ(b.visible_pixels, b.projected_pixels);
+  const int light_id = static_cast<int>(kPropIdBase);
+  const cv::Mat inside = t.object_ids(b.box) == light_id;
+  EXPECT_GT(cv::countNonZero(inside), 0.85 * b.box.area());
+  EXPECT_NEAR(b.distance_m, std::hypot(p.x_m - 0.02, p.y_m, top - hh / 2 - 0.2), 1e-6);
+  // the pole below the housing is the light's too, but not in its box
+  Eigen::Vector2d foot;
+  ASSERT_TRUE(r.camera().project({p.x_m, p.y_m, 0.5 * (top - hh)}, pose, &foot));
+  EXPECT_GT(foot.y(), b.box.br().y + 2);
+  EXPECT_EQ(t.object_ids.at<std::int32_t>(static_cast<int>(foot.y()), static_cast<int>(foot.x())), light_id);
+}
+
+// A face cut by the image edge is flagged truncated; one fully inside is not.
+TEST(Renderer, TruthBoxCutByTheImageEdgeIsTruncated) {
+  RendererConfig c = marker_config();
+  Renderer probe(c, Scene{});
+  const double w = probe.camera().width();
+  // the lateral position at 1 m ahead where a face centre (at height z) projects onto column u
+  auto lateral_at_column = [&](double u, double x, double z) {
+    double lo = -1.0, hi = 1.0;  // u decreases with y (left is +y)
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      Eigen::Vector2d q;
+      EXPECT_TRUE(probe.camera().project({x, mid, z}, {}, &q));
+      (q.x() > u ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const double housing_z = c.scene.traffic_light_height_m - 0.5 * (3 * c.scene.traffic_lamp_m + 0.02);
+  std::vector<Prop> props = {sign_at(1, 1.0, lateral_at_column(0.0, 1.0, 0.2), tracks::SignType::Parking),
+                             sign_at(2, 1.0, 0.0, tracks::SignType::NoEntry),
+                             light_at(3, 1.0, lateral_at_column(w - 1, 0.98, housing_z), tracks::LightMode::Green)};
+  Renderer r(c, build_props_scene(props, c.scene));
+  const FrameTruth t = r.truth({});
+  ASSERT_EQ(t.signs.size(), 3u);
+  // the projected extent of each face (the housing: front and back corners)
+  auto extent = [&](const Prop& p) {
+    const bool light = p.kind == PropKind::TrafficLight;
+    const double hw = light ? 0.5 * (c.scene.traffic_lamp_m + 0.01) : 0.03;
+    const double hh = light ? 0.5 * (3 * c.scene.traffic_lamp_m + 0.02) : 0.03;
+    const double z = light ? housing_z : p.height_m;
+    double u0 = 1e9, u1 = -1e9;
+    for (double dx : light ? std::vector<double>{-0.02, 0.02} : std::vector<double>{0.0})
+      for (double dy : {-hw, hw})
+        for (double dz : {-hh, hh}) {
+          Eigen::Vector2d q;
+          EXPECT_TRUE(r.camera().project({p.x_m + dx, p.y_m + dy, z + dz}, {}, &q));
+          u0 = std::min(u0, q.x()), u1 = std::max(u1, q.x());
+        }
+    return std::pair{u0, u1};
+  };
+  for (const SignBox& b : t.signs) {
+    const Prop& p = props[static_cast<std::size_t>(b.prop_id - 1)];
+    const auto [u0, u1] = extent(p);
+    if (b.prop_id == 2) {
+      EXPECT_FALSE(b.truncated);
+      EXPECT_GT(b.box.x, 0);
+    } else {
+      EXPECT_TRUE(b.truncated) << b.prop_id;
+      EXPECT_TRUE(u0 < -3 || u1 > w + 3) << "the face should stick out of the image: " << u0 << " " << u1;
+      // the box is the part inside the image (the artwork's margin aside)
+      const double tol = 2 + 0.1 * (u1 - u0);
+      EXPECT_NEAR(b.box.x, std::max(u0, 0.0), tol) << b.prop_id;
+      EXPECT_NEAR(b.box.br().x, std::min(u1, w), tol) << b.prop_id;
+      EXPECT_LT(b.box.width, 0.8 * (u1 - u0)) << b.prop_id;
     }
   }
 }

@@ -150,8 +150,7 @@ TEST(RoadScene, PaintCoverageEqualsTheProjectedLineWidthAtEveryDistance) {
 // The official artwork (../shared/data/signs) loads with its alpha: transparent corners
 // show what is behind them, and every preset builds with signs.
 TEST(RoadScene, OfficialSignArtworkLoadsWithAlpha) {
-  const auto dir = test::shared_data_dir() / "signs";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data";
+  const auto dir = test::source_dir() / "render" / "assets" / "signs";
   for (const char* name : {"stop", "parking", "priority", "crosswalk", "highway_entrance", "highway_exit",
                            "roundabout", "one_way", "no_entry"}) {
     const cv::Mat m = load_sign_texture((dir / (std::string(name) + ".png")).string());
@@ -183,6 +182,31 @@ TEST(RoadScene, OfficialSignArtworkLoadsWithAlpha) {
       EXPECT_GT(fill, 0.85);
     }
   }
+}
+
+// The official artwork is compiled in: the default of a scene, identical to the project's
+// copy of the files, and the built-in drawings stay one key away.
+TEST(Scene, OfficialArtworkIsEmbeddedAndTheDefault) {
+  const auto dir = test::source_dir() / "render" / "assets" / "signs";
+  EXPECT_TRUE(std::filesystem::exists(dir / "LICENSE"));
+  for (int i = 0; i < 9; ++i) {
+    const auto type = static_cast<tracks::SignType>(i);
+    const cv::Mat embedded = official_sign_texture(type);
+    const cv::Mat file = load_sign_texture((dir / (std::string(tracks::sign_type_names()[i]) + ".png")).string());
+    ASSERT_EQ(embedded.type(), CV_8UC4);
+    ASSERT_EQ(embedded.size(), file.size());
+    EXPECT_EQ(cv::norm(embedded, file, cv::NORM_INF), 0) << tracks::sign_type_names()[i];
+    EXPECT_GT(cv::norm(embedded, builtin_sign_texture(type), cv::NORM_L1), 0) << tracks::sign_type_names()[i];
+  }
+  const tracks::Road road = straight_road();
+  const auto signs = roadside_signs(road, 3, 1.0, 0.3);
+  const Scene official = build_scene(road, signs);
+  ASSERT_EQ(official.textures.size(), 3u);
+  EXPECT_EQ(cv::norm(official.textures[0], official_sign_texture(signs[0].sign), cv::NORM_INF), 0);
+  SceneConfig c;
+  c.sign_artwork = SignArtwork::Builtin;
+  const Scene builtin = build_scene(road, signs, c);
+  EXPECT_EQ(cv::norm(builtin.textures[0], builtin_sign_texture(signs[0].sign), cv::NORM_INF), 0);
 }
 
 TEST(Scene, BuiltInArtworkForEverySign) {

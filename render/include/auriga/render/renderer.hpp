@@ -43,19 +43,23 @@ void fields(Ar& ar, RendererConfig& c) {
 /// Throws std::invalid_argument "render.field = value: rule" (nested sections included).
 void validate(const RendererConfig& c);
 
-/// A sign visible in a frame.
+/// A sign or a traffic light visible in a frame.
 struct SignBox {
+  enum class Kind { Sign, Light };
   int prop_id = 0;                       // tracks::Prop::id
-  tracks::SignType type = tracks::SignType::Stop;
-  cv::Rect box;                          // bounding box of the visible face pixels
+  Kind kind = Kind::Sign;
+  tracks::SignType type = tracks::SignType::Stop;       // Sign only
+  tracks::LightState light = tracks::LightState::Red;   // Light only: the lit lamp at the frame's time
+  cv::Rect box;                          // bounding box of the visible face pixels (a light: housing and lamps)
+  bool truncated = false;                // the visible pixels reach the image edge: the face is cut by it
   int visible_pixels = 0;                // face pixels not hidden by anything
   int projected_pixels = 0;              // face pixels if nothing hid it (same camera, same frame)
-  double distance_m = 0.0;               // camera to face centre
+  double distance_m = 0.0;               // camera to face centre (a light: its housing's front centre)
 };
 
 /// Ground truth of one frame, from the same projection and distortion as the image.
 struct FrameTruth {
-  std::vector<SignBox> signs;  // visible signs (at least one visible face pixel)
+  std::vector<SignBox> signs;  // visible signs, then traffic lights (at least one visible face pixel)
   /// CV_8U, same size as the frame: 0 = no marking, i + 1 = lane marking i (0 = right edge).
   cv::Mat marking_labels;
   /// CV_32S: 0 = nothing, 1..1023 marking index + 1, kPropIdBase + prop index = a prop.
@@ -88,10 +92,11 @@ class Renderer {
   const CameraModel& camera() const;
 
   /// The camera frame: BGR8, top-left origin, distortion and noise applied. The noise
-  /// depends only on (noise_seed, frame_index): same inputs give the same bytes.
-  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index);
-  /// Ground truth for the same pose (independent of frame_index: no noise in it).
-  FrameTruth truth(const VehiclePose& pose);
+  /// depends only on (noise_seed, frame_index): same inputs give the same bytes. time_s (s of
+  /// the run) picks each traffic light's lit lamp (tracks::light_state_at); nothing else.
+  cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index, double time_s = 0.0);
+  /// Ground truth for the same pose and time (independent of frame_index: no noise in it).
+  FrameTruth truth(const VehiclePose& pose, double time_s = 0.0);
   /// What the last render() or truth() call drew.
   const DrawStats& last_draw_stats() const;
 

@@ -14,6 +14,10 @@
 
 namespace auriga::render {
 
+/// Which artwork a sign without its own texture file shows: the official BFMC artwork
+/// (render/assets/signs, compiled into the library) or this project's own drawings.
+enum class SignArtwork { Official, Builtin };
+
 /// Materials and sizes of the built scene. Colours are linear RGB 0..1.
 struct SceneConfig {
   std::array<double, 3> road_rgb = {0.010, 0.010, 0.011};    // black slate-like mat
@@ -28,7 +32,9 @@ struct SceneConfig {
   double sign_pole_width_m = 0.01;     // square pole of signs and traffic lights
   std::array<double, 3> pole_rgb = {0.25, 0.25, 0.27};       // poles and sign backs
   double sign_face_m = 0.06;           // sign face side when the prop's length_m / width_m <= 0
-  double traffic_light_height_m = 0.24;  // total height of a traffic light
+  double traffic_light_height_m = 0.24;  // total height of a traffic light (BFMC: 24 cm)
+  double traffic_lamp_m = 0.045;       // lamp diameter (BFMC: 4.5 cm); the housing is sized to three
+  SignArtwork sign_artwork = SignArtwork::Official;  // signs without a texture file
 };
 
 template <class Ar>
@@ -46,6 +52,9 @@ void fields(Ar& ar, SceneConfig& c) {
   ar("pole_rgb", c.pole_rgb, "", 0, 1, "pole colour, linear RGB");
   ar("sign_face_m", c.sign_face_m, "m", 0.01, 1, "default sign face side");
   ar("traffic_light_height_m", c.traffic_light_height_m, "m", 0.05, 2, "traffic light height");
+  ar("traffic_lamp_m", c.traffic_lamp_m, "m", 0.005, 0.2, "traffic light lamp diameter");
+  ar.choice("sign_artwork", c.sign_artwork, {{"official", SignArtwork::Official}, {"builtin", SignArtwork::Builtin}},
+            "artwork of signs without a texture file: the official BFMC signs (embedded) or the built-in drawings");
 }
 
 /// Throws std::invalid_argument "scene.field = value: rule".
@@ -108,6 +117,15 @@ struct Batch {
   std::vector<std::uint32_t> triangle_ids;  // one per triangle
   std::vector<double> lod_chord_error_m;    // chord error of each level, finest first (with chunks)
   std::vector<BatchChunk> chunks;           // empty: no levels of detail, drawn whole
+  /// Its pixels make a truth box (FrameTruth::signs): a sign's front face is one without this
+  /// flag (SignFace with texture_color); set on a traffic light's housing and lamps.
+  bool truth_face = false;
+  /// A traffic light's lamp (index into Scene::light_faces, -1: not a lamp): drawn in a frame
+  /// only when (that light's state at the frame's time == lamp) equals lamp_lit, so each lamp
+  /// has a lit (emissive) and an unlit (dark) batch and exactly one of them is drawn.
+  int light = -1;
+  tracks::LightState lamp = tracks::LightState::Red;
+  bool lamp_lit = false;
 };
 
 /// Truth ids: markings are 1..kPropIdBase-1, props kPropIdBase + index in the prop list.
@@ -122,6 +140,15 @@ struct SignFace {
   std::array<std::array<double, 3>, 4> corners{};
 };
 
+/// A traffic light: its housing's front face corners (as SignFace) and the prop, whose mode and
+/// cycle give the lit lamp at a frame's time (tracks::light_state_at).
+struct LightFace {
+  int prop_index = 0;
+  int prop_id = 0;
+  tracks::Prop prop;
+  std::array<std::array<double, 3>, 4> corners{};
+};
+
 /// CPU scene: batches, RGBA textures (CV_8UC4, BGRA order as OpenCV loads them), sign faces.
 /// The floor is not a batch: a flat floor under one directional light has one colour, so the
 /// renderer clears to it and draws only the room's walls at the floor's edges (far cheaper in
@@ -130,6 +157,7 @@ struct Scene {
   std::vector<Batch> batches;
   std::vector<cv::Mat> textures;
   std::vector<SignFace> sign_faces;
+  std::vector<LightFace> light_faces;          // traffic lights (their lamps: Batch::light)
   std::vector<PaintStrip> paint;               // the markings' geometry (one Marking batch each)
   std::array<double, 3> mat_rgb = {0, 0, 0};   // the mat under the paint (for the paint shader)
   double mat_specular = 0.0, mat_shininess = 1.0;
@@ -143,6 +171,11 @@ struct Scene {
 /// The built-in artwork of a BFMC sign (256x256 BGRA, transparent outside the sign),
 /// drawn by this project's own code.
 cv::Mat builtin_sign_texture(tracks::SignType type, int size_px = 256);
+/// The official BFMC artwork of a sign (256x256 BGRA, transparent outside the sign), embedded
+/// in the binary at build time (render/assets/signs, MIT licence beside it): no file needed.
+cv::Mat official_sign_texture(tracks::SignType type);
+/// The artwork of `type` in the chosen style.
+cv::Mat sign_texture(tracks::SignType type, SignArtwork artwork);
 /// Loads an RGBA (or RGB, grey) image as BGRA; throws std::invalid_argument when unreadable.
 cv::Mat load_sign_texture(const std::string& file);
 

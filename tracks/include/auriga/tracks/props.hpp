@@ -42,7 +42,7 @@ struct Prop {
   double height_m = 0.15;            // box height; sign: height of the face centre above the ground
   std::array<double, 3> color_rgb = {0.8, 0.2, 0.1};  // linear RGB 0..1 (boxes)
   SignType sign = SignType::Stop;    // Sign only
-  std::string texture;               // Sign only: an RGBA image file; empty = built-in artwork
+  std::string texture;               // Sign only: an RGBA image file; empty = the scene's artwork (official by default)
   // TrafficLight only: the lit lamp, fixed or cycling (red, then green, then yellow, repeat).
   LightMode light = LightMode::Red;
   std::array<double, 3> cycle_s = {4.0, 4.0, 1.0};  // s: red, green, yellow durations of the cycle
@@ -75,7 +75,7 @@ void fields(Ar& ar, Prop& c) {
              {"highway_exit", SignType::HighwayExit}, {"roundabout", SignType::Roundabout},
              {"one_way", SignType::OneWay}, {"no_entry", SignType::NoEntry}},
             "sign type (sign props)");
-  ar("texture", c.texture, "sign artwork: an RGBA image file; empty = built-in");
+  ar("texture", c.texture, "sign artwork: an RGBA image file; empty = the scene's sign_artwork");
   ar.choice("light", c.light,
             {{"red", LightMode::Red}, {"yellow", LightMode::Yellow}, {"green", LightMode::Green},
              {"cycle", LightMode::Cycle}},
