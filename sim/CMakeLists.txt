@@ -23,6 +23,7 @@ add_library(auriga_sim
   src/scenario.cpp
   src/runner.cpp
   src/eval_lanes.cpp
+  src/dataset_signs.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
@@ -39,6 +40,7 @@ add_executable(aurigasim
   app/cmd_lanes.cpp
   app/cmd_run.cpp
   app/cmd_eval.cpp
+  app/cmd_dataset.cpp
 )
 target_link_libraries(aurigasim PRIVATE auriga::sim auriga::options CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -26,6 +26,7 @@ void register_drive(CLI::App& app);      // aurigasim drive
 void register_render(CLI::App& app);     // aurigasim render
 void register_lanes(CLI::App& app);      // aurigasim lanes, aurigasim calibrate
 void register_eval(CLI::App& app);       // aurigasim eval lanes
+void register_dataset(CLI::App& app);    // aurigasim dataset signs
 void register_run(CLI::App& app);        // aurigasim run, plot, sweep, merge, compare, scenario-doc
 /// `aurigasim` with no arguments: the default scenario into out/default.
 int run_default();

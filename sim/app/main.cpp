@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   auriga::app::register_render(app);
   auriga::app::register_lanes(app);
   auriga::app::register_eval(app);
+  auriga::app::register_dataset(app);
   auriga::app::register_run(app);
   app.footer("With no command, runs the default scenario into out/default.\n"
              "Exit codes: 0 ok, 1 a check failed, 2 bad input, 3 runtime error.");

@@ -17,6 +17,11 @@ add_test(NAME aurigasim_eval_lanes_writes_results
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_lanes_check.cmake)
 set_tests_properties(aurigasim_eval_lanes_writes_results PROPERTIES LABELS sim ENVIRONMENT CI=1)
 auriga_add_benchmark(bench_sim SOURCES bench_sim.cpp LIBS auriga::sim)
+# the traffic-sign dataset generator (issue 12); the CLI test spawns aurigasim
+auriga_add_test(dataset_signs_test SOURCES dataset_signs_test.cpp LIBS auriga::sim opencv_imgcodecs opencv_imgproc LABELS sim signs)
+target_compile_definitions(dataset_signs_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
+add_dependencies(dataset_signs_test aurigasim)
+auriga_add_benchmark(bench_dataset SOURCES bench_dataset.cpp LIBS auriga::sim)
 add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
     -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
