@@ -40,9 +40,8 @@ std::vector<Frame> sign_frames(int n, std::uint64_t seed, const std::string& lig
     Frame f;
     f.bgr = r.render(pose, static_cast<std::uint64_t>(i));
     for (const auto& b : r.truth(pose).signs) {
-      stack::LabelledBox lb{.class_id = stack_class_of(b), .box = cv::Rect2f(b.box)};
-      lb.ignore = b.box.height < 10 || b.box.x <= 0 || b.box.y <= 0 || b.box.br().x >= rc.camera.width_px ||
-                  b.box.br().y >= rc.camera.height_px || b.visible_pixels < 0.6 * b.projected_pixels;
+      stack::LabelledBox lb{.class_id = sign_class_id(b), .box = cv::Rect2f(b.box)};
+      lb.ignore = b.box.height < 10 || b.truncated || b.visible_pixels < 0.6 * b.projected_pixels;
       f.boxes.push_back(lb);
     }
     out.push_back(std::move(f));

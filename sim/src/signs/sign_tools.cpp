@@ -10,7 +10,6 @@
 
 namespace auriga::sim {
 
-int stack_class_of(const render::SignBox& b) { return static_cast<int>(b.type); }
 
 stack::ClassicSignModel train_classic_signs(const YoloDataset& d, const ClassicTrainOptions& o,
                                             stack::ClassicTrainReport* report) {
@@ -133,16 +132,21 @@ SignDistanceCalibration calibrate_sign_distance(const render::RendererConfig& rc
   const render::CameraModel cam(rc.camera);
   const double cam_z = rc.camera.mount_z_m;
   SignDistanceCalibration out;
-  // one renderer per sign type, the sign at the origin facing -x, the car moved
-  for (int type = 0; type < 9; ++type) {
+  // one renderer per sign type and light state, the object at the origin facing -x, the car moved
+  for (int type = 0; type < 12; ++type) {
     tracks::Prop p;
-    p.kind = tracks::PropKind::Sign;
     p.id = 1;
-    p.sign = static_cast<tracks::SignType>(type);
     p.yaw_rad = std::numbers::pi;
-    p.length_m = 0.06;
-    p.width_m = 0.06;
-    p.height_m = cam_z;  // BFMC: the face centre ~20 cm high, the camera's height
+    if (type < 9) {
+      p.kind = tracks::PropKind::Sign;
+      p.sign = static_cast<tracks::SignType>(type);
+      p.length_m = 0.06;
+      p.width_m = 0.06;
+      p.height_m = cam_z;  // BFMC: the face centre ~20 cm high, the camera's height
+    } else {
+      p.kind = tracks::PropKind::TrafficLight;
+      p.light = static_cast<tracks::LightMode>(type - 9);
+    }
     render::Renderer r(rc, render::build_props_scene({p}, rc.scene, {0.0, 0.0}));
     int k = 0;
     for (double z = o.min_m; z <= o.max_m + 1e-9; z += o.step_m, ++k) {
@@ -153,11 +157,9 @@ SignDistanceCalibration calibrate_sign_distance(const render::RendererConfig& rc
         const render::FrameTruth t = r.truth(pose);
         if (t.signs.size() != 1) continue;
         const auto& b = t.signs[0];
-        if (b.box.x <= 0 || b.box.y <= 0 || b.box.x + b.box.width >= rc.camera.width_px ||
-            b.box.y + b.box.height >= rc.camera.height_px)
-          continue;  // cut by the image edge: its height is not the sign's
+        if (b.truncated) continue;  // cut by the image edge: its height is not the sign's
         SignHeightSample s;
-        s.class_id = stack_class_of(b);
+        s.class_id = sign_class_id(b);
         s.z_m = z;
         s.lateral_m = lat;
         s.distance_m = std::hypot(z, lat);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/sign_truth.hpp"
 #include "auriga/sim/yolo_dataset.hpp"
 #include "auriga/stack/signs.hpp"
 #include "auriga/stack/signs_classic.hpp"
@@ -57,8 +58,5 @@ struct SignDistanceCalibration {
 /// out. Throws std::invalid_argument when too few boxes were measured.
 SignDistanceCalibration calibrate_sign_distance(const render::RendererConfig& rc,
                                                 const SignDistanceCalibrationOptions& o);
-
-/// The stack class of a truth box (signs: the SignType order; traffic lights: 9 + lit lamp).
-int stack_class_of(const render::SignBox& b);
 
 }  // namespace auriga::sim
