@@ -164,25 +164,41 @@ void bench_cmd(const BenchOpts& o) {
   std::printf("%-9s %8s %9s %9s %9s %9s %9s %9s %14s\n", "camera", "RTF", "physics", "render", "percep.",
               "control", "record", "other", "beyond/render");
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{640, 480}, {320, 240}}) {
-    std::vector<std::string> set = o.set;
-    set.push_back("camera.width_px=" + std::to_string(w));
-    set.push_back("camera.height_px=" + std::to_string(h));
-    set.push_back("duration_s=" + std::to_string(o.seconds));
-    sim::Scenario s = o.scenario.empty() ? sim::load_scenario_text("name: bench\n", "<bench>", set)
-                                         : sim::load_scenario(o.scenario, set);
-    sim::Runner runner(s, o.scenario.empty() ? fs::path() : fs::path(o.scenario).parent_path());
-    runner.run_to_end();
-    const auto m = runner.metrics();
-    const auto& t = m.timing;
-    const double other = std::max(0.0, t.wall_s - t.physics_s - t.render_s - t.perception_s - t.control_s -
-                                           t.recording_s);
-    auto share = [&](double x) { return 100.0 * x / t.wall_s; };
-    const double beyond = (t.wall_s - t.render_s) / t.render_s;
-    std::printf("%4dx%-4d %7.1fx %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %13.0f%%\n", w, h,
-                t.real_time_factor, share(t.physics_s), share(t.render_s), share(t.perception_s),
-                share(t.control_s), share(t.recording_s), share(other), 100.0 * beyond);
+    // a scenario with signs on runs twice in one sitting: as given, then with signs off
+    double rtf_signs = 0.0, ms_per_sign_frame = 0.0;
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<std::string> set = o.set;
+      set.push_back("camera.width_px=" + std::to_string(w));
+      set.push_back("camera.height_px=" + std::to_string(h));
+      set.push_back("duration_s=" + std::to_string(o.seconds));
+      if (pass == 1) set.push_back("stack.signs.enabled=false");
+      sim::Scenario s = o.scenario.empty() ? sim::load_scenario_text("name: bench\n", "<bench>", set)
+                                           : sim::load_scenario(o.scenario, set);
+      const bool signs = s.stack.signs.enabled;
+      if (pass == 1 && rtf_signs == 0.0) break;
+      sim::Runner runner(s, o.scenario.empty() ? fs::path() : fs::path(o.scenario).parent_path());
+      runner.run_to_end();
+      const auto m = runner.metrics();
+      const auto& t = m.timing;
+      const double other = std::max(0.0, t.wall_s - t.physics_s - t.render_s - t.perception_s - t.control_s -
+                                             t.recording_s);
+      auto share = [&](double x) { return 100.0 * x / t.wall_s; };
+      const double beyond = (t.wall_s - t.render_s) / t.render_s;
+      std::printf("%4dx%-4d %7.1fx %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %13.0f%%%s\n", w, h,
+                  t.real_time_factor, share(t.physics_s), share(t.render_s), share(t.perception_s),
+                  share(t.control_s), share(t.recording_s), share(other), 100.0 * beyond,
+                  signs ? "  signs on" : (pass == 1 ? "  signs off" : ""));
+      if (signs) {
+        rtf_signs = t.real_time_factor;
+        ms_per_sign_frame = t.sign_frames ? 1e3 * t.signs_s / t.sign_frames : 0.0;
+      } else if (pass == 1) {
+        std::printf("          signs on / off real-time factor: %.2f (detector %.2f ms per frame it ran on)\n",
+                    rtf_signs / t.real_time_factor, ms_per_sign_frame);
+      }
+    }
   }
-  std::printf("targets: >= 8x real time at 640x480; loop cost beyond rendering < 30%% of rendering\n");
+  std::printf("targets: >= 8x real time at 640x480; loop cost beyond rendering < 30%% of rendering; with signs on "
+              ">= 0.8x (classic) / 0.6x (yolo_onnx) of the signs-off factor\n");
 }
 
 }  // namespace

@@ -18,17 +18,28 @@ namespace auriga::app {
 namespace {
 namespace fs = std::filesystem;
 
+// the extension OpenCV's FileStorage reads the format from: .yml, .yaml, .xml, each maybe .gz
+std::string storage_ext(const fs::path& p) {
+  const std::string name = p.filename().string();
+  for (const char* e : {".yml.gz", ".yaml.gz", ".xml.gz", ".yml", ".yaml", ".xml"}) {
+    const std::string ext = e;
+    if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0) return ext;
+  }
+  return "";
+}
+
 // a temporary name beside `out` with the same extension (OpenCV picks the format by it)
 fs::path temp_beside(const fs::path& out) {
+  const std::string ext = storage_ext(out);
+  const std::string name = out.filename().string();
   fs::path t = out;
-  t.replace_filename(out.stem().string() + ".tmp" + std::to_string(::getpid()) + out.extension().string());
+  t.replace_filename(name.substr(0, name.size() - ext.size()) + ".tmp" + std::to_string(::getpid()) + ext);
   return t;
 }
 
 void check_out_ext(const fs::path& out) {
-  const std::string e = out.extension().string();
-  if (e != ".yml" && e != ".yaml" && e != ".xml")
-    throw std::invalid_argument(out.string() + ": expected a .yml, .yaml or .xml output file");
+  if (storage_ext(out).empty())
+    throw std::invalid_argument(out.string() + ": expected a .yml, .yaml or .xml output file (optionally .gz)");
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
     throw std::invalid_argument(out.string() + ": its folder does not exist");
 }
@@ -100,8 +111,9 @@ void run_distance(const DistanceOptions& o) {
   stack::save_sign_distance(cal.model, tmp.string());
   fs::rename(tmp, out);
   if (!o.samples_csv.empty()) {
-    const fs::path csv = o.samples_csv, ctmp = temp_beside(csv);
-    FILE* f = std::fopen(ctmp.string().c_str(), "w");
+    const fs::path csv = o.samples_csv;
+    const fs::path ctmp2 = csv.string() + ".tmp" + std::to_string(::getpid());
+    FILE* f = std::fopen(ctmp2.string().c_str(), "w");
     if (!f) throw std::invalid_argument(csv.string() + ": cannot write");
     std::fprintf(f, "class,z_m,lateral_m,distance_m,height_px,fit,estimate_m\n");
     for (std::size_t i = 0; i < cal.samples.size(); ++i) {
@@ -110,7 +122,7 @@ void run_distance(const DistanceOptions& o) {
                    s.height_px, s.fit ? 1 : 0, cal.estimate_m[i]);
     }
     std::fclose(f);
-    fs::rename(ctmp, csv);
+    fs::rename(ctmp2, csv);
   }
   std::printf("calibrate sign-distance: %zu boxes (%s)\n", cal.samples.size(), det ? "detected boxes" : "truth boxes");
   for (int k = 0; k < stack::kSignClassCount; ++k) {

@@ -141,7 +141,7 @@ tracks::Road world_road(Rng& rng, const RenderedRecipe& r, std::string* name) {
 // a world's lighting: the preset of its index (all five in turn), sun and exposure jittered
 render::LightingConfig world_lighting(Rng& rng, const RenderedRecipe& r, int world, std::uint64_t seed,
                                       std::string* name) {
-  const auto names = render::lighting_preset_names();
+  const auto names = r.lightings.empty() ? render::lighting_preset_names() : r.lightings;
   *name = names[static_cast<std::size_t>((static_cast<std::uint64_t>(world) + seed) % names.size())];
   render::LightingConfig l = render::lighting_preset(*name);
   l.light_azimuth_deg = std::fmod(l.light_azimuth_deg + rng.sym(r.light_azimuth_jitter_deg) + 360.0, 360.0);
@@ -575,6 +575,7 @@ void prepare_out(const DatasetOptions& o) {
 
 void validate(const DatasetRecipe& r) {
   const RenderedRecipe& a = r.rendered;
+  for (const auto& l : a.lightings) render::lighting_preset(l);  // throws naming the known presets
   check_pair("rendered.distance_m", a.distance_m);
   check_pair("rendered.face_height_m", a.face_height_m);
   check_pair("rendered.edge_offset_m", a.edge_offset_m);

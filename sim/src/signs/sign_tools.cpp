@@ -1,5 +1,8 @@
 // Training the classic detector from a YOLO dataset, and the distance calibration.
 #include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -21,6 +24,34 @@ stack::ClassicSignModel train_classic_signs(const YoloDataset& d, const ClassicT
   }
   if (o.max_images > 0 && static_cast<int>(items.size()) > o.max_images) items.resize(static_cast<std::size_t>(o.max_images));
   if (items.empty()) throw DatasetError(d.data_yaml.string() + ": no images in the training split(s)");
+  // our generator's manifest.csv lists the boxes it left unlabelled (too small, occluded): they
+  // are neither signs to learn nor background
+  std::map<std::string, std::vector<cv::Rect2f>> unlabelled;
+  if (std::ifstream man(d.root / "manifest.csv"); man) {
+    std::string line;
+    std::getline(man, line);
+    std::vector<std::string> head;
+    auto split = [](const std::string& l) {
+      std::vector<std::string> f;
+      std::stringstream ss(l);
+      std::string x;
+      while (std::getline(ss, x, ',')) f.push_back(x);
+      return f;
+    };
+    head = split(line);
+    auto col = [&](const char* n) { return static_cast<int>(std::find(head.begin(), head.end(), n) - head.begin()); };
+    const int ci = col("image"), cx0 = col("x0"), cy0 = col("y0"), cx1 = col("x1"), cy1 = col("y1"), cl = col("labelled");
+    const int nh = static_cast<int>(head.size());
+    if (ci < nh && cx0 < nh && cy0 < nh && cx1 < nh && cy1 < nh && cl < nh) {
+      while (std::getline(man, line)) {
+        const auto f = split(line);
+        if (static_cast<int>(f.size()) < nh || f[static_cast<std::size_t>(cl)] != "0") continue;
+        const float x0 = std::stof(f[static_cast<std::size_t>(cx0)]), y0 = std::stof(f[static_cast<std::size_t>(cy0)]);
+        const float x1 = std::stof(f[static_cast<std::size_t>(cx1)]), y1 = std::stof(f[static_cast<std::size_t>(cy1)]);
+        unlabelled[f[static_cast<std::size_t>(ci)]].emplace_back(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+      }
+    }
+  }
   stack::ClassicSignTrainer trainer(d.names, o.train);
   int done = 0;
   for (const YoloItem* item : items) {
@@ -37,6 +68,8 @@ stack::ClassicSignModel train_classic_signs(const YoloDataset& d, const ClassicT
       lb.ignore = cut || lb.box.height < o.ignore_below_px;
       boxes.push_back(lb);
     }
+    if (const auto it = unlabelled.find(item->image.lexically_relative(d.root).generic_string()); it != unlabelled.end())
+      for (const auto& r : it->second) boxes.push_back({.class_id = -1, .box = r, .ignore = true});
     trainer.add_image(img, boxes);
     if (o.progress) o.progress(++done, static_cast<int>(items.size()));
   }
