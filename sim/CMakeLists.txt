@@ -27,6 +27,7 @@ add_library(auriga_sim
   src/signs/sign_tools.cpp
   src/eval_signs.cpp
   src/dataset_signs.cpp
+  src/eval_signs_run.cpp
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})

@@ -1,5 +1,7 @@
 // aurigasim eval lanes: the lane-perception accuracy harness (sim/eval_lanes.hpp) and the
 // paper's Fig. 7 (ribbon tracker against sliding windows on sharp curves).
+// aurigasim eval signs: sign detectors against rendered truth (sim/eval_signs_run.hpp) and,
+// with --compare, the paper's Fig. 10B.
 #include <unistd.h>
 
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "auriga/sim/eval_lanes.hpp"
+#include "auriga/sim/eval_signs_run.hpp"
 #include "auriga/tracks/io.hpp"
 #include "commands.hpp"
 #include "png.hpp"
@@ -106,6 +109,118 @@ void run_eval_lanes(const EvalOptions& o) {
   }
 }
 
+struct SignEvalOptions {
+  std::string scenario;
+  std::vector<std::string> set;
+  std::string model, backend = "classic", names, distance, out;
+  std::vector<std::string> compare, lightings;
+  int frames = 0;
+  int tracks = 0;
+  std::uint64_t seed = 1;
+  double threshold = 0.5;
+  double min_score = 0.01;
+  bool quick = false;
+  bool quiet = false;
+};
+
+stack::SignBackend backend_of(const std::string& name) {
+  if (name == "classic") return stack::SignBackend::Classic;
+  if (name == "yolo_onnx") return stack::SignBackend::YoloOnnx;
+  throw std::invalid_argument("eval signs: --backend: '" + name + "': known: classic, yolo_onnx");
+}
+
+// a model file that is not there is an error naming it before anything is rendered
+void check_model_file(const std::string& model) {
+  std::error_code ec;
+  if (!fs::is_regular_file(model, ec))
+    throw std::invalid_argument(model + ": no such model file (eval signs --model / --compare)");
+}
+
+std::unique_ptr<stack::SignDetector> load_detector(const SignEvalOptions& o, const std::string& model) {
+  check_model_file(model);
+  stack::SignsConfig c;
+  c.enabled = true;
+  c.backend = backend_of(o.backend);
+  c.model = model;
+  c.yolo.names = o.names;
+  c.score_threshold = o.min_score;  // AP needs the low-score detections; --threshold is the operating point
+  stack::validate(c);
+  return stack::make_sign_detector(c);
+}
+
+void run_eval_signs(const SignEvalOptions& o) {
+  const sim::Scenario base = o.scenario.empty() ? sim::load_scenario_text("name: eval\n", "<eval>", o.set)
+                                                : sim::load_scenario(o.scenario, o.set);
+  if (o.model.empty() == o.compare.empty())
+    throw std::invalid_argument("eval signs: give --model FILE, or --compare NAME=FILE NAME=FILE");
+  std::vector<std::pair<std::string, std::string>> models;  // (name, file)
+  if (!o.model.empty()) models.emplace_back(fs::path(o.model).stem().string(), o.model);
+  for (const std::string& c : o.compare) {
+    const auto eq = c.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
+      throw std::invalid_argument("eval signs: --compare: '" + c + "': expected NAME=MODEL_FILE");
+    const std::string name = c.substr(0, eq);
+    if (name.find_first_of("/\\,' ") != std::string::npos)
+      throw std::invalid_argument("eval signs: --compare: '" + name + "': a name is letters, digits, - and _");
+    for (const auto& m : models)
+      if (m.first == name) throw std::invalid_argument("eval signs: --compare: name '" + name + "' given twice");
+    models.emplace_back(name, c.substr(eq + 1));
+  }
+  if (!o.compare.empty() && models.size() < 2) throw std::invalid_argument("eval signs: --compare needs two models");
+
+  sim::SignEvalSetup setup;
+  setup.seed = o.seed;
+  if (o.quick) {
+    // small enough for CI: every lighting, two roads
+    setup.poses = 40;
+    setup.tracks = 2;
+  }
+  if (o.frames > 0) setup.poses = o.frames;
+  if (o.tracks > 0) setup.tracks = o.tracks;
+  if (!o.lightings.empty()) setup.lightings = o.lightings;
+  setup.metrics.score_threshold = o.threshold;
+  sim::validate(setup);
+
+  // every input is read before anything is rendered or written
+  for (const auto& m : models) check_model_file(m.second);
+  std::vector<std::unique_ptr<stack::SignDetector>> detectors;
+  for (const auto& m : models) detectors.push_back(load_detector(o, m.second));
+  std::unique_ptr<stack::SignDistanceModel> distance;
+  if (!o.distance.empty()) distance = std::make_unique<stack::SignDistanceModel>(stack::load_sign_distance(o.distance));
+  std::vector<sim::SignEvalModel> under_test;
+  for (std::size_t k = 0; k < models.size(); ++k) under_test.push_back({models[k].first, detectors[k].get(), distance.get()});
+  for (const auto& m : under_test) (void)sim::map_detector_classes(m.detector->class_names(), m.name);
+
+  sim::SignEvalScenes scenes(base, setup);
+  const bool show = !o.quiet && isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+  const auto runs = sim::evaluate_signs(scenes, under_test, [&](std::size_t done, std::size_t total) {
+    if (show && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\reval signs: frame %zu / %zu", done, total);
+  });
+  if (show) std::fprintf(stderr, "\n");
+  std::vector<fs::path> files;
+  if (runs.size() == 1) {
+    files = sim::write_sign_eval(runs[0], scenes.plan(), setup, o.out);
+  } else {
+    for (const auto& r : runs) {
+      auto f = sim::write_sign_eval(r, scenes.plan(), setup, fs::path(o.out) / r.name);
+      files.insert(files.end(), f.begin(), f.end());
+    }
+    auto f = sim::write_sign_comparison(runs, setup, o.out);
+    files.insert(files.end(), f.begin(), f.end());
+  }
+  if (!o.quiet) {
+    for (const auto& r : runs) {
+      const auto m = sim::compute_sign_metrics(r.frames, setup.metrics);
+      std::vector<double> ms = r.detect_ms;
+      std::printf("%s (%s): mAP@0.5 %.3f, mAP@0.5:0.95 %.3f, P %.3f, R %.3f, FP per sign-free frame %.4f, "
+                  "distance median %.1f %% p95 %.1f %% (0.3-1.5 m), %.2f ms per frame (median)\n",
+                  r.name.c_str(), r.backend.c_str(), m.map50, m.map50_95, m.precision, m.recall, m.fp_per_sign_free_frame,
+                  100 * m.distance_target.median_rel, 100 * m.distance_target.p95_rel, sim::percentile(ms, 0.5));
+    }
+    std::printf("%zu frames; wrote %zu files in %s\n", scenes.plan().size(), files.size(), o.out.c_str());
+  }
+}
+
 }  // namespace
 
 void register_eval(CLI::App& app) {
@@ -127,6 +242,30 @@ void register_eval(CLI::App& app) {
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
   lanes->add_option("--out", o->out, "output folder")->required();
   lanes->callback([o] { run_eval_lanes(*o); });
+
+  auto so = std::make_shared<SignEvalOptions>();
+  CLI::App* signs = eval->add_subcommand(
+      "signs", "Sign detectors against rendered truth: AP, mAP@0.5:0.95, P/R, confusion, distance error (Fig. 10B with --compare)");
+  signs->add_option("scenario", so->scenario, "scenario whose camera, renderer and generator settings are used (default: built-in)")
+      ->check(CLI::ExistingFile);
+  signs->add_option("--set", so->set, "override a scenario key (repeatable)");
+  signs->add_option("--model", so->model, "the detector's model file");
+  signs->add_option("--compare", so->compare, "two models on the same frames, NAME=FILE NAME=FILE (Fig. 10B)");
+  signs->add_option("--backend", so->backend, "classic or yolo_onnx (default classic)");
+  signs->add_option("--names", so->names, "yolo_onnx: class names file (default: the model's sidecar .yaml)");
+  signs->add_option("--distance", so->distance, "distance calibration (aurigasim calibrate sign-distance)");
+  signs->add_option("--frames", so->frames, "poses, each rendered under every lighting (default 200; --quick 40)");
+  signs->add_option("--tracks", so->tracks, "generated roads the poses are spread over (default 4; --quick 2)");
+  signs->add_option("--seed", so->seed, "seed of the roads, signs and poses (default 1)");
+  signs->add_option("--lightings", so->lightings, "lighting presets (default all five)");
+  signs->add_option("--threshold", so->threshold, "operating score threshold for P/R, confusion, distance (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
+  signs->add_option("--min-score", so->min_score, "the detector keeps detections from this score, for AP (default 0.01)")
+      ->check(CLI::Range(0.0, 1.0));
+  signs->add_flag("--quick", so->quick, "40 poses on 2 roads (x 5 lightings)");
+  signs->add_flag("--quiet", so->quiet, "no progress and no summary on the terminal");
+  signs->add_option("--out", so->out, "output folder")->required();
+  signs->callback([so] { run_eval_signs(*so); });
 }
 
 }  // namespace auriga::app
