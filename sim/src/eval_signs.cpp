@@ -105,7 +105,7 @@ bool is_ignore_box(const cv::Rect& box, cv::Size image, int visible_pixels, int 
                    const SignIgnoreRule& rule) {
   const bool cut = box.x <= 0 || box.y <= 0 || box.x + box.width >= image.width || box.y + box.height >= image.height;
   const bool hidden = projected_pixels > 0 && visible_pixels < rule.min_visible_fraction * projected_pixels;
-  const bool small = box.height < rule.min_box_height_px;
+  const bool small = std::min(box.width, box.height) < rule.min_box_px;
   return cut || hidden || small;
 }
 

@@ -16,6 +16,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/plot.hpp"
 #include "auriga/sim/scheduler.hpp"
+#include "auriga/sim/signs.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
 
@@ -56,10 +57,11 @@ std::string class_name(int id) {
   return "class_" + std::to_string(id);
 }
 
-// the stack class of a rendered truth box
-int class_of(const render::SignBox& b) { return static_cast<int>(b.type); }
-
 }  // namespace
+
+std::uint64_t sign_eval_track_seed(std::uint64_t seed, int track, std::uint64_t attempt) {
+  return kSignEvalTrackSeedBase + ((seed * 1024 + static_cast<std::uint64_t>(track)) * 8 + attempt) % kSignEvalTrackSeedBase;
+}
 
 void validate(const SignEvalSetup& s) {
   auto fail = [](const std::string& field, const std::string& rule) {
@@ -77,7 +79,7 @@ void validate(const SignEvalSetup& s) {
   if (!(s.sign_spacing_m >= 1 && s.sign_spacing_m <= 50)) fail("sign_spacing_m", "must be within [1, 50]");
   if (!(s.sign_offset_m >= 0 && s.sign_offset_m <= 1)) fail("sign_offset_m", "must be within [0, 1]");
   if (!(s.sign_height_m >= 0.05 && s.sign_height_m <= 1)) fail("sign_height_m", "must be within [0.05, 1]");
-  if (s.ignore.min_box_height_px < 0) fail("ignore.min_box_height_px", "must be >= 0");
+  if (s.ignore.min_box_px < 0) fail("ignore.min_box_px", "must be >= 0");
   if (!(s.ignore.min_visible_fraction >= 0 && s.ignore.min_visible_fraction <= 1))
     fail("ignore.min_visible_fraction", "must be within [0, 1]");
   validate(s.metrics);
@@ -92,6 +94,7 @@ struct SignEvalScenes::Impl {
   render::RendererConfig rc;
   render::CameraModel camera;
   std::vector<tracks::Road> roads;
+  std::vector<std::uint64_t> road_seeds;
   std::vector<std::vector<tracks::Prop>> props;
   std::vector<SignEvalPose> plan;
   // the one live renderer and what it renders
@@ -106,8 +109,17 @@ struct SignEvalScenes::Impl {
     const tracks::GeneratorConfig gen = base.track.generator;
     std::mt19937_64 sign_rng(derive_seed(s.seed, kStreamSigns));
     for (int t = 0; t < s.tracks; ++t) {
-      const std::uint64_t seed = kSignEvalTrackSeedBase + s.seed * 1024 + static_cast<std::uint64_t>(t);
-      roads.push_back(tracks::generate(gen, seed));
+      // a seed the generator cannot satisfy is followed by the next of the road's eight
+      for (std::uint64_t attempt = 0;; ++attempt) {
+        const std::uint64_t seed = sign_eval_track_seed(s.seed, t, attempt);
+        try {
+          roads.push_back(tracks::generate(gen, seed));
+          road_seeds.push_back(seed);
+          break;
+        } catch (const tracks::GenerationError&) {
+          if (attempt + 1 == 8) throw;
+        }
+      }
       props.push_back(place_signs(roads.back(), t, sign_rng));
     }
     plan_poses(base);
@@ -199,7 +211,7 @@ struct SignEvalScenes::Impl {
         e.pose = k;
         e.lighting = lighting;
         e.track = p.track;
-        e.track_seed = kSignEvalTrackSeedBase + setup.seed * 1024 + static_cast<std::uint64_t>(p.track);
+        e.track_seed = road_seeds[static_cast<std::size_t>(p.track)];
         e.sign_free = p.free;
         e.station_m = p.station;
         e.lateral_m = p.lateral;
@@ -239,15 +251,16 @@ struct SignEvalScenes::Impl {
     const auto& ps = props[static_cast<std::size_t>(e.track)];
     for (const render::SignBox& b : ft.signs) {
       SignTruthBox t;
-      t.class_id = class_of(b);
+      t.class_id = stack_class_of(b);
       t.box = cv::Rect2d(b.box.x, b.box.y, b.box.width, b.box.height);
       t.ignore = is_ignore_box(b.box, image, b.visible_pixels, b.projected_pixels, setup.ignore);
       t.prop_id = b.prop_id;
       const auto it = std::find_if(ps.begin(), ps.end(), [&](const tracks::Prop& p) { return p.id == b.prop_id; });
       if (it != ps.end()) {
+        // ground-plane distance and lateral offset, as stack::SignDetection has them
         const Eigen::Vector2d d(it->x_m - eye.x(), it->y_m - eye.y());
-        t.distance_m = d.dot(fwd);
         t.lateral_m = d.dot(left);
+        t.distance_m = std::hypot(d.dot(fwd), t.lateral_m);
       } else {
         t.distance_m = b.distance_m;
       }

@@ -122,8 +122,9 @@ TEST(SignEvalScenes, TruthBoxesContainTheProjectedFaceCentre) {
       Eigen::Vector2d px;
       ASSERT_TRUE(cam.project(Eigen::Vector3d(it->x_m, it->y_m, it->height_m), e.vehicle, &px));
       EXPECT_TRUE(t.box.contains(cv::Point2d(px.x(), px.y()))) << "frame " << i << " prop " << t.prop_id;
-      // the box height follows the 6 cm face at that distance (fy * 0.06 / d, within 35 %)
-      const double expect_h = cam.fy() * 0.06 / std::hypot(t.distance_m, t.lateral_m);
+      // the box height follows the 6 cm face at its forward distance z (fy * 0.06 / z, within 35 %)
+      const double z = std::sqrt(t.distance_m * t.distance_m - t.lateral_m * t.lateral_m);
+      const double expect_h = cam.fy() * 0.06 / z;
       EXPECT_NEAR(t.box.height, expect_h, 0.35 * expect_h + 2) << "frame " << i;
       ++checked;
     }
@@ -146,7 +147,7 @@ TEST(SignEval, TruthReaderScoresPerfectlyAndWritesEveryFile) {
   const fs::path dir = test::temp_dir("sign_eval_files");
   const auto files = write_sign_eval(runs[0], scenes.plan(), scenes.setup(), dir);
   for (const char* f : {"frames.csv", "summary.md", "summary.csv", "confusion.csv", "by_lighting.csv", "by_distance.csv",
-                        "ap_by_lighting.csv", "timing.csv", "ap_by_lighting.png", "distance.png"})
+                        "ap_by_lighting.csv", "timing.csv", "ap_by_lighting.png", "distance.png", "examples.png"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const std::string summary = test::read_file(dir / "summary.md");
   EXPECT_NE(summary.find("| mAP@0.5 | 1.000 |"), std::string::npos) << summary;
@@ -183,7 +184,7 @@ TEST(SignEval, DegradedReaderShowsInTheMetrics) {
 // same setup, same bytes (everything but the timing)
 TEST(SignEval, SameSeedGivesTheSameBytes) {
   const Scenario base = default_scenario();
-  std::string first[3];
+  std::string first[4];
   for (int run = 0; run < 2; ++run) {
     SignEvalSetup s = small_setup();
     s.poses = 6;
@@ -192,9 +193,9 @@ TEST(SignEval, SameSeedGivesTheSameBytes) {
     const auto runs = evaluate_signs(scenes, {{"truth", &reader, nullptr}});
     const fs::path dir = test::temp_dir("sign_eval_det" + std::to_string(run));
     write_sign_eval(runs[0], scenes.plan(), s, dir);
-    const std::string got[3] = {test::read_file(dir / "frames.csv"), test::read_file(dir / "by_distance.csv"),
-                                test::read_file(dir / "confusion.csv")};
-    for (int k = 0; k < 3; ++k) {
+    const std::string got[4] = {test::read_file(dir / "frames.csv"), test::read_file(dir / "by_distance.csv"),
+                                test::read_file(dir / "confusion.csv"), test::read_file(dir / "examples.png")};
+    for (int k = 0; k < 4; ++k) {
       if (run == 0) first[k] = got[k];
       else EXPECT_EQ(got[k], first[k]) << k;
     }

@@ -148,8 +148,10 @@ TEST(SignMetrics, IgnoreRuleMarksCutHiddenAndSmallBoxes) {
   EXPECT_FALSE(is_ignore_box({100, 100, 20, 20}, img, 400, 400, rule));
   EXPECT_TRUE(is_ignore_box({0, 100, 20, 20}, img, 400, 400, rule));     // left edge
   EXPECT_TRUE(is_ignore_box({620, 100, 20, 20}, img, 400, 400, rule));   // right edge
-  EXPECT_TRUE(is_ignore_box({100, 100, 20, 20}, img, 150, 400, rule));   // 38 % visible
-  EXPECT_TRUE(is_ignore_box({100, 100, 7, 7}, img, 49, 49, rule));       // under 8 px
+  EXPECT_TRUE(is_ignore_box({100, 100, 20, 20}, img, 120, 400, rule));   // 30 % visible
+  EXPECT_FALSE(is_ignore_box({100, 100, 20, 20}, img, 150, 400, rule));  // 38 % visible
+  EXPECT_TRUE(is_ignore_box({100, 100, 7, 20}, img, 140, 140, rule));    // 7 px wide: under 8 px
+  EXPECT_FALSE(is_ignore_box({100, 100, 8, 8}, img, 64, 64, rule));
 }
 
 // the confusion matrix: rows truth (+ background), columns predicted (+ missed)

@@ -19,9 +19,10 @@
 //    the ten thresholds.
 //
 // Ignore rule (document of record: docs/signs.md): a truth box is "ignore" when it is cut by the
-// image edge (it touches the border), when less than `min_visible_fraction` of its face shows
-// (occlusion), or when it is shorter than `min_box_height_px`. An ignore box is neither a miss
-// when no detection finds it nor a false positive when one does.
+// image edge (it touches the border: the classic trainer leaves those out too), when less than
+// `min_visible_fraction` of its face shows (occlusion), or when its shorter side is under
+// `min_box_px` (the last two are the dataset's unlabelled `occluded` and `small` boxes). An
+// ignore box is neither a miss when no detection finds it nor a false positive when one does.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +39,8 @@ struct SignTruthBox {
   int class_id = 0;             // stack::SignClass value
   cv::Rect2d box;               // px, top-left origin
   bool ignore = false;          // cut by the edge, occluded or too small (see the rule above)
-  double distance_m = 0.0;      // m, camera to the face centre along the camera's ground direction
-  double lateral_m = 0.0;       // m, left of the camera axis
+  double distance_m = 0.0;      // m, camera to the face centre on the ground plane (as stack::SignDetection)
+  double lateral_m = 0.0;       // m, left of the camera's forward axis
   int prop_id = 0;              // the prop it belongs to (for frames.csv)
 };
 
@@ -76,8 +77,8 @@ void validate(const SignMetricsConfig& c);
 
 /// Ignore rule settings (see the header comment).
 struct SignIgnoreRule {
-  int min_box_height_px = 8;             // px: shorter boxes are ignore regions
-  double min_visible_fraction = 0.5;     // visible / projected face pixels below this: ignore
+  int min_box_px = 8;                    // px: boxes whose shorter side is under this are ignore regions
+  double min_visible_fraction = 0.35;    // visible / projected face pixels below this: ignore
 };
 /// The rule applied to one rendered box: true when the box is an ignore region.
 bool is_ignore_box(const cv::Rect& box, cv::Size image, int visible_pixels, int projected_pixels,

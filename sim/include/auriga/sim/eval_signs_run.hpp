@@ -3,9 +3,9 @@
 // markdown and gnuplot charts; with two detectors, the paper's Fig. 10B (predicted against true
 // distance, detection rate per distance bin, under each lighting).
 //
-// Held-out frames: the roads are generated from seeds in [kSignEvalTrackSeedBase, +2^62) that no
-// dataset uses (`aurigasim dataset signs` draws its roads from the presets and from seeds below
-// 2^62; docs/signs.md), the signs are placed by the harness's own stream, and every pose is
+// Held-out frames: the roads are generated from seeds in [2^62, 2^63) that no dataset uses
+// (`aurigasim dataset signs` draws its roads from the presets and from generator seeds below
+// 10^9; docs/signs.md), the signs are placed by the harness's own stream, and every pose is
 // rendered under every lighting asked for, so lightings compare on the same poses.
 #pragma once
 
@@ -25,9 +25,12 @@
 
 namespace auriga::sim {
 
-/// Generator seeds of the evaluation roads start here (2^62): road t of an evaluation with
-/// seed S is generated with kSignEvalTrackSeedBase + S * 1024 + t.
+/// Generator seeds of the evaluation roads are in [2^62, 2^63): road t of an evaluation with
+/// seed S is generated with sign_eval_track_seed(S, t, 0), or with attempt 1, 2, ... 7 when the
+/// generator cannot satisfy that seed.
 inline constexpr std::uint64_t kSignEvalTrackSeedBase = 1ull << 62;
+/// 2^62 + ((S * 1024 + t) * 8 + attempt) mod 2^62.
+std::uint64_t sign_eval_track_seed(std::uint64_t seed, int track, std::uint64_t attempt);
 
 /// What the harness renders.
 struct SignEvalSetup {
