@@ -16,7 +16,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/plot.hpp"
 #include "auriga/sim/scheduler.hpp"
-#include "auriga/sim/signs.hpp"
+#include "auriga/sim/sign_truth.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
 
@@ -125,10 +125,11 @@ struct SignEvalScenes::Impl {
     plan_poses(base);
   }
 
-  // BFMC placement: right of the road, facing the traffic, the nine types in a shuffled cycle
+  // BFMC placement: right of the road, facing the traffic, the twelve classes (nine signs, a
+  // traffic light of each fixed lamp) in a shuffled cycle
   std::vector<tracks::Prop> place_signs(const tracks::Road& road, int track, std::mt19937_64& rng) const {
-    std::vector<int> order(9);
-    for (int i = 0; i < 9; ++i) order[static_cast<std::size_t>(i)] = i;
+    std::vector<int> order(stack::kSignClassCount);
+    for (int i = 0; i < stack::kSignClassCount; ++i) order[static_cast<std::size_t>(i)] = i;
     for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[pick(rng, i + 1)]);
     std::vector<tracks::Prop> out;
     const double offset = -(road.layout().half_width_m() + setup.sign_offset_m);
@@ -136,16 +137,22 @@ struct SignEvalScenes::Impl {
          st += setup.sign_spacing_m + uniform(rng, -0.3, 0.3)) {
       const Eigen::Vector2d p = road.point_at(st, offset);
       tracks::Prop sign;
-      sign.kind = tracks::PropKind::Sign;
       sign.id = track * 1000 + static_cast<int>(out.size()) + 1;
       sign.x_m = p.x();
       sign.y_m = p.y();
       sign.yaw_rad = road.centerline().heading_at(st) + std::numbers::pi;
-      sign.length_m = sign.width_m = 0.06;
-      sign.height_m = setup.sign_height_m;
-      sign.sign = static_cast<tracks::SignType>(order[out.size() % order.size()]);
       sign.station_m = -1;
-      out.push_back(sign);
+      const int cls = order[out.size() % order.size()];
+      if (stack::is_traffic_light(cls)) {
+        sign.kind = tracks::PropKind::TrafficLight;
+        sign.light = static_cast<tracks::LightMode>(cls - static_cast<int>(stack::SignClass::TrafficLightRed));
+      } else {
+        sign.kind = tracks::PropKind::Sign;
+        sign.sign = static_cast<tracks::SignType>(cls);
+        sign.length_m = sign.width_m = 0.06;
+        sign.height_m = setup.sign_height_m;
+      }
+      out.push_back(tracks::resolve_prop_sizes(sign));
     }
     return out;
   }
@@ -163,6 +170,16 @@ struct SignEvalScenes::Impl {
     const Eigen::Vector2d left(-std::sin(h), std::cos(h));
     const Eigen::Vector2d p = lp.position_m + lateral * left;
     return {.x_m = p.x(), .y_m = p.y(), .yaw_rad = lp.heading_rad + heading_deg * kDeg};
+  }
+
+  // whether the centre of a sign's face (a light's housing) projects 8 px or more inside the image
+  bool in_view(const tracks::Prop& p, const render::VehiclePose& v) const {
+    const double z = p.kind == tracks::PropKind::TrafficLight
+                         ? rc.scene.traffic_light_height_m - (3 * rc.scene.traffic_lamp_m + 0.02) / 2
+                         : p.height_m;
+    Eigen::Vector2d px;
+    if (!camera.project(Eigen::Vector3d(p.x_m, p.y_m, z), v, &px)) return false;
+    return px.x() >= 8 && px.y() >= 8 && px.x() <= rc.camera.width_px - 8 && px.y() <= rc.camera.height_px - 8;
   }
 
   void plan_poses(const Scenario&) {
@@ -188,10 +205,17 @@ struct SignEvalScenes::Impl {
         p.station = uniform(rng, 0.0, road.length_m());
         p.target = -1;
       } else {
-        const std::size_t j = pick(rng, ps.size());
-        const double d = uniform(rng, setup.min_distance_m, setup.max_distance_m);
-        p.station = road.centerline().normalize_station(station_of(road, ps[j]) - d);
-        p.target = ps[j].id;
+        // a pose whose sign the camera cannot see (a tight curve turns it out of the view) is
+        // drawn again, up to 32 times: every frame with signs is meant to show one
+        for (int attempt = 0; attempt < 32; ++attempt) {
+          const std::size_t j = pick(rng, ps.size());
+          const double d = uniform(rng, setup.min_distance_m, setup.max_distance_m);
+          p.station = road.centerline().normalize_station(station_of(road, ps[j]) - d);
+          p.target = ps[j].id;
+          if (in_view(ps[j], vehicle_at(road, p.station, p.lateral, p.heading))) break;
+          p.lateral = uniform(rng, -setup.lateral_jitter_m, setup.lateral_jitter_m);
+          p.heading = uniform(rng, -setup.heading_jitter_deg, setup.heading_jitter_deg);
+        }
       }
       poses.push_back(p);
     }
@@ -251,7 +275,7 @@ struct SignEvalScenes::Impl {
     const auto& ps = props[static_cast<std::size_t>(e.track)];
     for (const render::SignBox& b : ft.signs) {
       SignTruthBox t;
-      t.class_id = stack_class_of(b);
+      t.class_id = sign_class_id(b);
       t.box = cv::Rect2d(b.box.x, b.box.y, b.box.width, b.box.height);
       t.ignore = is_ignore_box(b.box, image, b.visible_pixels, b.projected_pixels, setup.ignore);
       t.prop_id = b.prop_id;

@@ -95,13 +95,13 @@ TEST(SignEvalScenes, PlansEveryPoseUnderEveryLightingWithSignFreeFrames) {
     for (const auto& t : truth[i].truth) {
       target_seen |= t.prop_id == plan[i].target_prop;
       EXPECT_GT(t.distance_m, 0.0);
-      // beyond 4 m a 6 cm face is under 8 px tall: an ignore box
-      if (!t.ignore) EXPECT_LT(t.distance_m, 4.0) << "frame " << i;
+      // beyond 4 m a 6 cm face is under 8 px tall: an ignore box (a 15.5 cm light housing: 10 m)
+      if (!t.ignore) EXPECT_LT(t.distance_m, stack::is_traffic_light(t.class_id) ? 10.0 : 4.0) << "frame " << i;
     }
     with_truth += target_seen;
   }
-  // a sign 0.2-2.5 m ahead on a curve can leave the view, but most are seen
-  EXPECT_GE(with_truth, signed_frames * 3 / 4) << with_truth << " of " << signed_frames;
+  // poses are drawn until their sign is in view: nearly all frames with signs show theirs
+  EXPECT_GE(with_truth, signed_frames * 7 / 8) << with_truth << " of " << signed_frames;
 }
 
 // the truth box lies where the camera projects the sign's face centre, and its distance is the
@@ -119,12 +119,15 @@ TEST(SignEvalScenes, TruthBoxesContainTheProjectedFaceCentre) {
       const auto& props = scenes.props(e.track);
       const auto it = std::find_if(props.begin(), props.end(), [&](const tracks::Prop& p) { return p.id == t.prop_id; });
       ASSERT_NE(it, props.end());
+      // a sign's 6 cm face centred at its height; a light's 15.5 cm housing under its 24 cm top
+      const bool light = stack::is_traffic_light(t.class_id);
+      const double centre_z = light ? 0.24 - 0.155 / 2 : it->height_m, face_h = light ? 0.155 : 0.06;
       Eigen::Vector2d px;
-      ASSERT_TRUE(cam.project(Eigen::Vector3d(it->x_m, it->y_m, it->height_m), e.vehicle, &px));
+      ASSERT_TRUE(cam.project(Eigen::Vector3d(it->x_m, it->y_m, centre_z), e.vehicle, &px));
       EXPECT_TRUE(t.box.contains(cv::Point2d(px.x(), px.y()))) << "frame " << i << " prop " << t.prop_id;
-      // the box height follows the 6 cm face at its forward distance z (fy * 0.06 / z, within 35 %)
+      // the box height follows the face at its forward distance z (fy * face / z, within 35 %)
       const double z = std::sqrt(t.distance_m * t.distance_m - t.lateral_m * t.lateral_m);
-      const double expect_h = cam.fy() * 0.06 / z;
+      const double expect_h = cam.fy() * face_h / z;
       EXPECT_NEAR(t.box.height, expect_h, 0.35 * expect_h + 2) << "frame " << i;
       ++checked;
     }
