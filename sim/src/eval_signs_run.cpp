@@ -562,11 +562,12 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
     };
     for (std::size_t l = 0; l < setup.lightings.size(); ++l) rows(setup.lightings[l], per_lighting[l]);
     rows("all", all);
-    chart << "bin";
+    chart << "bin_mid_m,bin";
     for (const auto& l : setup.lightings) chart << ",rate_" << l;
     chart << ",rate_all,median_pct,p95_pct\n";
     for (std::size_t b = 0; b < all.distance_by_bin.size(); ++b) {
-      chart << bin_label(mc.distance_bins_m[b], mc.distance_bins_m[b + 1]);
+      chart << num(0.5 * (mc.distance_bins_m[b] + mc.distance_bins_m[b + 1])) << ","
+            << bin_label(mc.distance_bins_m[b], mc.distance_bins_m[b + 1]);
       auto rate = [&](const DistanceStats& s) { return num(s.truths ? 100.0 * s.detected / s.truths : kNaN); };
       for (const auto& m : per_lighting) chart << "," << rate(m.distance_by_bin[b]);
       const DistanceStats& s = all.distance_by_bin[b];
@@ -672,16 +673,15 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
        << "set terminal pngcairo size 1300,520 enhanced font 'Sans,11'\n"
        << "if (!exists(\"outfile\")) outfile = 'distance.png'\nset output outfile\n"
        << "set datafile separator ','\nset datafile missing ''\nset grid ytics\nset key top right noenhanced\n"
-       << "set xtics noenhanced rotate by -30\nset style data linespoints\nset offsets 0.3, 0.3, 0, 0\n"
+       << "set style data linespoints\nset xrange [0:" << num(mc.distance_bins_m.back()) << "]\n"
        << "set multiplot layout 1,2 title 'Signs by true distance: " << run.name << " (" << run.backend << ")' noenhanced\n"
-       << "set title 'Detection rate (IoU 0.5, operating threshold)'\nset xlabel 'true distance (m)'\nset ylabel '%'\n"
+       << "set title 'Detection rate (IoU 0.5, operating threshold)'\nset xlabel 'true distance (m), bin centres'\nset ylabel '%'\n"
        << "set yrange [0:105]\nplot ";
     for (std::size_t l = 0; l < L; ++l)
-      gp << (l ? ", \\\n     " : "") << "'distance_chart.csv' every ::1 using 0:" << (l + 2) << (l == 0 ? ":xtic(1)" : "")
-         << " title '" << setup.lightings[l] << "' lw 2 pt 7 lc rgb '" << colours[l % 7] << "'";
+      gp << (l ? ", \\\n     " : "") << "'distance_chart.csv' every ::1 using 1:" << (l + 3) << " title '" << setup.lightings[l] << "' lw 2 pt 7 lc rgb '" << colours[l % 7] << "'";
     gp << "\nset title 'Relative distance error of the detected signs (all lightings)'\nset ylabel '|error| / distance (%)'\n"
-       << "set yrange [0:*]\nplot 'distance_chart.csv' every ::1 using 0:" << (L + 3) << ":xtic(1) title 'median' lw 2 pt 7 lc rgb '#1f77b4', \\\n"
-       << "     '' every ::1 using 0:" << (L + 4) << " title 'p95' lw 2 pt 5 lc rgb '#d62728'\n"
+       << "set yrange [0:*]\nplot 'distance_chart.csv' every ::1 using 1:" << (L + 4) << " title 'median' lw 2 pt 7 lc rgb '#1f77b4', \\\n"
+       << "     '' every ::1 using 1:" << (L + 5) << " title 'p95' lw 2 pt 5 lc rgb '#d62728'\n"
        << "unset multiplot\n";
     put(files, dir, "distance.gp", gp.str());
     run_gnuplot(dir / "distance.gp", dir / "distance.png");
@@ -750,12 +750,13 @@ std::vector<fs::path> write_sign_comparison(const std::vector<SignEvalRun>& runs
        << "plot x title 'ideal' lc rgb '#888888' dt 2";
     for (std::size_t k = 0; k < runs.size(); ++k)
       gp << ", \\\n     'fig10b_points.csv' every ::1 using (strcol(1) eq '" << runs[k].name << "' && strcol(2) eq '"
-         << setup.lightings[l] << "' ? $3 : NaN):4 with points pt 7 ps 0.45 lc rgb '" << colours[k % 4] << "' title '"
+         << setup.lightings[l] << "' ? $3 : NaN):4 with points pt 7 ps 0.6 lc rgb '" << colours[k % 4] << "' title '"
          << runs[k].name << "'";
     gp << "\n";
   }
   for (std::size_t l = 0; l < L; ++l) {
-    gp << "set title '" << setup.lightings[l] << ": detection rate' noenhanced\nset xlabel 'true distance (m)'\n"
+    gp << "set title '" << setup.lightings[l] << ": detection rate' noenhanced\nset xlabel 'true distance (m), bin centres'\n"
+       << "set key bottom right noenhanced\n"
        << "set ylabel 'detected (%)'\nset xrange [0:" << dmax << "]\nset yrange [0:105]\nplot ";
     for (std::size_t k = 0; k < runs.size(); ++k)
       gp << (k ? ", \\\n     " : "") << "'fig10b_rate.csv' every ::1 using 1:" << (2 + l * runs.size() + k)

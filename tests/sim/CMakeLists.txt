@@ -52,7 +52,7 @@ auriga_add_test(eval_signs_test SOURCES eval_signs_test.cpp LIBS auriga::sim LAB
 # traffic signs (issue 12)
 auriga_add_test(signs_test SOURCES signs_test.cpp LIBS auriga::sim LABELS sim signs)
 auriga_add_test(eval_signs_run_test SOURCES eval_signs_run_test.cpp LIBS auriga::sim LABELS sim signs)
-add_test(NAME aurigasim_eval_signs_rejects_bad_input
+add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
-set_tests_properties(aurigasim_eval_signs_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1)
+set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)

@@ -1,5 +1,6 @@
-# aurigasim eval signs: a missing or corrupt model, a bad --compare and a missing distance file
-# are bad input (exit 2, the message names the file) and nothing is written.
+# aurigasim eval signs: a missing or corrupt model, a bad --compare and an unknown lighting are bad
+# input (exit 2, the message names the file) and nothing is written; a real run (a small dataset,
+# the classic detector trained on it) writes every file, the same bytes twice.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 file(WRITE ${OUT}/corrupt.yml "this is not a model\n")
@@ -27,3 +28,45 @@ set(EXPECT_TEXT "--model FILE, or --compare")
 expect_bad("no model" --quick)
 set(EXPECT_TEXT "moonlight")
 expect_bad("an unknown lighting" --model ${OUT}/corrupt.yml --lightings moonlight)
+
+# a real run: a small dataset, the classic detector trained on it, the distance calibration,
+# then eval signs twice (same bytes but timing) and a comparison (Fig. 10B files)
+unset(EXPECT_TEXT)
+function(run what)
+  execute_process(COMMAND ${EXE} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}): ${out} ${err}")
+  endif()
+endfunction()
+run("dataset signs" dataset signs --out ${OUT}/dataset --images 60 --seed 3 --augment none --quiet)
+run("train signs" train signs ${OUT}/dataset --out ${OUT}/model.yml)
+run("calibrate sign-distance" calibrate sign-distance --out ${OUT}/sign_distance.yaml --step 0.1)
+foreach(k 1 2)
+  run("eval signs" eval signs --model ${OUT}/model.yml --distance ${OUT}/sign_distance.yaml --frames 5 --tracks 1
+      --lightings nominal dim --out ${OUT}/eval${k} --quiet)
+endforeach()
+foreach(f frames.csv summary.md summary.csv confusion.csv by_lighting.csv by_distance.csv ap_by_lighting.png distance.png
+          examples.png timing.csv)
+  if(NOT EXISTS ${OUT}/eval1/${f})
+    message(FATAL_ERROR "eval signs did not write ${f}")
+  endif()
+endforeach()
+foreach(f frames.csv confusion.csv by_lighting.csv by_distance.csv examples.png)
+  file(SHA256 ${OUT}/eval1/${f} h1)
+  file(SHA256 ${OUT}/eval2/${f} h2)
+  if(NOT h1 STREQUAL h2)
+    message(FATAL_ERROR "eval signs: ${f} differs between two runs of the same command")
+  endif()
+endforeach()
+file(STRINGS ${OUT}/eval1/frames.csv lines)
+list(LENGTH lines n)
+if(n LESS 6)
+  message(FATAL_ERROR "frames.csv has ${n} lines: expected a row per truth box and detection of 10 frames")
+endif()
+run("eval signs --compare" eval signs --compare a=${OUT}/model.yml b=${OUT}/model.yml --distance ${OUT}/sign_distance.yaml
+    --frames 3 --tracks 1 --lightings nominal --out ${OUT}/compare --quiet)
+foreach(f fig10b.png fig10b.gp fig10b_points.csv fig10b_rate.csv a/summary.md b/summary.md)
+  if(NOT EXISTS ${OUT}/compare/${f})
+    message(FATAL_ERROR "eval signs --compare did not write ${f}")
+  endif()
+endforeach()
