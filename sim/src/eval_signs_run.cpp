@@ -125,12 +125,22 @@ struct SignEvalScenes::Impl {
     plan_poses(base);
   }
 
-  // BFMC placement: right of the road, facing the traffic, the twelve classes (nine signs, a
-  // traffic light of each fixed lamp) in a shuffled cycle
-  std::vector<tracks::Prop> place_signs(const tracks::Road& road, int track, std::mt19937_64& rng) const {
-    std::vector<int> order(stack::kSignClassCount);
-    for (int i = 0; i < stack::kSignClassCount; ++i) order[static_cast<std::size_t>(i)] = i;
-    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[pick(rng, i + 1)]);
+  // the class of the next prop: the twelve classes (nine signs, a traffic light of each fixed
+  // lamp) in shuffled rounds running on from road to road, so every class is placed once there
+  // are twelve props in all
+  std::vector<int> class_round;
+  int next_class(std::mt19937_64& rng) {
+    if (class_round.empty()) {
+      for (int i = 0; i < stack::kSignClassCount; ++i) class_round.push_back(i);
+      for (std::size_t i = class_round.size() - 1; i > 0; --i) std::swap(class_round[i], class_round[pick(rng, i + 1)]);
+    }
+    const int c = class_round.back();
+    class_round.pop_back();
+    return c;
+  }
+
+  // BFMC placement: right of the road, facing the traffic
+  std::vector<tracks::Prop> place_signs(const tracks::Road& road, int track, std::mt19937_64& rng) {
     std::vector<tracks::Prop> out;
     const double offset = -(road.layout().half_width_m() + setup.sign_offset_m);
     for (double st = 1.0 + uniform(rng, -0.3, 0.3); st < road.length_m() - 0.5;
@@ -142,7 +152,7 @@ struct SignEvalScenes::Impl {
       sign.y_m = p.y();
       sign.yaw_rad = road.centerline().heading_at(st) + std::numbers::pi;
       sign.station_m = -1;
-      const int cls = order[out.size() % order.size()];
+      const int cls = next_class(rng);
       if (stack::is_traffic_light(cls)) {
         sign.kind = tracks::PropKind::TrafficLight;
         sign.light = static_cast<tracks::LightMode>(cls - static_cast<int>(stack::SignClass::TrafficLightRed));
