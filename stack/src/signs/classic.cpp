@@ -17,7 +17,7 @@ namespace {
 
 constexpr int kWindow = 32;                  // px, descriptor window
 constexpr double kCropScale = 1.4;           // crop side / proposal's longer side
-constexpr int kSatMin = 70, kValMin = 40;    // a pixel is paint when this saturated and this bright
+constexpr int kSatMin = 55, kValMin = 30;    // a pixel is paint when this saturated and this bright
 
 const cv::HOGDescriptor& hog() {
   static const cv::HOGDescriptor h(cv::Size(kWindow, kWindow), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
@@ -122,6 +122,18 @@ std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame, co
       if (aspect < 0.2 || aspect > 5.0) continue;
       p.fill = static_cast<float>(area) / static_cast<float>(w * h);
       if (p.fill < 0.15f) continue;
+      double sum_s = 0, sum_v = 0;
+      for (int r = y; r < y + h; ++r) {
+        const int* lab = labels.ptr<int>(r);
+        const auto* px = hsv.ptr<cv::Vec3b>(r);
+        for (int k = x; k < x + w; ++k)
+          if (lab[k] == i) {
+            sum_s += px[k][1];
+            sum_v += px[k][2];
+          }
+      }
+      p.saturation = static_cast<float>(sum_s / (255.0 * area));
+      p.value = static_cast<float>(sum_v / (255.0 * area));
       p.channel = ch;
       out.push_back(p);
     }
@@ -166,6 +178,9 @@ void classic_sign_features(const cv::Mat& frame, const ClassicSignProposal& p, f
   o += kPaintChannels;
   o[0] = static_cast<float>(std::log(static_cast<double>(p.box.width) / std::max(1, p.box.height)));
   o[1] = p.fill;
+  o[2] = p.saturation;
+  o[3] = p.value;
+  o += 2;
   // brightness just above and below: a lamp sits in a dark housing, a sign face on a thin pole
   cv::Mat frame_grey;
   const cv::Rect band(p.box.x, p.box.y - p.box.height, p.box.width, 3 * p.box.height);
@@ -313,8 +328,11 @@ void ClassicSignTrainer::add_image(const cv::Mat& frame, const std::vector<Label
       const double ratio = static_cast<double>(p.box.area()) / std::max(1.0f, t.area());
       if (ratio < config_.match_min_area || ratio > config_.match_max_area) continue;
       match[i] = static_cast<int>(b);
-      if (!boxes[b].ignore && (best[b] < 0 || p.box.area() > proposals[static_cast<std::size_t>(best[b])].box.area()))
-        best[b] = static_cast<int>(i);
+      auto weight = [&](int k) {
+        const auto& q = proposals[static_cast<std::size_t>(k)];
+        return q.box.area() * q.value;
+      };
+      if (!boxes[b].ignore && (best[b] < 0 || weight(static_cast<int>(i)) > weight(best[b]))) best[b] = static_cast<int>(i);
       break;
     }
   }
@@ -325,9 +343,15 @@ void ClassicSignTrainer::add_image(const cv::Mat& frame, const std::vector<Label
     const auto& p = proposals[i];
     if (match[i] >= 0) {
       const auto& t = boxes[static_cast<std::size_t>(match[i])];
-      if (best[static_cast<std::size_t>(match[i])] != static_cast<int>(i) || t.class_id < 0 ||
-          t.class_id >= static_cast<int>(names_.size())) {
+      if (t.ignore || t.class_id < 0 || t.class_id >= static_cast<int>(names_.size())) {
         ++report_.ignored_proposals;
+        continue;
+      }
+      if (best[static_cast<std::size_t>(match[i])] != static_cast<int>(i)) {
+        // a second region inside a labelled object: background, not a misplaced duplicate
+        classic_sign_features(frame, p, f.data());
+        negative_features_.insert(negative_features_.end(), f.begin(), f.end());
+        hard_negatives_.push_back(static_cast<int>(negative_features_.size() / kClassicFeatureSize) - 1);
         continue;
       }
       classic_sign_features(frame, p, f.data());
@@ -351,17 +375,32 @@ ClassicSignModel ClassicSignTrainer::train(ClassicTrainReport* report) {
   if (np == 0) throw std::invalid_argument("training: no proposal matched a labelled box (no positive sample)");
   const int nn_all = static_cast<int>(negative_features_.size() / kClassicFeatureSize);
   const int nn = std::min(nn_all, static_cast<int>(std::ceil(config_.max_negatives_per_positive * np)));
-  cv::Mat samples(np + nn, kClassicFeatureSize, CV_32F);
-  cv::Mat labels(np + nn, 1, CV_32S);
+  cv::Mat samples_all(np + nn, kClassicFeatureSize, CV_32F);
+  cv::Mat labels_all(np + nn, 1, CV_32S);
+  cv::Mat samples = samples_all, labels = labels_all;
   for (int i = 0; i < np; ++i) {
     std::copy_n(positive_features_.data() + static_cast<std::size_t>(i) * kClassicFeatureSize, kClassicFeatureSize,
                 samples.ptr<float>(i));
     labels.at<int>(i) = positive_labels_[static_cast<std::size_t>(i)];
   }
-  // background samples evenly spaced over everything seen (deterministic)
-  for (int j = 0; j < nn; ++j) {
-    const std::size_t src = static_cast<std::size_t>(static_cast<long long>(j) * nn_all / std::max(1, nn));
-    std::copy_n(negative_features_.data() + src * kClassicFeatureSize, kClassicFeatureSize, samples.ptr<float>(np + j));
+  // background samples: every second region inside an object, then the rest evenly spaced
+  // over everything seen (deterministic)
+  std::vector<int> picked = hard_negatives_;
+  if (static_cast<int>(picked.size()) > nn) picked.resize(static_cast<std::size_t>(nn));
+  std::vector<char> is_hard(static_cast<std::size_t>(nn_all), 0);
+  for (int h : picked) is_hard[static_cast<std::size_t>(h)] = 1;
+  const int rest = nn - static_cast<int>(picked.size());
+  std::vector<int> easy;
+  for (int k = 0; k < nn_all; ++k)
+    if (!is_hard[static_cast<std::size_t>(k)]) easy.push_back(k);
+  for (int j = 0; j < rest && !easy.empty(); ++j)
+    picked.push_back(easy[static_cast<std::size_t>(static_cast<long long>(j) * static_cast<long long>(easy.size()) / rest)]);
+  const int nn_used = static_cast<int>(picked.size());
+  samples = samples_all.rowRange(0, np + nn_used);
+  labels = labels_all.rowRange(0, np + nn_used);
+  for (int j = 0; j < nn_used; ++j) {
+    std::copy_n(negative_features_.data() + static_cast<std::size_t>(picked[static_cast<std::size_t>(j)]) * kClassicFeatureSize,
+                kClassicFeatureSize, samples.ptr<float>(np + j));
     labels.at<int>(np + j) = static_cast<int>(names_.size());
   }
   ClassicSignModel m;
@@ -387,7 +426,7 @@ ClassicSignModel ClassicSignTrainer::train(ClassicTrainReport* report) {
     }
   }
   report_.positives = np;
-  report_.negatives = nn;
+  report_.negatives = nn_used;
   cv::Mat pred;
   m.forest->predict(samples, pred);
   int right = 0;

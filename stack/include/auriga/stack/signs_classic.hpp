@@ -9,9 +9,13 @@
 //   2. descriptor: a square crop of the frame around the proposal (1.4x its longer side),
 //      32x32 grey HOG (cells 8 px, blocks 16 px, stride 8, 9 bins: 324 values), a hue histogram
 //      of its saturated pixels (12 bins), the channel (one-hot), the proposal's aspect ratio and
-//      fill, and the brightness just above and below it (a lamp's housing is dark around it).
+//      fill, its region's mean saturation and brightness, and the brightness just above and
+//      below it (a lamp's housing is dark around it).
 //   3. classifier: a random forest (cv::ml::RTrees) over the 12 classes plus a background
 //      class; the score of a detection is the fraction of trees that voted for its class.
+//      Training: each labelled box's positive is its brightest large proposal (area x mean
+//      brightness); the other proposals inside it (an unlit lamp, a fragment of the paint) are
+//      background, so they are not reported as a second, misplaced detection.
 //   4. box: the proposal box corrected per class by the median offset and scale between the
 //      proposals and the truth boxes they were trained on (paint inside a white border, a lamp
 //      inside its housing), then per-class NMS.
@@ -37,13 +41,16 @@ struct ClassicSignProposal {
   cv::Rect box;
   int channel = 0;       // PaintChannel
   float fill = 0.0f;     // fraction of the box that is the region
+  float saturation = 0.0f;  // mean HSV saturation of the region's pixels, 0..1
+  float value = 0.0f;       // mean HSV value (brightness) of the region's pixels, 0..1: a lit lamp is
+                            // bright, the unlit ones beside it are the same hue, darker
 };
 
 /// Stage 1 on a BGR8 frame. Deterministic; largest regions first, at most c.max_proposals.
 std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame_bgr, const ClassicSignConfig& c);
 /// Stage 2: the descriptor of one proposal (kClassicFeatureSize values).
 void classic_sign_features(const cv::Mat& frame_bgr, const ClassicSignProposal& p, float* out);
-inline constexpr int kClassicFeatureSize = 324 + 12 + kPaintChannels + 2 + 2;
+inline constexpr int kClassicFeatureSize = 324 + 12 + kPaintChannels + 2 + 2 + 2;
 
 /// A trained classic model.
 struct ClassicSignModel {
@@ -110,6 +117,7 @@ class ClassicSignTrainer {
   std::vector<float> positive_features_;
   std::vector<int> positive_labels_;
   std::vector<float> negative_features_;
+  std::vector<int> hard_negatives_;   // indices of the second regions inside labelled objects
   std::vector<std::vector<std::array<float, 4>>> offsets_;  // per class
   ClassicTrainReport report_;
 };
