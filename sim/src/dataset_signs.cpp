@@ -550,7 +550,7 @@ std::string data_yaml(const DatasetOptions& o) {
 
 void write_png(const fs::path& f, const cv::Mat& img) {
   std::vector<uchar> bytes;
-  if (!cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
+  if (!cv::imencode(".png", img, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1}))
     throw std::runtime_error("cannot encode " + f.string());
   tracks::write_file_atomic(f, std::string(bytes.begin(), bytes.end()));
 }
@@ -822,7 +822,7 @@ cv::Mat augmentation_contact_sheet(const DatasetRecipe& r, std::uint64_t seed, i
   o.seed = seed;
   o.imgsz = imgsz;
   const cv::Size size(imgsz, imgsz * 3 / 4);
-  const int tw = 480, th = 360;
+  const int tw = 400, th = 300;
   cv::Mat sheet(rows * th, cols * tw, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto& names = stack::sign_class_names();
   const int n = cols * rows;
@@ -846,20 +846,24 @@ cv::Mat augmentation_contact_sheet(const DatasetRecipe& r, std::uint64_t seed, i
     cv::Mat img = photo ? photo_background(photos[which], size, rng) : renderer->render(pose, static_cast<std::uint64_t>(i));
     const Augmenter aug{r, bank, size};
     aug.compose(img, world.lighting, rng, rec);
-    for (const BoxRecord& b : rec.boxes) {
-      const cv::Scalar colour = b.labelled ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 160, 255);
-      cv::rectangle(img, b.box, colour, std::max(1, imgsz / 320));
-      std::string label = std::string(names[static_cast<std::size_t>(b.cls)]);
-      if (b.flip) label += " (flip)";
-      int base = 0;
-      const double fs_ = 0.45 * imgsz / 640.0 * 1.6;
-      const cv::Size ts = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, fs_, 1, &base);
-      const cv::Point at(std::clamp(b.box.x, 0, std::max(0, img.cols - ts.width)), std::max(ts.height + 2, b.box.y - 3));
-      cv::rectangle(img, cv::Rect(at.x, at.y - ts.height - 2, ts.width, ts.height + 4), cv::Scalar(0, 0, 0), cv::FILLED);
-      cv::putText(img, label, at, cv::FONT_HERSHEY_SIMPLEX, fs_, colour, 1, cv::LINE_AA);
-    }
+    // boxes and names drawn on the tile, at its scale (crisp text)
     cv::Mat tile;
     cv::resize(img, tile, cv::Size(tw, th), 0, 0, cv::INTER_AREA);
+    const double k = static_cast<double>(tw) / img.cols;
+    for (const BoxRecord& b : rec.boxes) {
+      const cv::Scalar colour = b.labelled ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 160, 255);
+      const cv::Rect r(cv::Point(static_cast<int>(std::floor(b.box.x * k)), static_cast<int>(std::floor(b.box.y * k))),
+                       cv::Point(static_cast<int>(std::ceil(b.box.br().x * k)), static_cast<int>(std::ceil(b.box.br().y * k))));
+      cv::rectangle(tile, r, colour, 1);
+      std::string label = std::string(names[static_cast<std::size_t>(b.cls)]);
+      if (b.flip) label += " (flip)";
+      if (b.erased) label += " (erased)";
+      int base = 0;
+      const cv::Size ts = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.36, 1, &base);
+      const cv::Point at(std::clamp(r.x, 0, std::max(0, tw - ts.width)), std::max(ts.height + 2, r.y - 3));
+      cv::rectangle(tile, cv::Rect(at.x, at.y - ts.height - 2, ts.width, ts.height + 4), cv::Scalar(0, 0, 0), cv::FILLED);
+      cv::putText(tile, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.36, colour, 1, cv::LINE_AA);
+    }
     cv::putText(tile, photo ? "photo" : world.lighting, cv::Point(4, th - 6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     tile.copyTo(sheet(cv::Rect((i % cols) * tw, (i / cols) * th, tw, th)));
