@@ -694,7 +694,6 @@ void run_rendered_world(const DatasetOptions& o, const DatasetRecipe& recipe, co
     }
     emit(rec, frame);
   }
-  (void)size;
 }
 
 void run_augmented_world(const DatasetOptions& o, const DatasetRecipe& recipe, const Plan& plan, int w,

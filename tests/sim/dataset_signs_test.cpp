@@ -414,6 +414,39 @@ TEST(DatasetSigns, RandomErasingReplacesItsShareOfTheBox) {
   }
 }
 
+// With --backgrounds and photo_background_p = 1 every augmented image is a crop of a photo
+// (named in the manifest), under the pasted signs.
+TEST(DatasetSigns, PhotoBackgroundsComeFromTheFolder) {
+  const fs::path dir = test::temp_dir("dataset_photos");
+  fs::create_directories(dir / "photos");
+  cv::Mat photo(600, 800, CV_8UC3, cv::Scalar(200, 40, 190));  // magenta: no rendered frame has it
+  cv::imwrite((dir / "photos" / "magenta.jpg").string(), photo);
+  test::write_file(dir / "photos" / "README.txt", "not an image: ignored");
+  DatasetRecipe r = all_off();
+  r.augment.photo_background_p = 1;
+  DatasetOptions o = small_options(dir / "out", 6);
+  o.backgrounds = dir / "photos";
+  generate_sign_dataset(o, r);
+  std::map<std::string, std::vector<cv::Rect>> boxes;
+  for (const auto& row : manifest(o.out)) {
+    EXPECT_EQ(row.at("background"), "photo:magenta.jpg");
+    EXPECT_EQ(row.at("track"), "");
+    if (row.at("class") != "-1")
+      boxes[row.at("image")].push_back(cv::Rect(cv::Point(std::stoi(row.at("x0")), std::stoi(row.at("y0"))),
+                                                cv::Point(std::stoi(row.at("x1")), std::stoi(row.at("y1")))));
+  }
+  ASSERT_EQ(boxes.size(), 6u);
+  for (const auto& [image, list] : boxes) {
+    const cv::Mat img = cv::imread((o.out / image).string());
+    cv::Mat mask(img.size(), CV_8U, cv::Scalar(255));
+    for (const cv::Rect& b : list) mask(b).setTo(0);
+    const cv::Scalar mean = cv::mean(img, mask);
+    EXPECT_NEAR(mean[0], 200, 4) << image;
+    EXPECT_NEAR(mean[1], 40, 4) << image;
+    EXPECT_NEAR(mean[2], 190, 4) << image;
+  }
+}
+
 // Bad input through the library: a non-empty folder without --force, a split that does not
 // sum to 1, an unreadable background image (named), a recipe key that does not exist
 // (file:line:column), a recipe range upside down.
