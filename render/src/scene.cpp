@@ -311,7 +311,9 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
         // BFMC: 24 cm tall, three 4.5 cm lamps; a pole, then a dark housing fitting the three
         // lamps with a 5 mm rim, facing yaw. Each lamp is a lit (emissive) and an unlit (dark
         // lens) disc, of which the renderer draws one per frame by the light's state then.
-        const double d = config.traffic_lamp_m, gap = 0.005, total = config.traffic_light_height_m;
+        // the prop's own height when it gives one, else the scene's
+        const double total = props[i].height_m > 0 ? props[i].height_m : config.traffic_light_height_m;
+        const double d = config.traffic_lamp_m, gap = 0.005;
         const double hh = 3 * d + 4 * gap, hw = d + 2 * gap, hd = 0.04;
         if (!(total > hh + 0.01))
           throw std::invalid_argument("prop " + std::to_string(p.id) + ": traffic light height " +

@@ -851,15 +851,15 @@ cv::Mat augmentation_contact_sheet(const DatasetRecipe& r, std::uint64_t seed, i
     const double k = static_cast<double>(tw) / img.cols;
     for (const BoxRecord& b : rec.boxes) {
       const cv::Scalar colour = b.labelled ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 160, 255);
-      const cv::Rect r(cv::Point(static_cast<int>(std::floor(b.box.x * k)), static_cast<int>(std::floor(b.box.y * k))),
+      const cv::Rect rect(cv::Point(static_cast<int>(std::floor(b.box.x * k)), static_cast<int>(std::floor(b.box.y * k))),
                        cv::Point(static_cast<int>(std::ceil(b.box.br().x * k)), static_cast<int>(std::ceil(b.box.br().y * k))));
-      cv::rectangle(tile, r, colour, 1);
+      cv::rectangle(tile, rect, colour, 1);
       std::string label = std::string(names[static_cast<std::size_t>(b.cls)]);
       if (b.flip) label += " (flip)";
       if (b.erased) label += " (erased)";
       int base = 0;
       const cv::Size ts = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.36, 1, &base);
-      const cv::Point at(std::clamp(r.x, 0, std::max(0, tw - ts.width)), std::max(ts.height + 2, r.y - 3));
+      const cv::Point at(std::clamp(rect.x, 0, std::max(0, tw - ts.width)), std::max(ts.height + 2, rect.y - 3));
       cv::rectangle(tile, cv::Rect(at.x, at.y - ts.height - 2, ts.width, ts.height + 4), cv::Scalar(0, 0, 0), cv::FILLED);
       cv::putText(tile, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.36, colour, 1, cv::LINE_AA);
     }

@@ -21,6 +21,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/sign_truth.hpp"
+#include "auriga/sim/yolo_dataset.hpp"
 #include "auriga/stack/signs.hpp"
 #include "test_support.hpp"
 
@@ -165,6 +166,16 @@ TEST(DatasetSigns, WritesTheUltralyticsLayout) {
   }
   EXPECT_EQ(boxes, s.labelled);
   EXPECT_GT(boxes, 10);
+  // the project's own YOLO reader (the sign trainer's and the evaluation's input) takes it
+  const YoloDataset d = load_yolo_dataset(o.out);
+  ASSERT_EQ(d.names.size(), 12u);
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(d.names[i], names[i]);
+  int read = 0;
+  for (const char* split : {"train", "val", "test"}) {
+    EXPECT_EQ(d.splits.at(split).size(), std::string(split) == "train" ? 10u : 5u) << split;
+    for (const YoloItem& item : d.splits.at(split)) read += static_cast<int>(read_yolo_labels(item.label, 12).size());
+  }
+  EXPECT_EQ(read, s.labelled);
 }
 
 // Label round trip: every labelled box of a rendered image, read back from its label file,

@@ -32,7 +32,7 @@ struct SceneConfig {
   double sign_pole_width_m = 0.01;     // square pole of signs and traffic lights
   std::array<double, 3> pole_rgb = {0.25, 0.25, 0.27};       // poles and sign backs
   double sign_face_m = 0.06;           // sign face side when the prop's length_m / width_m <= 0
-  double traffic_light_height_m = 0.24;  // total height of a traffic light (BFMC: 24 cm)
+  double traffic_light_height_m = 0.24;  // total height of a traffic light without its own height_m (BFMC: 24 cm)
   double traffic_lamp_m = 0.045;       // lamp diameter (BFMC: 4.5 cm); the housing is sized to three
   SignArtwork sign_artwork = SignArtwork::Official;  // signs without a texture file
 };
