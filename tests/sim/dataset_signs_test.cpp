@@ -21,6 +21,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/sign_truth.hpp"
+#include "auriga/sim/yolo_dataset.hpp"
 #include "auriga/stack/signs.hpp"
 #include "test_support.hpp"
 
@@ -165,6 +166,16 @@ TEST(DatasetSigns, WritesTheUltralyticsLayout) {
   }
   EXPECT_EQ(boxes, s.labelled);
   EXPECT_GT(boxes, 10);
+  // the project's own YOLO reader (the sign trainer's and the evaluation's input) takes it
+  const YoloDataset d = load_yolo_dataset(o.out);
+  ASSERT_EQ(d.names.size(), 12u);
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(d.names[i], names[i]);
+  int read = 0;
+  for (const char* split : {"train", "val", "test"}) {
+    EXPECT_EQ(d.splits.at(split).size(), std::string(split) == "train" ? 10u : 5u) << split;
+    for (const YoloItem& item : d.splits.at(split)) read += static_cast<int>(read_yolo_labels(item.label, 12).size());
+  }
+  EXPECT_EQ(read, s.labelled);
 }
 
 // Label round trip: every labelled box of a rendered image, read back from its label file,
@@ -411,6 +422,39 @@ TEST(DatasetSigns, RandomErasingReplacesItsShareOfTheBox) {
     EXPECT_LT(cv::countNonZero(changed), 1.1 * area) << image;
     for (const cv::Rect& r : boxes[image]) changed(r).setTo(0);
     EXPECT_EQ(cv::countNonZero(changed), 0) << image << ": pixels changed outside the erased boxes";
+  }
+}
+
+// With --backgrounds and photo_background_p = 1 every augmented image is a crop of a photo
+// (named in the manifest), under the pasted signs.
+TEST(DatasetSigns, PhotoBackgroundsComeFromTheFolder) {
+  const fs::path dir = test::temp_dir("dataset_photos");
+  fs::create_directories(dir / "photos");
+  cv::Mat photo(600, 800, CV_8UC3, cv::Scalar(200, 40, 190));  // magenta: no rendered frame has it
+  cv::imwrite((dir / "photos" / "magenta.jpg").string(), photo);
+  test::write_file(dir / "photos" / "README.txt", "not an image: ignored");
+  DatasetRecipe r = all_off();
+  r.augment.photo_background_p = 1;
+  DatasetOptions o = small_options(dir / "out", 6);
+  o.backgrounds = dir / "photos";
+  generate_sign_dataset(o, r);
+  std::map<std::string, std::vector<cv::Rect>> boxes;
+  for (const auto& row : manifest(o.out)) {
+    EXPECT_EQ(row.at("background"), "photo:magenta.jpg");
+    EXPECT_EQ(row.at("track"), "");
+    if (row.at("class") != "-1")
+      boxes[row.at("image")].push_back(cv::Rect(cv::Point(std::stoi(row.at("x0")), std::stoi(row.at("y0"))),
+                                                cv::Point(std::stoi(row.at("x1")), std::stoi(row.at("y1")))));
+  }
+  ASSERT_EQ(boxes.size(), 6u);
+  for (const auto& [image, list] : boxes) {
+    const cv::Mat img = cv::imread((o.out / image).string());
+    cv::Mat mask(img.size(), CV_8U, cv::Scalar(255));
+    for (const cv::Rect& b : list) mask(b).setTo(0);
+    const cv::Scalar mean = cv::mean(img, mask);
+    EXPECT_NEAR(mean[0], 200, 4) << image;
+    EXPECT_NEAR(mean[1], 40, 4) << image;
+    EXPECT_NEAR(mean[2], 190, 4) << image;
   }
 }
 
