@@ -56,3 +56,28 @@ add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
 set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
+# scripts/sweep-slurm.sbatch on a real one-node Slurm cluster (issue 18): opt-in label `slurm`
+# (the default test preset leaves it out; scripts/ci-slurm runs it). The fixture starts the
+# cluster with scripts/slurm-local and stops it; the cases wait for the scheduler one at a time.
+set(slurm_state ${CMAKE_BINARY_DIR}/test-slurm)
+set(slurm_script ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh)
+add_test(NAME slurm_cluster_up COMMAND bash ${slurm_script} up ${slurm_state} $<TARGET_FILE:aurigasim> ${PROJECT_SOURCE_DIR})
+add_test(NAME slurm_cluster_down COMMAND bash ${slurm_script} down ${slurm_state} $<TARGET_FILE:aurigasim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster)
+set_tests_properties(slurm_cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster)
+foreach(pair
+    "array\;sweep_slurm_array_of_4_shards_merges_to_the_jobs_2_results"
+    "faults\;sweep_slurm_resubmitted_array_completes_after_scancel_and_timeout_keeping_finished_runs"
+    "bad-input\;sweep_slurm_rejects_bad_arrays_foreign_shard_folders_and_wrong_sizes"
+    "not-shared\;sweep_slurm_merge_detects_an_output_folder_not_shared_between_nodes")
+  list(GET pair 0 case)
+  list(GET pair 1 name)
+  add_test(NAME ${name} COMMAND bash ${slurm_script} ${case} ${slurm_state} $<TARGET_FILE:aurigasim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 1200)
+endforeach()
+set_tests_properties(slurm_cluster_up slurm_cluster_down
+  sweep_slurm_array_of_4_shards_merges_to_the_jobs_2_results
+  sweep_slurm_resubmitted_array_completes_after_scancel_and_timeout_keeping_finished_runs
+  sweep_slurm_rejects_bad_arrays_foreign_shard_folders_and_wrong_sizes
+  sweep_slurm_merge_detects_an_output_folder_not_shared_between_nodes
+  PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
