@@ -65,16 +65,14 @@ add_test(NAME slurm_cluster_up COMMAND bash ${slurm_script} up ${slurm_state} $<
 add_test(NAME slurm_cluster_down COMMAND bash ${slurm_script} down ${slurm_state} $<TARGET_FILE:aurigasim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster)
 set_tests_properties(slurm_cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster)
-foreach(pair
-    "array\;sweep_slurm_array_of_4_shards_merges_to_the_jobs_2_results"
-    "faults\;sweep_slurm_resubmitted_array_completes_after_scancel_and_timeout_keeping_finished_runs"
-    "bad-input\;sweep_slurm_rejects_bad_arrays_foreign_shard_folders_and_wrong_sizes"
-    "not-shared\;sweep_slurm_merge_detects_an_output_folder_not_shared_between_nodes")
-  list(GET pair 0 case)
-  list(GET pair 1 name)
+function(auriga_slurm_case case name)
   add_test(NAME ${name} COMMAND bash ${slurm_script} ${case} ${slurm_state} $<TARGET_FILE:aurigasim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 1200)
-endforeach()
+endfunction()
+auriga_slurm_case(array sweep_slurm_array_of_4_shards_merges_to_the_jobs_2_results)
+auriga_slurm_case(faults sweep_slurm_resubmitted_array_completes_after_scancel_and_timeout_keeping_finished_runs)
+auriga_slurm_case(bad-input sweep_slurm_rejects_bad_arrays_foreign_shard_folders_and_wrong_sizes)
+auriga_slurm_case(not-shared sweep_slurm_merge_detects_an_output_folder_not_shared_between_nodes)
 set_tests_properties(slurm_cluster_up slurm_cluster_down
   sweep_slurm_array_of_4_shards_merges_to_the_jobs_2_results
   sweep_slurm_resubmitted_array_completes_after_scancel_and_timeout_keeping_finished_runs

@@ -70,10 +70,12 @@ job_states() {
   scontrol -o show job "$1" | sed -E 's/.*ArrayTaskId=([^ ]+).*JobState=([^ ]+).*ExitCode=([^ ]+).*/\1 \2 \3/;
     t; s/.*JobState=([^ ]+).*ExitCode=([^ ]+).*/N\/A \1 \2/' | sort -n
 }
+# WANT_EXIT may be a glob: a task killed by a signal ends 0:15, or 143:0 when its shell exited on it
 expect_state() {
   local jid="$1" task="$2" want_state="$3" want_exit="$4" got
   got="$(job_states "$jid" | awk -v t="$task" '$1 == t { print $2, $3 }')"
-  [[ "$got" == "$want_state $want_exit" ]] ||
+  # shellcheck disable=SC2053
+  [[ "$got" == $want_state\ $want_exit ]] ||
     fail "job $jid task $task: expected $want_state $want_exit, got '${got:-no record}' (all: $(job_states "$jid" | tr '\n' ';'))"
 }
 expect_log() {
@@ -169,32 +171,45 @@ case "$case_name" in
 
   faults)
     # task 2 cancelled mid-run, task 3 over its time limit: the merge refuses, resubmitting the
-    # array completes the sweep and keeps every run that had finished
+    # array completes the sweep, keeps every run that had finished, and the merged results.csv
+    # is the one of an uninterrupted --jobs 2 sweep
     use_cluster
     d="$state/faults"
     rm -rf "$d"
     mkdir -p "$d"
     d="$(realpath "$d")"
-    # shard I runs the I-th duration (the last key varies fastest): 1 s, 4 s, 40 s, 1.5 s
+    # 12 runs of 4 s; shard I runs the I-th k_angle (the last key varies fastest), 3 runs each
     write_sweep "$d/faults.yaml" slurm_faults \
-      '{key: stack.controller.k_distance, values: ["2.0", "3.0", "4.0", "5.0"]}' \
-      '{key: duration_s, values: ["1.0", "4.0", "40.0", "1.5"]}'
-    # --time=1: one minute, far less than shard 3's 4 x 40 s of simulated driving
+      '{key: stack.controller.k_distance, values: ["2.0", "3.0", "4.0"]}' \
+      '{key: stack.controller.k_angle, values: ["0.6", "1.2", "1.8", "2.4"]}'
+    sed -i 's/^set: \[/set: ["duration_s=4.0", /' "$d/faults.yaml"
+    "$exe" sweep "$d/faults.yaml" --jobs 2 --out "$d/single" 2>"$d/single.log" ||
+      { cat "$d/single.log" >&2; fail "the --jobs 2 sweep failed"; }
+    # --time=1: a one-minute limit per task
     jid="$(submit "$d/logs" shard --array=1-4 --cpus-per-task=1 --time=1 "$sbatch_script" "$d/faults.yaml" "$d/out")"
     mid="$(submit "$d/logs" merge --dependency="afterany:$jid" --cpus-per-task=1 --time=5 \
       "$sbatch_script" --merge "$d/out" 4)"
-    # cancel task 2 once one of its runs finished (its other runs still to do)
-    t0="$(date +%s)"
-    until compgen -G "$d/out/shard-2/runs/*/metrics.json" >/dev/null; do
-      (($(date +%s) - t0 < 300)) || fail "shard 2 finished no run in 300 s"
-      sleep 0.5
-    done
+    # once a task has finished its first run (two to go): task 2 is cancelled; task 3 is frozen
+    # (SIGSTOP to every process of the task, through Slurm) so that it overruns its limit however
+    # fast this machine is, as a task whose --time was too short does
+    first_run_of() {
+      local t0
+      t0="$(date +%s)"
+      until compgen -G "$d/out/shard-$1/runs/*/metrics.json" >/dev/null; do
+        (($(date +%s) - t0 < 300)) || fail "shard $1 finished no run in 300 s"
+        sleep 0.2
+      done
+    }
+    first_run_of 2
     scancel "${jid}_2"
+    first_run_of 3
+    scancel --full --signal=STOP "${jid}_3"
     wait_jobs 600 "$jid,$mid"
     expect_state "$jid" 1 COMPLETED 0:0
     expect_state "$jid" 2 CANCELLED 0:15
-    expect_state "$jid" 3 TIMEOUT 0:15
+    expect_state "$jid" 3 TIMEOUT '*' 
     expect_state "$jid" 4 COMPLETED 0:0
+    expect_log "$d/logs/shard-${jid}_2.log" "CANCELLED"
     expect_log "$d/logs/shard-${jid}_3.log" "DUE TO TIME LIMIT"
     # the merge after the faults refuses: shards 2 and 3 are unfinished
     expect_state "$mid" N/A FAILED 1:0
@@ -203,30 +218,26 @@ case "$case_name" in
     finished_runs "$d/out" >"$d/finished-before.txt"
     for i in 2 3; do
       n="$(grep -c "/shard-$i/" "$d/finished-before.txt" || true)"
-      [[ "$n" -ge 1 && "$n" -lt 4 ]] || fail "shard $i: expected 1 to 3 finished runs before the resubmission, got $n"
+      [[ "$n" -ge 1 && "$n" -lt 3 ]] || fail "shard $i: expected 1 or 2 of its 3 runs finished before the resubmission, got $n"
     done
-    echo "finished before the resubmission: $(wc -l <"$d/finished-before.txt") of 16 runs"
+    echo "finished before the resubmission: $(wc -l <"$d/finished-before.txt") of 12 runs"
     # the same array again (with room in the time limit), then the merge
     jid2="$(submit "$d/logs" shard --array=1-4 --cpus-per-task=1 --time=10 "$sbatch_script" "$d/faults.yaml" "$d/out")"
     mid2="$(submit "$d/logs" merge --dependency="afterany:$jid2" --cpus-per-task=1 --time=5 \
       "$sbatch_script" --merge "$d/out" 4)"
-    wait_jobs 900 "$jid2,$mid2"
+    wait_jobs 600 "$jid2,$mid2"
     for i in 1 2 3 4; do expect_state "$jid2" "$i" COMPLETED 0:0; done
     expect_state "$mid2" N/A COMPLETED 0:0
-    expect_log "$d/logs/shard-${jid2}_1.log" "sweep: resuming, 4 of 4 runs already done"
+    expect_log "$d/logs/shard-${jid2}_1.log" "sweep: resuming, 3 of 3 runs already done"
     # every run that had finished is still there, untouched (same bytes, same mtime: not rerun)
     while read -r path sum mtime; do
       now_line="$(finished_runs "$d/out" | grep -F "$path ")" || fail "$path: lost by the resubmission"
       [[ "$now_line" == "$path $sum $mtime" ]] || fail "$path was rewritten by the resubmission: $now_line"
     done <"$d/finished-before.txt"
+    cmp "$d/single/results.csv" "$d/out/results.csv" ||
+      { diff "$d/single/results.csv" "$d/out/results.csv" >&2 || true; fail "the merged results.csv after the faults differs from --jobs 2"; }
     n="$(ok_rows "$d/out/results.csv")"
-    [[ "$n" == 16 ]] || { cat "$d/out/results.csv" >&2; fail "expected 16 ok runs after the resubmission, got $n"; }
-    # the runs of the resubmission match the same runs of an uninterrupted sweep: shard 2's
-    [[ "$(finished_runs "$d/out" | wc -l)" == 16 ]] || fail "not every shard run has its metrics.json"
-    "$exe" sweep "$d/faults.yaml" --shard 2/4 --jobs 2 --out "$d/shard2-alone" 2>"$d/shard2-alone.log" ||
-      { cat "$d/shard2-alone.log" >&2; fail "the lone shard-2 sweep failed"; }
-    cmp "$d/shard2-alone/results.csv" "$d/out/shard-2/results.csv" ||
-      fail "shard 2 after cancel + resume differs from shard 2 run alone"
+    [[ "$n" == 12 ]] || fail "expected 12 ok runs after the resubmission, got $n"
     ;;
 
   bad-input)
