@@ -99,6 +99,7 @@ if [[ ! -f "$marker" ]]; then
   # link(2) fails when another task won the race: then its marker is checked like any other
   ln "$tmp" "$marker" 2>/dev/null || true
   rm -f "$tmp"
+  [[ -f "$marker" ]] || die "cannot create $marker on $host (is $out writable? does its file system support hard links?)"
 fi
 prev_shards="$(marker_get "$marker" shards)"
 prev_sha="$(marker_get "$marker" sweep_sha256)"
