@@ -93,6 +93,13 @@ out="$(realpath "$out")"
 # the marker: written once, by the first task to start; later tasks and resubmissions check it
 marker="$out/slurm-array.txt"
 if [[ ! -f "$marker" ]]; then
+  # a task of this array that completed wrote the marker before it ran: when this task does not
+  # see it, the two do not share OUT_DIR (asks Slurm, when scontrol answers on this node)
+  done_task="$(scontrol -o show job "${SLURM_ARRAY_JOB_ID:-}" 2>/dev/null |
+    sed -nE 's/.*ArrayTaskId=([0-9]+) .*JobState=COMPLETED .*NodeList=([^ ]+).*/\1 on \2/p' | head -n 1 || true)"
+  if [[ -n "$done_task" ]]; then
+    die "$marker: missing on $host, though task $done_task of array job ${SLURM_ARRAY_JOB_ID} completed and wrote it: $out is not on a file system shared between the nodes (node-local such as /tmp or a local disk): give sbatch an OUT_DIR that every node sees at the same path (e.g. NFS, Lustre, /home)"
+  fi
   tmp="$marker.$host.$$"
   printf 'shards=%s\nsweep=%s\nsweep_sha256=%s\nhost=%s\narray_job=%s\nfirst_task=%s\nwritten=%s\n' \
     "$count" "$sweep" "$sha" "$host" "${SLURM_ARRAY_JOB_ID:-}" "$shard" "$(date -u +%FT%TZ)" >"$tmp"

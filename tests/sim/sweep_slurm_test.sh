@@ -298,11 +298,16 @@ case "$case_name" in
     write_sweep "$d/tiny.yaml" slurm_tiny '{key: stack.controller.k_distance, values: ["2.0", "3.0"]}'
     sed -i 's/^set: \[/set: ["duration_s=0.3", /' "$d/tiny.yaml"
     out="/tmp/aurigasim-slurm-not-shared/out"
-    jid="$(submit "$d/logs" shard --array=1-2 --cpus-per-task=1 --time=5 "$sbatch_script" "$d/tiny.yaml" "$out")"
+    # %1: one task at a time, so task 2 starts after task 1 completed (and wrote the marker)
+    jid="$(submit "$d/logs" shard --array=1-2%1 --cpus-per-task=1 --time=5 "$sbatch_script" "$d/tiny.yaml" "$out")"
     mid="$(submit "$d/logs" merge --dependency="afterany:$jid" --cpus-per-task=1 --time=5 \
       "$sbatch_script" --merge "$out" 2)"
     wait_jobs 300 "$jid,$mid"
-    for i in 1 2; do expect_state "$jid" "$i" COMPLETED 0:0; done
+    expect_state "$jid" 1 COMPLETED 0:0
+    expect_state "$jid" 2 FAILED 2:0
+    expect_log "$d/logs/shard-${jid}_2.log" "$out/slurm-array.txt: missing on"
+    expect_log "$d/logs/shard-${jid}_2.log" "though task 1 on"
+    expect_log "$d/logs/shard-${jid}_2.log" "is not on a file system shared between the nodes"
     expect_state "$mid" N/A FAILED 2:0
     expect_log "$d/logs/merge-${mid}_4294967294.log" "$out/slurm-array.txt: missing on"
     expect_log "$d/logs/merge-${mid}_4294967294.log" "is not on a file system shared between the nodes"
