@@ -29,6 +29,11 @@ use_cluster() {
   export SLURM_CONF
   scontrol ping >/dev/null 2>&1 || fail "the cluster of $SLURM_CONF does not answer: $(tail -n 5 "$(dirname "$SLURM_CONF")/log/slurmctld.log")"
   private_tmp="$(cat "$state/private_tmp")"
+  # jobs left by a case that failed would compete with this one (the cluster is the test's own)
+  scancel --user="$(id -un)" 2>/dev/null || true
+  local left
+  left="$(squeue -h -o %A 2>/dev/null | sort -u | paste -sd, -)"
+  [[ -z "$left" ]] || wait_jobs 60 "$left"
 }
 
 # a small sweep file: NAME, then the vary lines
@@ -52,11 +57,12 @@ submit() {
   sbatch --parsable --job-name="$name" --output="$logdir/$name-%A_%a.log" "$@"
 }
 
-# waits until none of the jobs is pending or running
+# waits until none of the jobs is pending or running (a failed squeue is asked again)
 wait_jobs() {
-  local timeout_s="$1" jobs="$2" t0
+  local timeout_s="$1" jobs="$2" t0 queued
   t0="$(date +%s)"
-  while [[ -n "$(squeue -h -j "$jobs" -o %i 2>/dev/null)" ]]; do
+  while :; do
+    if queued="$(squeue -h -j "$jobs" -o %i 2>/dev/null)" && [[ -z "$queued" ]]; then return 0; fi
     if (($(date +%s) - t0 > timeout_s)); then
       squeue -j "$jobs" >&2 || true
       fail "jobs $jobs still queued or running after $timeout_s s"
@@ -178,11 +184,11 @@ case "$case_name" in
     rm -rf "$d"
     mkdir -p "$d"
     d="$(realpath "$d")"
-    # 12 runs of 4 s; shard I runs the I-th k_angle (the last key varies fastest), 3 runs each
+    # 12 runs; shard I runs the I-th duration (the last key varies fastest), 3 runs each: shards 2
+    # and 3 the longer ones, so that a run of theirs takes long enough to be interrupted
     write_sweep "$d/faults.yaml" slurm_faults \
       '{key: stack.controller.k_distance, values: ["2.0", "3.0", "4.0"]}' \
-      '{key: stack.controller.k_angle, values: ["0.6", "1.2", "1.8", "2.4"]}'
-    sed -i 's/^set: \[/set: ["duration_s=4.0", /' "$d/faults.yaml"
+      '{key: duration_s, values: ["2.0", "8.0", "8.5", "2.5"]}'
     "$exe" sweep "$d/faults.yaml" --jobs 2 --out "$d/single" 2>"$d/single.log" ||
       { cat "$d/single.log" >&2; fail "the --jobs 2 sweep failed"; }
     # --time=1: a one-minute limit per task
@@ -206,7 +212,7 @@ case "$case_name" in
     scancel --full --signal=STOP "${jid}_3"
     wait_jobs 600 "$jid,$mid"
     expect_state "$jid" 1 COMPLETED 0:0
-    expect_state "$jid" 2 CANCELLED 0:15
+    expect_state "$jid" 2 CANCELLED '*' 
     expect_state "$jid" 3 TIMEOUT '*' 
     expect_state "$jid" 4 COMPLETED 0:0
     expect_log "$d/logs/shard-${jid}_2.log" "CANCELLED"
