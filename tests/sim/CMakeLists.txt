@@ -40,22 +40,6 @@ if(GNU_PARALLEL)
       -DOUT=${CMAKE_BINARY_DIR}/test-sweep-parallel -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_parallel_check.cmake)
   set_tests_properties(sweep_parallel_shards_merge PROPERTIES LABELS "sim;sweep" TIMEOUT 600 ENVIRONMENT CI=1)
 endif()
-# golden baselines of the paper scenarios (scripts/update-golden regenerates them)
-foreach(name paper_fig8_full paper_fig8_distance_only)
-  add_test(NAME golden_${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR} -DNAME=${name}
-      -DOUT=${CMAKE_BINARY_DIR}/test-golden/${name} -DTOL=5% -P ${PROJECT_SOURCE_DIR}/tests/golden/check_golden.cmake)
-  set_tests_properties(golden_${name} PROPERTIES LABELS "golden" TIMEOUT 900 ENVIRONMENT CI=1)
-endforeach()
-# the sign-detection metrics and closed-loop sign events (issue 12)
-auriga_add_test(eval_signs_test SOURCES eval_signs_test.cpp LIBS auriga::sim LABELS sim signs)
-# traffic signs (issue 12)
-auriga_add_test(signs_test SOURCES signs_test.cpp LIBS auriga::sim LABELS sim signs)
-auriga_add_test(eval_signs_run_test SOURCES eval_signs_run_test.cpp LIBS auriga::sim LABELS sim signs)
-add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
-  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
-set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
 # scripts/sweep-slurm.sbatch on a real one-node Slurm cluster (issue 18): opt-in label `slurm`
 # (the default test preset leaves it out; scripts/ci-slurm runs it). The fixture starts the
 # cluster with scripts/slurm-local and stops it; the cases wait for the scheduler one at a time.
@@ -79,3 +63,19 @@ set_tests_properties(slurm_cluster_up slurm_cluster_down
   sweep_slurm_rejects_bad_arrays_foreign_shard_folders_and_wrong_sizes
   sweep_slurm_merge_detects_an_output_folder_not_shared_between_nodes
   PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
+# golden baselines of the paper scenarios (scripts/update-golden regenerates them)
+foreach(name paper_fig8_full paper_fig8_distance_only)
+  add_test(NAME golden_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR} -DNAME=${name}
+      -DOUT=${CMAKE_BINARY_DIR}/test-golden/${name} -DTOL=5% -P ${PROJECT_SOURCE_DIR}/tests/golden/check_golden.cmake)
+  set_tests_properties(golden_${name} PROPERTIES LABELS "golden" TIMEOUT 900 ENVIRONMENT CI=1)
+endforeach()
+# the sign-detection metrics and closed-loop sign events (issue 12)
+auriga_add_test(eval_signs_test SOURCES eval_signs_test.cpp LIBS auriga::sim LABELS sim signs)
+# traffic signs (issue 12)
+auriga_add_test(signs_test SOURCES signs_test.cpp LIBS auriga::sim LABELS sim signs)
+auriga_add_test(eval_signs_run_test SOURCES eval_signs_run_test.cpp LIBS auriga::sim LABELS sim signs)
+add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
+set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
