@@ -14,7 +14,7 @@ stack:
   signs:
     enabled: true
     backend: classic
-    model: ../stack/models/signs_classic.yml
+    model: ../stack/models/signs_classic.yml.gz
     rate_hz: 10
     distance:
       file: ../stack/models/sign_distance.yml

@@ -17,7 +17,7 @@ namespace {
 
 constexpr int kWindow = 32;                  // px, descriptor window
 constexpr double kCropScale = 1.4;           // crop side / proposal's longer side
-constexpr int kSatMin = 55, kValMin = 30;    // a pixel is paint when this saturated and this bright
+constexpr int kSatMin = 70, kValMin = 40;    // a pixel is paint when this saturated and this bright
 
 const cv::HOGDescriptor& hog() {
   static const cv::HOGDescriptor h(cv::Size(kWindow, kWindow), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
@@ -41,7 +41,7 @@ void channel_mask(const cv::Mat& hsv, int channel, cv::Mat& mask) {
       cv::inRange(hsv, cv::Scalar(40, kSatMin, kValMin), cv::Scalar(95, 255, 255), mask);
       break;
     case PaintChannel::Blue:
-      cv::inRange(hsv, cv::Scalar(100, kSatMin, kValMin), cv::Scalar(135, 255, 255), mask);
+      cv::inRange(hsv, cv::Scalar(96, kSatMin, kValMin), cv::Scalar(140, 255, 255), mask);
       break;
   }
 }
@@ -105,7 +105,9 @@ std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame, co
   const double sx = static_cast<double>(roi.cols) / small.cols, sy = static_cast<double>(roi.rows) / small.rows;
   cv::Mat hsv, mask, labels, stats, centroids;
   cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
-  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  // closing bridges the thin white or red strokes that cut a sign's paint in two (a highway
+  // exit's diagonal, a one-way arrow's shaft)
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
   for (int ch = 0; ch < kPaintChannels; ++ch) {
     channel_mask(hsv, ch, mask);
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);

@@ -3,7 +3,7 @@
 //
 //   1. proposals: the frame's band where signs can be (ClassicSignConfig::roi_*), scaled by
 //      work_scale, to HSV; one mask per paint colour (red, blue, yellow, green: saturated and
-//      not dark) closed by 3x3; every connected component of plausible size and aspect ratio is
+//      not dark) closed by 5x5; every connected component of plausible size and aspect ratio is
 //      a proposal with its colour channel. A lit traffic-light lamp is a saturated bright blob of
 //      its colour, so it is a proposal of that channel like a sign's paint.
 //   2. descriptor: a square crop of the frame around the proposal (1.4x its longer side),
