@@ -48,7 +48,7 @@ void run_eval_lanes(const EvalOptions& o) {
   sim::LaneEvalConfig c;
   if (o.quick) {
     // a grid small enough for CI: every tracker, the extremes of each factor
-    c.radii_m = {0.5, 1.0, 0.0};
+    c.radii_m = {0.6, 1.0, 0.0};
     c.lightings = {"nominal", "dim"};
     c.laterals_m = {-0.10, 0.0, 0.10};
     c.headings_deg = {-15.0, 0.0, 15.0};
@@ -94,12 +94,14 @@ void run_eval_lanes(const EvalOptions& o) {
     if ((turn > 0 && !c.left_turns) || (turn < 0 && !c.right_turns)) continue;
     double smallest = 0;
     for (double r : c.radii_m)
-      if (r > 0 && sim::eval_road_exists(r, turn) && (smallest == 0 || r < smallest)) smallest = r;
+      if (r > 0 && sim::eval_road_exists(r, turn) && sim::eval_turn_feasible(base, r) && (smallest == 0 || r < smallest))
+        smallest = r;
     if (smallest == 0) continue;
     const fs::path f = fs::path(o.out) / (std::string("fig7_") + (turn > 0 ? "left" : "right") + ".png");
     write_png(f, sim::tracker_comparison(base, c, smallest, turn, sim::CurvePosition::Inside));
     files.push_back(f);
   }
+  for (const auto& n : result.notes) std::cerr << "eval lanes: " << n << "\n";
   if (!o.quiet) {
     const auto all = sim::summarize(result, "all");
     std::cout << sim::summary_markdown(all, result.lookaheads_m);
@@ -231,14 +233,14 @@ void register_eval(CLI::App& app) {
   lanes->add_option("scenario", o->scenario, "scenario whose camera, renderer and stack lane config are used (default: built-in)")
       ->check(CLI::ExistingFile);
   lanes->add_option("--set", o->set, "override a scenario key (repeatable)");
-  lanes->add_option("--radii", o->radii, "curve radii in m, 0 = straight (default 0.4 0.5 0.6 0.8 1 1.5 2 0)");
+  lanes->add_option("--radii", o->radii, "curve radii of the driving lane in m, 0 = straight (default 0.6 0.7 0.8 1 1.5 2 0; radii below the vehicle's smallest turning radius are left out)");
   lanes->add_option("--turns", o->turns, "left and/or right (default both)");
   lanes->add_option("--positions", o->positions, "entry and/or inside (default both)");
   lanes->add_option("--lightings", o->lightings, "lighting presets (default all five)");
   lanes->add_option("--laterals-cm", o->laterals_cm, "lateral offsets in cm, left positive (default -10 -5 0 5 10)");
   lanes->add_option("--headings-deg", o->headings_deg, "headings relative to the road in deg (default -15 -7.5 0 7.5 15)");
   lanes->add_option("--trackers", o->trackers, "ribbon, sliding_window, dbscan (default all)");
-  lanes->add_flag("--quick", o->quick, "a small grid (radii 0.5 1 straight, nominal and dim, extremes of offset and heading)");
+  lanes->add_flag("--quick", o->quick, "a small grid (radii 0.6 1 straight, nominal and dim, extremes of offset and heading)");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
   lanes->add_option("--out", o->out, "output folder")->required();
   lanes->callback([o] { run_eval_lanes(*o); });

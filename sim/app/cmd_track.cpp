@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "auriga/sim/scenario.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
 #include "commands.hpp"
@@ -74,7 +75,12 @@ void register_track(CLI::App& app) {
   cmd->add_option("--layout", opts->layout, "lane layout of a generated road: bfmc or highway")->capture_default_str();
   cmd->add_option("--lanes", opts->lanes, "lane count of a generated road")->capture_default_str();
   auto& g = opts->gen;
+  // as a scenario's generated road: the default vehicle's smallest turning radius times the margin
+  g.min_lane_radius_m = sim::TrackSpec{}.turn_radius_margin * sim::vehicle_min_turn_radius_m(sim::default_scenario());
   cmd->add_option("--min-radius", g.min_radius_m, "smallest turning radius (m)")->capture_default_str();
+  cmd->add_option("--min-lane-radius", g.min_lane_radius_m,
+                  "smallest radius of the lanes driven, both ways round (m; default: the AurigaBot's 0.56 m x 1.1; 0 = none)")
+      ->capture_default_str();
   cmd->add_option("--max-radius", g.max_radius_m, "largest arc radius (m)")->capture_default_str();
   cmd->add_option("--min-length", g.min_length_m, "loop length lower bound (m)")->capture_default_str();
   cmd->add_option("--max-length", g.max_length_m, "loop length upper bound (m)")->capture_default_str();

@@ -174,6 +174,10 @@ bool eval_road_exists(double radius_m, int turn) {
   return inner >= 0.02;
 }
 
+bool eval_turn_feasible(const Scenario& base, double radius_m) {
+  return radius_m <= 0 || radius_m >= vehicle_min_turn_radius_m(base);
+}
+
 tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m) {
   const double lead = 2.0;
   std::vector<tracks::Segment> segs{tracks::Segment::line(lead)};
@@ -216,10 +220,17 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   std::vector<double> radii;
   bool straight = false;
   for (double r : cfg.radii_m) {
-    if (r == 0.0)
+    if (r == 0.0) {
       straight = true;
-    else
+    } else if (!eval_turn_feasible(base, r)) {
+      std::ostringstream note;
+      note << "radius " << num(r, 3) << " m left out: below the vehicle's smallest turning radius "
+           << num(vehicle_min_turn_radius_m(base), 3) << " m (no car drives that lane)";
+      if (std::find(result.notes.begin(), result.notes.end(), note.str()) == result.notes.end())
+        result.notes.push_back(note.str());
+    } else {
       radii.push_back(r);
+    }
   }
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
@@ -231,7 +242,8 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   if (cfg.left_turns)
     for (auto it = radii.rbegin(); it != radii.rend(); ++it)
       if (eval_road_exists(*it, 1)) geos.push_back({*it, 1});
-  if (geos.empty()) throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make");
+  if (geos.empty())
+    throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
   std::size_t total = 0;
   for (const Geometry& g : geos)
     total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
@@ -604,6 +616,11 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
     }
   }
   put("summary.csv", all_csv);
+  if (!result.notes.empty()) {
+    std::string head = "Left out:\n\n";
+    for (const auto& n : result.notes) head += "- " + n + "\n";
+    md = head + "\n" + md;
+  }
   put("summary.md", md);
 
   // the chart: hit rate and near lateral RMS by radius, hit rate by lighting and by heading

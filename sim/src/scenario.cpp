@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "auriga/render/camera.hpp"
@@ -71,6 +74,16 @@ std::string slurp(const fs::path& file) {
   return ss.str();
 }
 
+// whether the document sets the key at `path` (after --set overrides were applied to it)
+bool has_key(const YAML::Node& root, std::initializer_list<const char*> path) {
+  YAML::Node n = YAML::Clone(root);
+  for (const char* k : path) {
+    if (!n.IsMap() || !n[k]) return false;
+    n = n[k];
+  }
+  return true;
+}
+
 bool divides(double rate_hz, int physics_hz) {
   const double ticks = physics_hz / rate_hz;
   return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
@@ -138,6 +151,37 @@ void validate(const Scenario& s) {
   }
 }
 
+double vehicle_min_turn_radius_m(const Scenario& s) {
+  return s.sim.vehicle.wheelbase_m / std::tan(s.sim.vehicle.servo.max_angle_rad);
+}
+
+std::string infeasible_turn_message(const Scenario& s, const tracks::Road& road) {
+  const tracks::LaneLayout& layout = road.layout();
+  const tracks::TightestBend bend = tracks::tightest_bend(road, layout.lane_center_offset_m(layout.driving_lane));
+  const double limit = vehicle_min_turn_radius_m(s);
+  if (!(bend.radius_m < limit)) return {};
+  std::ostringstream m;
+  m << std::setprecision(3) << "track: the driving lane's " << (bend.left ? "left" : "right") << " turn at station "
+    << bend.station_m << " m has radius " << bend.radius_m
+    << " m, tighter than the vehicle's smallest turning radius " << limit
+    << " m (sim.vehicle.wheelbase_m / tan(sim.vehicle.servo.max_angle_rad)); widen the turn (for a generated road "
+       "track.generator.min_lane_radius_m, track.turn_radius_margin) or set track.allow_infeasible_turns: true";
+  return m.str();
+}
+
+StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout) {
+  StackLaneGeometry g;
+  const int j = layout.driving_lane;
+  const std::vector<tracks::Marking> m = layout.resolved_markings();
+  const tracks::Marking& right = m[static_cast<std::size_t>(j)];
+  const tracks::Marking& left = m[static_cast<std::size_t>(j) + 1];
+  g.lane_width_m = layout.marking_offset_m(j + 1) - layout.marking_offset_m(j);
+  g.marking_width_m = 0.5 * (left.width_m + right.width_m);
+  const bool ld = left.style == tracks::MarkingStyle::Dashed, rd = right.style == tracks::MarkingStyle::Dashed;
+  g.dashed = ld && !rd ? stack::DashedSide::Left : (rd && !ld ? stack::DashedSide::Right : stack::DashedSide::None);
+  return g;
+}
+
 Scenario load_scenario_text(const std::string& text, const std::string& source,
                             const std::vector<std::string>& overrides, const fs::path& base_dir) {
   YAML::Node root = parse_yaml(text, source);
@@ -155,6 +199,9 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     if (f.is_relative()) f = base_dir / f;
     s.track.file = fs::absolute(f).lexically_normal().string();
   }
+  // a generated road keeps the lanes driven where the vehicle can turn, with a margin
+  if (s.track.source == TrackSource::Generated && !has_key(root, {"track", "generator", "min_lane_radius_m"}))
+    s.track.generator.min_lane_radius_m = s.track.turn_radius_margin * vehicle_min_turn_radius_m(s);
   try {
     validate(s);
   } catch (const ScenarioError& e) {
@@ -162,6 +209,40 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     std::string msg = e.what();
     if (msg.rfind(s.name + ": ", 0) == 0) msg = msg.substr(s.name.size() + 2);
     throw ScenarioError(source + ": " + msg);
+  }
+  // the road itself: a driving lane the car cannot steer is bad input
+  tracks::Road road;
+  try {
+    road = build_road(s, base_dir);
+  } catch (const tracks::GenerationError& e) {
+    throw ScenarioError(source + ": track.generator: " + e.what());
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(source + ": track.file: " + e.what());
+  }
+  if (const std::string m = infeasible_turn_message(s, road); !m.empty()) {
+    // at the track map's position when the file has one
+    std::string where = source;
+    if (root.IsMap() && root["track"]) {
+      const YAML::Mark mark = root["track"].Mark();
+      if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    }
+    if (!s.track.allow_infeasible_turns) throw ScenarioError(where + ": " + m);
+    std::cerr << "warning: " << where << ": " << m << " (allowed: track.allow_infeasible_turns)\n";
+  }
+  // the stack's lane geometry is the road's, except what the scenario sets
+  if (s.stack_lanes_from_road) {
+    const StackLaneGeometry g = stack_lane_geometry(road.layout());
+    auto& lanes = s.stack.lanes;
+    if (!has_key(root, {"stack", "lanes", "base_points", "lane_width_m"})) lanes.base_points.lane_width_m = g.lane_width_m;
+    if (!has_key(root, {"stack", "lanes", "fit", "lane_width_m"})) lanes.fit.lane_width_m = g.lane_width_m;
+    if (!has_key(root, {"stack", "lanes", "base_points", "marking_width_m"}))
+      lanes.base_points.marking_width_m = g.marking_width_m;
+    if (!has_key(root, {"stack", "lanes", "fit", "dashed_marking"})) lanes.fit.dashed_marking = g.dashed;
+    try {
+      stack::validate(s.stack);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(source + ": stack (lane geometry from the road, stack_lanes_from_road): " + e.what());
+    }
   }
   return s;
 }

@@ -12,7 +12,7 @@ foreach(f lanes.csv summary.csv summary.md by_radius.csv by_lighting.csv lanes.g
 endforeach()
 file(STRINGS ${OUT}/lanes.csv lines)
 list(LENGTH lines n)
-# quick grid, one lighting: (2 radii x 2 turns - the left 0.5 the road cannot make) x 2 positions
+# quick grid, one lighting: (2 radii x 2 turns - the left 0.6 the road cannot make) x 2 positions
 # + the straight = 7 geometries, x 9 poses x 3 trackers, plus the header
 if(NOT n EQUAL 190)
   message(FATAL_ERROR "expected 189 rows and a header in lanes.csv, got ${n} lines")

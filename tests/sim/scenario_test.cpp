@@ -2,6 +2,7 @@
 // key reference in docs/scenarios.md.
 #include "auriga/sim/scenario.hpp"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -22,13 +23,13 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 
 TEST(Scenario, EveryShippedScenarioLoads) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "scenarios")) {
-    if (e.path().extension() != ".yaml") continue;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_dir() / "scenarios")) {
+    if (e.path().extension() != ".yaml" || e.path().parent_path().filename() == "sweeps") continue;
     SCOPED_TRACE(e.path().string());
     EXPECT_NO_THROW(load_scenario(e.path()));
     ++n;
   }
-  EXPECT_GE(n, 6);
+  EXPECT_GE(n, 11);
 }
 
 TEST(Scenario, UnknownKeyWrongTypeAndRangeAreReportedWithLineColumnAndPath) {
@@ -74,6 +75,58 @@ TEST(Scenario, ReferenceDocMatchesTheCode) {
   const std::string table = scenario_reference_markdown();
   EXPECT_NE(doc.find(table), std::string::npos)
       << "docs/scenarios.md is stale: regenerate its table with `aurigasim scenario-doc`";
+}
+
+// A generated road whose driving lane bends tighter than the car can turn (here the bound on the
+// lanes is switched off) is bad input, named by station and radius at the track's position; with
+// allow_infeasible_turns it loads (a warning); by default the generator keeps the lanes driven at
+// the vehicle's smallest turning radius times track.turn_radius_margin.
+TEST(Scenario, AGeneratedRoadWithAnInfeasibleDrivingLaneIsRejectedAtLoad) {
+  const std::string tight =
+      "name: tight\ntrack:\n  source: generated\n  seed: 3\n"
+      "  generator: {min_radius_m: 0.5, max_radius_m: 1.0, min_length_m: 14, max_length_m: 24, min_lane_radius_m: 0}\n";
+  const std::string e = error_of(tight);
+  EXPECT_EQ(e.rfind("s.yaml:3:3: track: the driving lane's right turn at station ", 0), 0u) << e;
+  EXPECT_NE(e.find("tighter than the vehicle's smallest turning radius 0.552 m"), std::string::npos) << e;
+  EXPECT_NE(e.find("track.allow_infeasible_turns"), std::string::npos) << e;
+  EXPECT_NO_THROW(load_scenario_text(tight, "s.yaml", {"track.allow_infeasible_turns=true"}));
+  // the same loop with the default bound: generated feasibly
+  const std::string def = "name: ok\ntrack:\n  source: generated\n  seed: 3\n"
+                          "  generator: {min_radius_m: 0.5, max_radius_m: 1.0, min_length_m: 14, max_length_m: 24}\n";
+  const Scenario s = load_scenario_text(def, "s.yaml");
+  const double limit = vehicle_min_turn_radius_m(s);
+  EXPECT_NEAR(limit, 0.26 / std::tan(0.44), 1e-12);
+  EXPECT_NEAR(s.track.generator.min_lane_radius_m, 1.1 * limit, 1e-12);
+  const tracks::Road road = build_road(s);
+  EXPECT_GE(tracks::tightest_bend(road, road.layout().lane_center_offset_m(0)).radius_m, 1.1 * limit - 1e-9);
+  // a smaller car steers tighter: the same road is fine for it
+  EXPECT_NO_THROW(load_scenario_text(tight, "s.yaml", {"sim.vehicle.wheelbase_m=0.1"}));
+}
+
+// The stack's lane width, marking width and dashed side follow the road's driving lane unless the
+// scenario sets them.
+TEST(Scenario, TheStacksLaneGeometryComesFromTheRoadUnlessSet) {
+  const std::string highway =
+      "track:\n  source: generated\n  generator:\n    min_radius_m: 1.0\n    layout:\n      lane_width_m: 0.37\n"
+      "      markings: [{width_m: 0.04}, {style: dashed, width_m: 0.04}, {width_m: 0.04}]\n";
+  const Scenario h = load_scenario_text(highway, "s.yaml");
+  EXPECT_NEAR(h.stack.lanes.fit.lane_width_m, 0.41, 1e-12);
+  EXPECT_NEAR(h.stack.lanes.base_points.lane_width_m, 0.41, 1e-12);
+  EXPECT_NEAR(h.stack.lanes.base_points.marking_width_m, 0.04, 1e-12);
+  EXPECT_EQ(h.stack.lanes.fit.dashed_marking, stack::DashedSide::Left);
+  const Scenario one = load_scenario_text("track:\n  source: generated\n  generator: {layout: {lane_count: 1}}\n", "s.yaml");
+  EXPECT_EQ(one.stack.lanes.fit.dashed_marking, stack::DashedSide::None);
+  const Scenario mid = load_scenario_text(
+      "track:\n  source: generated\n  generator: {min_radius_m: 0.8, layout: {lane_count: 3, driving_lane: 1}}\n", "s.yaml");
+  EXPECT_EQ(mid.stack.lanes.fit.dashed_marking, stack::DashedSide::None);
+  // what the scenario sets stays; with stack_lanes_from_road off nothing is filled
+  const Scenario set = load_scenario_text(highway, "s.yaml", {"stack.lanes.fit.lane_width_m=0.5"});
+  EXPECT_EQ(set.stack.lanes.fit.lane_width_m, 0.5);
+  EXPECT_NEAR(set.stack.lanes.base_points.lane_width_m, 0.41, 1e-12);
+  const Scenario off = load_scenario_text(highway, "s.yaml", {"stack_lanes_from_road=false"});
+  EXPECT_EQ(off.stack.lanes.fit.lane_width_m, stack::FitConfig{}.lane_width_m);
+  // the resolved scenario runs the same stack
+  EXPECT_EQ(save_scenario(load_scenario_text(save_scenario(h), "resolved.yaml")), save_scenario(h));
 }
 
 TEST(Scenario, PropsPlacedByStationSitBesideTheRoad) {

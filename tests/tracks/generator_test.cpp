@@ -104,6 +104,44 @@ TEST(Generator, MixesStraightsArcsSBendsAndHairpins) {
   }
 }
 
+// Every lane a car drives (the driving lane, and the lane mirroring it for the other way round
+// the loop) keeps min_lane_radius_m, checked on the segments independently of the generator;
+// without the bound the same tight settings make lanes the AurigaBot (0.56 m) cannot drive.
+TEST(Generator, DrivenLanesKeepTheMinimumLaneRadiusBothWaysRound) {
+  GeneratorConfig cfg;
+  cfg.min_radius_m = 0.5;
+  cfg.max_radius_m = 1.0;
+  cfg.min_lane_radius_m = 0.62;
+  const double reach = driven_lane_reach_m(cfg.layout);
+  EXPECT_NEAR(reach, 0.185, 1e-12);
+  EXPECT_NEAR(effective_min_radius_m(cfg), 0.805, 1e-12);
+  GeneratorConfig loose = cfg;
+  loose.min_lane_radius_m = 0.0;
+  int loose_infeasible = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Road road = generate(cfg, seed);
+    for (double d : {-reach, reach}) {
+      EXPECT_GE(tightest_bend(road, d).radius_m, cfg.min_lane_radius_m - 1e-9) << "seed " << seed << " lane " << d;
+    }
+    const Road tight = generate(loose, seed);
+    loose_infeasible += std::min(tightest_bend(tight, -reach).radius_m, tightest_bend(tight, reach).radius_m) < 0.56;
+  }
+  EXPECT_GT(loose_infeasible, 20);
+  // single lane: the centre of the road is the lane
+  cfg.layout = LaneLayout::bfmc(1);
+  EXPECT_NEAR(driven_lane_reach_m(cfg.layout), 0.0, 1e-12);
+  EXPECT_NEAR(effective_min_radius_m(cfg), 0.62, 1e-12);
+  // a bound the radius range cannot hold names the field
+  cfg.layout = LaneLayout::bfmc();
+  cfg.min_lane_radius_m = 0.9;
+  try {
+    validate(cfg);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("generator.min_lane_radius_m = 0.9"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Generator, DeterministicPerSeed) {
   const GeneratorConfig cfg;
   const Road a = generate(cfg, 42), b = generate(cfg, 42), c = generate(cfg, 43);
@@ -210,7 +248,7 @@ TEST(GeneratorConfig, FieldListCoversEveryMember) {
   GeneratorConfig cfg;
   fields(rec, cfg);
   const std::vector<std::string> want = {
-      "min_radius_m", "max_radius_m", "min_length_m", "max_length_m", "min_straight_m", "max_straight_m",
+      "min_radius_m", "min_lane_radius_m", "max_radius_m", "min_length_m", "max_length_m", "min_straight_m", "max_straight_m",
       "clothoid_length_m", "margin_m", "max_attempts", "layout.lane_count", "layout.lane_width_m",
       "layout.driving_lane", "layout.markings.style", "layout.markings.width_m", "layout.markings.dash_on_m",
       "layout.markings.dash_off_m"};

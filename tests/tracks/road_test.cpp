@@ -228,5 +228,24 @@ TEST(RoadSampling, ChordErrorBelowTolerance) {
   EXPECT_LT((wrapped.back() - road.point_at(0.5, 0.0)).norm(), 1e-12);
 }
 
+// The tightest bend of a lane: inside a left turn a lane left of the centre has the radius
+// minus its offset, a right turn adds it; a straight road has none.
+TEST(RoadBends, TightestBendOfALaneIsTheRadiusLessItsOffsetInside) {
+  const Road left(Centerline(Pose2{}, {Segment::line(1.0), Segment::clothoid(0.2, 0.0, 1.25), Segment::arc(1.0, 1.25),
+                                       Segment::clothoid(0.2, 1.25, 0.0), Segment::line(1.0)}, false),
+                  LaneLayout::bfmc());
+  const TightestBend in = tightest_bend(left, 0.185), out = tightest_bend(left, -0.185);
+  EXPECT_NEAR(in.radius_m, 0.8 - 0.185, 1e-12);
+  EXPECT_NEAR(in.station_m, 1.2, 1e-12);  // where the arc starts
+  EXPECT_TRUE(in.left);
+  EXPECT_NEAR(out.radius_m, 0.8 + 0.185, 1e-12);
+  const Road right(Centerline(Pose2{}, {Segment::line(1.0), Segment::arc(1.0, -2.0)}, false), LaneLayout::bfmc());
+  EXPECT_NEAR(tightest_bend(right, -0.185).radius_m, 0.5 - 0.185, 1e-12);
+  EXPECT_FALSE(tightest_bend(right, -0.185).left);
+  EXPECT_NEAR(tightest_bend(right, -0.6).radius_m, 0.0, 1e-12);  // folds on itself
+  const Road straight(Centerline(Pose2{}, {Segment::line(2.0)}, false), LaneLayout::bfmc());
+  EXPECT_TRUE(std::isinf(tightest_bend(straight, 0.185).radius_m));
+}
+
 }  // namespace
 }  // namespace auriga::tracks

@@ -125,6 +125,17 @@ bool self_clear(const Centerline& line, double clearance_m, double step_m) {
 
 }  // namespace detail
 
+double driven_lane_reach_m(const LaneLayout& layout) {
+  const int mirror = layout.lane_count - 1 - layout.driving_lane;
+  return std::max(std::abs(layout.lane_center_offset_m(layout.driving_lane)),
+                  std::abs(layout.lane_center_offset_m(mirror)));
+}
+
+double effective_min_radius_m(const GeneratorConfig& c) {
+  if (!(c.min_lane_radius_m > 0.0)) return c.min_radius_m;
+  return std::max(c.min_radius_m, c.min_lane_radius_m + driven_lane_reach_m(c.layout));
+}
+
 void validate(const GeneratorConfig& c) {
   auto fail = [](const std::string& field, double value, const std::string& rule) {
     std::ostringstream os;
@@ -139,6 +150,15 @@ void validate(const GeneratorConfig& c) {
     fail("min_radius_m", c.min_radius_m, rule.str());
   }
   if (!(c.max_radius_m >= c.min_radius_m)) fail("max_radius_m", c.max_radius_m, "must be >= min_radius_m");
+  if (!(c.min_lane_radius_m >= 0.0 && c.min_lane_radius_m <= 1000.0))
+    fail("min_lane_radius_m", c.min_lane_radius_m, "must be in [0, 1000]");
+  if (effective_min_radius_m(c) > c.max_radius_m) {
+    std::ostringstream rule;
+    rule << "with the lanes driven " << driven_lane_reach_m(c.layout)
+         << " m off the centerline it needs centerline radii >= " << effective_min_radius_m(c)
+         << " m, above max_radius_m = " << c.max_radius_m;
+    fail("min_lane_radius_m", c.min_lane_radius_m, rule.str());
+  }
   if (!(c.max_radius_m <= 1000.0)) fail("max_radius_m", c.max_radius_m, "must be <= 1000");
   if (!(c.min_length_m > 0.0)) fail("min_length_m", c.min_length_m, "must be > 0");
   if (!(c.max_length_m >= c.min_length_m)) fail("max_length_m", c.max_length_m, "must be >= min_length_m");
@@ -170,7 +190,8 @@ Road generate(const GeneratorConfig& config, std::uint64_t seed) {
   detail::Rng rng(seed);
   const double pi = std::numbers::pi;
   const double clearance = 2.0 * config.layout.half_width_m() + config.margin_m;
-  const double rmin = config.min_radius_m, rmax = config.max_radius_m;
+  // every lane driven (either way round) keeps min_lane_radius_m: the centerline's radii start higher
+  const double rmin = effective_min_radius_m(config), rmax = config.max_radius_m;
   // a hairpin brings the road back beside itself: its radius must leave the clearance
   const double hairpin_rmin = std::max(rmin, 0.5 * clearance + 0.05);
   const bool hairpins = hairpin_rmin <= rmax;

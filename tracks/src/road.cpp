@@ -527,4 +527,24 @@ std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
   return out;
 }
 
+TightestBend tightest_bend(const Road& road, double d) {
+  TightestBend out;
+  out.radius_m = std::numeric_limits<double>::infinity();
+  const Centerline& c = road.centerline();
+  for (std::size_t i = 0; i < c.segments().size(); ++i) {
+    const Segment& seg = c.segments()[i];
+    for (int end = 0; end < 2; ++end) {
+      const double k = end == 0 ? seg.curvature_start_1pm : seg.curvature_end_1pm;
+      if (k == 0.0) continue;
+      const double r = std::max(0.0, 1.0 / std::abs(k) - (k > 0.0 ? d : -d));
+      if (r < out.radius_m) {
+        out.radius_m = r;
+        out.station_m = c.segment_start_m(i) + (end == 0 ? 0.0 : seg.length_m);
+        out.left = k > 0.0;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace auriga::tracks

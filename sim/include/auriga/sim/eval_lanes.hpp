@@ -34,8 +34,10 @@ struct LaneEvalConfig {
   /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
   /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
   /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
-  /// where the driving lane is the outer one) are left out.
-  std::vector<double> radii_m = {0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 0.0};
+  /// where the driving lane is the outer one) are left out, and so are radii below the
+  /// scenario vehicle's smallest turning radius (0.56 m for the AurigaBot: a lane no car
+  /// drives), each with a note in the result.
+  std::vector<double> radii_m = {0.6, 0.7, 0.8, 1.0, 1.5, 2.0, 0.0};
   bool left_turns = true;
   bool right_turns = true;
   double turn_angle_deg = 180.0;
@@ -88,6 +90,7 @@ struct LaneEvalRow {
 };
 
 struct LaneEvalResult {
+  std::vector<std::string> notes;     // conditions left out and why (in summary.md)
   std::vector<double> lookaheads_m;   // the look-ahead distances used
   std::vector<LaneEvalRow> rows;
 };
@@ -135,6 +138,8 @@ cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& config, d
 
 /// Whether the BFMC road can make a turn (+1 left, -1 right) of driving-lane radius `radius_m`.
 bool eval_road_exists(double radius_m, int turn);
+/// Whether the scenario's vehicle can drive a driving lane of radius `radius_m` (0: straight).
+bool eval_turn_feasible(const Scenario& base, double radius_m);
 
 /// The road of one condition: a 2 m straight, a turn whose driving lane has radius `radius_m`
 /// (angle as in the config), a 3 m straight; for radius 0 a straight. `curve_start_m` gets the

@@ -39,6 +39,12 @@ struct TrackSpec {
   std::uint64_t seed = 1;                // with source generated
   tracks::GeneratorConfig generator;     // with source generated
   std::string file;                      // with source file: road YAML, relative to the scenario
+  /// -, >= 1: a generated road keeps the lanes driven at this times the vehicle's smallest
+  /// turning radius (sets generator.min_lane_radius_m unless the scenario sets it)
+  double turn_radius_margin = 1.1;
+  /// false: a road whose driving lane bends tighter than the vehicle can turn is an error at
+  /// load; true: a warning (studies of the limit)
+  bool allow_infeasible_turns = false;
 };
 template <class Ar>
 void fields(Ar& ar, TrackSpec& c) {
@@ -49,6 +55,10 @@ void fields(Ar& ar, TrackSpec& c) {
   ar("seed", c.seed, "", 0, 1.8e19, "generator seed");
   ar("generator", c.generator, "generator settings");
   ar("file", c.file, "road YAML file, relative to the scenario file");
+  ar("turn_radius_margin", c.turn_radius_margin, "", 1.0, 10.0,
+     "generated roads keep the lanes driven at this times the vehicle's smallest turning radius");
+  ar("allow_infeasible_turns", c.allow_infeasible_turns, "", 0, 1,
+     "a driving lane tighter than the vehicle can turn is a warning, not an error");
 }
 
 /// Start pose on the road.
@@ -106,6 +116,8 @@ struct Scenario {
   int msaa_samples = 0;              // renderer multisampling (paint is anti-aliased without it)
   bool stack_camera_from_render = true;  // the stack's camera model = the rendered camera (ideal
                                          // calibration); false = use stack.lanes.preprocess.camera
+  bool stack_lanes_from_road = true;  // the stack's lane width, marking width and dashed side are
+                                      // the road's driving lane's, except keys the scenario sets
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
   OutputSpec outputs;
@@ -124,6 +136,8 @@ void fields(Ar& ar, Scenario& c) {
   ar("msaa_samples", c.msaa_samples, "", 0, 16, "renderer multisampling samples");
   ar("stack_camera_from_render", c.stack_camera_from_render, "", 0, 1,
      "calibrate the stack to the rendered camera (false: stack.lanes.preprocess.camera as given)");
+  ar("stack_lanes_from_road", c.stack_lanes_from_road, "", 0, 1,
+     "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
   ar("outputs", c.outputs, "optional outputs");
@@ -145,6 +159,21 @@ std::string save_scenario(const Scenario& s);
 
 /// Cross-field checks; throws ScenarioError naming the field and the rule.
 void validate(const Scenario& s);
+
+/// m: the smallest radius the vehicle's rear axle can drive (wheelbase / tan(steering limit)).
+double vehicle_min_turn_radius_m(const Scenario& s);
+/// The road's driving lane against the vehicle: an empty string when the vehicle can drive
+/// every bend of it, else the message naming the station and the radius.
+std::string infeasible_turn_message(const Scenario& s, const tracks::Road& road);
+/// The stack's lane geometry of the road's driving lane: base_points/fit.lane_width_m (centre
+/// to centre of its markings), base_points.marking_width_m (their mean width), fit.dashed_marking
+/// (the one of its markings that is dashed, none when both or neither are).
+struct StackLaneGeometry {
+  double lane_width_m = 0.37;
+  double marking_width_m = 0.02;
+  stack::DashedSide dashed = stack::DashedSide::Left;
+};
+StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});

@@ -13,6 +13,12 @@ namespace auriga::tracks {
 /// Settings of the procedural generator. Every field is validated by `validate`.
 struct GeneratorConfig {
   double min_radius_m = 0.6;        // smallest turning radius of the centerline
+  /// m, smallest radius of a lane a car drives in: the driving lane, and the lane it mirrors
+  /// (driven the other way round the loop), so every turn keeps both at least this far from
+  /// its centre; the centerline's radius is raised to this plus the lanes' offset where needed.
+  /// 0: no bound (the centerline's min_radius_m alone). The simulator sets it to the vehicle's
+  /// smallest turning radius times track.turn_radius_margin unless the scenario sets it.
+  double min_lane_radius_m = 0.0;
   double max_radius_m = 3.0;        // largest radius used for arcs
   double min_length_m = 12.0;       // total loop length, lower bound
   double max_length_m = 30.0;       // total loop length, upper bound
@@ -28,6 +34,8 @@ struct GeneratorConfig {
 template <class Ar>
 void fields(Ar& ar, GeneratorConfig& c) {
   ar("min_radius_m", c.min_radius_m, "m", 0.05, 1000, "smallest turning radius of the centerline");
+  ar("min_lane_radius_m", c.min_lane_radius_m, "m", 0, 1000,
+     "smallest radius of the lanes driven (both directions); 0 = none (scenarios: from the vehicle)");
   ar("max_radius_m", c.max_radius_m, "m", 0.05, 1000, "largest radius used for arcs");
   ar("min_length_m", c.min_length_m, "m", 0.1, 10000, "total loop length, lower bound");
   ar("max_length_m", c.max_length_m, "m", 0.1, 10000, "total loop length, upper bound");
@@ -47,6 +55,13 @@ class GenerationError : public std::runtime_error {
 
 /// Throws std::invalid_argument naming the field ("generator.min_radius_m = 0: must be > 0").
 void validate(const GeneratorConfig& config);
+
+/// Largest |offset| from the centerline of a lane driven on a generated road: the driving lane
+/// and the lane that mirrors it (the same lane seen driving the other way round the loop).
+double driven_lane_reach_m(const LaneLayout& layout);
+/// The smallest centerline radius the generator uses: min_radius_m, raised so that the lanes
+/// driven keep min_lane_radius_m.
+double effective_min_radius_m(const GeneratorConfig& config);
 
 /// A closed, non-self-intersecting loop with curvature continuous through clothoid
 /// transitions; deterministic per seed. Throws GenerationError when it cannot.

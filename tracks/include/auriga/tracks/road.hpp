@@ -203,6 +203,17 @@ class Road {
   std::shared_ptr<const Index> index_;
 };
 
+/// The tightest bend of a lane: where the curve at a lateral offset has its smallest radius.
+struct TightestBend {
+  double station_m = 0.0;   // centerline station of the smallest radius (infinite on a straight road: 0)
+  double radius_m = 0.0;    // m, radius of the offset curve there (+infinity: no curvature at all)
+  bool left = false;        // the bend turns left
+};
+/// The smallest radius of the curve `road_lateral_m` off the centerline (a lane's centre):
+/// 1/|k| - d sign(k) at the largest curvature of every segment (curvature is linear along a
+/// segment, so its ends). A curve folding on itself (d sign(k) >= 1/|k|) has radius 0.
+TightestBend tightest_bend(const Road& road, double road_lateral_m);
+
 /// Throws std::invalid_argument naming the field, its value and the rule, e.g.
 /// "layout.lane_width_m = -0.1: must be in (0, 5]".
 void validate(const LaneLayout& layout);
