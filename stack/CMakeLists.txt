@@ -26,6 +26,7 @@ add_library(auriga_stack
   src/sliding_window_tracker.cpp
   src/dbscan_tracker.cpp
   src/lane_fit.cpp
+  src/lane_identity.cpp
   src/lane_pipeline.cpp
   src/debug_view.cpp
   src/control.cpp

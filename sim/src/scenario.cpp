@@ -39,6 +39,10 @@ Scenario default_scenario() {
   // a vision distance error 10 cm off the propagated estimate (the car moves ~1 cm per frame)
   // is a lane mix-up: left out for up to 0.3 s
   s.stack.fusion.innovation_gate_m = 0.10;
+  // a jump of about a lane width (one marking taken for the other) is held out for up to 0.45 s
+  s.stack.fusion.mixup_max_s = 0.45;
+  // each marking keeps its identity across frames, predicted from odometry
+  s.stack.lanes.identity.enabled = true;
   // reading the errors 0.3 m below the nearest lane pixels needs a fit that follows the near
   // road: on the 1.2 m curves of paper_fig8 this halves the heading error of the plain fit
   s.stack.lanes.fit.near_weight_m = 0.15;

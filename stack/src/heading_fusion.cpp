@@ -39,6 +39,8 @@ void validate(const HeadingFusionConfig& c) {
   check_range("lever_arm_m", c.lever_arm_m, -2.0, 2.0);
   check_range("innovation_gate_m", c.innovation_gate_m, 0.0, 10.0);
   check_range("gate_max_s", c.gate_max_s, 0.0, 10.0);
+  check_range("mixup_max_s", c.mixup_max_s, 0.0, 10.0);
+  check_range("mixup_band", c.mixup_band, 0.01, 0.9);
 }
 
 // ---- History ----
@@ -102,6 +104,7 @@ void HeadingFusion::reset() {
   unwrapped_heading_ = 0.0;
   anchor_ = Anchor{};
   stats_ = HeadingFusionStats{};
+  last_mixup_ = false;
 }
 
 void HeadingFusion::on_imu(const ImuSample& s) {
@@ -208,11 +211,21 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   // blending only makes sense against a propagated prediction; a held value is replaced
   const HeadingEstimate before = estimate(stamp_s);
   const LateralEstimate lat_before = lateral_estimate(stamp_s);
+  last_mixup_ = false;
   if (config_.innovation_gate_m > 0.0 && std::isfinite(distance_m) && lat_before.valid && lat_before.propagated &&
-      std::abs(distance_m - lat_before.offset_m) > config_.innovation_gate_m && stamp_s - anchor_.t < config_.gate_max_s) {
-    // an outlier (a lane mix-up): left out while the propagated estimate is young
-    ++stats_.frames_gated;
-    return false;
+      std::abs(distance_m - lat_before.offset_m) > config_.innovation_gate_m) {
+    // an outlier: left out while the propagated estimate is young; a jump of about a lane width
+    // (the pipeline took one marking for the other) for longer
+    const double jump = std::abs(distance_m - lat_before.offset_m);
+    const bool mixup = lane_width_m_ > 0.0 && config_.mixup_max_s > config_.gate_max_s &&
+                       std::abs(jump / lane_width_m_ - 1.0) < config_.mixup_band;
+    const double hold = mixup ? config_.mixup_max_s : config_.gate_max_s;
+    if (stamp_s - anchor_.t < hold) {
+      ++stats_.frames_gated;
+      if (mixup) ++stats_.frames_mixup;
+      last_mixup_ = mixup;
+      return false;
+    }
   }
   // the blend's gains: fixed per frame, or from the time since the previous frame
   double vision_gain = config_.vision_gain, lateral_gain = config_.lateral_gain;
@@ -246,6 +259,16 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   }
   anchor_ = next;
   ++stats_.frames_used;
+  return true;
+}
+
+bool HeadingFusion::odometry_between(Seconds t0, Seconds t1, double* distance_m, double* heading_rad) const {
+  double psi0 = 0.0, psi1 = 0.0, s0 = 0.0, s1 = 0.0;
+  const double extra = config_.max_extrapolation_s;
+  if (!imu_.value_at(t0, extra, psi0) || !imu_.value_at(t1, extra, psi1)) return false;
+  if (!encoder_.value_at(t0, extra, s0) || !encoder_.value_at(t1, extra, s1)) return false;
+  *distance_m = s1 - s0;
+  *heading_rad = (psi1 - psi0) - anchor_.drift * (t1 - t0);
   return true;
 }
 

@@ -181,7 +181,76 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
 
 }  // namespace
 
-LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitConfig& config) {
+namespace detail {
+bool lane_index(const LanePolynomial& f, const MarkingPrediction& p, double width, const LaneIdentityConfig& c,
+                int* index, double* residual);
+}  // namespace detail
+
+namespace {
+
+// the prediction decides which marking each fit is (see lane.hpp): relabels, reads a marking a
+// lane over inward, or leaves out one that is no marking of the driving lane
+void resolve_identity(LaneEstimate& e, const MarkingPrediction& p, const LaneIdentityConfig& id, double width) {
+  e.predicted = true;
+  struct Candidate {
+    LanePolynomial fit;
+    bool from_left = false;
+    int shifted_before = 0;
+    int slot = -1;           // 0 right, 1 left, -1 none
+    double residual = 0.0;
+    bool matched = false;
+  };
+  Candidate cand[2];
+  int count = 0;
+  for (int side = 0; side < 2; ++side) {
+    LanePolynomial& f = side == 0 ? e.right : e.left;
+    if (!f.valid) continue;
+    Candidate c;
+    c.fit = f;
+    c.from_left = side == 1;
+    c.shifted_before = f.lanes_shifted;
+    // the marking itself, as found: the prediction tells which lane it belongs to
+    c.fit.c[0] -= c.fit.lanes_shifted * width;
+    c.fit.lanes_shifted = 0;
+    int idx = 0;
+    double r = 0.0;
+    if (detail::lane_index(c.fit, p, width, id, &idx, &r) && std::abs(r) <= id.gate_m) {
+      c.matched = true;
+      c.residual = std::abs(r);
+      if (idx == 0 || idx == -1) c.slot = 0;
+      if (idx == 1 || idx == 2) c.slot = 1;
+      if (idx == -1 || idx == 2) {
+        // a marking one lane beyond the driving lane's: read one lane inward
+        c.fit.lanes_shifted = idx == 2 ? -1 : 1;
+        c.fit.c[0] += c.fit.lanes_shifted * width;
+      }
+      if (c.slot < 0) ++e.dropped;
+    } else {
+      // no predicted marking near: it keeps its own label (and the frame's own edge reading)
+      c.fit = f;
+      c.slot = side;
+    }
+    if (c.slot >= 0) cand[count++] = c;
+    f = LanePolynomial{};
+  }
+  // two for one slot: the better matched one stays
+  if (count == 2 && cand[0].slot == cand[1].slot) {
+    const bool first = cand[0].matched && (!cand[1].matched || cand[0].residual <= cand[1].residual);
+    cand[0] = first ? cand[0] : cand[1];
+    count = 1;
+    ++e.dropped;
+  }
+  for (int i = 0; i < count; ++i) {
+    const Candidate& c = cand[i];
+    (c.slot == 1 ? e.left : e.right) = c.fit;
+    if ((c.slot == 1) != c.from_left || c.fit.lanes_shifted != c.shifted_before) ++e.relabelled;
+  }
+}
+
+}  // namespace
+
+LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitConfig& config,
+                       const MarkingPrediction* prediction, const LaneIdentityConfig* identity) {
   LaneEstimate e;
   e.x_eval_m = g.x_bottom_m();
   e.lane_width_m = config.lane_width_m;
@@ -239,6 +308,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
       m.lanes_shifted = left_side ? -1 : 1;
     }
   }
+  if (prediction && identity && identity->enabled && prediction->any())
+    resolve_identity(e, *prediction, *identity, config.lane_width_m);
   if (e.left.valid && e.right.valid) {
     // both: their spacing must look like a lane, otherwise keep the better supported one
     const double width = e.left.y(xe) - e.right.y(xe);

@@ -44,6 +44,7 @@ Pipeline::Pipeline(const PipelineConfig& config)
       have_distance_ = true;
     }
   }
+  fusion_.set_lane_width(config_.lanes.fit.lane_width_m);
 }
 
 void Pipeline::reset() {
@@ -57,6 +58,8 @@ void Pipeline::reset() {
   wanted_speed_ = 0.0;
   encoder_speed_ = 0.0;
   last_signs_stamp_ = -1e300;
+  have_frame_ = false;
+  lanes_.reset_identity();
 }
 
 void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
@@ -95,7 +98,13 @@ bool Pipeline::on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr
 }
 
 void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
-  const LaneEstimate& est = lanes_.process(frame_bgr).estimate;
+  // the car's motion since the previous frame, for the lanes' identity
+  LaneMotion motion;
+  if (have_frame_)
+    motion.valid = fusion_.odometry_between(last_frame_stamp_, capture_stamp_s, &motion.distance_m, &motion.heading_rad);
+  last_frame_stamp_ = capture_stamp_s;
+  have_frame_ = true;
+  const LaneEstimate& est = lanes_.process(frame_bgr, motion).estimate;
   Telemetry& tm = telemetry_;
   ++tm.frames;
   tm.vision_stamp_s = capture_stamp_s;
@@ -121,7 +130,11 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     tm.vision_angle_rad = angle;
   }
   tm.vision_curvature_1pm = curvature;
+  tm.lane_relabelled = est.relabelled;
+  if (est.relabelled > 0) ++tm.frames_relabelled;
   fusion_.on_vision(capture_stamp_s, angle, curvature, est.valid, distance);
+  tm.vision_mixup = fusion_.last_was_mixup();
+  tm.frames_mixup = fusion_.stats().frames_mixup;
 }
 
 void Pipeline::on_imu(const ImuSample& s) { fusion_.on_imu(s); }

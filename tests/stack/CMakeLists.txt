@@ -12,3 +12,5 @@ auriga_add_test(stack_calibration_test SOURCES calibration_test.cpp LIBS auriga:
 auriga_add_test(stack_lane_config_test SOURCES lane_config_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_lanes SOURCES bench_lanes.cpp LIBS auriga::stack)
 auriga_add_test(stack_signs_test SOURCES signs_test.cpp LIBS auriga::stack LABELS stack)
+# lane identity across frames (issue 17)
+auriga_add_test(stack_lane_identity_test SOURCES lane_identity_test.cpp LIBS auriga::stack LABELS stack)

@@ -157,6 +157,23 @@ void pipeline(benchmark::State& st, TrackerKind kind, PreprocessOrder order) {
 }
 
 void BM_PipelineRibbon(benchmark::State& st) { pipeline(st, TrackerKind::Ribbon, PreprocessOrder::Fused); }
+
+// the simulator's lane configuration on top: lane identity across frames (each frame carries the
+// remembered markings through 1.7 cm of motion on a 1 m turn and matches the fits against
+// them), wide runs cleared; to be read as a ratio against BM_PipelineRibbon in one run
+void BM_PipelineRibbonIdentity(benchmark::State& st) {
+  Setup s(static_cast<int>(st.range(0)), PreprocessOrder::Fused);
+  s.config.identity.enabled = true;
+  s.config.structures.max_run_m = 0.25;
+  LanePipeline p(s.config);
+  const LaneMotion motion{.valid = true, .distance_m = 0.0167, .heading_rad = 0.0167};
+  for (auto _ : st) {
+    const LaneResult& r = p.process(s.frame, motion);
+    benchmark::DoNotOptimize(r.estimate.distance_error_m);
+  }
+  st.counters["valid"] = p.result().estimate.valid;
+  st.counters["predicted"] = p.result().estimate.predicted;
+}
 void BM_PipelineRibbonPaperOrder(benchmark::State& st) { pipeline(st, TrackerKind::Ribbon, PreprocessOrder::Paper); }
 void BM_PipelineSlidingWindow(benchmark::State& st) { pipeline(st, TrackerKind::SlidingWindow, PreprocessOrder::Fused); }
 void BM_PipelineDbscan(benchmark::State& st) { pipeline(st, TrackerKind::Dbscan, PreprocessOrder::Fused); }
@@ -174,6 +191,7 @@ BENCHMARK(BM_SlidingWindowTracker) SIZES;
 BENCHMARK(BM_DbscanTracker) SIZES;
 BENCHMARK(BM_Fit) SIZES;
 BENCHMARK(BM_PipelineRibbon) SIZES;
+BENCHMARK(BM_PipelineRibbonIdentity) SIZES;
 BENCHMARK(BM_PipelineRibbonPaperOrder) SIZES;
 BENCHMARK(BM_PipelineSlidingWindow) SIZES;
 BENCHMARK(BM_PipelineDbscan) SIZES;

@@ -224,6 +224,43 @@ TEST(HeadingFusion, InnovationGateLeavesOutLaneJumpsThenReacquires) {
   EXPECT_EQ(g.stats().frames_gated, 0u);
 }
 
+// A jump of about a lane width contradicts the propagated state: with mixup_max_s it is left
+// out for longer than any other outlier (0.45 s against 0.3 s) and counted as a mix-up; an
+// outlier of another size is re-acquired after gate_max_s as before.
+TEST(HeadingFusion, ALaneWidthJumpIsHeldOutLongerAsAMixUp) {
+  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0, .lever_arm_m = 0.0};
+  cfg.innovation_gate_m = 0.1;
+  cfg.gate_max_s = 0.3;
+  cfg.mixup_max_s = 0.45;
+  HeadingFusion f(cfg);
+  f.set_lane_width(0.37);
+  feed(f, 0.0, 2.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(f.on_vision(0.10, 0.0, 0.0, true, 0.01));
+  EXPECT_FALSE(f.on_vision(0.20, 0.0, 0.0, true, 0.01 - 0.36));
+  EXPECT_TRUE(f.last_was_mixup());
+  EXPECT_FALSE(f.on_vision(0.45, 0.0, 0.0, true, 0.01 - 0.36));  // past gate_max_s: still out
+  EXPECT_FALSE(f.on_vision(0.53, 0.0, 0.0, true, 0.01 - 0.38));
+  EXPECT_EQ(f.stats().frames_mixup, 3u);
+  EXPECT_NEAR(f.lateral_estimate(0.53).offset_m, 0.01, 1e-9);
+  ASSERT_TRUE(f.on_vision(0.56, 0.0, 0.0, true, 0.01 - 0.37));  // 0.46 s: re-acquired
+  EXPECT_FALSE(f.last_was_mixup());
+  // a 20 cm outlier is no mix-up: taken again after gate_max_s
+  HeadingFusion g(cfg);
+  g.set_lane_width(0.37);
+  feed(g, 0.0, 2.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(g.on_vision(0.10, 0.0, 0.0, true, 0.01));
+  EXPECT_FALSE(g.on_vision(0.20, 0.0, 0.0, true, 0.21));
+  EXPECT_FALSE(g.last_was_mixup());
+  EXPECT_TRUE(g.on_vision(0.41, 0.0, 0.0, true, 0.21));
+  EXPECT_EQ(g.stats().frames_mixup, 0u);
+  // without a lane width the rule is off
+  HeadingFusion h(cfg);
+  feed(h, 0.0, 2.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(h.on_vision(0.10, 0.0, 0.0, true, 0.01));
+  EXPECT_FALSE(h.on_vision(0.20, 0.0, 0.0, true, 0.01 - 0.37));
+  EXPECT_TRUE(h.on_vision(0.41, 0.0, 0.0, true, 0.01 - 0.37));
+}
+
 TEST(HeadingFusion, EncoderGapsAreHandled) {
   // no encoder at all: the road's turn cannot be removed, the IMU change alone is used
   HeadingFusion imu_only(HeadingFusionConfig{.vision_gain = 1.0, .lever_arm_m = 0.0});
@@ -266,7 +303,7 @@ TEST(HeadingFusion, FieldListCoversEveryField) {
   HeadingFusionConfig c;
   CountingArchive ar;
   fields(ar, c);
-  EXPECT_EQ(ar.numbers, 12);
+  EXPECT_EQ(ar.numbers, 14);
   EXPECT_EQ(ar.flags, 1);
   EXPECT_TRUE(ar.defaults_in_range);
 }

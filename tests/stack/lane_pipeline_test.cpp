@@ -80,6 +80,92 @@ TEST(LanePipeline, OneLaneOnlyFollowsItWithBiasedTranslation) {
   EXPECT_NEAR(l.distance_error_m, -0.03, 0.01);
 }
 
+// A bonnet in the view (the dash-camera photos): its edge catches the light as a thin
+// bright line across the image at a fixed row. The tracker took such an edge for a marking
+// (heading errors up to 20 deg); as a white run across the bird's-eye rows it is cleared, and a
+// mask of the image rows below it does the same.
+cv::Mat with_bonnet(const SynthRoad& road, const LanePipelineConfig& cfg, double ahead_of_bottom_m) {
+  Preprocessor pre(cfg.preprocess);
+  const BirdsEye& g = pre.birds_eye();
+  cv::Point2d edge;
+  EXPECT_TRUE(pre.ground_to_raw(g.x_bottom_m() + ahead_of_bottom_m, 0.0, edge));
+  cv::Mat frame = test::draw_camera(road, cfg.preprocess.camera);
+  const int w = frame.cols;
+  for (int u = 0; u < w; ++u) {
+    // a slightly bowed edge, 3 px of highlight, the dark body below
+    const double t = (u - 0.5 * w) / (0.5 * w);
+    const int v0 = static_cast<int>(std::lround(edge.y + 8.0 * t * t));
+    for (int v = std::max(0, v0); v < frame.rows; ++v)
+      frame.at<cv::Vec3b>(v, u) = v < v0 + 3 ? cv::Vec3b(250, 250, 250) : cv::Vec3b(25, 25, 25);
+  }
+  return frame;
+}
+
+TEST(LanePipeline, ABonnetEdgeAcrossTheViewIsNotAMarking) {
+  const SynthRoad road{.offset_m = 0.03, .heading_rad = 5.0 * kDeg};
+  LanePipelineConfig plain;
+  const double ahead = 0.2;  // the edge 0.2 m beyond the bird's-eye view's bottom row
+  const cv::Mat frame = with_bonnet(road, plain, ahead);
+  LanePipeline fooled(plain);
+  const LaneEstimate bad = fooled.process(frame).estimate;
+  LanePipelineConfig cfg;
+  cfg.structures.max_run_m = 0.2;
+  LanePipeline p(cfg);
+  const LaneResult& res = p.process(frame);
+  EXPECT_GT(res.structure_pixels, 10);
+  const LaneEstimate& e = res.estimate;
+  ASSERT_TRUE(e.valid);
+  const double angle_err = std::abs(e.angle_error_rad - road.heading_rad);
+  const double dist_err = std::abs(e.distance_error_m - expected_distance(road, e.x_eval_m));
+  EXPECT_LT(angle_err, 0.75 * kDeg);
+  EXPECT_LT(dist_err, 0.006);
+  // the edge misleads the plain pipeline more (measured 1.8 deg and 1.1 cm against 0.3 deg, 0.15 cm)
+  ASSERT_TRUE(bad.valid);
+  EXPECT_GT(std::abs(bad.angle_error_rad - road.heading_rad), angle_err + 0.75 * kDeg);
+  EXPECT_GT(std::abs(bad.distance_error_m - expected_distance(road, bad.x_eval_m)), dist_err + 0.005);
+  // a mask of the image rows from the bonnet down does it too, and so does a polygon around it
+  cv::Point2d edge;
+  Preprocessor pre(plain.preprocess);
+  ASSERT_TRUE(pre.ground_to_raw(pre.birds_eye().x_bottom_m() + ahead, 0.0, edge));
+  LanePipelineConfig masked;
+  masked.structures.ignore_rows_from = (edge.y - 2.0) / plain.preprocess.camera.height;
+  LanePipeline m(masked);
+  const LaneEstimate me = m.process(frame).estimate;
+  ASSERT_TRUE(me.valid);
+  EXPECT_NEAR(me.angle_error_rad, road.heading_rad, 0.75 * kDeg);
+  LanePipelineConfig poly;
+  const double w = plain.preprocess.camera.width, h = plain.preprocess.camera.height;
+  poly.structures.ignore_polygon_px = {-1, edge.y - 2.0, w, edge.y - 2.0, w, h, -1, h};
+  LanePipeline q(poly);
+  EXPECT_NEAR(q.process(frame).estimate.angle_error_rad, road.heading_rad, 0.75 * kDeg);
+}
+
+TEST(LanePipeline, WideRunsAreClearedAndMarkingsKept) {
+  cv::Mat b(20, 60, CV_8UC1, cv::Scalar(0));
+  b(cv::Rect(5, 3, 40, 2)).setTo(255);   // across the view
+  b(cv::Rect(30, 0, 3, 20)).setTo(255);  // a marking along it
+  EXPECT_EQ(clear_wide_runs(b, 20), 2 * 40);
+  EXPECT_EQ(cv::countNonZero(b), 3 * 18);  // the marking's rows outside the run stay
+  EXPECT_EQ(clear_wide_runs(b, 20), 0);
+  // a line stepping down a row every 15 columns is one run with a band of a row
+  cv::Mat s(20, 60, CV_8UC1, cv::Scalar(0));
+  for (int c = 0; c < 60; ++c) s.at<uchar>(5 + c / 15, c) = 255;
+  cv::Mat s0 = s.clone();
+  EXPECT_EQ(clear_wide_runs(s0, 20, 0), 0);
+  EXPECT_EQ(clear_wide_runs(s, 20, 1), 60);
+  // an edge in pieces is one run with its gaps bridged; two markings a lane apart are not
+  cv::Mat g(5, 60, CV_8UC1, cv::Scalar(0));
+  g(cv::Rect(2, 2, 10, 1)).setTo(255);
+  g(cv::Rect(15, 2, 12, 1)).setTo(255);
+  cv::Mat g0 = g.clone();
+  EXPECT_EQ(clear_wide_runs(g0, 20, 0, 0), 0);
+  EXPECT_EQ(clear_wide_runs(g, 20, 0, 4), 22);
+  cv::Mat two(5, 60, CV_8UC1, cv::Scalar(0));
+  two(cv::Rect(5, 0, 3, 5)).setTo(255);
+  two(cv::Rect(40, 0, 3, 5)).setTo(255);
+  EXPECT_EQ(clear_wide_runs(two, 20, 1, 5), 0);
+}
+
 TEST(LanePipeline, NeighbourLaneDoesNotCaptureOurLane) {
   const LaneEstimate e = run(SynthRoad{.offset_m = 0.05, .neighbour = true});
   ASSERT_EQ(e.quality, LaneQuality::BothLanes);

@@ -40,6 +40,10 @@
 // propagated estimate is an outlier (a lane mix-up of the pipeline: the car itself moves about a
 // centimetre between frames) and is left out, until the anchor is gate_max_s old; the frame
 // after that is taken as it is (re-acquisition, so a wrong estimate cannot hold forever).
+// A jump of about a lane width (set_lane_width, within mixup_band) is a lane mix-up: the
+// pipeline took a marking for the other one. It contradicts the propagated state more surely
+// than any outlier, so with mixup_max_s > gate_max_s it is held out longer (stats.frames_mixup,
+// last_was_mixup() for telemetry).
 //
 // Signs as in control.hpp: theta = car heading - road heading, positive = rotated left;
 // kappa positive = road turns left; e positive = car left of the midline. Headings in rad,
@@ -79,6 +83,12 @@ struct HeadingFusionConfig {
   /// frame after that is taken whatever its innovation (re-acquisition). 0: no gate.
   double innovation_gate_m = 0.0;
   double gate_max_s = 0.3;             // s, longest run of gated frames before re-acquiring
+  /// s, > gate_max_s: a gated frame whose innovation is about a lane width (within
+  /// `mixup_band` of it, the width set by set_lane_width) is a lane mix-up, contradicting the
+  /// propagated state, and is left out until the anchor is this old (and the estimate valid,
+  /// `max_age_s`); 0: mix-ups are gated like any outlier (gate_max_s)
+  double mixup_max_s = 0.0;
+  double mixup_band = 0.35;            // -, |innovation / lane width - 1| below this is a mix-up
 };
 
 /// Throws std::invalid_argument "fusion.field = value: rule" for the first broken rule.
@@ -106,6 +116,9 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
   ar("innovation_gate_m", c.innovation_gate_m, "m", 0.0, 10.0,
      "frames whose distance error jumps further than this from the estimate are left out (0 = off)");
   ar("gate_max_s", c.gate_max_s, "s", 0.0, 10.0, "longest run of gated frames before re-acquiring");
+  ar("mixup_max_s", c.mixup_max_s, "s", 0.0, 10.0,
+     "a lane-width jump (a mix-up) is left out until the anchor is this old (0 = as any outlier)");
+  ar("mixup_band", c.mixup_band, "", 0.01, 0.9, "innovation within this fraction of a lane width is a mix-up");
 }
 
 /// The fused heading error at a time.
@@ -130,6 +143,7 @@ struct HeadingFusionStats {
   std::uint64_t frames_used = 0;       // vision frames that re-anchored or blended
   std::uint64_t frames_rejected = 0;   // invalid, non-finite, out of order or out of history
   std::uint64_t frames_gated = 0;      // valid frames left out by the innovation gate
+  std::uint64_t frames_mixup = 0;      // of those, lane-width jumps (mix-ups, held up to mixup_max_s)
   std::uint64_t samples_rejected = 0;  // IMU/encoder samples non-finite or not newer than the last
 };
 
@@ -149,6 +163,14 @@ class HeadingFusion {
   /// Same, with the frame's distance error (m) for the lateral estimate.
   bool on_vision(Seconds stamp_s, double angle_rad, double curvature_1pm, bool valid,
                  double distance_m);
+
+  /// The lane width (m, centre to centre) that a mix-up jumps by; <= 0: no mix-up rule.
+  void set_lane_width(double lane_width_m) { lane_width_m_ = lane_width_m; }
+  /// Whether the last frame given to on_vision was left out as a lane mix-up.
+  bool last_was_mixup() const { return last_mixup_; }
+  /// Odometry between two stamps: encoder distance and IMU heading change (rad, left +),
+  /// interpolated in the histories; false when they do not cover [t0, t1].
+  bool odometry_between(Seconds t0, Seconds t1, double* distance_m, double* heading_rad) const;
 
   /// Heading error at time t (normally now, >= the newest samples).
   HeadingEstimate estimate(Seconds t) const;
@@ -211,6 +233,8 @@ class HeadingFusion {
   double unwrapped_heading_ = 0.0;
   Anchor anchor_;
   HeadingFusionStats stats_;
+  double lane_width_m_ = 0.0;
+  bool last_mixup_ = false;
 };
 
 }  // namespace auriga::stack

@@ -327,14 +327,104 @@ struct LaneEstimate {
   double x_eval_m = 0.0;              // m, forward distance where both are evaluated (bottom row)
   double lane_width_m = 0.0;          // m, measured spacing at x_eval (both lanes), else configured
   LanePolynomial left, right, path;   // fits in the vehicle frame
+  /// With a MarkingPrediction: markings whose left/right label (or lane) the prediction changed,
+  /// and markings it left out (two taking one identity, or a marking of no lane of the road).
+  int relabelled = 0;
+  int dropped = 0;
+  bool predicted = false;             // a prediction of the markings was available
 };
 
-/// Fits the tracks and derives the errors. Never throws.
-LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config);
+// ---------------------------------------------------------------------------------------------
+// Lane identity across frames. Each frame on its own (the paper) cannot tell which marking a
+// single visible one is: on a turn the one marking left in view may be either, and a dashed
+// gap or a dropped frame leaves nothing to tell it by. The pipeline remembers the driving
+// lane's two markings as points in the vehicle frame and carries them through the car's motion
+// between frames (odometry: distance travelled and heading change), so each marking of a new
+// frame is matched by its normal distance to the predicted ones: a marking lies at
+// right + n lane widths; n = 0 is the right marking, 1 the left, 2 or -1 the road edge or the
+// neighbour lane's far marking (read one lane inward, `lanes_shifted`), anything else is left
+// out. A marking further than `gate_m` from every predicted position keeps its own label. A
+// marking not seen is carried on until the car has gone `max_travel_m` (or turned
+// `max_turn_rad`) since it was fitted; while only one is remembered, it alone places the lanes.
+// ---------------------------------------------------------------------------------------------
+
+struct LaneIdentityConfig {
+  bool enabled = false;          // false: every frame on its own (the paper)
+  double gate_m = 0.12;          // m, normal distance within which a marking takes a predicted identity
+  double max_travel_m = 0.8;     // m, a marking not fitted over this distance is forgotten
+  double max_turn_rad = 1.0;     // rad, same for the heading change
+  double point_step_m = 0.05;    // m, spacing of the remembered points along a marking
+  double match_span_m = 0.4;     // m, the near part of a fit compared with the prediction
+};
+
+/// The car's motion between the capture stamps of two frames (odometry).
+struct LaneMotion {
+  bool valid = false;            // false: unknown (the prediction is dropped)
+  double distance_m = 0.0;       // m, travelled by the vehicle frame's origin (rear axle)
+  double heading_rad = 0.0;      // rad, heading change, positive left
+};
+
+/// One remembered marking: points (x forward, y left, m) in the current vehicle frame, near to far.
+struct MarkingMemory {
+  bool valid = false;
+  std::vector<cv::Point2d> points;
+  double travel_m = 0.0;         // m, since it was last fitted
+  double turn_rad = 0.0;         // rad, |heading change| since it was last fitted
+  void clear() {
+    valid = false;
+    points.clear();
+    travel_m = turn_rad = 0.0;
+  }
+};
+
+/// The driving lane's markings predicted for the current frame.
+struct MarkingPrediction {
+  MarkingMemory left, right;
+  double lane_width_m = 0.37;    // m, centre to centre
+  bool any() const { return left.valid || right.valid; }
+};
+
+/// Fits the tracks and derives the errors. With a prediction (lane identity, see above) each
+/// marking's label is checked against it before the path is formed. Never throws.
+LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config,
+                       const MarkingPrediction* prediction = nullptr, const LaneIdentityConfig* identity = nullptr);
+
+/// Carries the remembered markings through `motion` (rigid motion of the vehicle frame along an
+/// arc); unknown motion or a marking past its limits clears it. Never throws.
+void propagate(MarkingPrediction& prediction, const LaneMotion& motion, const LaneIdentityConfig& config);
+/// Remembers the markings of a valid estimate (sampled along their fits from x_eval to their
+/// far end); a marking not fitted keeps its propagated memory. Never throws.
+void remember(MarkingPrediction& prediction, const LaneEstimate& estimate, const LaneIdentityConfig& config);
+/// Signed normal distance (m, left positive) of point q from a polyline ordered near to far,
+/// its end segments extended. NaN for fewer than two points.
+double signed_distance(const std::vector<cv::Point2d>& polyline, const cv::Point2d& q);
 
 // ---------------------------------------------------------------------------------------------
 // The lane pipeline: raw frame -> LaneEstimate (undistort, binarize, warp, base points, tracker, fit).
 // ---------------------------------------------------------------------------------------------
+
+// ---------------------------------------------------------------------------------------------
+// Structures that are not paint. A hood or bonnet edge, a kerb or the border of what the camera
+// sees can binarize as a bright line; lane markings run along the view, these across it. In
+// the binary bird's-eye image a white run along one row longer than `max_run_m` is cleared (a
+// 2 cm marking makes such a run only when it lies within 6 deg of across the car: no lane the
+// car follows does). Parts of the camera image known to hold no road (the bonnet, a mount) are
+// masked: rows from `ignore_rows_from` of the image height down, and a polygon of camera
+// pixels; the mask is mapped to the bird's-eye view once, at construction.
+// ---------------------------------------------------------------------------------------------
+
+struct StructureConfig {
+  double max_run_m = 0.0;                  // m, > 0: longer white runs along a bird's-eye row are cleared; 0: off
+  double band_m = 0.02;                    // m, rows this near each other count as one row for the runs (a bowed edge)
+  double gap_m = 0.05;                     // m, gaps a run may have (an edge binarized in pieces); it must stay half white
+  double ignore_rows_from = 1.0;           // fraction of the camera image height; rows below are ignored (1: none)
+  std::vector<double> ignore_polygon_px;   // camera px u0,v0,u1,v1,... (>= 3 points) to ignore; empty: none
+};
+
+/// Clears the white runs along each row of `binary` (0/255) longer than `max_run_px`, the rows
+/// within +-band_rows taken together and gaps up to gap_px bridged (a run at least half white);
+/// returns the pixels cleared. Never throws.
+int clear_wide_runs(cv::Mat& binary, int max_run_px, int band_rows = 0, int gap_px = 0);
 
 struct LanePipelineConfig {
   PreprocessConfig preprocess;
@@ -344,11 +434,14 @@ struct LanePipelineConfig {
   SlidingWindowConfig sliding_window;
   DbscanConfig dbscan;
   FitConfig fit;
+  LaneIdentityConfig identity;
+  StructureConfig structures;
 };
 
 /// Everything one frame produced; owned by the pipeline and overwritten by the next frame.
 struct LaneResult {
   LaneEstimate estimate;
+  int structure_pixels = 0;   // white pixels cleared as structures (wide runs)
   BasePoints base;
   LaneTracks tracks;
   cv::Mat binary;      // binary bird's-eye image (0/255), size of the BirdsEye
@@ -361,7 +454,17 @@ struct LaneResult {
 class LanePipeline {
  public:
   explicit LanePipeline(const LanePipelineConfig& config);
+  /// One frame on its own (no odometry: the lane identity, if enabled, starts afresh).
   const LaneResult& process(const cv::Mat& frame);
+  /// One frame with the car's motion since the previous frame processed (lane identity).
+  const LaneResult& process(const cv::Mat& frame, const LaneMotion& motion);
+  /// The markings predicted for the next frame (after the last one processed).
+  const MarkingPrediction& prediction() const { return prediction_; }
+  /// Forgets the remembered markings.
+  void reset_identity() {
+    prediction_.left.clear();
+    prediction_.right.clear();
+  }
   const LaneResult& result() const { return result_; }
   const LanePipelineConfig& config() const { return config_; }
   const Preprocessor& preprocessor() const { return preprocessor_; }
@@ -369,7 +472,7 @@ class LanePipeline {
   const SlidingWindowTracker& sliding_window_tracker() const { return sliding_; }
   /// The stages, for benchmarks and tools (process() = run_preprocess + run_tracking).
   void run_preprocess(const cv::Mat& frame);
-  void run_tracking();
+  void run_tracking(const LaneMotion& motion = {});
 
  private:
   bool adapt_to(const cv::Size& size);
@@ -378,7 +481,10 @@ class LanePipeline {
   RibbonTracker ribbon_;
   SlidingWindowTracker sliding_;
   DbscanTracker dbscan_;
+  void build_ignore_mask();
   BasePointWorkspace base_workspace_;
+  MarkingPrediction prediction_;
+  cv::Mat keep_mask_;   // bird's-eye, 255 where the structures' mask keeps the pixel; empty: all
   LaneResult result_;
 };
 
@@ -387,6 +493,8 @@ void validate(const RibbonConfig& c);
 void validate(const SlidingWindowConfig& c);
 void validate(const DbscanConfig& c);
 void validate(const FitConfig& c);
+void validate(const LaneIdentityConfig& c);
+void validate(const StructureConfig& c);
 void validate(const LanePipelineConfig& c);
 
 template <class Ar> void fields(Ar& ar, BasePointConfig& c) {
@@ -447,6 +555,23 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
      "fit in a frame along the lanes when their direction is this far off the car's axis (0: never)");
 }
 
+template <class Ar> void fields(Ar& ar, LaneIdentityConfig& c) {
+  ar("enabled", c.enabled, "", 0, 1, "keep each marking's identity across frames by odometry (false: the paper)");
+  ar("gate_m", c.gate_m, "m", 0.01, 1.0, "normal distance within which a marking takes a predicted identity");
+  ar("max_travel_m", c.max_travel_m, "m", 0.01, 10.0, "a marking not fitted over this distance is forgotten");
+  ar("max_turn_rad", c.max_turn_rad, "rad", 0.01, 6.3, "a marking not fitted over this heading change is forgotten");
+  ar("point_step_m", c.point_step_m, "m", 0.005, 0.5, "spacing of the remembered points along a marking");
+  ar("match_span_m", c.match_span_m, "m", 0.02, 5.0, "near part of a fit compared with the prediction");
+}
+
+template <class Ar> void fields(Ar& ar, StructureConfig& c) {
+  ar("max_run_m", c.max_run_m, "m", 0.0, 10.0, "white runs along a bird's-eye row longer than this are cleared (0 = off)");
+  ar("band_m", c.band_m, "m", 0.0, 0.5, "rows this near each other are taken together for the runs");
+  ar("gap_m", c.gap_m, "m", 0.0, 0.5, "gaps a run may have (it must stay half white)");
+  ar("ignore_rows_from", c.ignore_rows_from, "", 0.0, 1.0, "camera rows below this fraction of the height are ignored (1 = none)");
+  ar("ignore_polygon_px", c.ignore_polygon_px, "px", -1e5, 1e5, "camera pixels u0,v0,u1,v1,... of a region to ignore");
+}
+
 template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
   ar("preprocess", c.preprocess, "undistortion, binarization, bird's-eye warp");
   ar("base_points", c.base_points, "histogram base points");
@@ -458,6 +583,8 @@ template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
   ar("sliding_window", c.sliding_window, "sliding-window baseline");
   ar("dbscan", c.dbscan, "DBSCAN baseline");
   ar("fit", c.fit, "polynomial fitting and the ideal path");
+  ar("identity", c.identity, "lane identity across frames (prediction from odometry)");
+  ar("structures", c.structures, "structures that are not paint: wide runs, masked image parts");
 }
 
 }  // namespace auriga::stack

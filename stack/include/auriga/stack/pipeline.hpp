@@ -108,6 +108,11 @@ struct Telemetry {
   std::uint64_t sign_frames = 0;       // frames the sign detector ran on
   Seconds signs_stamp_s = -1.0;        // capture stamp of the last frame it ran on
   std::vector<SignObservation> signs;  // what it saw there (class ids of the SignClass table)
+  // lane identity (lanes.identity) and the fusion's mix-up rule
+  int lane_relabelled = 0;             // latest frame: markings whose label the prediction changed
+  std::uint64_t frames_relabelled = 0; // frames where it changed any
+  bool vision_mixup = false;           // latest frame left out by the fusion as a lane mix-up
+  std::uint64_t frames_mixup = 0;      // frames left out so
 };
 
 /// The robot's stack behind one facade.
@@ -160,6 +165,8 @@ class Pipeline {
   bool ever_valid_ = false;
   double wanted_speed_ = 0.0;
   double encoder_speed_ = 0.0;
+  Seconds last_frame_stamp_ = 0.0;
+  bool have_frame_ = false;
 };
 
 }  // namespace auriga::stack
