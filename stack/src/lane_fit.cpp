@@ -243,6 +243,7 @@ void resolve_identity(LaneEstimate& e, const MarkingPrediction& p, const LaneIde
   for (int i = 0; i < count; ++i) {
     const Candidate& c = cand[i];
     (c.slot == 1 ? e.left : e.right) = c.fit;
+    (c.slot == 1 ? e.left_matched : e.right_matched) = c.matched;
     if ((c.slot == 1) != c.from_left || c.fit.lanes_shifted != c.shifted_before) ++e.relabelled;
   }
 }

@@ -88,8 +88,10 @@ void remember(MarkingPrediction& p, const LaneEstimate& e, const LaneIdentityCon
     }
     m.valid = m.points.size() >= 2;
   };
-  if (e.left.valid) sample(e.left, p.left);
-  if (e.right.valid) sample(e.right, p.right);
+  // with a prediction, only fits that agree with it refresh the memory
+  const bool any = e.predicted && p.any();
+  if (e.left.valid && (!any || e.left_matched)) sample(e.left, p.left);
+  if (e.right.valid && (!any || e.right_matched)) sample(e.right, p.right);
   p.lane_width_m = e.lane_width_m > 0.0 ? e.lane_width_m : p.lane_width_m;
 }
 

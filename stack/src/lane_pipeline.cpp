@@ -179,6 +179,7 @@ void LanePipeline::run_tracking(const LaneMotion& motion) {
   }
   // the remembered markings carried to this frame decide which marking is which
   propagate(prediction_, motion, config_.identity);
+  carried_ = prediction_;
   result_.estimate = fit_lanes(result_.tracks, g, config_.fit, &prediction_, &config_.identity);
   remember(prediction_, result_.estimate, config_.identity);
 }
@@ -190,7 +191,10 @@ const LaneResult& LanePipeline::process(const cv::Mat& frame, const LaneMotion& 
     const bool usable = !frame.empty() && frame.dims == 2 && frame.depth() == CV_8U &&
                         (frame.channels() == 1 || frame.channels() == 3);
     if (!usable || !adapt_to(frame.size())) {
-      if (config_.identity.enabled) propagate(prediction_, motion, config_.identity);
+      if (config_.identity.enabled) {
+        propagate(prediction_, motion, config_.identity);
+        carried_ = prediction_;
+      }
       result_.base = {};
       result_.tracks.left.clear();
       result_.tracks.right.clear();

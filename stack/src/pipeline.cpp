@@ -134,6 +134,8 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   if (est.relabelled > 0) ++tm.frames_relabelled;
   fusion_.on_vision(capture_stamp_s, angle, curvature, est.valid, distance);
   tm.vision_mixup = fusion_.last_was_mixup();
+  // a frame the fusion holds out as a mix-up does not teach the lanes' memory
+  if (tm.vision_mixup) lanes_.reject_last_frame();
   tm.frames_mixup = fusion_.stats().frames_mixup;
 }
 

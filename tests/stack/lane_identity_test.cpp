@@ -166,6 +166,31 @@ TEST(LaneIdentity, AMarkingALaneBeyondIsReadInwardAndAnUnexplainedOneKeepsItsLab
   EXPECT_EQ(o.relabelled, 0);
 }
 
+// One frame that contradicts a fresh prediction (a marking half a lane off: no marking of the
+// road) keeps its label for that frame but does not replace the memory, so the next frame is
+// still judged against the road's real markings.
+TEST(LaneIdentity, AFrameThatContradictsThePredictionDoesNotReplaceIt) {
+  const BirdsEye g = geometry();
+  const LaneIdentityConfig id = identity();
+  MarkingPrediction p = seen(g, 0.0);
+  propagate(p, along(0.0, 0.05), id);
+  LaneTracks odd;
+  odd.right = marking(g, 0.0, 0.0, 1.0);
+  const LaneEstimate o = fit_lanes(odd, g, FitConfig{}, &p, &id);
+  ASSERT_TRUE(o.valid);
+  EXPECT_FALSE(o.right_matched);
+  remember(p, o, id);
+  ASSERT_TRUE(p.right.valid);
+  EXPECT_NEAR(signed_distance(p.right.points, {0.6, 0.0}), 0.185, 0.01);  // still the right marking
+  // a matched fit refreshes it
+  LaneTracks right;
+  right.right = marking(g, 0.0, -kHalf + 0.02, 1.0);
+  const LaneEstimate k = fit_lanes(right, g, FitConfig{}, &p, &id);
+  EXPECT_TRUE(k.right_matched);
+  remember(p, k, id);
+  EXPECT_NEAR(signed_distance(p.right.points, {0.6, 0.0}), 0.165, 0.01);
+}
+
 TEST(LaneIdentity, SignedDistanceIsLeftPositiveAndExtendsTheEnds) {
   const std::vector<cv::Point2d> line{{0.0, 0.0}, {1.0, 0.0}};
   EXPECT_NEAR(signed_distance(line, {0.5, 0.2}), 0.2, 1e-12);

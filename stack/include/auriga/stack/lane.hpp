@@ -332,6 +332,7 @@ struct LaneEstimate {
   int relabelled = 0;
   int dropped = 0;
   bool predicted = false;             // a prediction of the markings was available
+  bool left_matched = false, right_matched = false;  // the fit lies where the prediction puts it
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -343,9 +344,12 @@ struct LaneEstimate {
 // frame is matched by its normal distance to the predicted ones: a marking lies at
 // right + n lane widths; n = 0 is the right marking, 1 the left, 2 or -1 the road edge or the
 // neighbour lane's far marking (read one lane inward, `lanes_shifted`), anything else is left
-// out. A marking further than `gate_m` from every predicted position keeps its own label. A
-// marking not seen is carried on until the car has gone `max_travel_m` (or turned
-// `max_turn_rad`) since it was fitted; while only one is remembered, it alone places the lanes.
+// out. A marking further than `gate_m` from every predicted position keeps its own label, but
+// does not replace the memory (a fresh prediction outweighs one frame that contradicts it), nor
+// does a frame the fusion leaves out as a mix-up (`reject_last_frame`). A marking not seen is
+// carried on until the car has gone `max_travel_m` (or turned `max_turn_rad`) since it was last
+// confirmed; then the frames stand on their own again. While only one is remembered, it alone
+// places the lanes.
 // ---------------------------------------------------------------------------------------------
 
 struct LaneIdentityConfig {
@@ -393,7 +397,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& geometry, const
 /// arc); unknown motion or a marking past its limits clears it. Never throws.
 void propagate(MarkingPrediction& prediction, const LaneMotion& motion, const LaneIdentityConfig& config);
 /// Remembers the markings of a valid estimate (sampled along their fits from x_eval to their
-/// far end); a marking not fitted keeps its propagated memory. Never throws.
+/// far end); a marking not fitted, or fitted where no remembered marking predicts it while one
+/// is remembered, keeps its propagated memory. Never throws.
 void remember(MarkingPrediction& prediction, const LaneEstimate& estimate, const LaneIdentityConfig& config);
 /// Signed normal distance (m, left positive) of point q from a polyline ordered near to far,
 /// its end segments extended. NaN for fewer than two points.
@@ -460,6 +465,11 @@ class LanePipeline {
   const LaneResult& process(const cv::Mat& frame, const LaneMotion& motion);
   /// The markings predicted for the next frame (after the last one processed).
   const MarkingPrediction& prediction() const { return prediction_; }
+  /// The last frame was left out downstream (the fusion's mix-up rule): its markings do not
+  /// replace the remembered ones, which stay as carried to that frame.
+  void reject_last_frame() {
+    if (config_.identity.enabled) prediction_ = carried_;
+  }
   /// Forgets the remembered markings.
   void reset_identity() {
     prediction_.left.clear();
@@ -484,6 +494,7 @@ class LanePipeline {
   void build_ignore_mask();
   BasePointWorkspace base_workspace_;
   MarkingPrediction prediction_;
+  MarkingPrediction carried_;   // the prediction carried to the last frame, before it was remembered
   cv::Mat keep_mask_;   // bird's-eye, 255 where the structures' mask keeps the pixel; empty: all
   LaneResult result_;
 };
