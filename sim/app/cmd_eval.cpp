@@ -29,7 +29,7 @@ struct EvalOptions {
   std::string scenario;
   std::vector<std::string> set;
   std::vector<double> radii, laterals_cm, headings_deg;
-  std::vector<std::string> lightings, trackers, turns, positions;
+  std::vector<std::string> lightings, trackers, turns, positions, layouts;
   bool quick = false;
   bool quiet = false;
   std::string out;
@@ -55,6 +55,7 @@ void run_eval_lanes(const EvalOptions& o) {
   }
   if (!o.radii.empty()) c.radii_m = o.radii;
   if (!o.lightings.empty()) c.lightings = o.lightings;
+  if (!o.layouts.empty()) c.layouts = o.layouts;
   if (!o.laterals_cm.empty()) {
     c.laterals_m.clear();
     for (double v : o.laterals_cm) c.laterals_m.push_back(v / 100.0);
@@ -237,6 +238,8 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--turns", o->turns, "left and/or right (default both)");
   lanes->add_option("--positions", o->positions, "entry and/or inside (default both)");
   lanes->add_option("--lightings", o->lightings, "lighting presets (default all five)");
+  lanes->add_option("--layouts", o->layouts,
+                    "lane layouts: bfmc single highway three_lanes lanes_030 lanes_045 bfmc_yellow (default bfmc)");
   lanes->add_option("--laterals-cm", o->laterals_cm, "lateral offsets in cm, left positive (default -10 -5 0 5 10)");
   lanes->add_option("--headings-deg", o->headings_deg, "headings relative to the road in deg (default -15 -7.5 0 7.5 15)");
   lanes->add_option("--trackers", o->trackers, "ribbon, sliding_window, dbscan (default all)");

@@ -39,6 +39,9 @@ struct LanesOptions {
   std::string out;
   int max_frames = 0;
   bool no_images = false;
+  double ignore_rows_from = -1.0;   // < 0: as the config
+  std::string ignore_polygon;       // "u0,v0,u1,v1,..." camera px
+  double max_run_m = -1.0;          // < 0: as the config
 };
 
 struct CalibrateOptions {
@@ -159,6 +162,9 @@ stack::LanePipelineConfig load_config(const LanesOptions& o) {
   }
   if (!o.camera.empty()) read_camera_yaml(o.camera, cfg.preprocess.camera);
   if (!o.birds_eye.empty()) apply_birds_eye(o.birds_eye, cfg.preprocess.birds_eye);
+  if (o.ignore_rows_from >= 0.0) cfg.structures.ignore_rows_from = o.ignore_rows_from;
+  if (!o.ignore_polygon.empty()) cfg.structures.ignore_polygon_px = parse_numbers(o.ignore_polygon, "--ignore-polygon");
+  if (o.max_run_m >= 0.0) cfg.structures.max_run_m = o.max_run_m;
   if (!o.tracker.empty()) {
     if (o.tracker == "ribbon") cfg.tracker = stack::TrackerKind::Ribbon;
     else if (o.tracker == "sliding_window") cfg.tracker = stack::TrackerKind::SlidingWindow;
@@ -292,6 +298,11 @@ void register_lanes(CLI::App& app) {
   lanes->add_option("--config", lo->config, "stack YAML (stack.lanes, lanes, or the lane config itself)")
       ->check(CLI::ExistingFile);
   lanes->add_option("--tracker", lo->tracker, "override: ribbon, sliding_window or dbscan");
+  lanes->add_option("--ignore-rows-from", lo->ignore_rows_from,
+                    "ignore the image rows below this fraction of its height (a bonnet in view), 0..1");
+  lanes->add_option("--ignore-polygon", lo->ignore_polygon, "ignore a region of the image: 'u0,v0,u1,v1,...' (px, >= 3 points)");
+  lanes->add_option("--max-run", lo->max_run_m,
+                    "clear white runs across the bird's-eye view longer than this (m; a hood edge; 0 = off)");
   lanes->add_option("--max-frames", lo->max_frames, "stop after this many frames (0: all)");
   lanes->add_flag("--no-images", lo->no_images, "write estimates.csv only");
   lanes->add_option("--out", lo->out, "output directory")->required();

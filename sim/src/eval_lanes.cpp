@@ -142,6 +142,8 @@ void validate(const LaneEvalConfig& c) {
   if (!c.left_turns && !c.right_turns) throw std::invalid_argument("eval: left_turns or right_turns must be on");
   if (!(c.turn_angle_deg >= 10 && c.turn_angle_deg <= 270))
     throw std::invalid_argument("eval.turn_angle_deg: must be within [10, 270]");
+  check_list("layouts", c.layouts.empty());
+  for (const auto& l : c.layouts) (void)eval_layout(l);  // throws on an unknown name
   check_list("positions", c.positions.empty());
   check_list("lightings", c.lightings.empty());
   for (const auto& l : c.lightings) (void)render::lighting_preset(l);  // throws on an unknown name
@@ -163,9 +165,36 @@ void validate(const LaneEvalConfig& c) {
   if (!(c.inside_after_m >= 0 && c.inside_after_m <= 1.5)) throw std::invalid_argument("eval.inside_after_m: must be within [0, 1.5]");
 }
 
-bool eval_road_exists(double radius_m, int turn) {
+std::vector<std::string> eval_layout_names() {
+  return {"bfmc", "single", "highway", "three_lanes", "lanes_030", "lanes_045", "bfmc_yellow"};
+}
+
+EvalLayout eval_layout(const std::string& name) {
+  EvalLayout e;
+  e.name = name;
+  e.layout = tracks::LaneLayout::bfmc();
+  if (name == "bfmc") return e;
+  if (name == "single") {
+    e.layout = tracks::LaneLayout::bfmc(1);
+  } else if (name == "highway") {
+    e.layout = tracks::LaneLayout::highway();
+  } else if (name == "three_lanes") {
+    e.layout = tracks::LaneLayout::bfmc(3);
+    e.layout.driving_lane = 1;
+  } else if (name == "lanes_030" || name == "lanes_045") {
+    e.layout.lane_width_m = name == "lanes_030" ? 0.30 : 0.45;
+  } else if (name == "bfmc_yellow") {
+    e.paint_rgb = {0.80, 0.55, 0.05};
+  } else {
+    std::string names;
+    for (const auto& n : eval_layout_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("eval.layouts: '" + name + "': known: " + names);
+  }
+  return e;
+}
+
+bool eval_road_exists(double radius_m, int turn, const tracks::LaneLayout& layout) {
   if (radius_m <= 0) return true;
-  const tracks::LaneLayout layout = tracks::LaneLayout::bfmc();
   const double lane_off = layout.lane_center_offset_m(layout.driving_lane);
   // centerline radius from the driving lane's radius; the inner edge of the mat must stay
   // clear of the centre of the turn
@@ -178,12 +207,12 @@ bool eval_turn_feasible(const Scenario& base, double radius_m) {
   return radius_m <= 0 || radius_m >= vehicle_min_turn_radius_m(base);
 }
 
-tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m) {
+tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m,
+                       const tracks::LaneLayout& layout) {
   const double lead = 2.0;
   std::vector<tracks::Segment> segs{tracks::Segment::line(lead)};
-  const tracks::LaneLayout layout = tracks::LaneLayout::bfmc();
   if (radius_m > 0) {
-    if (!eval_road_exists(radius_m, turn))
+    if (!eval_road_exists(radius_m, turn, layout))
       throw std::invalid_argument("eval: no road has a " + std::string(turn_name(turn)) + " turn of lane radius " +
                                   num(radius_m) + " m (its inner edge would cross the turn's centre)");
     const double centre = radius_m + turn * layout.lane_center_offset_m(layout.driving_lane);
@@ -202,12 +231,6 @@ tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, 
 LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, const EvalProgress& progress) {
   validate(cfg);
   const stack::PipelineConfig pc = pipeline_config(base);
-  std::vector<std::unique_ptr<stack::LanePipeline>> pipelines;
-  for (stack::TrackerKind k : cfg.trackers) {
-    stack::LanePipelineConfig lc = pc.lanes;
-    lc.tracker = k;
-    pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
-  }
   LaneEvalResult result;
 
   // the geometries: every radius and direction, a straight once
@@ -234,26 +257,45 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   }
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
-  std::vector<Geometry> geos;
-  if (cfg.right_turns)
-    for (double r : radii)
-      if (eval_road_exists(r, -1)) geos.push_back({r, -1});
-  if (straight) geos.push_back({0.0, 0});
-  if (cfg.left_turns)
-    for (auto it = radii.rbegin(); it != radii.rend(); ++it)
-      if (eval_road_exists(*it, 1)) geos.push_back({*it, 1});
-  if (geos.empty())
-    throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
+  auto geometries = [&](const tracks::LaneLayout& layout) {
+    std::vector<Geometry> geos;
+    if (cfg.right_turns)
+      for (double r : radii)
+        if (eval_road_exists(r, -1, layout)) geos.push_back({r, -1});
+    if (straight) geos.push_back({0.0, 0});
+    if (cfg.left_turns)
+      for (auto it = radii.rbegin(); it != radii.rend(); ++it)
+        if (eval_road_exists(*it, 1, layout)) geos.push_back({*it, 1});
+    return geos;
+  };
   std::size_t total = 0;
-  for (const Geometry& g : geos)
-    total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
-             cfg.headings_deg.size();
+  for (const std::string& name : cfg.layouts)
+    for (const Geometry& g : geometries(eval_layout(name).layout))
+      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
+               cfg.headings_deg.size();
+  if (total == 0)
+    throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
 
   std::uint64_t frame = 0;
   bool have_lookaheads = false;
-  for (const Geometry& g : geos) {
+  for (const std::string& layout_name : cfg.layouts) {
+  const EvalLayout el = eval_layout(layout_name);
+  // the stack's lane geometry is the layout's, as a scenario's stack_lanes_from_road
+  std::vector<std::unique_ptr<stack::LanePipeline>> pipelines;
+  for (stack::TrackerKind k : cfg.trackers) {
+    stack::LanePipelineConfig lc = pc.lanes;
+    lc.tracker = k;
+    if (base.stack_lanes_from_road) {
+      const StackLaneGeometry sg = stack_lane_geometry(el.layout);
+      lc.base_points.lane_width_m = lc.fit.lane_width_m = sg.lane_width_m;
+      lc.base_points.marking_width_m = sg.marking_width_m;
+      lc.fit.dashed_marking = sg.dashed;
+    }
+    pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
+  }
+  for (const Geometry& g : geometries(el.layout)) {
     double curve_start = 0;
-    const tracks::Road road = eval_road(g.radius, g.turn, cfg, &curve_start);
+    const tracks::Road road = eval_road(g.radius, g.turn, cfg, &curve_start, el.layout);
     const int lane = road.layout().driving_lane;
     const double right_off = road.layout().marking_offset_m(lane);
     const double left_off = road.layout().marking_offset_m(lane + 1);
@@ -261,6 +303,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
     for (const std::string& lighting : cfg.lightings) {
       render::RendererConfig rc = renderer_config(base);
       rc.lighting = render::lighting_preset(lighting);
+      if (layout_name != "bfmc") rc.scene.marking_rgb = el.paint_rgb;
       render::Renderer renderer(rc, road, {});
       const std::vector<CurvePosition> positions =
           g.radius > 0 ? cfg.positions : std::vector<CurvePosition>{CurvePosition::Inside};
@@ -289,6 +332,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               }
               LaneEvalRow row;
               row.frame = frame;
+              row.layout = layout_name;
               row.tracker = cfg.trackers[k];
               row.radius_m = g.radius;
               row.turn = g.turn;
@@ -327,6 +371,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
         }
       }
     }
+  }
   }
   return result;
 }
@@ -381,7 +426,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
     os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
   }
-  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad\n";
+  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout\n";
   for (const LaneEvalRow& w : r.rows) {
     os << w.frame << "," << tracker_name(w.tracker) << "," << num(w.radius_m) << "," << turn_name(w.turn) << ","
        << to_string(w.position) << "," << w.lighting << "," << num(w.lateral_m) << "," << num(w.heading_deg) << ","
@@ -394,7 +439,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
-       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "\n";
+       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "\n";
   }
   return os.str();
 }
@@ -403,6 +448,7 @@ namespace {
 
 std::string level_of(const LaneEvalRow& w, const std::string& factor) {
   if (factor == "all") return "all";
+  if (factor == "layout") return w.layout;
   if (factor == "radius") return w.radius_m > 0 ? std::string(w.turn > 0 ? "L " : "R ") + num(w.radius_m) : "straight";
   if (factor == "lighting") return w.lighting;
   if (factor == "lateral") return num(w.lateral_m);
@@ -602,7 +648,7 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
   };
   put("lanes.csv", lanes_csv(result));
   std::string all_csv, md;
-  const char* factors[] = {"all", "radius", "turn", "position", "lighting", "lateral", "heading"};
+  const char* factors[] = {"all", "layout", "radius", "turn", "position", "lighting", "lateral", "heading"};
   std::vector<std::string> trackers;
   for (const char* f : factors) {
     const auto rows = summarize(result, f);

@@ -10,6 +10,7 @@
 // distance and lies within `hit_threshold_m` of the truth).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -30,7 +31,23 @@ enum class CurvePosition {
 };
 const char* to_string(CurvePosition p);
 
+/// A lane layout of the harness: the road's lanes and the paint's colour.
+struct EvalLayout {
+  std::string name;
+  tracks::LaneLayout layout;
+  std::array<double, 3> paint_rgb = {0.85, 0.85, 0.85};   // linear RGB (render::SceneConfig::marking_rgb)
+};
+/// The named layouts: "bfmc" (two 0.35 m lanes, 2 cm lines, 4.5/4.5 cm dashes), "single" (one
+/// lane between two solid lines), "highway" (0.37 m, 4 cm lines, 9/9 cm dashes), "three_lanes"
+/// (the middle of three, both its markings dashed), "lanes_030", "lanes_045" (BFMC with 0.30 /
+/// 0.45 m lanes), "bfmc_yellow" (BFMC in yellow paint). Throws std::invalid_argument listing them.
+EvalLayout eval_layout(const std::string& name);
+std::vector<std::string> eval_layout_names();
+
 struct LaneEvalConfig {
+  /// Lane layouts (eval_layout names); the stack's lane geometry follows each (as a scenario's
+  /// stack_lanes_from_road) unless the base scenario turns that off.
+  std::vector<std::string> layouts = {"bfmc"};
   /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
   /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
   /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
@@ -74,6 +91,7 @@ struct LaneEvalLane {
 /// One frame and one tracker.
 struct LaneEvalRow {
   std::uint64_t frame = 0;
+  std::string layout = "bfmc";
   stack::TrackerKind tracker = stack::TrackerKind::Ribbon;
   double radius_m = 0.0;   // 0 = straight
   int turn = 0;            // +1 left, -1 right, 0 straight
@@ -119,8 +137,8 @@ struct LaneEvalSummary {
   double hit_rate = 0;                              // hits / truth points, both lanes
 };
 
-/// Summaries by tracker for `factor` in {"all", "radius", "lighting", "lateral", "heading",
-/// "position", "turn"}, levels in the order of the configuration.
+/// Summaries by tracker for `factor` in {"all", "layout", "radius", "lighting", "lateral",
+/// "heading", "position", "turn"}, levels in the order of the configuration.
 std::vector<LaneEvalSummary> summarize(const LaneEvalResult& result, const std::string& factor);
 std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
 /// Markdown table of `rows` (for docs/results.md).
@@ -136,14 +154,15 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
 cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& config, double radius_m, int turn,
                            CurvePosition position);
 
-/// Whether the BFMC road can make a turn (+1 left, -1 right) of driving-lane radius `radius_m`.
-bool eval_road_exists(double radius_m, int turn);
+/// Whether the road (BFMC by default) can make a turn (+1 left, -1 right) of driving-lane radius `radius_m`.
+bool eval_road_exists(double radius_m, int turn, const tracks::LaneLayout& layout = tracks::LaneLayout::bfmc());
 /// Whether the scenario's vehicle can drive a driving lane of radius `radius_m` (0: straight).
 bool eval_turn_feasible(const Scenario& base, double radius_m);
 
 /// The road of one condition: a 2 m straight, a turn whose driving lane has radius `radius_m`
 /// (angle as in the config), a 3 m straight; for radius 0 a straight. `curve_start_m` gets the
 /// station where the turn starts. Throws std::invalid_argument for a turn the road cannot make.
-tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m);
+tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m,
+                       const tracks::LaneLayout& layout = tracks::LaneLayout::bfmc());
 
 }  // namespace auriga::sim
