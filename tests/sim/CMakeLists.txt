@@ -10,6 +10,8 @@ auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS si
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
+# closed loop on every shipped lane layout (issue 17)
+auriga_add_test(layouts_test SOURCES layouts_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 # the lane accuracy harness (issue 5)
 auriga_add_test(eval_lanes_test SOURCES eval_lanes_test.cpp LIBS auriga::sim LABELS sim)
 add_test(NAME aurigasim_eval_lanes_writes_results

@@ -1,0 +1,55 @@
+// Closed loop on every shipped lane layout (scenarios/layouts/, issue 17): a single lane, 0.30
+// and 0.45 m lanes, the highway layout at 0.9 m/s, the middle of three lanes. Short runs of the
+// first generator seed; the 10-seed sweeps are scenarios/sweeps/layout_*.yaml (docs/results.md).
+#include <gtest/gtest.h>
+
+#include "sim_fixture.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+using test::SimFixture;
+
+Metrics run_layout(const std::string& name, double seconds, const std::vector<std::string>& set = {}) {
+  std::vector<std::string> overrides = set;
+  overrides.push_back("outputs.plot=false");
+  overrides.push_back("outputs.track_png=false");
+  SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / (name + ".yaml")), overrides);
+  f.run_for(seconds);
+  EXPECT_EQ(f.last().state, "drive") << name;
+  return f.metrics();
+}
+
+class Layout : public ::testing::TestWithParam<const char*> {};
+
+// each layout's stack geometry comes from the road and the lane identity holds through its turns
+TEST_P(Layout, StaysInLaneThroughItsFirstTurns) {
+  const Metrics m = run_layout(GetParam(), 15.0);
+  EXPECT_EQ(m.lane_departures, 0);
+  EXPECT_LT(m.rms_lateral_m, 0.02);
+  EXPECT_FALSE(m.stopped_by_failsafe);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, Layout,
+                         ::testing::Values("single_lane", "lanes_030", "lanes_045", "highway", "three_lanes"));
+
+// The issue's failing case: a single-lane loop whose left turn of 0.65 m (seed 5) showed the lone
+// marking to the tracker as the other one; each frame on its own the distance estimate jumps
+// by 25 cm, the car leaves the road and the failsafe stops it. With the lane identity it stays.
+TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentity) {
+  const std::vector<std::string> road = {"track.seed=5", "track.generator.min_lane_radius_m=0"};
+  const Metrics with = run_layout("single_lane", 20.0, road);
+  EXPECT_EQ(with.lane_departures, 0);
+  EXPECT_LT(with.rms_lateral_m, 0.02);
+  std::vector<std::string> without = road;
+  without.push_back("stack.lanes.identity.enabled=false");
+  without.push_back("stack.fusion.mixup_max_s=0");
+  SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / "single_lane.yaml"), without);
+  f.run_for(20.0);
+  EXPECT_GE(f.metrics().lane_departures, 1);
+  EXPECT_GT(f.metrics().rms_lateral_m, 0.05);
+}
+
+}  // namespace
+}  // namespace auriga::sim
