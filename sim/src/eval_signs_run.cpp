@@ -526,6 +526,7 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
 
   // by lighting, and AP per class per lighting
   std::vector<SignMetrics> per_lighting;
+  int ap_rows = 1;  // the classes with truth, then mAP@0.5
   {
     std::ostringstream os, ap;
     os << "lighting,frames,sign_free_frames,truths,map50,map50_95,precision,recall,fp_per_sign_free_frame,distance_median_rel,"
@@ -547,6 +548,7 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
        << num(all.distance_target.median_rel) << "," << num(all.distance_target.p95_rel) << "\n";
     for (int k = 0; k < n; ++k) {
       if (all.classes[static_cast<std::size_t>(k)].truths == 0) continue;
+      ++ap_rows;
       ap << class_name(k);
       for (const auto& m : per_lighting) ap << "," << num(m.classes[static_cast<std::size_t>(k)].ap50);
       ap << "\n";
@@ -666,6 +668,8 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
        << "set title 'AP@0.5 per class and lighting: " << run.name << " (" << run.backend << ")' noenhanced\n"
        << "set style data histogram\nset style histogram cluster gap 1\nset style fill solid 0.85 border -1\nset boxwidth 0.9\n"
        << "set yrange [0:1.05]\nset ylabel 'AP@0.5' noenhanced\nset grid ytics\nset key outside right top noenhanced\n"
+       // fixed ranges: a run without any score (no truth, nothing found) still gives a chart
+       << "set xrange [-0.6:" << ap_rows - 0.4 << "]\n"
        << "set xtics rotate by -30 noenhanced\n"
        << "plot ";
     for (std::size_t l = 0; l < setup.lightings.size(); ++l)
@@ -678,6 +682,10 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
   }
   {
     const std::size_t L = setup.lightings.size();
+    double error_top_pct = 0;  // the error panel's range: 10 % with no error to show
+    for (const DistanceStats& b : all.distance_by_bin)
+      if (!std::isnan(b.p95_rel)) error_top_pct = std::max(error_top_pct, 100 * b.p95_rel);
+    error_top_pct = error_top_pct > 0 ? 1.15 * error_top_pct : 10.0;
     std::ostringstream gp;
     gp << "# detection rate and distance error by true distance (aurigasim eval signs); regenerate: gnuplot distance.gp\n"
        << "set terminal pngcairo size 1300,520 enhanced font 'Sans,11'\n"
@@ -690,7 +698,7 @@ std::vector<fs::path> write_sign_eval(const SignEvalRun& run, const std::vector<
     for (std::size_t l = 0; l < L; ++l)
       gp << (l ? ", \\\n     " : "") << "'distance_chart.csv' every ::1 using 1:" << (l + 3) << " title '" << setup.lightings[l] << "' lw 2 pt 7 lc rgb '" << colours[l % 7] << "'";
     gp << "\nset title 'Relative distance error of the detected signs (all lightings)'\nset ylabel '|error| / distance (%)'\n"
-       << "set yrange [0:*]\nplot 'distance_chart.csv' every ::1 using 1:" << (L + 4) << " title 'median' lw 2 pt 7 lc rgb '#1f77b4', \\\n"
+       << "set yrange [0:" << num(error_top_pct) << "]\nplot 'distance_chart.csv' every ::1 using 1:" << (L + 4) << " title 'median' lw 2 pt 7 lc rgb '#1f77b4', \\\n"
        << "     '' every ::1 using 1:" << (L + 5) << " title 'p95' lw 2 pt 5 lc rgb '#d62728'\n"
        << "unset multiplot\n";
     put(files, dir, "distance.gp", gp.str());

@@ -223,6 +223,34 @@ TEST(SignEval, ComparisonWritesFig10b) {
   EXPECT_THROW(write_sign_comparison({runs[0]}, scenes.setup(), dir), std::invalid_argument);
 }
 
+// a run with nothing to score (no truth, no detection) still writes every chart
+TEST(SignEval, RunWithoutTruthOrDetectionsStillWritesItsCharts) {
+  SignEvalSetup s;
+  s.lightings = {"nominal", "dim"};
+  SignEvalRun run;
+  run.name = "empty";
+  run.backend = "none";
+  std::vector<SignEvalPose> plan(2);
+  for (int i = 0; i < 2; ++i) {
+    SignEvalFrame f;
+    f.frame = static_cast<std::uint64_t>(i);
+    f.lighting = s.lightings[static_cast<std::size_t>(i)];
+    f.sign_free = true;
+    run.frames.push_back(f);
+    run.detect_ms.push_back(1.0);
+    plan[static_cast<std::size_t>(i)].frame = f.frame;
+    plan[static_cast<std::size_t>(i)].lighting = f.lighting;
+  }
+  const fs::path dir = test::temp_dir("sign_eval_empty");
+  EXPECT_NO_THROW(write_sign_eval(run, plan, s, dir));
+  EXPECT_TRUE(fs::exists(dir / "ap_by_lighting.png"));
+  EXPECT_TRUE(fs::exists(dir / "distance.png"));
+  SignEvalRun other = run;
+  other.name = "other";
+  EXPECT_NO_THROW(write_sign_comparison({run, other}, s, dir));
+  EXPECT_TRUE(fs::exists(dir / "fig10b.png"));
+}
+
 TEST(SignEval, ModelWithUnknownClassNamesIsRejected) {
   EXPECT_NO_THROW(map_detector_classes({"stop", "traffic_light_green"}, "m.onnx"));
   try {
