@@ -45,6 +45,12 @@ cv::Matx33d birds_eye_to_ground(const BirdsEyeConfig& c) {
   return {0.0, -r, c.x_max_m - 0.5 * r, -r, 0.0, c.y_half_width_m - 0.5 * r, 0.0, 0.0, 1.0};
 }
 
+// Ground -> undistorted image from the four point pairs, with its sign chosen so that the scale w
+// of (u w, v w, w) is positive in front of the camera. getPerspectiveTransform normalizes the
+// matrix to h33 = 1, the scale at the vehicle-frame origin: when the origin is behind the camera
+// (a dash camera whose nearest ground is metres ahead of the rear axle) that flips every seen
+// point to w < 0. The four ground points are seen, so they are in front: their w decides the
+// sign. Mixed signs mean the horizon crosses the four points, which no camera sees: an error.
 cv::Matx33d point_pair_homography(const BirdsEyeConfig& c) {
   std::vector<cv::Point2f> ground, image;
   for (int i = 0; i < 4; ++i) {
@@ -55,7 +61,25 @@ cv::Matx33d point_pair_homography(const BirdsEyeConfig& c) {
   cv::Matx33d m;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m(i, j) = h.at<double>(i, j);
-  return m;
+  int in_front = 0, behind = 0;
+  double w_max = 0.0;
+  for (const auto& g : ground) {
+    const double w = m(2, 0) * g.x + m(2, 1) * g.y + m(2, 2);
+    w_max = std::max(w_max, std::abs(w));
+    in_front += w > 0.0;
+    behind += w < 0.0;
+  }
+  bool finite = true;
+  for (int i = 0; i < 9; ++i) finite = finite && std::isfinite(m.val[i]);
+  if (!finite || w_max == 0.0)
+    fail("birds_eye.image_points_px", "(degenerate)", "the four image points give no homography (no three may be collinear)");
+  for (const auto& g : ground) {
+    const double w = m(2, 0) * g.x + m(2, 1) * g.y + m(2, 2);
+    if (std::abs(w) < 1e-9 * w_max || (in_front && behind))
+      fail("birds_eye.image_points_px", "(the horizon crosses the four points)",
+           "no camera sees birds_eye.ground_points_m like that: is a pair of points swapped?");
+  }
+  return behind ? m * -1.0 : m;
 }
 
 }  // namespace
@@ -104,6 +128,18 @@ void validate(const BirdsEyeConfig& c) {
         if (i != skip) p.emplace_back(c.ground_points_m[2 * i], c.ground_points_m[2 * i + 1]);
       const double area = std::abs((p[1] - p[0]).cross(p[2] - p[0]));
       if (area < 1e-6) fail("birds_eye.ground_points_m", "(collinear)", "no three of the four points may be collinear");
+    }
+    // the region must have ground in front of the camera the pairs describe
+    const cv::Matx33d m = point_pair_homography(c);
+    bool any_in_front = false;
+    for (double x : {c.x_min_m, c.x_max_m})
+      for (double y : {-c.y_half_width_m, c.y_half_width_m})
+        any_in_front = any_in_front || m(2, 0) * x + m(2, 1) * y + m(2, 2) > 0.0;
+    if (!any_in_front) {
+      std::ostringstream what;
+      what << "the region birds_eye.x_min_m..x_max_m = " << c.x_min_m << ".." << c.x_max_m
+           << " m lies behind the camera of birds_eye.image_points_px/ground_points_m";
+      fail("birds_eye.x_max_m", c.x_max_m, what.str());
     }
   }
 }

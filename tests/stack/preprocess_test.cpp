@@ -60,6 +60,84 @@ TEST(BirdsEye, FourPointPairsReproduceTheCameraModel) {
   }
 }
 
+// A dash camera 1.8 m ahead of the rear axle (the vehicle-frame origin), 1.3 m high: its nearest
+// ground is ~4 m from the origin, which lies behind the camera. getPerspectiveTransform scales the
+// homography to 1 at the origin, so every seen ground point gets a negative scale (issue 16).
+PreprocessConfig dash_camera() {
+  PreprocessConfig c;
+  c.camera.mount = {.height_m = 1.3, .pitch_rad = 0.12, .x_m = 1.8, .y_m = 0.0};
+  c.birds_eye.m_per_px = 0.05;
+  c.birds_eye.x_min_m = 4.5;
+  c.birds_eye.x_max_m = 15.0;
+  c.birds_eye.y_half_width_m = 3.0;
+  return c;
+}
+
+PreprocessConfig as_point_pairs(PreprocessConfig c, std::initializer_list<std::pair<double, double>> ground) {
+  const cv::Matx33d h = ground_homography(c.camera);
+  c.birds_eye.source = BirdsEyeSource::PointPairs;
+  for (auto [x, y] : ground) {
+    const cv::Vec3d p = h * cv::Vec3d(x, y, 1.0);
+    c.birds_eye.image_points_px.insert(c.birds_eye.image_points_px.end(), {p[0] / p[2], p[1] / p[2]});
+    c.birds_eye.ground_points_m.insert(c.birds_eye.ground_points_m.end(), {x, y});
+  }
+  return c;
+}
+
+TEST(BirdsEye, PointPairsWithTheOriginBehindTheCameraGiveTheCameraModelsView) {
+  const PreprocessConfig model = dash_camera();
+  const PreprocessConfig pairs = as_point_pairs(model, {{5.0, 1.5}, {5.0, -1.5}, {12.0, 3.0}, {12.0, -3.0}});
+  const Preprocessor a(model), b(pairs);
+  ASSERT_GT(cv::countNonZero(a.valid_mask()), a.valid_mask().total() / 2);
+  cv::Mat differ;
+  cv::bitwise_xor(a.valid_mask(), b.valid_mask(), differ);
+  EXPECT_LT(cv::countNonZero(differ), 0.01 * a.valid_mask().total()) << "the view is not empty and is the same";
+  for (auto [x, y] : {std::pair{5.5, 0.0}, {10.0, 2.0}, {14.0, -1.0}}) {
+    cv::Point2d pa, pb;
+    ASSERT_TRUE(a.birds_eye().ground_to_image(x, y, pa));
+    ASSERT_TRUE(b.birds_eye().ground_to_image(x, y, pb)) << x << ", " << y << " is in front of the camera";
+    EXPECT_NEAR(cv::norm(pa - pb), 0.0, 0.05);
+  }
+  // the same frame gives the same bird's-eye image
+  const cv::Mat frame = test::draw_camera(test::SynthRoad{.lane_width_m = 1.5, .marking_m = 0.15}, model.camera);
+  Preprocessor pa(model), pb(pairs);
+  cv::Mat wa, wb, diff;
+  pa.warp_raw(frame, wa);
+  pb.warp_raw(frame, wb);
+  ASSERT_GT(cv::countNonZero(wa.reshape(1) > 150), 100) << "markings in view";
+  cv::absdiff(wa, wb, diff);
+  EXPECT_LT(cv::mean(diff)[0], 2.0);
+}
+
+std::string construction_error(const PreprocessConfig& c) {
+  try {
+    Preprocessor p(c);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(BirdsEye, PointPairsThatPutTheRegionBehindTheCameraAreAnErrorNamingTheKey) {
+  PreprocessConfig c = as_point_pairs(dash_camera(), {{5.0, 1.5}, {5.0, -1.5}, {12.0, 3.0}, {12.0, -3.0}});
+  c.birds_eye.x_min_m = 0.1;  // the region 0.1..1.2 m is behind the camera at 1.8 m
+  c.birds_eye.x_max_m = 1.2;
+  c.birds_eye.m_per_px = 0.01;
+  const std::string msg = construction_error(c);
+  EXPECT_NE(msg.find("birds_eye.x_max_m = 1.2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("behind the camera"), std::string::npos) << msg;
+}
+
+TEST(BirdsEye, PointPairsWhoseHorizonCrossesTheFourPointsAreAnErrorNamingTheKey) {
+  PreprocessConfig c = as_point_pairs(dash_camera(), {{5.0, 1.5}, {5.0, -1.5}, {12.0, 3.0}, {12.0, -3.0}});
+  // swap the image points of the two far corners: no camera sees the ground like that
+  std::swap(c.birds_eye.image_points_px[4], c.birds_eye.image_points_px[6]);
+  std::swap(c.birds_eye.image_points_px[5], c.birds_eye.image_points_px[7]);
+  const std::string msg = construction_error(c);
+  EXPECT_EQ(msg.rfind("birds_eye.image_points_px", 0), 0u) << msg;
+  EXPECT_NE(msg.find("horizon"), std::string::npos) << msg;
+}
+
 TEST(Preprocess, WarpPutsMarkingsAtTheirTrueLateralPosition) {
   PreprocessConfig cfg;
   Preprocessor p(cfg);
