@@ -2,7 +2,7 @@
 add_library(auriga_sim_archive src/archive.cpp)
 add_library(auriga::sim_archive ALIAS auriga_sim_archive)
 target_include_directories(auriga_sim_archive PUBLIC include)
-target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options)
+target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options auriga::yaml_duplicate_keys)
 
 # The run's record, metrics and gnuplot figures.
 add_library(auriga_sim_report src/recorder.cpp src/plot.cpp src/sweep.cpp src/compare.cpp)
@@ -17,6 +17,7 @@ add_library(auriga_sim
   src/vehicle.cpp
   src/actuators.cpp
   src/sensors.cpp
+  src/faults.cpp
   src/scheduler.cpp
   src/ground_truth.cpp
   src/vehicle_sim.cpp

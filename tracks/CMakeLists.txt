@@ -12,3 +12,9 @@ target_include_directories(auriga_tracks PUBLIC include)
 target_link_libraries(auriga_tracks
   PUBLIC Eigen3::Eigen
   PRIVATE auriga::options opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+
+# yaml_duplicate_keys.hpp alone (header-only, yaml-cpp): the loaders of sim_archive use it too
+add_library(auriga_yaml_duplicate_keys INTERFACE)
+add_library(auriga::yaml_duplicate_keys ALIAS auriga_yaml_duplicate_keys)
+target_include_directories(auriga_yaml_duplicate_keys INTERFACE include)
+target_link_libraries(auriga_yaml_duplicate_keys INTERFACE yaml-cpp)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "auriga/tracks/yaml_duplicate_keys.hpp"
+
 namespace auriga::sim {
 
 std::string doc_table_markdown(const std::vector<FieldDoc>& rows) {
@@ -106,6 +108,7 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   try {
     YAML::Node n = YAML::Load(text);
     if (!n || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
+    if (std::string dup = tracks::duplicate_key_message(n, file); !dup.empty()) throw ScenarioError(dup);
     return n;
   } catch (const YAML::ParserException& e) {
     std::ostringstream ss;

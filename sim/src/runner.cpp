@@ -91,11 +91,19 @@ void Runner::tick() {
     if (!renderer_) break;
     t0 = Clock::now();
     cv::Mat frame;
-    if (camera_override_ && cap.stamp_s >= camera_override_->first) {
+    if (cap.frozen && !last_frame_.empty()) {
+      frame = last_frame_;  // a frozen camera: the previous image again
+    } else if (camera_override_ && cap.stamp_s >= camera_override_->first) {
       frame = camera_override_->second;
     } else {
       frame = renderer_->render(to_render_pose(cap.base_pose), frame_index_, cap.stamp_s);
     }
+    if (cap.exposure_gain != 1.0 && !cap.frozen) {
+      cv::Mat exposed;  // not in place: the frame may be the renderer's or the override's buffer
+      frame.convertTo(exposed, -1, cap.exposure_gain);
+      frame = exposed;
+    }
+    if (scenario_.sim.sensors.faults.camera.freeze_probability > 0.0) frame.copyTo(last_frame_);
     ++frame_index_;
     times_.render_s += seconds_since(t0);
     t0 = Clock::now();
@@ -110,6 +118,7 @@ void Runner::tick() {
     if (frame_hook_) frame_hook_(cap.stamp_s, frame, *pipeline_);
   }
 
+  for (const auto& f : sim_->new_faults()) add_event(f);
   for (const auto& c : sim_->new_contacts()) add_event("contact:" + std::to_string(c.prop_id));
   for (const auto& e : sim_->new_departures())
     add_event("departure:w" + std::to_string(e.wheel) + "m" + std::to_string(e.marking));

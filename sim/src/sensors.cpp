@@ -65,6 +65,7 @@ void validate(const SensorsConfig& c, int physics_rate_hz, std::string_view s) {
     check_rate_divides(join(r, "rate_hz"), c.range[i].rate_hz, physics_rate_hz);
   }
   validate(c.camera, join(s, "camera"));
+  validate(c.faults, join(s, "faults"));
   if (c.camera.enabled)
     check_rate_divides(join(join(s, "camera"), "rate_hz"), c.camera.rate_hz, physics_rate_hz);
 }

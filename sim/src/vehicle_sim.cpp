@@ -1,5 +1,6 @@
 #include "auriga/sim/vehicle_sim.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -43,7 +44,8 @@ VehicleSim::VehicleSim(const VehicleSimConfig& config, std::optional<tracks::Roa
                                   .ticks_per_rev = c_.sensors.encoder.ticks_per_rev},
                     c_.vehicle.wheel_radius_m),
       imu_(c_.sensors.imu, derive_seed(seed, kImuStream)),
-      encoder_(c_.sensors.encoder, c_.vehicle.wheel_radius_m) {
+      encoder_(c_.sensors.encoder, c_.vehicle.wheel_radius_m),
+      faults_(c_.sensors.faults, c_.sensors.range.size(), seed) {
   for (std::size_t i = 0; i < c_.sensors.range.size(); ++i) {
     ranges_.emplace_back(c_.sensors.range[i], static_cast<int>(i), derive_seed(seed, kRangeStream + i));
     range_latency_.push_back(clock_.latency_ticks(c_.sensors.range[i].latency_s));
@@ -89,17 +91,36 @@ void VehicleSim::observe() {
   const VehicleState s = vehicle_->state();
   const Eigen::Isometry3d base = vehicle_->base_pose();
 
-  if (clock_.due(c_.sensors.imu.rate_hz)) imu_queue_.push(k + imu_latency_, imu_.sample(t, s.yaw_rad, s.yaw_rate_radps));
-  if (clock_.due(c_.sensors.encoder.rate_hz)) encoder_queue_.push(k + encoder_latency_, encoder_.sample(t, rear_distance_m()));
+  // each sample passes through the faults (which may alter or drop it) on its way to the queue
+  if (clock_.due(c_.sensors.imu.rate_hz)) {
+    stack::ImuSample smp = imu_.sample(t, s.yaw_rad, s.yaw_rate_radps);
+    if (faults_.imu(t, smp)) imu_queue_.push(k + imu_latency_, smp);
+  }
+  if (clock_.due(c_.sensors.encoder.rate_hz)) {
+    stack::EncoderSample smp = encoder_.sample(t, rear_distance_m());
+    if (faults_.encoder(t, smp)) encoder_queue_.push(k + encoder_latency_, smp);
+  }
   for (std::size_t i = 0; i < ranges_.size(); ++i) {
-    if (clock_.due(ranges_[i].config().rate_hz))
-      range_queues_[i].push(k + range_latency_[i], ranges_[i].sample(t, base, *world_));
+    if (clock_.due(ranges_[i].config().rate_hz)) {
+      stack::RangeSample smp = ranges_[i].sample(t, base, *world_);
+      const RangeSensorConfig& rc = ranges_[i].config();
+      if (faults_.range(t, smp, rc.min_range_m, rc.max_range_m)) range_queues_[i].push(k + range_latency_[i], smp);
+    }
   }
   if (c_.sensors.camera.enabled && clock_.due(c_.sensors.camera.rate_hz)) {
     CameraCapture cap{k, t, base};
     captured_.push_back(cap);
-    camera_queue_.push(k + camera_latency_, cap);
+    const CameraFate fate = faults_.camera(t);
+    if (fate.delivered) {
+      cap.frozen = fate.frozen;
+      cap.exposure_gain = fate.exposure_gain;
+      // a late frame holds up the ones behind it (frames arrive in order)
+      last_camera_delivery_ =
+          std::max(last_camera_delivery_, k + camera_latency_ + clock_.latency_ticks(fate.extra_latency_s));
+      camera_queue_.push(last_camera_delivery_, cap);
+    }
   }
+  fault_events_ = faults_.take_events();
   imu_queue_.pop_due(k, delivered_.imu);
   encoder_queue_.pop_due(k, delivered_.encoder);
   // one queue per sensor keeps each sorted whatever the latencies; delivered in sensor order

@@ -99,6 +99,16 @@ TEST(YamlReader, SyntaxErrorHasLineAndColumn) {
   EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
 }
 
+TEST(YamlReader, DuplicateKeyIsAnErrorNamingBothPositions) {
+  EXPECT_EQ(error_of("name: a\nmass_kg: 3\nname: b\n"), "car.yaml:3:1: name: duplicate key (first at car.yaml:1:1)");
+  EXPECT_EQ(error_of("wheel:\n  ticks: 3\n  radius_m: 0.03\n  ticks: 4\n"),
+            "car.yaml:4:3: wheel.ticks: duplicate key (first at car.yaml:2:3)");
+  EXPECT_EQ(error_of("spares:\n  - {ticks: 3}\n  - {ticks: 3, ticks: 5}\n"),
+            "car.yaml:3:16: spares[1].ticks: duplicate key (first at car.yaml:3:6)");
+  // the same key in different maps, and a map reached twice through an alias, are fine
+  EXPECT_EQ(load("wheel: &w {ticks: 3}\nspares: [*w, *w]\n").spares.size(), 2u);
+}
+
 TEST(YamlWriter, RoundTripsEveryFieldExactly) {
   demo::Car car;
   car.name = "odd: name";

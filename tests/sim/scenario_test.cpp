@@ -41,6 +41,24 @@ TEST(Scenario, UnknownKeyWrongTypeAndRangeAreReportedWithLineColumnAndPath) {
             "s.yaml:1:17: track.source: expected one of {preset, generated, file}, got \"moon\"");
 }
 
+TEST(Scenario, DuplicateKeyIsAnErrorNamingBothPositions) {
+  EXPECT_EQ(error_of("name: a\nduration_s: 3\nname: b\n"), "s.yaml:3:1: name: duplicate key (first at s.yaml:1:1)");
+  EXPECT_EQ(error_of("stack:\n  controller: {k_angle: 1}\n  cruise_speed_mps: 0.4\n  controller: {k_angle: 2}\n"),
+            "s.yaml:4:3: stack.controller: duplicate key (first at s.yaml:2:3)");
+}
+
+TEST(Scenario, PointPairsWhoseRegionIsBehindTheCameraAreALoadTimeErrorNamingTheKey) {
+  // the default camera (0.2 m high, 15 deg down) seen from four ground points 0.7..1.2 m ahead of the rear axle;
+  // the region 0..0.1 m ahead of the rear axle is behind the camera (its image plane meets the ground 0.146 m ahead)
+  const std::string e = error_of(
+      "stack:\n  lanes:\n    preprocess:\n      birds_eye:\n        source: point_pairs\n"
+      "        x_min_m: 0.0\n        x_max_m: 0.1\n        m_per_px: 0.005\n"
+      "        image_points_px: [220.3, 302.7, 418.7, 302.7, 267.4, 205.3, 371.6, 205.3]\n"
+      "        ground_points_m: [0.7, 0.1, 0.7, -0.1, 1.2, 0.1, 1.2, -0.1]\n");
+  EXPECT_NE(e.find("s.yaml: stack: birds_eye.x_max_m = 0.1: the region"), std::string::npos) << e;
+  EXPECT_NE(e.find("behind the camera"), std::string::npos) << e;
+}
+
 TEST(Scenario, CrossFieldRulesNameTheField) {
   const std::string e = error_of("sim:\n  physics_rate_hz: 500\n  sensors: {camera: {rate_hz: 30}}\n");
   EXPECT_NE(e.find("sim.sensors.camera.rate_hz"), std::string::npos) << e;

@@ -92,6 +92,16 @@ TEST(RoadYaml, ErrorsGiveFileLineColumnAndKeyPath) {
   EXPECT_THROW(load_road("/nonexistent/road.yaml"), RoadFileError);
 }
 
+TEST(RoadYaml, DuplicateKeyIsAnErrorNamingBothPositions) {
+  std::string y = kValid;
+  y.replace(y.find("closed: false"), 13, "closed: false\nname: other");
+  EXPECT_EQ(load_error(y), "bad.yaml:3:1: name: duplicate key (first at bad.yaml:1:1)") << y;
+  y = kValid;
+  y.replace(y.find("lane_width_m: 0.35"), 18, "lane_width_m: 0.35\n  lane_width_m: 0.4");
+  EXPECT_EQ(load_error(y).rfind("bad.yaml:7:3: layout.lane_width_m: duplicate key (first at bad.yaml:6:3)", 0), 0u)
+      << load_error(y);
+}
+
 TEST(CenterlineCsv, RowsEveryStepAndAtSegmentEnds) {
   const Road road = preset("oval");
   const auto dir = test::temp_dir("csv");

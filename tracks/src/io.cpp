@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "auriga/tracks/yaml_duplicate_keys.hpp"
 #include "geometry.hpp"
 
 namespace auriga::tracks {
@@ -198,6 +199,7 @@ Road road_from_yaml(const std::string& text, const std::string& source) {
   if (!root || root.IsNull()) {
     throw RoadFileError(source + ":1:1: <document>: expected a map with keys name, closed, start, layout, segments");
   }
+  if (std::string dup = duplicate_key_message(root, source); !dup.empty()) throw RoadFileError(dup);
   r.expect_map(root, "<document>", {"name", "closed", "start", "layout", "segments"});
   std::string name = "road";
   if (root["name"]) name = r.string(root["name"], "name");

@@ -101,6 +101,7 @@ class Runner {
   bool have_station_ = false;
   FrameHook frame_hook_;
   std::optional<std::pair<double, cv::Mat>> camera_override_;
+  cv::Mat last_frame_;  // the last delivered image (a frozen-frame fault repeats it)
   StageTimes times_;
   std::chrono::steady_clock::time_point wall_start_;
 };

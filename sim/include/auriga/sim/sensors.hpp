@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 
+#include "auriga/sim/faults.hpp"
 #include "auriga/stack/types.hpp"
 
 namespace auriga::sim {
@@ -123,6 +124,7 @@ struct SensorsConfig {
   EncoderConfig encoder;
   std::vector<RangeSensorConfig> range = aurigabot_range_sensors();
   CameraTriggerConfig camera;
+  FaultsConfig faults;
 };
 
 template <class Ar>
@@ -131,6 +133,7 @@ void fields(Ar& ar, SensorsConfig& c) {
   ar("encoder", c.encoder, "wheel encoder");
   ar("range", c.range, "time-of-flight range sensors");
   ar("camera", c.camera, "camera trigger");
+  ar("faults", c.faults, "seeded sensor faults, all off by default (docs/reliability.md)");
 }
 
 /// Checks every sensor, and that every rate divides the physics rate:
@@ -193,6 +196,8 @@ struct CameraCapture {
   std::int64_t tick = 0;
   double stamp_s = 0.0;
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();
+  bool frozen = false;          // a camera fault: deliver the previous image again
+  double exposure_gain = 1.0;   // a camera fault: the image times this gain
 };
 
 }  // namespace auriga::sim

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -99,6 +100,8 @@ class VehicleSim {
   bool has_road() const { return truth_tracker_ != nullptr; }
   const std::vector<ContactEvent>& new_contacts() const { return world_->new_contacts(); }
   const std::vector<LaneDepartureEvent>& new_departures() const;
+  /// Sensor faults that happened at this tick ("fault:camera_drop", ...).
+  const std::vector<std::string>& new_faults() const { return fault_events_; }
 
   /// Hash of the physical, actuator and sensor state at this tick (determinism checks).
   std::uint64_t state_hash() const;
@@ -121,6 +124,9 @@ class VehicleSim {
   Imu imu_;
   Encoder encoder_;
   std::vector<RangeSensor> ranges_;
+  SensorFaults faults_;
+  std::vector<std::string> fault_events_;
+  std::int64_t last_camera_delivery_ = 0;
   std::unique_ptr<GroundTruthTracker> truth_tracker_;
   GroundTruth no_truth_;
   std::vector<LaneDepartureEvent> no_departures_;
