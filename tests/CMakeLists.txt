@@ -12,6 +12,7 @@ add_subdirectory(tracks)
 add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(stack)
+add_subdirectory(fuzz)
 
 # stack/ must configure and build on its own with OpenCV and Eigen only
 add_test(NAME stack_standalone_build

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -62,41 +63,19 @@ fs::path make_out_dir(const std::string& cmd, const std::string& out) {
   return dir;
 }
 
-// OpenCV's camera YAML (as written by its calibration sample and by `aurigasim calibrate`)
-void read_camera_yaml(const std::string& file, stack::CameraModel& cam) {
-  cv::FileStorage fsr;
+// A YAML file through the project's parser: syntax errors and duplicate keys name file:line:column.
+YAML::Node load_yaml_file(const std::string& file, const std::string& what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot read " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
   try {
-    fsr.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(file + ": not an OpenCV camera YAML: " + e.what());
-  }
-  if (!fsr.isOpened()) throw std::invalid_argument(file + ": cannot open the camera file");
-  cv::Mat k, d;
-  fsr["camera_matrix"] >> k;
-  fsr["distortion_coefficients"] >> d;
-  int w = 0, h = 0;
-  fsr["image_width"] >> w;
-  fsr["image_height"] >> h;
-  if (k.empty() || k.rows != 3 || k.cols != 3) throw std::invalid_argument(file + ": camera_matrix: expected a 3x3 matrix");
-  if (w <= 0 || h <= 0) throw std::invalid_argument(file + ": image_width, image_height: expected positive sizes");
-  k.convertTo(k, CV_64F);
-  cam.width = w;
-  cam.height = h;
-  cam.fx = k.at<double>(0, 0);
-  cam.fy = k.at<double>(1, 1);
-  cam.cx = k.at<double>(0, 2);
-  cam.cy = k.at<double>(1, 2);
-  cam.distortion.clear();
-  if (!d.empty()) {
-    d.convertTo(d, CV_64F);
-    cam.distortion.assign(d.begin<double>(), d.end<double>());
-  }
-  try {
-    stack::validate(cam);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file + ": " + e.what());
+    return sim::parse_yaml(text.str(), file);
+  } catch (const sim::ScenarioError& e) {
+    throw std::invalid_argument(e.what());
   }
 }
+
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
   std::vector<double> v;
@@ -112,13 +91,7 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
 // --birdseye: a YAML file with the birds_eye fields, or "u0,v0,..,u3,v3;x0,y0,..,x3,y3"
 void apply_birds_eye(const std::string& arg, stack::BirdsEyeConfig& be) {
   if (fs::is_regular_file(arg)) {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(arg);
-    } catch (const YAML::Exception& e) {
-      throw std::invalid_argument(arg + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                                  ": " + e.msg);
-    }
+    YAML::Node root = load_yaml_file(arg, "the bird's-eye file");
     if (root["birds_eye"]) root = root["birds_eye"];
     try {
       sim::YamlReader::read(root, arg, be);
@@ -139,15 +112,7 @@ void apply_birds_eye(const std::string& arg, stack::BirdsEyeConfig& be) {
 stack::LanePipelineConfig load_config(const LanesOptions& o) {
   stack::LanePipelineConfig cfg;
   if (!o.config.empty()) {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(o.config);
-    } catch (const YAML::BadFile&) {
-      throw std::invalid_argument(o.config + ": cannot read the config file");
-    } catch (const YAML::Exception& e) {
-      throw std::invalid_argument(o.config + ":" + std::to_string(e.mark.line + 1) + ":" +
-                                  std::to_string(e.mark.column + 1) + ": " + e.msg);
-    }
+    YAML::Node root = load_yaml_file(o.config, "the config file");
     // a whole stack config (stack: lanes: ...), a lanes section, or the lane config itself
     if (root.IsMap() && root["stack"]) root = root["stack"];
     if (root.IsMap() && root["lanes"]) root = root["lanes"];
@@ -157,7 +122,7 @@ stack::LanePipelineConfig load_config(const LanesOptions& o) {
       throw std::invalid_argument(e.what());
     }
   }
-  if (!o.camera.empty()) read_camera_yaml(o.camera, cfg.preprocess.camera);
+  if (!o.camera.empty()) stack::read_camera_yaml(o.camera, cfg.preprocess.camera);
   if (!o.birds_eye.empty()) apply_birds_eye(o.birds_eye, cfg.preprocess.birds_eye);
   if (!o.tracker.empty()) {
     if (o.tracker == "ribbon") cfg.tracker = stack::TrackerKind::Ribbon;

@@ -150,9 +150,11 @@ SweepPlan plan_from_config(SweepConfig config, const fs::path& sweep_file) {
 
 }  // namespace
 
-SweepPlan load_sweep(const fs::path& file) {
+SweepPlan load_sweep(const fs::path& file) { return load_sweep_text(slurp(file), file); }
+
+SweepPlan load_sweep_text(const std::string& text, const fs::path& file) {
   SweepConfig config;
-  YamlReader::read(parse_yaml(slurp(file), file.string()), file.string(), config);
+  YamlReader::read(parse_yaml(text, file.string()), file.string(), config);
   return plan_from_config(std::move(config), file);
 }
 

@@ -1,5 +1,7 @@
 #include "auriga/stack/calibration.hpp"
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <opencv2/calib3d.hpp>
@@ -67,6 +69,54 @@ CalibrationResult calibrate_camera(const std::vector<cv::Mat>& images, const Cal
   out.camera.cy = k.at<double>(1, 2);
   out.camera.distortion.assign(d.begin<double>(), d.end<double>());
   return out;
+}
+
+void read_camera_yaml_text(const std::string& text, const std::string& source, CameraModel& cam) {
+  cv::Mat k, d;
+  int w = 0, h = 0;
+  try {
+    cv::FileStorage fsr(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    if (!fsr.isOpened()) throw std::invalid_argument(source + ": not an OpenCV camera YAML");
+    fsr["camera_matrix"] >> k;
+    fsr["distortion_coefficients"] >> d;
+    fsr["image_width"] >> w;
+    fsr["image_height"] >> h;
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(source + ": not an OpenCV camera YAML: " + e.msg);
+  }
+  if (k.empty() || k.dims != 2 || k.rows != 3 || k.cols != 3 || k.channels() != 1)
+    throw std::invalid_argument(source + ": camera_matrix: expected a 3x3 matrix");
+  if (w <= 0 || h <= 0) throw std::invalid_argument(source + ": image_width, image_height: expected positive sizes");
+  if (!d.empty() && (d.dims != 2 || d.channels() != 1 || (d.rows != 1 && d.cols != 1)))
+    throw std::invalid_argument(source + ": distortion_coefficients: expected a row or column of numbers");
+  k.convertTo(k, CV_64F);
+  CameraModel out = cam;
+  out.width = w;
+  out.height = h;
+  out.fx = k.at<double>(0, 0);
+  out.fy = k.at<double>(1, 1);
+  out.cx = k.at<double>(0, 2);
+  out.cy = k.at<double>(1, 2);
+  out.distortion.clear();
+  if (!d.empty()) {
+    d.convertTo(d, CV_64F);
+    d = d.reshape(1, 1).clone();
+    out.distortion.assign(d.begin<double>(), d.end<double>());
+  }
+  try {
+    validate(out);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  cam = out;
+}
+
+void read_camera_yaml(const std::string& file, CameraModel& cam) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot open the camera file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  read_camera_yaml_text(text.str(), file, cam);
 }
 
 }  // namespace auriga::stack

@@ -3,6 +3,7 @@
 // paper_fig8, heading estimate error 0.039 rad RMS.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -28,10 +29,14 @@ TEST(FaultsClosedLoop, TwentyPercentFrameDropsKeepTheCarInLane) {
   Runner run(shipped("faults_frame_drops", {"duration_s=20"}));
   run.run_to_end();
   const Metrics m = run.metrics();
+  std::printf("20 %% frame drops: RMS %.3f cm, max %.3f cm\n", 100.0 * m.rms_lateral_m, 100.0 * m.max_lateral_m);
   EXPECT_EQ(m.lane_departures, 0);
   EXPECT_LT(m.rms_lateral_m, 0.005) << "measured 0.34 cm (0.32 cm without drops)";
-  for (const auto& r : run.records())
-    if (r.t_s > 1.0) ASSERT_EQ(r.state, "drive") << r.t_s;
+  for (const auto& r : run.records()) {
+    if (r.t_s > 1.0) {
+      ASSERT_EQ(r.state, "drive") << r.t_s;
+    }
+  }
   // each lost frame is an event: 20 % of 600 frames plus the bursts
   const int drops = events_with(run.records(), "fault:camera_drop");
   EXPECT_GT(drops, 90);
@@ -56,6 +61,7 @@ TEST(FaultsClosedLoop, HalfASecondBlackoutTriggersTheFailsafeAndTheCarRecovers) 
   EXPECT_GT(failsafe_from, 10.4);
   EXPECT_LT(failsafe_from, 10.6);
   EXPECT_LT(failsafe_to - failsafe_from, 0.2) << "the frames come back 10.55 s";
+  std::printf("0.5 s blackout: failsafe %.2f..%.2f s, slowest %.3f m/s\n", failsafe_from, failsafe_to, min_speed);
   EXPECT_GT(min_speed, 0.4) << "slowed, not stopped (measured 0.47 m/s)";
   EXPECT_EQ(run.records().back().state, "drive");
   EXPECT_EQ(run.metrics().lane_departures, 0);
@@ -76,6 +82,7 @@ TEST(FaultsClosedLoop, ALongBlackoutStopsTheCarWithinItsDocumentedDistance) {
   ASSERT_GT(t_stopped, 10.5);
   ASSERT_GT(station_stopped, 0.0) << "the car comes to rest";
   const double distance = station_stopped - station_at_blackout;
+  std::printf("long blackout: stopped %.3f m after the blackout began (stopped state at %.2f s)\n", distance, t_stopped);
   EXPECT_GT(distance, 0.3);
   EXPECT_LT(distance, 0.5) << distance;
   EXPECT_EQ(run.records().back().state, "stopped") << "a stop is final, frames or not";
@@ -93,6 +100,8 @@ TEST(FaultsClosedLoop, AnImuYawRateBiasIsAbsorbedByTheVisionCorrection) {
   double worst = 0.0;
   for (const auto& r : run.records())
     if (r.t_s > 5.0 && r.lane_valid) worst = std::max(worst, std::abs(r.est_heading_rad - r.heading_error_rad));
+  std::printf("IMU bias: heading estimate error RMS %.4f rad, worst %.3f rad; RMS lateral %.3f cm\n",
+              m.rms_heading_estimate_error_rad, worst, 100.0 * m.rms_lateral_m);
   EXPECT_LT(worst, 0.2) << "measured 0.18 rad (0.16 rad without the bias), against 0.75 rad of drift";
   EXPECT_LT(m.rms_lateral_m, 0.012) << "measured 0.93 cm";
 }

@@ -12,6 +12,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -134,6 +136,8 @@ TEST(SweepPlan, BadFilesAreRejectedWithTheField) {
             std::string::npos);
   EXPECT_NE(message("base: a.yaml\nrepeats: 0\n").find("repeats"), std::string::npos);
   EXPECT_NE(message("base: a.yaml\nvary:\n  - {values: [\"1\"]}\n").find("key"), std::string::npos);
+  EXPECT_EQ(message("base: a.yaml\nrepeats: 2\nrepeats: 3\n"),
+            (dir / "bad.yaml").string() + ":3:1: repeats: duplicate key (first at " + (dir / "bad.yaml").string() + ":2:1)");
 }
 
 TEST(SweepPlan, ShardsAreDisjointAndCoverThePlan) {
@@ -485,6 +489,77 @@ TEST(SweepCli, FailedRunIsRecordedAndResumeAfterSigkillLosesNothing) {
   EXPECT_EQ(log.find("r0000 ok"), std::string::npos) << log;
   EXPECT_EQ(test::read_file(out / "results.csv"), full);  // and --jobs 1 == --jobs 2
   if (!HasFailure()) fs::remove_all(dir);  // 25 runs of outputs
+}
+
+// Issue 16: 200 short closed-loop runs of the real aurigasim, 10 of them (5 %) killed or
+// crashing by injection on their first attempt (a wrapper sends itself SIGKILL or SIGSEGV
+// before exec, after leaving a half-written output behind); --resume runs exactly those again
+// and loses none of the 190 finished results.
+TEST(SweepCli, TwoHundredRunsWithFivePercentKilledResumeCompletesAndLosesNothing) {
+  setenv("CI", "1", 1);
+  const fs::path dir = test::temp_dir("sweep_200_injected");
+  test::write_file(dir / "s.yaml", "name: inj\nbase: " + base_scenario().string() +
+                                       "\nset: [\"duration_s=0.3\", \"sim.sensors.camera.enabled=false\", "
+                                       "\"outputs.plot=false\", \"outputs.track_png=false\"]\n"
+                                       "vary:\n  - {key: stack.controller.k_distance, from: 0.5, to: 20.4, count: 200}\n");
+  const SweepPlan plan = load_sweep(dir / "s.yaml");
+  ASSERT_EQ(plan.runs.size(), 200u);
+  // the injected runs: 10 of 200, seeded
+  std::vector<int> order(200);
+  for (int i = 0; i < 200; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937(16));
+  std::set<std::string> injected;
+  std::string list;
+  for (int k = 0; k < 10; ++k) {
+    injected.insert(plan.runs[order[k]].id);
+    list += plan.runs[order[k]].id + "\n";
+  }
+  test::write_file(dir / "inject.txt", list);
+  const fs::path wrapper = dir / "aurigasim-injected";
+  test::write_file(wrapper,
+                   "#!/bin/bash\nout=''; prev=''\nfor a in \"$@\"; do [ \"$prev\" = --out ] && out=\"$a\"; prev=\"$a\"; done\n"
+                   "id=$(basename \"$out\"); d='" + dir.string() + "'\n"
+                   "if grep -qx \"$id\" \"$d/inject.txt\" && [ ! -e \"$d/injected.$id\" ]; then\n"
+                   "  touch \"$d/injected.$id\"; mkdir -p \"$out\"; echo 't_s,half' > \"$out/timeseries.csv\"\n"
+                   "  case \"$id\" in *[02468]) kill -KILL $$;; *) kill -SEGV $$;; esac\nfi\n"
+                   "mkdir -p \"$d/calls\"; echo x >> \"$d/calls/$id\"\nexec '" + exe() + "' \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  SweepOptions opt;
+  opt.out_dir = dir / "out";
+  opt.executable = wrapper;
+  opt.jobs = 2;
+  const auto first = run_sweep(plan, opt);
+  ASSERT_EQ(first.size(), 200u);
+  int failed = 0;
+  for (const auto& o : first) {
+    if (injected.count(o.run.id)) {
+      EXPECT_FALSE(o.ok) << o.run.id;
+      EXPECT_TRUE(o.error.rfind("crashed with signal 9", 0) == 0 || o.error.rfind("crashed with signal 11", 0) == 0)
+          << o.run.id << ": " << o.error;
+      ++failed;
+    } else {
+      EXPECT_TRUE(o.ok) << o.run.id << ": " << o.error;
+    }
+  }
+  EXPECT_EQ(failed, 10);
+  const auto before = lines_of(test::read_file(opt.out_dir / "results.csv"));
+  ASSERT_EQ(before.size(), 201u);
+  EXPECT_EQ(ok_rows(opt.out_dir / "results.csv"), 190);
+
+  opt.resume = true;
+  const auto second = run_sweep(plan, opt);
+  ASSERT_EQ(second.size(), 200u);
+  for (const auto& o : second) EXPECT_TRUE(o.ok) << o.run.id << ": " << o.error;
+  const auto after = lines_of(test::read_file(opt.out_dir / "results.csv"));
+  ASSERT_EQ(after.size(), 201u);
+  EXPECT_EQ(after[0], before[0]);
+  for (std::size_t i = 0; i < 200; ++i) {
+    const std::string& id = plan.runs[i].id;
+    // every run reached aurigasim exactly once: the finished ones were not run again
+    EXPECT_EQ(lines_of(test::read_file(dir / "calls" / id)).size(), 1u) << id;
+    if (!injected.count(id)) EXPECT_EQ(after[i + 1], before[i + 1]) << "a finished result changed: " << id;
+  }
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(SweepCli, BadArgumentsExitWithStatus2) {

@@ -36,6 +36,54 @@ TEST(Calibration, RealChessboardPhotosMatchTheReference) {
   EXPECT_EQ(r.camera.width, 1280);
 }
 
+TEST(CameraYaml, ReadsOpenCvsCalibrationFileAndNamesWhatIsWrong) {
+  const std::string good = R"(%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 520.5, 0., 321.0, 0., 519.0, 241.5, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ -0.3, 0.1, 0.001, -0.001, 0. ]
+)";
+  CameraModel cam;
+  cam.mount.height_m = 0.3;
+  read_camera_yaml_text(good, "cam.yaml", cam);
+  EXPECT_EQ(cam.width, 640);
+  EXPECT_DOUBLE_EQ(cam.fx, 520.5);
+  EXPECT_DOUBLE_EQ(cam.cy, 241.5);
+  EXPECT_EQ(cam.distortion, (std::vector<double>{-0.3, 0.1, 0.001, -0.001, 0.0}));
+  EXPECT_EQ(cam.mount.height_m, 0.3) << "the mount is not in the file";
+  auto error_of = [](const std::string& text) {
+    CameraModel c;
+    try {
+      read_camera_yaml_text(text, "cam.yaml", c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string bad = good;
+  bad.replace(bad.find("rows: 3"), 7, "rows: 2");
+  bad.replace(bad.find("520.5, 0., 321.0, "), 18, "");
+  EXPECT_EQ(error_of(bad), "cam.yaml: camera_matrix: expected a 3x3 matrix");
+  bad = good;
+  bad.replace(bad.find("image_width: 640"), 16, "image_width: 0");
+  EXPECT_EQ(error_of(bad), "cam.yaml: image_width, image_height: expected positive sizes");
+  bad = good;
+  bad.replace(bad.find("cols: 5"), 7, "cols: 3");
+  bad.replace(bad.find(", -0.001, 0. ]"), 14, " ]");
+  EXPECT_EQ(error_of(bad).rfind("cam.yaml: camera.distortion size = 3", 0), 0u) << error_of(bad);
+  EXPECT_EQ(error_of("not: [yaml").rfind("cam.yaml: ", 0), 0u);
+  EXPECT_EQ(error_of("").rfind("cam.yaml: ", 0), 0u);
+}
+
 TEST(Calibration, BadInputIsRejected) {
   EXPECT_THROW(calibrate_camera({}, CalibrationConfig{}), std::invalid_argument);
   std::vector<cv::Mat> blank(3, cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(128)));

@@ -86,6 +86,8 @@ struct SweepPlan {
 
 /// Loads and expands a sweep file. Throws ScenarioError with file:line:column on bad input.
 SweepPlan load_sweep(const std::filesystem::path& file);
+/// The same from text; `file` names it in errors and resolves a relative base.
+SweepPlan load_sweep_text(const std::string& text, const std::filesystem::path& file);
 
 /// The I-th (1-based) of N disjoint slices: runs whose index % N == I - 1.
 std::vector<PlannedRun> shard_runs(const std::vector<PlannedRun>& runs, int shard_index, int shard_count);

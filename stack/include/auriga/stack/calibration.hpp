@@ -2,6 +2,7 @@
 // calibration"). Offline, not per frame: bad input throws std::invalid_argument.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -32,6 +33,14 @@ struct CalibrationResult {
 CalibrationResult calibrate_camera(const std::vector<cv::Mat>& images, const CalibrationConfig& config);
 
 void validate(const CalibrationConfig& c);
+
+/// Reads OpenCV's camera YAML (camera_matrix, distortion_coefficients, image_width,
+/// image_height: as OpenCV's calibration sample and `aurigasim calibrate` write it) into the
+/// intrinsics and size of `camera`; its mount is untouched. `source` names the file in errors.
+/// Throws std::invalid_argument ("camera.yaml: camera_matrix: expected a 3x3 matrix").
+void read_camera_yaml_text(const std::string& text, const std::string& source, CameraModel& camera);
+/// The same from a file.
+void read_camera_yaml(const std::string& file, CameraModel& camera);
 
 template <class Ar> void fields(Ar& ar, CalibrationConfig& c) {
   ar("board_cols", c.board_cols, "", 2, 100, "inner corners per row");

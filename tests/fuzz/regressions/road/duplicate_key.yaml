@@ -1,0 +1,3 @@
+name: t
+closed: false
+closed: true

@@ -1,0 +1,3 @@
+name: a
+duration_s: 3
+name: b

@@ -1,0 +1,3 @@
+base: a.yaml
+repeats: 2
+repeats: 3

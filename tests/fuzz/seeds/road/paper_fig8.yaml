@@ -1,0 +1,21 @@
+# AurigaSim road: centerline primitives from a start pose, and the lane layout (SI units)
+name: "paper_fig8"
+closed: true
+start: {x_m: 0, y_m: 0, heading_rad: 0}
+layout:
+  lane_count: 2
+  lane_width_m: 0.35
+  driving_lane: 0
+  markings:
+    - {style: solid, width_m: 0.02, dash_on_m: 0.045, dash_off_m: 0.045}
+    - {style: dashed, width_m: 0.02, dash_on_m: 0.045, dash_off_m: 0.045}
+    - {style: solid, width_m: 0.02, dash_on_m: 0.045, dash_off_m: 0.045}
+segments:
+  - {kind: line, length_m: 8.330088815692248}
+  - {kind: clothoid, length_m: 0.4, curvature_start_1pm: 0, curvature_end_1pm: 0.8333333333333334}
+  - {kind: arc, length_m: 3.369911184307752, curvature_1pm: 0.8333333333333334}
+  - {kind: clothoid, length_m: 0.4, curvature_start_1pm: 0.8333333333333334, curvature_end_1pm: 0}
+  - {kind: line, length_m: 8.330088815692248}
+  - {kind: clothoid, length_m: 0.4, curvature_start_1pm: 0, curvature_end_1pm: 0.8333333333333334}
+  - {kind: arc, length_m: 3.369911184307752, curvature_1pm: 0.8333333333333334}
+  - {kind: clothoid, length_m: 0.4, curvature_start_1pm: 0.8333333333333334, curvature_end_1pm: 0}
