@@ -49,6 +49,8 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& sou
       std::string num = piece.substr(br + 1, close - br - 1);
       if (num.empty() || !std::all_of(num.begin(), num.end(), [](unsigned char c) { return std::isdigit(c); }))
         throw ScenarioError(source + ": list index must be a number in \"" + path + "\"");
+      if (num.size() > 6)  // std::stoi would throw out_of_range past 2^31 (found by fuzzing, issue 16)
+        throw ScenarioError(source + ": no list element [" + num + "] to set");
       parts.push_back({{}, std::stoi(num)});
       br = piece.find('[', close);
     }

@@ -66,6 +66,17 @@ void validate_sweep(const SweepConfig& c, const fs::path& file) {
   }
   if (any_random && c.samples <= 0) throw ScenarioError(f + "samples: must be > 0 when a key is random");
   if (!any_random && c.samples > 0) throw ScenarioError(f + "samples: set but no key is random");
+  // the plan is expanded in memory: a product of large grids must be an error, not an
+  // out-of-memory kill (found by fuzzing the loader, issue 16)
+  constexpr double kMaxRuns = 100000;
+  double runs = c.repeats * (any_random ? c.samples : 1.0);
+  for (const auto& v : c.vary)
+    if (!v.random) runs *= v.count > 0 ? v.count : static_cast<double>(v.values.size());
+  if (runs > kMaxRuns) {
+    std::ostringstream m;
+    m << f << "vary: the plan has " << runs << " runs (values x grids x samples x repeats): at most " << kMaxRuns;
+    throw ScenarioError(m.str());
+  }
 }
 
 }  // namespace

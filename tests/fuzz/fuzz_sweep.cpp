@@ -2,6 +2,7 @@
 // ScenarioError; every planned run must have a unique id and its overrides.
 #include <set>
 
+#include "auriga/sim/archive.hpp"
 #include "auriga/sim/sweep.hpp"
 #include "fuzz_support.hpp"
 

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   std::vector<fs::path> files;
   for (int i = 1; i < argc; ++i) {
     const fs::path p = argv[i];
+    if (!fs::exists(p)) {
+      std::cerr << "replay: no such file or folder: " << p.string() << "\n";
+      return 2;
+    }
     if (fs::is_directory(p)) {
       for (const auto& e : fs::directory_iterator(p))
         if (e.is_regular_file()) files.push_back(e.path());

@@ -77,6 +77,9 @@ TEST(Scenario, OverridesApplyAndTheirErrorsNameTheOverride) {
             "--set stack.controller.k_angle=abc: stack.controller.k_angle: expected a number, got \"abc\"");
   EXPECT_NE(error_of("name: x\n", {"stack.controler.k_angle=1"}).find("stack.controler: unknown key"),
             std::string::npos);
+  EXPECT_EQ(error_of("name: x\n", {"props[99999999999].x_m=1"}),
+            "--set props[99999999999].x_m=1: no list element [99999999999] to set")
+      << "an index past int is an error, not std::out_of_range";
 }
 
 TEST(Scenario, ResolvedScenarioLoadsBackIdentical) {

@@ -136,6 +136,11 @@ TEST(SweepPlan, BadFilesAreRejectedWithTheField) {
             std::string::npos);
   EXPECT_NE(message("base: a.yaml\nrepeats: 0\n").find("repeats"), std::string::npos);
   EXPECT_NE(message("base: a.yaml\nvary:\n  - {values: [\"1\"]}\n").find("key"), std::string::npos);
+  EXPECT_NE(message("base: a.yaml\nvary:\n  - {key: a, from: 0, to: 1, count: 10000}\n"
+                    "  - {key: b, from: 0, to: 1, count: 10000}\n")
+                .find("vary: the plan has 1e+08 runs (values x grids x samples x repeats): at most 100000"),
+            std::string::npos)
+      << "expanded in memory: an error, not an out-of-memory kill";
   EXPECT_EQ(message("base: a.yaml\nrepeats: 2\nrepeats: 3\n"),
             (dir / "bad.yaml").string() + ":3:1: repeats: duplicate key (first at " + (dir / "bad.yaml").string() + ":2:1)");
 }
@@ -544,7 +549,9 @@ TEST(SweepCli, TwoHundredRunsWithFivePercentKilledResumeCompletesAndLosesNothing
   EXPECT_EQ(failed, 10);
   const auto before = lines_of(test::read_file(opt.out_dir / "results.csv"));
   ASSERT_EQ(before.size(), 201u);
-  EXPECT_EQ(ok_rows(opt.out_dir / "results.csv"), 190);
+  int ok = 0;  // run, k_distance, repeat, seed, status, ...
+  for (const auto& line : before) ok += cells_of(line).size() > 4 && cells_of(line)[4] == "ok";
+  EXPECT_EQ(ok, 190);
 
   opt.resume = true;
   const auto second = run_sweep(plan, opt);
@@ -557,7 +564,9 @@ TEST(SweepCli, TwoHundredRunsWithFivePercentKilledResumeCompletesAndLosesNothing
     const std::string& id = plan.runs[i].id;
     // every run reached aurigasim exactly once: the finished ones were not run again
     EXPECT_EQ(lines_of(test::read_file(dir / "calls" / id)).size(), 1u) << id;
-    if (!injected.count(id)) EXPECT_EQ(after[i + 1], before[i + 1]) << "a finished result changed: " << id;
+    if (!injected.count(id)) {
+      EXPECT_EQ(after[i + 1], before[i + 1]) << "a finished result changed: " << id;
+    }
   }
   if (!HasFailure()) fs::remove_all(dir);
 }

@@ -1,0 +1,2 @@
+name: x
+#set props[99999999999].x_m=1
