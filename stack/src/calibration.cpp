@@ -77,8 +77,21 @@ void read_camera_yaml_text(const std::string& text, const std::string& source, C
   try {
     cv::FileStorage fsr(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fsr.isOpened()) throw std::invalid_argument(source + ": not an OpenCV camera YAML");
-    fsr["camera_matrix"] >> k;
-    fsr["distortion_coefficients"] >> d;
+    // the declared size first: `rows: 3, cols: 999999999` would allocate before the data is read
+    // (found by fuzzing, issue 16)
+    auto small_matrix = [&](const char* key, int max_numbers, cv::Mat& out) {
+      const cv::FileNode n = fsr[key];
+      if (n.empty()) return;
+      if (n.isMap()) {
+        const int rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
+        if (rows < 0 || cols < 0 || static_cast<long long>(rows) * cols > max_numbers)
+          throw std::invalid_argument(source + ": " + key + ": expected at most " + std::to_string(max_numbers) +
+                                      " numbers, got rows " + std::to_string(rows) + " x cols " + std::to_string(cols));
+      }
+      n >> out;
+    };
+    small_matrix("camera_matrix", 9, k);
+    small_matrix("distortion_coefficients", 14, d);
     fsr["image_width"] >> w;
     fsr["image_height"] >> h;
   } catch (const cv::Exception& e) {

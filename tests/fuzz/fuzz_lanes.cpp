@@ -37,7 +37,15 @@ cv::Mat image_from(const std::uint8_t* data, std::size_t size) {
   } else {
     for (std::size_t i = 0; i < bytes; i += n) std::memcpy(dst + i, src, std::min(n, bytes - i));  // tiled
   }
-  if (depth == CV_32F || depth == CV_64F) cv::patchNaNs(m, 0.0);
+  // finite pixels (NaN and inf are not images): cv::patchNaNs takes CV_32F only, so by hand
+  if (depth == CV_32F || depth == CV_64F) {
+    cv::Mat flat = m.reshape(1);
+    for (int r = 0; r < flat.rows; ++r)
+      for (int c = 0; c < flat.cols; ++c) {
+        if (depth == CV_32F && !std::isfinite(flat.at<float>(r, c))) flat.at<float>(r, c) = 0.0f;
+        if (depth == CV_64F && !std::isfinite(flat.at<double>(r, c))) flat.at<double>(r, c) = 0.0;
+      }
+  }
   return m;
 }
 

@@ -1,0 +1,20 @@
+%YAML:1.0
+---
+image_width: 640
+image_height: 480
+board_width: 9
+board_height: 6
+square_size: 2.5000000000000001e-02
+nr_of_frames: 12
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols:вл
+   dt: d
+   data: [ 5.2050000000000000e+02, 0., 3.2100000000000000e+02, 0.,
+       5.1900000000000000e+02, 2.4150000000000000e+02, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+d a  ta: [ -3.0e-01, 1.0e-01, 1.0e-03, -1.0e-03, 0. ]
+avg_reprojection_error: 3.1e-01
