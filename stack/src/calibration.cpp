@@ -94,8 +94,13 @@ void read_camera_yaml_text(const std::string& text, const std::string& source, C
     small_matrix("distortion_coefficients", 14, d);
     fsr["image_width"] >> w;
     fsr["image_height"] >> h;
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(source + ": not an OpenCV camera YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error out on some malformed keys (found by fuzzing)
+    throw std::invalid_argument(source + ": not an OpenCV camera YAML (" + e.what() + ")");
   }
   if (k.empty() || k.dims != 2 || k.rows != 3 || k.cols != 3 || k.channels() != 1)
     throw std::invalid_argument(source + ": camera_matrix: expected a 3x3 matrix");
