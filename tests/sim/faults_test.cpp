@@ -267,7 +267,9 @@ TEST(VehicleSimFaults, ALatencySpikeDelaysItsFrameAndTheOnesBehindItInOrder) {
     const auto [cap, at] = delivered[i];
     EXPECT_GE(at - cap, 30) << "never earlier than the camera's latency";
     EXPECT_LE(at - cap, 30 + 60) << "at most one spike late";
-    if (i) EXPECT_GT(cap, delivered[i - 1].first) << "in capture order";
+    if (i) {
+      EXPECT_GT(cap, delivered[i - 1].first) << "in capture order";
+    }
     late += at - cap > 30;
   }
   EXPECT_GE(late, spikes);
