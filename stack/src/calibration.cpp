@@ -1,5 +1,7 @@
 #include "auriga/stack/calibration.hpp"
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <opencv2/calib3d.hpp>
@@ -67,6 +69,72 @@ CalibrationResult calibrate_camera(const std::vector<cv::Mat>& images, const Cal
   out.camera.cy = k.at<double>(1, 2);
   out.camera.distortion.assign(d.begin<double>(), d.end<double>());
   return out;
+}
+
+void read_camera_yaml_text(const std::string& text, const std::string& source, CameraModel& cam) {
+  cv::Mat k, d;
+  int w = 0, h = 0;
+  try {
+    cv::FileStorage fsr(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    if (!fsr.isOpened()) throw std::invalid_argument(source + ": not an OpenCV camera YAML");
+    // the declared size first: `rows: 3, cols: 999999999` would allocate before the data is read
+    // (found by fuzzing, issue 16)
+    auto small_matrix = [&](const char* key, int max_numbers, cv::Mat& out) {
+      const cv::FileNode n = fsr[key];
+      if (n.empty()) return;
+      if (n.isMap()) {
+        const int rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
+        if (rows < 0 || cols < 0 || static_cast<long long>(rows) * cols > max_numbers)
+          throw std::invalid_argument(source + ": " + key + ": expected at most " + std::to_string(max_numbers) +
+                                      " numbers, got rows " + std::to_string(rows) + " x cols " + std::to_string(cols));
+      }
+      n >> out;
+    };
+    small_matrix("camera_matrix", 9, k);
+    small_matrix("distortion_coefficients", 14, d);
+    fsr["image_width"] >> w;
+    fsr["image_height"] >> h;
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(source + ": not an OpenCV camera YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error out on some malformed keys (found by fuzzing)
+    throw std::invalid_argument(source + ": not an OpenCV camera YAML (" + e.what() + ")");
+  }
+  if (k.empty() || k.dims != 2 || k.rows != 3 || k.cols != 3 || k.channels() != 1)
+    throw std::invalid_argument(source + ": camera_matrix: expected a 3x3 matrix");
+  if (w <= 0 || h <= 0) throw std::invalid_argument(source + ": image_width, image_height: expected positive sizes");
+  if (!d.empty() && (d.dims != 2 || d.channels() != 1 || (d.rows != 1 && d.cols != 1)))
+    throw std::invalid_argument(source + ": distortion_coefficients: expected a row or column of numbers");
+  k.convertTo(k, CV_64F);
+  CameraModel out = cam;
+  out.width = w;
+  out.height = h;
+  out.fx = k.at<double>(0, 0);
+  out.fy = k.at<double>(1, 1);
+  out.cx = k.at<double>(0, 2);
+  out.cy = k.at<double>(1, 2);
+  out.distortion.clear();
+  if (!d.empty()) {
+    d.convertTo(d, CV_64F);
+    d = d.reshape(1, 1).clone();
+    out.distortion.assign(d.begin<double>(), d.end<double>());
+  }
+  try {
+    validate(out);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  cam = out;
+}
+
+void read_camera_yaml(const std::string& file, CameraModel& cam) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot open the camera file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  read_camera_yaml_text(text.str(), file, cam);
 }
 
 }  // namespace auriga::stack
