@@ -20,6 +20,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)  # the EGL backend (surfaceless or device platform)
 
 # stack/ is also a project of its own (cmake -S stack); here it joins the tree.
 add_subdirectory(stack)

@@ -27,4 +27,4 @@ add_library(auriga::render ALIAS auriga_render)
 target_include_directories(auriga_render PUBLIC include)
 target_link_libraries(auriga_render
   PUBLIC auriga::tracks opencv_core
-  PRIVATE auriga::options PkgConfig::OSMESA opencv_imgproc opencv_imgcodecs)
+  PRIVATE auriga::options PkgConfig::OSMESA PkgConfig::EGL opencv_imgproc opencv_imgcodecs)

@@ -1,6 +1,7 @@
 #include "auriga/render/renderer.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -8,14 +9,11 @@
 #include <stdexcept>
 #include <string>
 
-#define GL_GLEXT_PROTOTYPES
-#include <GL/gl.h>
-#include <GL/glext.h>
-
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/context.hpp"
 #include "check.hpp"
+#include "gl_api.hpp"
 
 namespace auriga::render {
 
@@ -26,6 +24,7 @@ void validate(const RendererConfig& c) {
   detail::check_range("render", "msaa_samples", c.msaa_samples, 0, 16);
   detail::check_range("render", "mat_grid_px", c.mat_grid_px, 1, 32);
   detail::check_range("render", "lod_error_px", c.lod_error_px, 0.0, 10.0);
+  (void)resolve_backend(c.gl);  // an unknown AURIGA_GL is bad input too
 }
 
 namespace {
@@ -201,42 +200,42 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-GLuint compile(GLenum type, const char* src, int mode) {
-  GLuint s = glCreateShader(type);
+GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) {
+  GLuint s = gl.CreateShader(type);
   const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
   const char* parts[3] = {head.c_str(), mode == 5 ? kPaintGlsl : "", src};
-  glShaderSource(s, 3, parts, nullptr);
-  glCompileShader(s);
+  gl.ShaderSource(s, 3, parts, nullptr);
+  gl.CompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("render: shader compile failed: ") + log);
   }
   return s;
 }
 
-GLuint link(const char* vs, const char* fs, int mode = -1) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs, -1), f = compile(GL_FRAGMENT_SHADER, fs, mode);
-  GLuint p = glCreateProgram();
-  glAttachShader(p, v);
-  glAttachShader(p, f);
-  glLinkProgram(p);
-  glDeleteShader(v);
-  glDeleteShader(f);
+GLuint link(const detail::GlApi& gl, const char* vs, const char* fs, int mode = -1) {
+  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, -1), f = compile(gl, GL_FRAGMENT_SHADER, fs, mode);
+  GLuint p = gl.CreateProgram();
+  gl.AttachShader(p, v);
+  gl.AttachShader(p, f);
+  gl.LinkProgram(p);
+  gl.DeleteShader(v);
+  gl.DeleteShader(f);
   GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("render: program link failed: ") + log);
   }
   return p;
 }
 
-void check_fbo(const char* what) {
-  const GLenum s = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+void check_fbo(const detail::GlApi& gl, const char* what) {
+  const GLenum s = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (s != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error(std::string("render: incomplete framebuffer (") + what + "): " + std::to_string(s));
 }
@@ -290,6 +289,7 @@ struct Renderer::Impl {
   Distorter distorter;
   Scene scene;
   std::unique_ptr<Context> context;
+  detail::GlApi gl;  // entry points of this context's backend
   cv::Size size;  // ideal render size
   int samples = 0;
 
@@ -307,10 +307,11 @@ struct Renderer::Impl {
 
   Impl(const RendererConfig& c, Scene s)
       : config(c), camera((validate(c), c.camera)), distorter(camera), scene(std::move(s)) {
-    context = Context::create();
+    context = Context::create(c.gl);
+    gl.load([this](const char* name) { return context->proc_address(name); });
     size = distorter.ideal_size();
     GLint max_samples = 0;
-    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = config.msaa_samples > 1 ? std::min(config.msaa_samples, static_cast<int>(max_samples)) : 0;
     add_walls();
     build_programs();
@@ -323,18 +324,18 @@ struct Renderer::Impl {
   ~Impl() {
     context->make_current();
     for (int m = 0; m < kModes; ++m) {
-      glDeleteProgram(scene_prog[m]);
-      glDeleteProgram(id_prog[m]);
+      gl.DeleteProgram(scene_prog[m]);
+      gl.DeleteProgram(id_prog[m]);
     }
-    glDeleteTextures(1, &mat_grid_tex);
-    glDeleteVertexArrays(1, &vao);
-    glDeleteBuffers(1, &vbo);
-    glDeleteBuffers(1, &id_vbo);
-    if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+    gl.DeleteTextures(1, &mat_grid_tex);
+    gl.DeleteVertexArrays(1, &vao);
+    gl.DeleteBuffers(1, &vbo);
+    gl.DeleteBuffers(1, &id_vbo);
+    if (!textures.empty()) gl.DeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     GLuint fbos[] = {ms_fbo, resolve_fbo, id_fbo};
-    glDeleteFramebuffers(3, fbos);
+    gl.DeleteFramebuffers(3, fbos);
     GLuint rbs[] = {ms_color, ms_depth, resolve_color, id_color, id_depth};
-    glDeleteRenderbuffers(5, rbs);
+    gl.DeleteRenderbuffers(5, rbs);
   }
 
   // the room: four walls at the floor's edges in the background colour
@@ -380,8 +381,8 @@ struct Renderer::Impl {
 
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
-      scene_prog[m] = link(kSceneVs, kSceneFs, m);
-      id_prog[m] = link(kSceneVs, kIdFs, m);
+      scene_prog[m] = link(gl, kSceneVs, kSceneFs, m);
+      id_prog[m] = link(gl, kSceneVs, kIdFs, m);
     }
   }
 
@@ -389,17 +390,17 @@ struct Renderer::Impl {
     for (const cv::Mat& t : scene.textures) {
       cv::Mat m = t.isContinuous() ? t : t.clone();
       GLuint tex = 0;
-      glGenTextures(1, &tex);
-      glBindTexture(GL_TEXTURE_2D, tex);
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, m.cols, m.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, m.data);
-      glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
-      while (glGetError() != GL_NO_ERROR) {
+      gl.GenTextures(1, &tex);
+      gl.BindTexture(GL_TEXTURE_2D, tex);
+      gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      gl.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, m.cols, m.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, m.data);
+      gl.GenerateMipmap(GL_TEXTURE_2D);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      gl.TexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
+      while (gl.GetError() != GL_NO_ERROR) {
       }  // anisotropy is optional
       textures.push_back(tex);
     }
@@ -444,64 +445,64 @@ struct Renderer::Impl {
     }
     // front to back for early depth rejection: paint, then the mat under it, then the floor
     std::stable_sort(ranges.begin(), ranges.end(), [](const DrawRange& a, const DrawRange& b) { return a.order < b.order; });
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vertex)), verts.data(), GL_STATIC_DRAW);
+    gl.GenVertexArrays(1, &vao);
+    gl.BindVertexArray(vao);
+    gl.GenBuffers(1, &vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vertex)), verts.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(sizeof(Vertex));
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
-    glGenBuffers(1, &id_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, id_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ids.size() * sizeof(std::uint32_t)), ids.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(4);
-    glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
-    glBindVertexArray(0);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    gl.EnableVertexAttribArray(3);
+    gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
+    gl.GenBuffers(1, &id_vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, id_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ids.size() * sizeof(std::uint32_t)), ids.data(), GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(4);
+    gl.VertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
+    gl.BindVertexArray(0);
   }
 
   void build_framebuffers() {
     const int w = size.width, h = size.height;
-    glGenFramebuffers(1, &ms_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
-    glGenRenderbuffers(1, &ms_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, ms_color);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
-    glGenRenderbuffers(1, &ms_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, ms_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
-    check_fbo("scene");
+    gl.GenFramebuffers(1, &ms_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    gl.GenRenderbuffers(1, &ms_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, ms_color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
+    gl.GenRenderbuffers(1, &ms_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, ms_depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
+    check_fbo(gl, "scene");
 
     if (samples > 0) {
-      glGenFramebuffers(1, &resolve_fbo);
-      glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
-      glGenRenderbuffers(1, &resolve_color);
-      glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
-      check_fbo("resolve");
+      gl.GenFramebuffers(1, &resolve_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+      gl.GenRenderbuffers(1, &resolve_color);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+      check_fbo(gl, "resolve");
     }
 
-    glGenFramebuffers(1, &id_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
-    glGenRenderbuffers(1, &id_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, id_color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, id_color);
-    glGenRenderbuffers(1, &id_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, id_depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, id_depth);
-    check_fbo("ids");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.GenFramebuffers(1, &id_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    gl.GenRenderbuffers(1, &id_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, id_color);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, id_color);
+    gl.GenRenderbuffers(1, &id_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, id_depth);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, id_depth);
+    check_fbo(gl, "ids");
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
   // clip from world: OpenCV pixel convention (centres at integers, v down) mapped so that
@@ -575,30 +576,30 @@ struct Renderer::Impl {
 
   // per-program uniforms that do not change within a pass
   void set_pass_uniforms(GLuint prog, const std::array<float, 16>& m, const Eigen::Vector3d& eye, bool ids) {
-    glUseProgram(prog);
-    glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
-    glUniform1i(glGetUniformLocation(prog, "u_tex"), 0);
+    gl.UseProgram(prog);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_tex"), 0);
     if (ids) return;
     const LightingConfig& l = config.lighting;
     const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
-    glUniform3f(glGetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
-    glUniform3f(glGetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
                 float(std::cos(el) * std::sin(az)), float(std::sin(el)));
-    glUniform3f(glGetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
                 float(l.light_rgb[1] * l.light_intensity), float(l.light_rgb[2] * l.light_intensity));
-    glUniform3f(glGetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
                 float(l.ambient_rgb[2]));
-    glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
-    glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
-    glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
-    glUniform1i(glGetUniformLocation(prog, "u_mat_grid"), 1);
-    glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_exposure"), float(l.exposure));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_mat_grid"), 1);
+    gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
                 float(1.0 / (grid_step * grid_h)));
     // gl_FragCoord = pixel centre + 0.5; node k sits on pixel k * step, texel centre (k + 0.5) / n
     const double step = grid_step;
-    glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
+    gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
                 float((0.5 - 0.5 / step) / grid_h));
-    glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_gamma"), float(l.gamma));
   }
 
   DrawStats stats;
@@ -621,79 +622,102 @@ struct Renderer::Impl {
     for (const DrawRange& r : ranges) used[r.mode] = true;
     for (int k = 0; k < kModes; ++k)
       if (used[k]) set_pass_uniforms(progs[k], m, eye, ids);
-    glBindVertexArray(vao);
-    glActiveTexture(GL_TEXTURE0);
+    gl.BindVertexArray(vao);
+    gl.ActiveTexture(GL_TEXTURE0);
     GLuint current = 0;
     for (const DrawRange& r : ranges) {
       if (signs_only && !r.sign_front) continue;
       if (r.light >= 0 && (light_states[static_cast<std::size_t>(r.light)] == r.lamp) != r.lamp_lit) continue;
       const GLuint prog = progs[r.mode];
-      if (prog != current) glUseProgram(current = prog);
+      if (prog != current) gl.UseProgram(current = prog);
       if (!ids) {
-        glUniform1f(glGetUniformLocation(prog, "u_spec"), r.specular);
-        glUniform1f(glGetUniformLocation(prog, "u_shin"), r.shininess);
+        gl.Uniform1f(gl.GetUniformLocation(prog, "u_spec"), r.specular);
+        gl.Uniform1f(gl.GetUniformLocation(prog, "u_shin"), r.shininess);
       } else {
-        glUniform1ui(glGetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
+        gl.Uniform1ui(gl.GetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
       }
-      if (r.mode == 2 || r.mode == 3) glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.mode == 2 || r.mode == 3) gl.BindTexture(GL_TEXTURE_2D, r.texture);
       if (r.paint >= 0) {
         const PaintStrip& p = scene.paint[static_cast<std::size_t>(r.paint)];
-        glUniform4f(glGetUniformLocation(prog, "u_strip"), float(p.half_width_m), float(p.dash_on_m),
+        gl.Uniform4f(gl.GetUniformLocation(prog, "u_strip"), float(p.half_width_m), float(p.dash_on_m),
                     float(p.dash_period_m), float(p.end_m - p.begin_m));
-        glUniform1i(glGetUniformLocation(prog, "u_loop"), p.loop ? 1 : 0);
+        gl.Uniform1i(gl.GetUniformLocation(prog, "u_loop"), p.loop ? 1 : 0);
       }
       if (r.marking) {
-        glEnable(GL_POLYGON_OFFSET_FILL);
-        glPolygonOffset(-1.0f, -4.0f);
+        gl.Enable(GL_POLYGON_OFFSET_FILL);
+        gl.PolygonOffset(-1.0f, -4.0f);
       }
       const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
       if (b.chunks.empty()) {
-        glDrawArrays(GL_TRIANGLES, r.first, r.count);
+        gl.DrawArrays(GL_TRIANGLES, r.first, r.count);
         stats.triangles += r.count / 3;
       } else {
         select_chunks(b, r.first, clip, chunk_first, chunk_count);
         if (!chunk_first.empty())
-          glMultiDrawArrays(GL_TRIANGLES, chunk_first.data(), chunk_count.data(),
+          gl.MultiDrawArrays(GL_TRIANGLES, chunk_first.data(), chunk_count.data(),
                             static_cast<GLsizei>(chunk_first.size()));
       }
-      if (r.marking) glDisable(GL_POLYGON_OFFSET_FILL);
+      if (r.marking) gl.Disable(GL_POLYGON_OFFSET_FILL);
     }
-    glBindVertexArray(0);
+    gl.BindVertexArray(0);
+  }
+
+  bool time_stages = false;
+  FrameTimings timings;
+  using Clock = std::chrono::steady_clock;
+  // seconds since `t` (and t reset to now) when stage timing is on
+  double lap(Clock::time_point& t) const {
+    if (!time_stages) return 0.0;
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
   }
 
   cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index, double time_s) {
     context->make_current();
     stats = {};
     set_time(time_s);
+    timings = {};
+    auto t = time_stages ? Clock::now() : Clock::time_point{};
     const int w = size.width, h = size.height;
     const LightingConfig& l = config.lighting;
-    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
-    glViewport(0, 0, w, h);
-    glEnable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    if (samples > 0) glEnable(GL_MULTISAMPLE);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    gl.Viewport(0, 0, w, h);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    if (samples > 0) gl.Enable(GL_MULTISAMPLE);
     auto tone = [&](double v) { return float(std::pow(std::clamp(v * l.exposure, 0.0, 1.0), 1.0 / l.gamma)); };
     const auto bg = background_linear();
-    glClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.ClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    timings.submit_s += lap(t);
     fill_mat_grid(pose);
+    timings.grid_s = lap(t);
     draw(scene_prog, pose, false, false);
+    timings.submit_s += lap(t);
 
     GLuint read_fbo = ms_fbo;
     if (samples > 0) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
-      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+      gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       read_fbo = resolve_fbo;
     }
+    if (time_stages) {
+      gl.Finish();
+      timings.raster_s = lap(t);
+    }
     cv::Mat ideal(h, w, CV_8UC3);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    apply_sensor(ideal, frame_index);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    timings.readback_s = lap(t);
+    apply_sensor(ideal, frame_index, t);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_LINEAR);
+    timings.distort_s = lap(t);
     return out;
   }
 
@@ -748,13 +772,13 @@ struct Renderer::Impl {
     grid_w = size.width / grid_step + 2;
     grid_h = size.height / grid_step + 2;
     grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 3, 0.0f);
-    glGenTextures(1, &mat_grid_tex);
-    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, grid_w, grid_h, 0, GL_RGB, GL_FLOAT, grid.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.GenTextures(1, &mat_grid_tex);
+    gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, grid_w, grid_h, 0, GL_RGB, GL_FLOAT, grid.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
 
   // the shader's Blinn-Phong + Fresnel + sky term of an up-facing plane, toned, per grid node
@@ -792,19 +816,17 @@ struct Renderer::Impl {
           *out++ = static_cast<float>(std::pow(std::clamp(col * l.exposure, 0.0, 1.0), 1.0 / l.gamma));
         }
       }
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGB, GL_FLOAT, grid.data());
-    glActiveTexture(GL_TEXTURE0);
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGB, GL_FLOAT, grid.data());
+    gl.ActiveTexture(GL_TEXTURE0);
   }
 
-  void apply_sensor(cv::Mat& img, std::uint64_t frame_index) {
-    if (noise_table.empty() && vignette_gain.empty()) return;
-    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
+  void apply_sensor(cv::Mat& img, std::uint64_t frame_index, Clock::time_point& t) {
     const int w = img.cols, n = 3 * w;
-    for (int v = 0; v < img.rows; ++v) {
-      std::uint8_t* px = img.ptr<std::uint8_t>(v);
-      if (!vignette_gain.empty()) {
+    if (!vignette_gain.empty()) {
+      for (int v = 0; v < img.rows; ++v) {
+        std::uint8_t* px = img.ptr<std::uint8_t>(v);
         const std::uint16_t* g = vignette_gain.data() + static_cast<std::size_t>(v) * w;
         for (int u = 0; u < w; ++u) {
           const std::uint32_t gu = g[u];
@@ -812,31 +834,36 @@ struct Renderer::Impl {
             px[3 * u + k] = static_cast<std::uint8_t>((px[3 * u + k] * gu + 32767u) / 65535u);
         }
       }
-      if (!noise_table.empty()) {
-        // saturating px + t in 16 bits, with OpenCV's SIMD conversions
-        const std::int16_t* t = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
-        const cv::Mat row(1, n, CV_8U, px), noise(1, n, CV_16S, const_cast<std::int16_t*>(t));
-        row.convertTo(wide, CV_16S);
-        wide += noise;
-        wide.convertTo(row, CV_8U);
-      }
+      timings.vignette_s = lap(t);
     }
+    if (noise_table.empty()) return;
+    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
+    for (int v = 0; v < img.rows; ++v) {
+      // saturating px + t in 16 bits, with OpenCV's SIMD conversions
+      std::uint8_t* px = img.ptr<std::uint8_t>(v);
+      const std::int16_t* tab = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
+      const cv::Mat row(1, n, CV_8U, px), noise(1, n, CV_16S, const_cast<std::int16_t*>(tab));
+      row.convertTo(wide, CV_16S);
+      wide += noise;
+      wide.convertTo(row, CV_8U);
+    }
+    timings.noise_s = lap(t);
   }
 
   cv::Mat id_pass(const VehiclePose& pose, bool signs_only) {
     const int w = size.width, h = size.height;
-    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
-    glViewport(0, 0, w, h);
-    glEnable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    gl.Viewport(0, 0, w, h);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
     const GLuint zero[4] = {0, 0, 0, 0};
-    glClearBufferuiv(GL_COLOR, 0, zero);
-    glClear(GL_DEPTH_BUFFER_BIT);
+    gl.ClearBufferuiv(GL_COLOR, 0, zero);
+    gl.Clear(GL_DEPTH_BUFFER_BIT);
     draw(id_prog, pose, true, signs_only);
     cv::Mat ideal(h, w, CV_32S);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, ideal.data);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.ReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, ideal.data);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_NEAREST);
     return out;
@@ -930,5 +957,9 @@ cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index, dou
 FrameTruth Renderer::truth(const VehiclePose& pose, double time_s) { return impl_->truth(pose, time_s); }
 
 const DrawStats& Renderer::last_draw_stats() const { return impl_->stats; }
+
+void Renderer::set_stage_timing(bool on) { impl_->time_stages = on; }
+
+const FrameTimings& Renderer::last_frame_timings() const { return impl_->timings; }
 
 }  // namespace auriga::render

@@ -40,6 +40,7 @@ struct RenderOptions {
   std::vector<double> distortion;
   int width = 640, height = 480;
   int msaa = -1;  // -1: the scenario's or the default
+  std::string gl;  // empty: the scenario's or the default
 };
 
 // a colour picture of the truth: markings coloured by id, sign boxes drawn
@@ -88,6 +89,8 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
     for (int i = 0; i < 5; ++i) config.camera.distortion[i] = o.distortion[i];
   }
   if (o.msaa >= 0) config.msaa_samples = o.msaa;
+  if (o.gl == "osmesa") config.gl = render::ContextBackend::OSMesa;
+  else if (o.gl == "egl") config.gl = render::ContextBackend::EGL;
   const auto signs = render::roadside_signs(road, o.signs, o.first_sign_m, 0.0, o.sign_dir);
   props.insert(props.end(), signs.begin(), signs.end());
   render::Renderer renderer(config, road, props);
@@ -103,7 +106,7 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
   const cv::Mat frame = renderer.render(pose, o.frame);
   write_png(o.out, frame);
   std::cout << "wrote " << o.out << " (" << frame.cols << "x" << frame.rows << ", road " << road.name()
-            << ", station " << s << " m, lighting " << o.lighting << ")\n";
+            << ", station " << s << " m, lighting " << o.lighting << ", gl " << render::backend_name(config.gl) << ")\n";
   if (o.labels) {
     const render::FrameTruth t = renderer.truth(pose);
     std::filesystem::path base(o.out);
@@ -139,6 +142,8 @@ void register_render(CLI::App& app) {
   cmd->add_option("--frame", opts->frame, "frame index (seeds the sensor noise)");
   cmd->add_option("--distortion", opts->distortion, "k1 k2 p1 p2 k3")->expected(5);
   cmd->add_option("--msaa", opts->msaa, "multisample anti-aliasing samples (0 = off)")->check(CLI::Range(0, 16));
+  cmd->add_option("--gl", opts->gl, "off-screen GL backend: osmesa (default) or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
   auto* width = cmd->add_option("--width", opts->width, "image width (px)");
   auto* height = cmd->add_option("--height", opts->height, "image height (px)");
   cmd->callback([opts, lighting, width, height]() {

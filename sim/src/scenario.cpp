@@ -212,6 +212,7 @@ render::RendererConfig renderer_config(const Scenario& s) {
   r.lighting = s.lighting.custom ? s.lighting.settings : render::lighting_preset(s.lighting.preset);
   r.scene = s.scene;
   r.msaa_samples = s.msaa_samples;
+  r.gl = s.gl_backend;
   r.noise_seed = s.seed * 0x9E3779B97F4A7C15ULL + 0x52454E44ULL;  // "REND" stream
   return r;
 }

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -144,6 +146,142 @@ void BM_FlatRoadVsEmpty(benchmark::State& state) {
   alternate(state, road_only, empty, "flat_road");
 }
 
+// CPU time of the calling thread: with LP_NUM_THREADS=0 llvmpipe rasterizes on it, so this
+// is the frame's work without the time other processes held the core (the machine is shared)
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The default frame taken apart, in one loop with the floor (the flat road) and the empty
+// frame: per frame, renderers of the default scene with one component left out each run after
+// each other on the same pose, so a loaded machine slows them alike; a component's cost is the
+// median of the per-frame differences (default minus the frame without it). The CPU stages
+// (shading grid, submit, read-back, noise; vignetting and the distortion remap, which the
+// default frame does not use, from frames that switch them on) come from the renderer's
+// stage timers. Fixed iterations: the table is printed once.
+//   LP_NUM_THREADS=0 bench_render --benchmark_filter=BM_FrameBreakdown
+void BM_FrameBreakdown(benchmark::State& state) {
+  const render::RendererConfig c = config_of_width(state);
+  const tracks::Road road = tracks::preset("oval");
+  const auto signs = render::roadside_signs(road, 10);
+  const render::Scene full = render::build_scene(road, signs, c.scene);
+  struct Variant {
+    std::string name;
+    std::unique_ptr<render::Renderer> r;
+    std::vector<double> t;
+  };
+  std::vector<Variant> v;
+  auto add = [&](std::string name, const render::RendererConfig& cfg, render::Scene scene) {
+    v.push_back({std::move(name), std::make_unique<render::Renderer>(cfg, std::move(scene)), {}});
+    v.back().r->set_stage_timing(true);
+  };
+  auto without = [&](auto drop) {
+    render::Scene s = full;
+    std::vector<render::Batch> keep;
+    for (std::size_t i = 0; i < s.batches.size(); ++i)
+      if (!drop(s.batches[i], i)) keep.push_back(std::move(s.batches[i]));
+    s.batches = std::move(keep);
+    return s;
+  };
+  add("default", c, full);
+  {
+    v.push_back({"default, untimed", std::make_unique<render::Renderer>(c, full), {}});
+  }
+  add("empty", c, render::Scene{});
+  {
+    render::Scene flat = without([](const render::Batch& b, std::size_t) { return b.kind != render::BatchKind::Road; });
+    for (auto& b : flat.batches) b.kind = render::BatchKind::Emissive;
+    add("flat road (floor)", c, std::move(flat));
+  }
+  add("- mat", c, without([](const render::Batch& b, std::size_t) { return b.kind == render::BatchKind::Road; }));
+  for (std::size_t i = 0; i < full.batches.size(); ++i)
+    if (full.batches[i].kind == render::BatchKind::Marking)
+      add("- paint " + std::to_string(full.paint[static_cast<std::size_t>(full.batches[i].paint)].marking) +
+              (full.paint[static_cast<std::size_t>(full.batches[i].paint)].dash_on_m <
+                       full.paint[static_cast<std::size_t>(full.batches[i].paint)].dash_period_m
+                   ? " (dashed)" : " (solid)"),
+          c, without([i](const render::Batch&, std::size_t j) { return j == i; }));
+  add("- signs and poles", c, without([](const render::Batch& b, std::size_t) {
+        return b.kind == render::BatchKind::SignFace || b.kind == render::BatchKind::Solid;
+      }));
+  {
+    render::Scene s = full;
+    s.has_floor = false;  // no walls (the clear colour is then the sky's: same cost)
+    add("- walls", c, std::move(s));
+  }
+  {
+    render::RendererConfig g = c;
+    g.lighting.specular_scale = 0.0;
+    add("- glare (specular 0)", g, full);
+  }
+  {
+    render::RendererConfig g = c;
+    g.lighting.noise_sigma = 0.0;
+    add("- noise", g, full);
+  }
+  {
+    render::RendererConfig g = c;
+    g.lighting.vignetting = 0.35;
+    add("+ vignetting 0.35", g, full);
+  }
+  {
+    render::RendererConfig g = c;
+    g.camera.distortion = {-0.30, 0.09, 0.0, 0.0, -0.01};
+    add("+ distortion", g, full);
+  }
+  for (auto& x : v)
+    for (int i = 0; i < 3; ++i) x.r->render({}, 0);
+  std::vector<render::FrameTimings> stages[3];  // default, + vignetting, + distortion
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(0.5 * frame / 30.0));
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    for (auto& x : v) {
+      const double t0 = thread_cpu_s();
+      cv::Mat m = x.r->render(pose, frame);
+      benchmark::DoNotOptimize(m.data);
+      x.t.push_back(thread_cpu_s() - t0);
+    }
+    stages[0].push_back(v[0].r->last_frame_timings());
+    stages[1].push_back(v[v.size() - 2].r->last_frame_timings());
+    stages[2].push_back(v.back().r->last_frame_timings());
+    ++frame;
+  }
+  auto median = [](std::vector<double> x) {
+    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+    return x[x.size() / 2];
+  };
+  auto stage = [&](int k, double render::FrameTimings::*f) {
+    std::vector<double> x;
+    for (const auto& s : stages[k]) x.push_back(s.*f);
+    return 1e3 * median(x);
+  };
+  const double def = 1e3 * median(v[0].t), floor = 1e3 * median(v[3].t);
+  std::printf("\n%dx%d, %zu frames, medians of the thread's CPU time (ms); 'cost' = default minus the frame "
+              "without it, per frame\n",
+              c.camera.width_px, c.camera.height_px, v[0].t.size());
+  std::printf("| %-26s | %8s | %8s | %8s |\n", "frame", "ms", "/ floor", "cost");
+  std::printf("|---|---|---|---|\n");
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    std::vector<double> d;
+    for (std::size_t i = 0; i < v[k].t.size(); ++i) d.push_back(v[0].t[i] - v[k].t[i]);
+    const double ms = 1e3 * median(v[k].t);
+    std::printf("| %-26s | %8.3f | %8.2f | %8.3f |\n", v[k].name.c_str(), ms, ms / floor, k == 0 ? 0.0 : 1e3 * median(d));
+  }
+  std::printf("stages of the default frame (timers): grid %.3f, submit %.3f, raster %.3f, read-back %.3f, "
+              "convert %.3f, noise %.3f ms; vignetting %.3f, distortion remap %.3f ms (frames that use them)\n",
+              stage(0, &render::FrameTimings::grid_s), stage(0, &render::FrameTimings::submit_s),
+              stage(0, &render::FrameTimings::raster_s), stage(0, &render::FrameTimings::readback_s),
+              stage(0, &render::FrameTimings::convert_s), stage(0, &render::FrameTimings::noise_s),
+              stage(1, &render::FrameTimings::vignette_s), stage(2, &render::FrameTimings::distort_s));
+  std::printf("default / floor = %.3f (target <= 1.25)\n", def / floor);
+  state.counters["default_ms"] = def;
+  state.counters["floor_ms"] = floor;
+  state.counters["ratio_to_floor"] = def / floor;
+}
+
 void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
 void BM_EmptyScene(benchmark::State& s) { run(s, false, false); }
 void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
@@ -153,6 +291,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FlatRoadVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrackLength)->Arg(0)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameBreakdown)->Arg(640)->Arg(320)->Iterations(120)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmptyScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultSceneTruth)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();

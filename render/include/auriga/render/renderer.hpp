@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "auriga/render/camera.hpp"
+#include "auriga/render/context.hpp"
 #include "auriga/render/lighting.hpp"
 #include "auriga/render/scene.hpp"
 #include "auriga/tracks/props.hpp"
@@ -27,6 +28,7 @@ struct RendererConfig {
   int mat_grid_px = 16;         // px between the nodes where the mat's shading is evaluated (1: every pixel)
   double lod_error_px = 0.5;    // largest projected chord error of the road's and the paint's curves
                                 // (picks each chunk's level of detail; 0: the finest everywhere)
+  ContextBackend gl = ContextBackend::Default;  // off-screen GL: OSMesa, EGL, or Default (see there)
 };
 
 template <class Ar>
@@ -38,6 +40,8 @@ void fields(Ar& ar, RendererConfig& c) {
   ar("noise_seed", c.noise_seed, "", 0, 1.8e19, "seed of the sensor noise");
   ar("mat_grid_px", c.mat_grid_px, "px", 1, 32, "spacing of the mat's shading grid (1: every pixel)");
   ar("lod_error_px", c.lod_error_px, "px", 0, 10, "largest projected chord error of curves (0: finest)");
+  ar.choice("gl", c.gl, {{"default", ContextBackend::Default}, {"osmesa", ContextBackend::OSMesa}, {"egl", ContextBackend::EGL}},
+            "off-screen GL backend (default: $AURIGA_GL if set, else osmesa)");
 }
 
 /// Throws std::invalid_argument "render.field = value: rule" (nested sections included).
@@ -74,6 +78,20 @@ struct DrawStats {
   int chunks_coarse = 0;   // drawn chunks at a level coarser than the finest
 };
 
+/// Wall time of each stage of the last render() (seconds), when stage timing is on
+/// (Renderer::set_stage_timing): for benchmarks. With timing on, the frame waits for the
+/// rasterizer (glFinish) before reading back, so `raster_s` holds every batch's fragments.
+struct FrameTimings {
+  double grid_s = 0;      // the mat's shading grid on the CPU and its upload
+  double submit_s = 0;    // clear and draw calls (culling, levels of detail, state)
+  double raster_s = 0;    // the GL work behind them: clear, vertices, fragments
+  double readback_s = 0;  // glReadPixels into the BGR8 image
+  double convert_s = 0;   // channel conversion after the read-back (0 when read as BGR)
+  double vignette_s = 0;  // vignetting gain
+  double noise_s = 0;     // sensor noise
+  double distort_s = 0;   // lens distortion remap
+};
+
 /// Renders frames of one scene. Owns its own off-screen GL context, created on the
 /// constructing thread; use a Renderer from one thread at a time (one per thread for
 /// parallel sweeps). Several renderers may live on one thread.
@@ -99,6 +117,10 @@ class Renderer {
   FrameTruth truth(const VehiclePose& pose, double time_s = 0.0);
   /// What the last render() or truth() call drew.
   const DrawStats& last_draw_stats() const;
+  /// Times each stage of render() from now on (off by default: costs a glFinish per frame).
+  void set_stage_timing(bool on);
+  /// The stages of the last render() (zero unless stage timing is on).
+  const FrameTimings& last_frame_timings() const;
 
  private:
   struct Impl;

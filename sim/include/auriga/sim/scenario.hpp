@@ -104,6 +104,7 @@ struct Scenario {
   LightingSpec lighting;
   render::SceneConfig scene;         // materials
   int msaa_samples = 0;              // renderer multisampling (paint is anti-aliased without it)
+  render::ContextBackend gl_backend = render::ContextBackend::Default;  // off-screen GL of the renderer
   bool stack_camera_from_render = true;  // the stack's camera model = the rendered camera (ideal
                                          // calibration); false = use stack.lanes.preprocess.camera
   stack::PipelineConfig stack;
@@ -122,6 +123,10 @@ void fields(Ar& ar, Scenario& c) {
   ar("lighting", c.lighting, "lighting of the rendered scene");
   ar("scene", c.scene, "materials of the rendered scene");
   ar("msaa_samples", c.msaa_samples, "", 0, 16, "renderer multisampling samples");
+  ar.choice("gl_backend", c.gl_backend,
+            {{"default", render::ContextBackend::Default}, {"osmesa", render::ContextBackend::OSMesa},
+             {"egl", render::ContextBackend::EGL}},
+            "off-screen GL of the renderer (default: $AURIGA_GL if set, else osmesa; same bytes on llvmpipe)");
   ar("stack_camera_from_render", c.stack_camera_from_render, "", 0, 1,
      "calibrate the stack to the rendered camera (false: stack.lanes.preprocess.camera as given)");
   ar("stack", c.stack, "the robot's software");
