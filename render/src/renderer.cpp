@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/context.hpp"
@@ -267,7 +268,22 @@ struct DrawRange {
   int light = -1;  // a traffic light's lamp: drawn when (state of light == lamp) == lamp_lit
   tracks::LightState lamp = tracks::LightState::Red;
   bool lamp_lit = false;
+  std::array<float, 3> lo{}, hi{};  // world bounding box of the batch's vertices
 };
+
+// True when the box lies wholly outside one plane of the view frustum of `clip`.
+bool box_outside(const Eigen::Matrix4d& clip, const std::array<float, 3>& lo, const std::array<float, 3>& hi,
+                 Eigen::Vector4d (&q)[8]) {
+  for (int i = 0; i < 8; ++i)
+    q[i] = clip * Eigen::Vector4d((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2], 1.0);
+  for (int axis = 0; axis < 3; ++axis)
+    for (double side : {-1.0, 1.0}) {
+      bool all = true;
+      for (const auto& v : q) all = all && side * v[axis] > v[3];
+      if (all) return true;
+    }
+  return false;
+}
 
 int draw_order(BatchKind k) {
   switch (k) {
@@ -425,6 +441,13 @@ struct Renderer::Impl {
       r.texture = b.texture >= 0 ? textures.at(b.texture) : 0;
       r.specular = static_cast<float>(b.specular * config.lighting.specular_scale);
       r.shininess = static_cast<float>(b.shininess);
+      r.lo = {INFINITY, INFINITY, INFINITY};
+      r.hi = {-INFINITY, -INFINITY, -INFINITY};
+      for (const Vertex& x : b.vertices)
+        for (int k = 0; k < 3; ++k) {
+          r.lo[k] = std::min(r.lo[k], x.position[k]);
+          r.hi[k] = std::max(r.hi[k], x.position[k]);
+        }
       const auto first = verts.size();
       verts.insert(verts.end(), b.vertices.begin(), b.vertices.end());
       if (r.mode == 1) {
@@ -542,20 +565,7 @@ struct Renderer::Impl {
     const double near = camera.config().near_m;
     for (const BatchChunk& c : b.chunks) {
       Eigen::Vector4d q[8];
-      for (int i = 0; i < 8; ++i)
-        q[i] = clip * Eigen::Vector4d((i & 1) ? c.hi[0] : c.lo[0], (i & 2) ? c.hi[1] : c.lo[1],
-                                      (i & 4) ? c.hi[2] : c.lo[2], 1.0);
-      bool outside = false;
-      for (int axis = 0; axis < 3 && !outside; ++axis)
-        for (double side : {-1.0, 1.0}) {
-          bool all = true;
-          for (const auto& v : q) all = all && side * v[axis] > v[3];
-          if (all) {
-            outside = true;
-            break;
-          }
-        }
-      if (outside) {
+      if (box_outside(clip, c.lo, c.hi, q)) {
         ++stats.chunks_culled;
         continue;
       }
@@ -628,6 +638,9 @@ struct Renderer::Impl {
     for (const DrawRange& r : ranges) {
       if (signs_only && !r.sign_front) continue;
       if (r.light >= 0 && (light_states[static_cast<std::size_t>(r.light)] == r.lamp) != r.lamp_lit) continue;
+      const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
+      Eigen::Vector4d q[8];
+      if (b.chunks.empty() && box_outside(clip, r.lo, r.hi, q)) continue;  // nothing of it in view
       const GLuint prog = progs[r.mode];
       if (prog != current) gl.UseProgram(current = prog);
       if (!ids) {
@@ -647,7 +660,6 @@ struct Renderer::Impl {
         gl.Enable(GL_POLYGON_OFFSET_FILL);
         gl.PolygonOffset(-1.0f, -4.0f);
       }
-      const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
       if (b.chunks.empty()) {
         gl.DrawArrays(GL_TRIANGLES, r.first, r.count);
         stats.triangles += r.count / 3;
@@ -708,13 +720,16 @@ struct Renderer::Impl {
       gl.Finish();
       timings.raster_s = lap(t);
     }
-    cv::Mat ideal(h, w, CV_8UC3);
+    // read back RGBA (llvmpipe's own layout: a copy, where BGR costs a per-pixel repack), then
+    // one pass to the stack's BGR with the sensor noise added on the way
+    quad.create(h, w, CV_8UC4);
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
-    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl.ReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, quad.data);
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     timings.readback_s = lap(t);
-    apply_sensor(ideal, frame_index, t);
+    cv::Mat ideal(h, w, CV_8UC3);
+    apply_sensor(quad, ideal, frame_index, t);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_LINEAR);
     timings.distort_s = lap(t);
@@ -753,9 +768,7 @@ struct Renderer::Impl {
     }
   }
 
-  // vignetting, then noise, in place on the BGR8 frame. Row r of frame f takes the noise
-  // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
-  cv::Mat wide;  // a row in 16 bits (apply_sensor)
+  cv::Mat quad;  // the read-back in four channels (apply_sensor)
 
   // The mat's toned colour on a screen grid (a node every mat_grid_px pixels, bilinear between):
   // flat, one albedo, a directional light, so each pixel's colour is a function of its ray,
@@ -765,16 +778,20 @@ struct Renderer::Impl {
   int grid_step = 16;
   GLuint mat_grid_tex = 0;
   int grid_w = 0, grid_h = 0;
-  std::vector<float> grid;
+  std::vector<std::uint8_t> grid;  // RGBA8: llvmpipe filters 8-bit texels in its fast integer path
+  std::array<double, 255> tone_step{};  // linear colour where the toned 8-bit code k becomes k + 1
 
   void build_mat_grid() {
     grid_step = config.mat_grid_px;
     grid_w = size.width / grid_step + 2;
     grid_h = size.height / grid_step + 2;
-    grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 3, 0.0f);
+    grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 4, 255);
+    // code(c) = round(255 * clamp(c * exposure, 0, 1)^(1 / gamma)): the number of steps below c
+    const LightingConfig& l = config.lighting;
+    for (int k = 0; k < 255; ++k) tone_step[static_cast<std::size_t>(k)] = std::pow((k + 0.5) / 255.0, l.gamma) / l.exposure;
     gl.GenTextures(1, &mat_grid_tex);
     gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, grid_w, grid_h, 0, GL_RGB, GL_FLOAT, grid.data());
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, grid_w, grid_h, 0, GL_RGBA, GL_UNSIGNED_BYTE, grid.data());
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -798,7 +815,7 @@ struct Renderer::Impl {
       diffuse[k] = scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl);
     }
     const double fx = camera.fx(), fy = camera.fy();
-    float* out = grid.data();
+    std::uint8_t* out = grid.data();
     for (int j = 0; j < grid_h; ++j)
       for (int i = 0; i < grid_w; ++i) {
         const Eigen::Vector3d ray = r * Eigen::Vector3d((i * grid_step - c.x()) / fx, (j * grid_step - c.y()) / fy, 1.0);
@@ -813,41 +830,69 @@ struct Renderer::Impl {
         for (int k = 0; k < 3; ++k) {
           const double d = nz > 0 ? diffuse[k] : scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl_v);
           const double col = d + spec * light[k] * blinn * ndl_v * (0.3 + fresnel) + spec * fresnel * l.sky_rgb[k] * 0.2;
-          *out++ = static_cast<float>(std::pow(std::clamp(col * l.exposure, 0.0, 1.0), 1.0 / l.gamma));
+          *out++ = static_cast<std::uint8_t>(std::upper_bound(tone_step.begin(), tone_step.end(), col) - tone_step.begin());
         }
+        ++out;  // alpha
       }
     gl.ActiveTexture(GL_TEXTURE1);
     gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGB, GL_FLOAT, grid.data());
+    gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGBA, GL_UNSIGNED_BYTE, grid.data());
     gl.ActiveTexture(GL_TEXTURE0);
   }
 
-  void apply_sensor(cv::Mat& img, std::uint64_t frame_index, Clock::time_point& t) {
-    const int w = img.cols, n = 3 * w;
+  // RGBA8 read-back in, BGR8 frame out: vignetting (in place on the read-back), then the
+  // channel swap with the noise added, one pass. Row r of frame f takes the noise values from
+  // table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
+  void apply_sensor(cv::Mat& rgba, cv::Mat& bgr, std::uint64_t frame_index, Clock::time_point& t) {
+    const int w = rgba.cols;
     if (!vignette_gain.empty()) {
-      for (int v = 0; v < img.rows; ++v) {
-        std::uint8_t* px = img.ptr<std::uint8_t>(v);
+      for (int v = 0; v < rgba.rows; ++v) {
+        std::uint8_t* px = rgba.ptr<std::uint8_t>(v);
         const std::uint16_t* g = vignette_gain.data() + static_cast<std::size_t>(v) * w;
         for (int u = 0; u < w; ++u) {
           const std::uint32_t gu = g[u];
           for (int k = 0; k < 3; ++k)
-            px[3 * u + k] = static_cast<std::uint8_t>((px[3 * u + k] * gu + 32767u) / 65535u);
+            px[4 * u + k] = static_cast<std::uint8_t>((px[4 * u + k] * gu + 32767u) / 65535u);
         }
       }
       timings.vignette_s = lap(t);
     }
-    if (noise_table.empty()) return;
+    if (noise_table.empty()) {
+      cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+      timings.convert_s = lap(t);
+      return;
+    }
     const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
-    for (int v = 0; v < img.rows; ++v) {
-      // saturating px + t in 16 bits, with OpenCV's SIMD conversions
-      std::uint8_t* px = img.ptr<std::uint8_t>(v);
+    for (int v = 0; v < rgba.rows; ++v) {
       const std::int16_t* tab = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
-      const cv::Mat row(1, n, CV_8U, px), noise(1, n, CV_16S, const_cast<std::int16_t*>(tab));
-      row.convertTo(wide, CV_16S);
-      wide += noise;
-      wide.convertTo(row, CV_8U);
+      add_noise_row(rgba.ptr<std::uint8_t>(v), tab, bgr.ptr<std::uint8_t>(v), w);
     }
     timings.noise_s = lap(t);
+  }
+
+  // out[3u + k] = saturate(in[4u + 2 - k] + noise[3u + k]): RGBA to BGR with the noise, in
+  // OpenCV's universal intrinsics (16 or 32 pixels per step), the same sums as the scalar tail
+  static void add_noise_row(const std::uint8_t* in, const std::int16_t* noise, std::uint8_t* out, int w) {
+    int u = 0;
+#if CV_SIMD
+    constexpr int kLanes = cv::v_uint8::nlanes, kHalf = kLanes / 2;
+    for (; u + kLanes <= w; u += kLanes) {
+      cv::v_uint8 r, g, b, a;
+      cv::v_load_deinterleave(in + 4 * u, r, g, b, a);
+      cv::v_int16 nb0, ng0, nr0, nb1, ng1, nr1;
+      cv::v_load_deinterleave(noise + 3 * u, nb0, ng0, nr0);
+      cv::v_load_deinterleave(noise + 3 * (u + kHalf), nb1, ng1, nr1);
+      auto add = [](const cv::v_uint8& c, const cv::v_int16& n0, const cv::v_int16& n1) {
+        cv::v_uint16 lo, hi;
+        cv::v_expand(c, lo, hi);
+        return cv::v_pack_u(cv::v_reinterpret_as_s16(lo) + n0, cv::v_reinterpret_as_s16(hi) + n1);
+      };
+      cv::v_store_interleave(out + 3 * u, add(b, nb0, nb1), add(g, ng0, ng1), add(r, nr0, nr1));
+    }
+#endif
+    for (; u < w; ++u)
+      for (int k = 0; k < 3; ++k)
+        out[3 * u + k] = static_cast<std::uint8_t>(std::clamp(in[4 * u + 2 - k] + noise[3 * u + k], 0, 255));
   }
 
   cv::Mat id_pass(const VehiclePose& pose, bool signs_only) {

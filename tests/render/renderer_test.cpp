@@ -110,7 +110,9 @@ TEST(Renderer, KnownPointsLandWhereTheCameraModelProjectsThem) {
 }
 
 // The mat's shading on a 16 px grid (the default) against every pixel: the same frame to a
-// fraction of an 8-bit level, glare included.
+// fraction of an 8-bit level, glare included. The nodes are 8-bit (each within half a level of
+// the exact colour, then interpolated), which puts the mean difference at 0.15-0.17 levels
+// (under 0.05 with float nodes, which cost the mat 1.35x the time to sample in llvmpipe).
 TEST(Renderer, MatShadingGridMatchesPerPixelShading) {
   const tracks::Road road = tracks::preset("paper_fig8");
   for (const char* lighting : {"nominal", "low_sun_glare", "bright"}) {
@@ -126,7 +128,7 @@ TEST(Renderer, MatShadingGridMatchesPerPixelShading) {
     cv::absdiff(grid.render(pose, 0), pixel.render(pose, 0), diff);
     double max_diff = 0;
     cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff);
-    EXPECT_LT(cv::mean(diff)[1], 0.05) << lighting;
+    EXPECT_LT(cv::mean(diff)[1], 0.25) << lighting;
     EXPECT_LE(max_diff, 3) << lighting;
   }
 }
