@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -48,6 +49,52 @@ flat out uint v_id;
 void main() {
   v_pos = a_pos; v_nrm = a_nrm; v_uv = a_uv; v_col = a_col; v_id = a_id;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+
+// A marking's strip (MODE 5): each outer vertex moves in toward the line, keeping a margin of
+// twice the lateral extent of a pixel's footprint at the vertex (from the pixel-to-ground
+// Jacobian; 2 mm at least) where that is less than the strip's built margin. The fragment
+// shader's coverage is zero beyond half that extent from the paint, so the pixels it loses
+// were all mat, drawn now by the mat's own (cheaper) shader from the same grid. a_nrm holds
+// the strip's lateral unit vector (set at upload), a_uv.y the lateral offset from the line.
+const char* kPaintVs = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec3 a_col;
+layout(location = 4) in uint a_id;
+uniform mat4 u_mvp;
+uniform vec3 u_eye;
+uniform vec3 u_cam_x, u_cam_y, u_cam_z;  // the optical frame's axes in the world
+uniform vec2 u_focal;                     // fx, fy (px)
+uniform vec4 u_strip;
+out vec3 v_pos;
+out vec3 v_nrm;
+out vec2 v_uv;
+out vec3 v_col;
+flat out uint v_id;
+void main() {
+  vec3 p = a_pos;
+  vec2 uv = a_uv;
+  float excess = abs(a_uv.y) - u_strip.x;
+  vec3 r = a_pos - u_eye;
+  vec3 q = vec3(dot(u_cam_x, r), dot(u_cam_y, r), dot(u_cam_z, r));
+  if (excess > 0.0 && q.z > 1e-3) {
+    vec3 jx = u_focal.x * (u_cam_x * q.z - u_cam_z * q.x) / (q.z * q.z);
+    vec3 jy = u_focal.y * (u_cam_y * q.z - u_cam_z * q.y) / (q.z * q.z);
+    float det = jx.x * jy.y - jx.y * jy.x;
+    if (abs(det) > 1e-9) {
+      vec2 gx = vec2(jy.y, -jy.x) / det, gy = vec2(-jx.y, jx.x) / det;  // ground per pixel step
+      float extent = abs(dot(a_nrm.xy, gx)) + abs(dot(a_nrm.xy, gy));
+      float shift = excess - min(excess, 2.0 * extent + 0.002);
+      float side = sign(a_uv.y);
+      p -= side * shift * a_nrm;
+      uv.y -= side * shift;
+    }
+  }
+  v_pos = p; v_nrm = vec3(0.0, 0.0, 1.0); v_uv = uv; v_col = a_col; v_id = a_id;
+  gl_Position = u_mvp * vec4(p, 1.0);
 }
 )";
 
@@ -204,7 +251,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) {
   GLuint s = gl.CreateShader(type);
   const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
-  const char* parts[3] = {head.c_str(), mode == 5 ? kPaintGlsl : "", src};
+  const char* parts[3] = {head.c_str(), mode == 5 && type == GL_FRAGMENT_SHADER ? kPaintGlsl : "", src};
   gl.ShaderSource(s, 3, parts, nullptr);
   gl.CompileShader(s);
   GLint ok = 0;
@@ -218,7 +265,7 @@ GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) 
 }
 
 GLuint link(const detail::GlApi& gl, const char* vs, const char* fs, int mode = -1) {
-  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, -1), f = compile(gl, GL_FRAGMENT_SHADER, fs, mode);
+  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, vs == kPaintVs ? mode : -1), f = compile(gl, GL_FRAGMENT_SHADER, fs, mode);
   GLuint p = gl.CreateProgram();
   gl.AttachShader(p, v);
   gl.AttachShader(p, f);
@@ -397,8 +444,23 @@ struct Renderer::Impl {
 
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
-      scene_prog[m] = link(gl, kSceneVs, kSceneFs, m);
-      id_prog[m] = link(gl, kSceneVs, kIdFs, m);
+      const char* vs = m == 5 ? kPaintVs : kSceneVs;
+      scene_prog[m] = link(gl, vs, kSceneFs, m);
+      id_prog[m] = link(gl, vs, kIdFs, m);
+    }
+  }
+
+  // A marking strip's vertices come in pairs across it (the same station uv.x, lateral
+  // offsets -w and +w); each vertex's normal becomes the unit vector from the pair's right
+  // vertex to its left one (the paint's vertex shader moves outer vertices along it)
+  static void set_lateral_directions(std::vector<Vertex>::iterator begin, std::vector<Vertex>::iterator end) {
+    std::map<float, std::array<Eigen::Vector3f, 2>> across;
+    for (auto it = begin; it != end; ++it)
+      across[it->uv[0]][it->uv[1] > 0 ? 1 : 0] = Eigen::Vector3f(it->position[0], it->position[1], it->position[2]);
+    for (auto it = begin; it != end; ++it) {
+      const auto& pair = across[it->uv[0]];
+      const Eigen::Vector3f d = (pair[1] - pair[0]).normalized();
+      for (int k = 0; k < 3; ++k) it->normal[k] = d[k];
     }
   }
 
@@ -450,6 +512,7 @@ struct Renderer::Impl {
         }
       const auto first = verts.size();
       verts.insert(verts.end(), b.vertices.begin(), b.vertices.end());
+      if (r.marking) set_lateral_directions(verts.begin() + static_cast<std::ptrdiff_t>(first), verts.end());
       if (r.mode == 1) {
         // unlit colours toned once here rather than per fragment (a flat colour is the same
         // interpolated before or after the curve)
@@ -589,6 +652,15 @@ struct Renderer::Impl {
     gl.UseProgram(prog);
     gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
     gl.Uniform1i(gl.GetUniformLocation(prog, "u_tex"), 0);
+    {
+      // the paint's vertex shader: the optical frame (rows of camera_from_world) and focal lengths
+      const Eigen::Matrix3d rot = camera.camera_from_world(last_pose).linear();
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_x"), float(rot(0, 0)), float(rot(0, 1)), float(rot(0, 2)));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_y"), float(rot(1, 0)), float(rot(1, 1)), float(rot(1, 2)));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_z"), float(rot(2, 0)), float(rot(2, 1)), float(rot(2, 2)));
+      gl.Uniform2f(gl.GetUniformLocation(prog, "u_focal"), float(camera.fx()), float(camera.fy()));
+    }
     if (ids) return;
     const LightingConfig& l = config.lighting;
     const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
@@ -623,8 +695,10 @@ struct Renderer::Impl {
     for (std::size_t i = 0; i < light_states.size(); ++i)
       light_states[i] = tracks::light_state_at(scene.light_faces[i].prop, time_s);
   }
+  VehiclePose last_pose;  // the pose of the pass being drawn (set_pass_uniforms)
 
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
+    last_pose = pose;
     Eigen::Vector3d eye;
     const Eigen::Matrix4d clip = clip_from_world(pose, &eye);
     const auto m = column_major(clip);

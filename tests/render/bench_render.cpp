@@ -206,6 +206,9 @@ void BM_FrameBreakdown(benchmark::State& state) {
   add("- signs and poles", c, without([](const render::Batch& b, std::size_t) {
         return b.kind == render::BatchKind::SignFace || b.kind == render::BatchKind::Solid;
       }));
+  add("- sign faces and backs", c, without([](const render::Batch& b, std::size_t) {
+        return b.kind == render::BatchKind::SignFace;
+      }));
   {
     render::Scene s = full;
     s.has_floor = false;  // no walls (the clear colour is then the sky's: same cost)
