@@ -1,6 +1,7 @@
 #include "auriga/render/renderer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -164,6 +165,12 @@ uniform vec2 u_grid_offset;
 uniform float u_gamma;
 out vec4 o_color;
 void main() {
+#if MODE == 6
+  // the mat without multisampling: a mark (alpha 0) the CPU fills from the same grid after
+  // the read-back (fill_mat_pixels), cheaper than a filtered fetch per fragment in llvmpipe
+  o_color = vec4(0.0);
+  return;
+#endif
 #if MODE == 4
   // the mat: one albedo on one plane under a directional light, so its toned colour depends on
   // the pixel's ray alone; the CPU evaluates it on a coarse screen grid each frame (mat_grid)
@@ -299,7 +306,7 @@ int batch_mode(const Batch& b) {
   }
 }
 
-constexpr int kModes = 6;  // shader variants (MODE above)
+constexpr int kModes = 7;  // shader variants (MODE above; 6: the mat marked for the CPU)
 
 struct DrawRange {
   GLint first = 0;
@@ -490,6 +497,7 @@ struct Renderer::Impl {
       r.first = static_cast<GLint>(verts.size());
       r.count = static_cast<GLsizei>(b.vertices.size());
       r.mode = batch_mode(b);
+      if (r.mode == 4 && samples == 0) r.mode = 6;  // the mat's colour filled in on the CPU
       r.marking = b.kind == BatchKind::Marking;
       r.paint = r.marking ? b.paint : -1;
       if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
@@ -525,6 +533,7 @@ struct Renderer::Impl {
         const std::uint32_t id = t < b.triangle_ids.size() ? b.triangle_ids[t] : 0u;
         ids.insert(ids.end(), 3, id);
       }
+      if (r.mode == 6) mat_marked = true;
       r.order = draw_order(b.kind);
       r.batch = static_cast<int>(&b - scene.batches.data());
       ranges.push_back(r);
@@ -802,6 +811,10 @@ struct Renderer::Impl {
     gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, quad.data);
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     timings.readback_s = lap(t);
+    if (samples == 0 && mat_marked) {
+      fill_mat_pixels(quad);
+      timings.mat_fill_s = lap(t);
+    }
     cv::Mat ideal(h, w, CV_8UC3);
     apply_sensor(quad, ideal, frame_index, t);
     cv::Mat out;
@@ -854,6 +867,48 @@ struct Renderer::Impl {
   int grid_w = 0, grid_h = 0;
   std::vector<std::uint8_t> grid;  // RGBA8: llvmpipe filters 8-bit texels in its fast integer path
   std::array<double, 255> tone_step{};  // linear colour where the toned 8-bit code k becomes k + 1
+
+  bool mat_marked = false;  // some batch draws the mat as a mark (MODE 6)
+  std::vector<float> grid_row;  // the grid's nodes interpolated to one image row (fill_mat_pixels)
+
+  // The mat's pixels (alpha 0 after the read-back) get the grid's colour, bilinear between the
+  // nodes (node k on pixel k * step, as the shader's texture coordinates put it), rounded.
+  void fill_mat_pixels(cv::Mat& rgba) {
+    const int w = rgba.cols, step = grid_step;
+    grid_row.resize(static_cast<std::size_t>(grid_w) * 3);
+    const float inv = 1.0f / static_cast<float>(step);
+    for (int v = 0; v < rgba.rows; ++v) {
+      std::uint8_t* px = rgba.ptr<std::uint8_t>(v);
+      int u = 0;
+      while (u < w && px[4 * u + 3] != 0) ++u;
+      if (u == w) continue;  // no mat in this row
+      const int j = v / step;
+      const float fy = static_cast<float>(v - j * step) * inv;
+      const std::uint8_t* n0 = grid.data() + static_cast<std::size_t>(j) * grid_w * 4;
+      const std::uint8_t* n1 = n0 + static_cast<std::size_t>(grid_w) * 4;
+      for (int i = 0; i < grid_w; ++i)
+        for (int k = 0; k < 3; ++k)
+          grid_row[3 * i + k] = static_cast<float>(n0[4 * i + k]) + (static_cast<float>(n1[4 * i + k]) - n0[4 * i + k]) * fy;
+      // the row's colours cell by cell (contiguous: vectorizes), then taken where alpha is 0
+      row_rgba.resize(static_cast<std::size_t>(w));
+      for (int i = 0; i * step < w; ++i) {
+        const float* c = &grid_row[3 * i];
+        const int t_end = std::min(step, w - i * step);
+        std::uint32_t* out = row_rgba.data() + static_cast<std::size_t>(i) * step;
+        for (int t = 0; t < t_end; ++t) {
+          const float fx = static_cast<float>(t) * inv;
+          const auto r = static_cast<std::int32_t>(c[0] + (c[3] - c[0]) * fx + 0.5f);  // >= 0: truncation rounds
+          const auto g = static_cast<std::int32_t>(c[1] + (c[4] - c[1]) * fx + 0.5f);
+          const auto bl = static_cast<std::int32_t>(c[2] + (c[5] - c[2]) * fx + 0.5f);
+          out[t] = static_cast<std::uint32_t>(r | (g << 8) | (bl << 16)) | 0xff000000u;
+        }
+      }
+      static_assert(std::endian::native == std::endian::little, "RGBA bytes read as little-endian words");
+      auto* word = reinterpret_cast<std::uint32_t*>(px);
+      for (; u < w; ++u) word[u] = (word[u] >> 24) == 0 ? row_rgba[static_cast<std::size_t>(u)] : word[u];
+    }
+  }
+  std::vector<std::uint32_t> row_rgba;
 
   void build_mat_grid() {
     grid_step = config.mat_grid_px;

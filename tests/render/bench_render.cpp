@@ -273,10 +273,11 @@ void BM_FrameBreakdown(benchmark::State& state) {
     const double ms = 1e3 * median(v[k].t);
     std::printf("| %-26s | %8.3f | %8.2f | %8.3f |\n", v[k].name.c_str(), ms, ms / floor, k == 0 ? 0.0 : 1e3 * median(d));
   }
-  std::printf("stages of the default frame (timers): grid %.3f, submit %.3f, raster %.3f, read-back %.3f, "
-              "convert %.3f, noise %.3f ms; vignetting %.3f, distortion remap %.3f ms (frames that use them)\n",
+  std::printf("stages of the default frame (wall-clock timers): grid %.3f, submit %.3f, raster %.3f, read-back %.3f, "
+              "mat fill %.3f, convert %.3f, noise + BGR %.3f ms; vignetting %.3f, distortion remap %.3f ms (frames that use them)\n",
               stage(0, &render::FrameTimings::grid_s), stage(0, &render::FrameTimings::submit_s),
               stage(0, &render::FrameTimings::raster_s), stage(0, &render::FrameTimings::readback_s),
+              stage(0, &render::FrameTimings::mat_fill_s),
               stage(0, &render::FrameTimings::convert_s), stage(0, &render::FrameTimings::noise_s),
               stage(1, &render::FrameTimings::vignette_s), stage(2, &render::FrameTimings::distort_s));
   std::printf("default / floor = %.3f (target <= 1.25)\n", def / floor);

@@ -85,7 +85,8 @@ struct FrameTimings {
   double grid_s = 0;      // the mat's shading grid on the CPU and its upload
   double submit_s = 0;    // clear and draw calls (culling, levels of detail, state)
   double raster_s = 0;    // the GL work behind them: clear, vertices, fragments
-  double readback_s = 0;  // glReadPixels into the BGR8 image
+  double readback_s = 0;  // glReadPixels of the RGBA8 frame
+  double mat_fill_s = 0;  // the mat's pixels coloured from the shading grid on the CPU
   double convert_s = 0;   // channel conversion after the read-back (0 when read as BGR)
   double vignette_s = 0;  // vignetting gain
   double noise_s = 0;     // sensor noise
