@@ -1,21 +1,22 @@
 #include "auriga/render/renderer.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
 
-#define GL_GLEXT_PROTOTYPES
-#include <GL/gl.h>
-#include <GL/glext.h>
-
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/context.hpp"
 #include "check.hpp"
+#include "gl_api.hpp"
 
 namespace auriga::render {
 
@@ -26,6 +27,7 @@ void validate(const RendererConfig& c) {
   detail::check_range("render", "msaa_samples", c.msaa_samples, 0, 16);
   detail::check_range("render", "mat_grid_px", c.mat_grid_px, 1, 32);
   detail::check_range("render", "lod_error_px", c.lod_error_px, 0.0, 10.0);
+  (void)resolve_backend(c.gl);  // an unknown AURIGA_GL is bad input too
 }
 
 namespace {
@@ -48,6 +50,52 @@ flat out uint v_id;
 void main() {
   v_pos = a_pos; v_nrm = a_nrm; v_uv = a_uv; v_col = a_col; v_id = a_id;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+
+// A marking's strip (MODE 5): each outer vertex moves in toward the line, keeping a margin of
+// twice the lateral extent of a pixel's footprint at the vertex (from the pixel-to-ground
+// Jacobian; 2 mm at least) where that is less than the strip's built margin. The fragment
+// shader's coverage is zero beyond half that extent from the paint, so the pixels it loses
+// were all mat, drawn now by the mat's own (cheaper) shader from the same grid. a_nrm holds
+// the strip's lateral unit vector (set at upload), a_uv.y the lateral offset from the line.
+const char* kPaintVs = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec3 a_col;
+layout(location = 4) in uint a_id;
+uniform mat4 u_mvp;
+uniform vec3 u_eye;
+uniform vec3 u_cam_x, u_cam_y, u_cam_z;  // the optical frame's axes in the world
+uniform vec2 u_focal;                     // fx, fy (px)
+uniform vec4 u_strip;
+out vec3 v_pos;
+out vec3 v_nrm;
+out vec2 v_uv;
+out vec3 v_col;
+flat out uint v_id;
+void main() {
+  vec3 p = a_pos;
+  vec2 uv = a_uv;
+  float excess = abs(a_uv.y) - u_strip.x;
+  vec3 r = a_pos - u_eye;
+  vec3 q = vec3(dot(u_cam_x, r), dot(u_cam_y, r), dot(u_cam_z, r));
+  if (excess > 0.0 && q.z > 1e-3) {
+    vec3 jx = u_focal.x * (u_cam_x * q.z - u_cam_z * q.x) / (q.z * q.z);
+    vec3 jy = u_focal.y * (u_cam_y * q.z - u_cam_z * q.y) / (q.z * q.z);
+    float det = jx.x * jy.y - jx.y * jy.x;
+    if (abs(det) > 1e-9) {
+      vec2 gx = vec2(jy.y, -jy.x) / det, gy = vec2(-jx.y, jx.x) / det;  // ground per pixel step
+      float extent = abs(dot(a_nrm.xy, gx)) + abs(dot(a_nrm.xy, gy));
+      float shift = excess - min(excess, 2.0 * extent + 0.002);
+      float side = sign(a_uv.y);
+      p -= side * shift * a_nrm;
+      uv.y -= side * shift;
+    }
+  }
+  v_pos = p; v_nrm = vec3(0.0, 0.0, 1.0); v_uv = uv; v_col = a_col; v_id = a_id;
+  gl_Position = u_mvp * vec4(p, 1.0);
 }
 )";
 
@@ -117,6 +165,12 @@ uniform vec2 u_grid_offset;
 uniform float u_gamma;
 out vec4 o_color;
 void main() {
+#if MODE == 6
+  // the mat without multisampling: a mark (alpha 0) the CPU fills from the same grid after
+  // the read-back (fill_mat_pixels), cheaper than a filtered fetch per fragment in llvmpipe
+  o_color = vec4(0.0);
+  return;
+#endif
 #if MODE == 4
   // the mat: one albedo on one plane under a directional light, so its toned colour depends on
   // the pixel's ray alone; the CPU evaluates it on a coarse screen grid each frame (mat_grid)
@@ -201,42 +255,42 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-GLuint compile(GLenum type, const char* src, int mode) {
-  GLuint s = glCreateShader(type);
+GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) {
+  GLuint s = gl.CreateShader(type);
   const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
-  const char* parts[3] = {head.c_str(), mode == 5 ? kPaintGlsl : "", src};
-  glShaderSource(s, 3, parts, nullptr);
-  glCompileShader(s);
+  const char* parts[3] = {head.c_str(), mode == 5 && type == GL_FRAGMENT_SHADER ? kPaintGlsl : "", src};
+  gl.ShaderSource(s, 3, parts, nullptr);
+  gl.CompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("render: shader compile failed: ") + log);
   }
   return s;
 }
 
-GLuint link(const char* vs, const char* fs, int mode = -1) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs, -1), f = compile(GL_FRAGMENT_SHADER, fs, mode);
-  GLuint p = glCreateProgram();
-  glAttachShader(p, v);
-  glAttachShader(p, f);
-  glLinkProgram(p);
-  glDeleteShader(v);
-  glDeleteShader(f);
+GLuint link(const detail::GlApi& gl, const char* vs, const char* fs, int mode = -1) {
+  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, vs == kPaintVs ? mode : -1), f = compile(gl, GL_FRAGMENT_SHADER, fs, mode);
+  GLuint p = gl.CreateProgram();
+  gl.AttachShader(p, v);
+  gl.AttachShader(p, f);
+  gl.LinkProgram(p);
+  gl.DeleteShader(v);
+  gl.DeleteShader(f);
   GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("render: program link failed: ") + log);
   }
   return p;
 }
 
-void check_fbo(const char* what) {
-  const GLenum s = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+void check_fbo(const detail::GlApi& gl, const char* what) {
+  const GLenum s = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (s != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error(std::string("render: incomplete framebuffer (") + what + "): " + std::to_string(s));
 }
@@ -252,7 +306,7 @@ int batch_mode(const Batch& b) {
   }
 }
 
-constexpr int kModes = 6;  // shader variants (MODE above)
+constexpr int kModes = 7;  // shader variants (MODE above; 6: the mat marked for the CPU)
 
 struct DrawRange {
   GLint first = 0;
@@ -268,7 +322,22 @@ struct DrawRange {
   int light = -1;  // a traffic light's lamp: drawn when (state of light == lamp) == lamp_lit
   tracks::LightState lamp = tracks::LightState::Red;
   bool lamp_lit = false;
+  std::array<float, 3> lo{}, hi{};  // world bounding box of the batch's vertices
 };
+
+// True when the box lies wholly outside one plane of the view frustum of `clip`.
+bool box_outside(const Eigen::Matrix4d& clip, const std::array<float, 3>& lo, const std::array<float, 3>& hi,
+                 Eigen::Vector4d (&q)[8]) {
+  for (int i = 0; i < 8; ++i)
+    q[i] = clip * Eigen::Vector4d((i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2], 1.0);
+  for (int axis = 0; axis < 3; ++axis)
+    for (double side : {-1.0, 1.0}) {
+      bool all = true;
+      for (const auto& v : q) all = all && side * v[axis] > v[3];
+      if (all) return true;
+    }
+  return false;
+}
 
 int draw_order(BatchKind k) {
   switch (k) {
@@ -290,6 +359,7 @@ struct Renderer::Impl {
   Distorter distorter;
   Scene scene;
   std::unique_ptr<Context> context;
+  detail::GlApi gl;  // entry points of this context's backend
   cv::Size size;  // ideal render size
   int samples = 0;
 
@@ -307,10 +377,11 @@ struct Renderer::Impl {
 
   Impl(const RendererConfig& c, Scene s)
       : config(c), camera((validate(c), c.camera)), distorter(camera), scene(std::move(s)) {
-    context = Context::create();
+    context = Context::create(c.gl);
+    gl.load([this](const char* name) { return context->proc_address(name); });
     size = distorter.ideal_size();
     GLint max_samples = 0;
-    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = config.msaa_samples > 1 ? std::min(config.msaa_samples, static_cast<int>(max_samples)) : 0;
     add_walls();
     build_programs();
@@ -323,18 +394,18 @@ struct Renderer::Impl {
   ~Impl() {
     context->make_current();
     for (int m = 0; m < kModes; ++m) {
-      glDeleteProgram(scene_prog[m]);
-      glDeleteProgram(id_prog[m]);
+      gl.DeleteProgram(scene_prog[m]);
+      gl.DeleteProgram(id_prog[m]);
     }
-    glDeleteTextures(1, &mat_grid_tex);
-    glDeleteVertexArrays(1, &vao);
-    glDeleteBuffers(1, &vbo);
-    glDeleteBuffers(1, &id_vbo);
-    if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+    gl.DeleteTextures(1, &mat_grid_tex);
+    gl.DeleteVertexArrays(1, &vao);
+    gl.DeleteBuffers(1, &vbo);
+    gl.DeleteBuffers(1, &id_vbo);
+    if (!textures.empty()) gl.DeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     GLuint fbos[] = {ms_fbo, resolve_fbo, id_fbo};
-    glDeleteFramebuffers(3, fbos);
+    gl.DeleteFramebuffers(3, fbos);
     GLuint rbs[] = {ms_color, ms_depth, resolve_color, id_color, id_depth};
-    glDeleteRenderbuffers(5, rbs);
+    gl.DeleteRenderbuffers(5, rbs);
   }
 
   // the room: four walls at the floor's edges in the background colour
@@ -380,8 +451,23 @@ struct Renderer::Impl {
 
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
-      scene_prog[m] = link(kSceneVs, kSceneFs, m);
-      id_prog[m] = link(kSceneVs, kIdFs, m);
+      const char* vs = m == 5 ? kPaintVs : kSceneVs;
+      scene_prog[m] = link(gl, vs, kSceneFs, m);
+      id_prog[m] = link(gl, vs, kIdFs, m);
+    }
+  }
+
+  // A marking strip's vertices come in pairs across it (the same station uv.x, lateral
+  // offsets -w and +w); each vertex's normal becomes the unit vector from the pair's right
+  // vertex to its left one (the paint's vertex shader moves outer vertices along it)
+  static void set_lateral_directions(std::vector<Vertex>::iterator begin, std::vector<Vertex>::iterator end) {
+    std::map<float, std::array<Eigen::Vector3f, 2>> across;
+    for (auto it = begin; it != end; ++it)
+      across[it->uv[0]][it->uv[1] > 0 ? 1 : 0] = Eigen::Vector3f(it->position[0], it->position[1], it->position[2]);
+    for (auto it = begin; it != end; ++it) {
+      const auto& pair = across[it->uv[0]];
+      const Eigen::Vector3f d = (pair[1] - pair[0]).normalized();
+      for (int k = 0; k < 3; ++k) it->normal[k] = d[k];
     }
   }
 
@@ -389,17 +475,17 @@ struct Renderer::Impl {
     for (const cv::Mat& t : scene.textures) {
       cv::Mat m = t.isContinuous() ? t : t.clone();
       GLuint tex = 0;
-      glGenTextures(1, &tex);
-      glBindTexture(GL_TEXTURE_2D, tex);
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, m.cols, m.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, m.data);
-      glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
-      while (glGetError() != GL_NO_ERROR) {
+      gl.GenTextures(1, &tex);
+      gl.BindTexture(GL_TEXTURE_2D, tex);
+      gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      gl.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, m.cols, m.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, m.data);
+      gl.GenerateMipmap(GL_TEXTURE_2D);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      gl.TexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, 8.0f);
+      while (gl.GetError() != GL_NO_ERROR) {
       }  // anisotropy is optional
       textures.push_back(tex);
     }
@@ -411,6 +497,7 @@ struct Renderer::Impl {
       r.first = static_cast<GLint>(verts.size());
       r.count = static_cast<GLsizei>(b.vertices.size());
       r.mode = batch_mode(b);
+      if (r.mode == 4 && samples == 0) r.mode = 6;  // the mat's colour filled in on the CPU
       r.marking = b.kind == BatchKind::Marking;
       r.paint = r.marking ? b.paint : -1;
       if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
@@ -424,8 +511,16 @@ struct Renderer::Impl {
       r.texture = b.texture >= 0 ? textures.at(b.texture) : 0;
       r.specular = static_cast<float>(b.specular * config.lighting.specular_scale);
       r.shininess = static_cast<float>(b.shininess);
+      r.lo = {INFINITY, INFINITY, INFINITY};
+      r.hi = {-INFINITY, -INFINITY, -INFINITY};
+      for (const Vertex& x : b.vertices)
+        for (int k = 0; k < 3; ++k) {
+          r.lo[k] = std::min(r.lo[k], x.position[k]);
+          r.hi[k] = std::max(r.hi[k], x.position[k]);
+        }
       const auto first = verts.size();
       verts.insert(verts.end(), b.vertices.begin(), b.vertices.end());
+      if (r.marking) set_lateral_directions(verts.begin() + static_cast<std::ptrdiff_t>(first), verts.end());
       if (r.mode == 1) {
         // unlit colours toned once here rather than per fragment (a flat colour is the same
         // interpolated before or after the curve)
@@ -438,70 +533,71 @@ struct Renderer::Impl {
         const std::uint32_t id = t < b.triangle_ids.size() ? b.triangle_ids[t] : 0u;
         ids.insert(ids.end(), 3, id);
       }
+      if (r.mode == 6) mat_marked = true;
       r.order = draw_order(b.kind);
       r.batch = static_cast<int>(&b - scene.batches.data());
       ranges.push_back(r);
     }
     // front to back for early depth rejection: paint, then the mat under it, then the floor
     std::stable_sort(ranges.begin(), ranges.end(), [](const DrawRange& a, const DrawRange& b) { return a.order < b.order; });
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vertex)), verts.data(), GL_STATIC_DRAW);
+    gl.GenVertexArrays(1, &vao);
+    gl.BindVertexArray(vao);
+    gl.GenBuffers(1, &vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vertex)), verts.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(sizeof(Vertex));
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
-    glGenBuffers(1, &id_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, id_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ids.size() * sizeof(std::uint32_t)), ids.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(4);
-    glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
-    glBindVertexArray(0);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    gl.EnableVertexAttribArray(3);
+    gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
+    gl.GenBuffers(1, &id_vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, id_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ids.size() * sizeof(std::uint32_t)), ids.data(), GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(4);
+    gl.VertexAttribIPointer(4, 1, GL_UNSIGNED_INT, 0, nullptr);
+    gl.BindVertexArray(0);
   }
 
   void build_framebuffers() {
     const int w = size.width, h = size.height;
-    glGenFramebuffers(1, &ms_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
-    glGenRenderbuffers(1, &ms_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, ms_color);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
-    glGenRenderbuffers(1, &ms_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, ms_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
-    check_fbo("scene");
+    gl.GenFramebuffers(1, &ms_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    gl.GenRenderbuffers(1, &ms_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, ms_color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
+    gl.GenRenderbuffers(1, &ms_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, ms_depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
+    check_fbo(gl, "scene");
 
     if (samples > 0) {
-      glGenFramebuffers(1, &resolve_fbo);
-      glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
-      glGenRenderbuffers(1, &resolve_color);
-      glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
-      check_fbo("resolve");
+      gl.GenFramebuffers(1, &resolve_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+      gl.GenRenderbuffers(1, &resolve_color);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+      check_fbo(gl, "resolve");
     }
 
-    glGenFramebuffers(1, &id_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
-    glGenRenderbuffers(1, &id_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, id_color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, id_color);
-    glGenRenderbuffers(1, &id_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, id_depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, id_depth);
-    check_fbo("ids");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.GenFramebuffers(1, &id_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    gl.GenRenderbuffers(1, &id_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, id_color);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, id_color);
+    gl.GenRenderbuffers(1, &id_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, id_depth);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, id_depth);
+    check_fbo(gl, "ids");
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
   // clip from world: OpenCV pixel convention (centres at integers, v down) mapped so that
@@ -541,20 +637,7 @@ struct Renderer::Impl {
     const double near = camera.config().near_m;
     for (const BatchChunk& c : b.chunks) {
       Eigen::Vector4d q[8];
-      for (int i = 0; i < 8; ++i)
-        q[i] = clip * Eigen::Vector4d((i & 1) ? c.hi[0] : c.lo[0], (i & 2) ? c.hi[1] : c.lo[1],
-                                      (i & 4) ? c.hi[2] : c.lo[2], 1.0);
-      bool outside = false;
-      for (int axis = 0; axis < 3 && !outside; ++axis)
-        for (double side : {-1.0, 1.0}) {
-          bool all = true;
-          for (const auto& v : q) all = all && side * v[axis] > v[3];
-          if (all) {
-            outside = true;
-            break;
-          }
-        }
-      if (outside) {
+      if (box_outside(clip, c.lo, c.hi, q)) {
         ++stats.chunks_culled;
         continue;
       }
@@ -575,30 +658,39 @@ struct Renderer::Impl {
 
   // per-program uniforms that do not change within a pass
   void set_pass_uniforms(GLuint prog, const std::array<float, 16>& m, const Eigen::Vector3d& eye, bool ids) {
-    glUseProgram(prog);
-    glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
-    glUniform1i(glGetUniformLocation(prog, "u_tex"), 0);
+    gl.UseProgram(prog);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, m.data());
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_tex"), 0);
+    {
+      // the paint's vertex shader: the optical frame (rows of camera_from_world) and focal lengths
+      const Eigen::Matrix3d rot = camera.camera_from_world(last_pose).linear();
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_x"), float(rot(0, 0)), float(rot(0, 1)), float(rot(0, 2)));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_y"), float(rot(1, 0)), float(rot(1, 1)), float(rot(1, 2)));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_z"), float(rot(2, 0)), float(rot(2, 1)), float(rot(2, 2)));
+      gl.Uniform2f(gl.GetUniformLocation(prog, "u_focal"), float(camera.fx()), float(camera.fy()));
+    }
     if (ids) return;
     const LightingConfig& l = config.lighting;
     const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
-    glUniform3f(glGetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
-    glUniform3f(glGetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_eye"), float(eye.x()), float(eye.y()), float(eye.z()));
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_light_dir"), float(std::cos(el) * std::cos(az)),
                 float(std::cos(el) * std::sin(az)), float(std::sin(el)));
-    glUniform3f(glGetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_light"), float(l.light_rgb[0] * l.light_intensity),
                 float(l.light_rgb[1] * l.light_intensity), float(l.light_rgb[2] * l.light_intensity));
-    glUniform3f(glGetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_ambient"), float(l.ambient_rgb[0]), float(l.ambient_rgb[1]),
                 float(l.ambient_rgb[2]));
-    glUniform3f(glGetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
-    glUniform1f(glGetUniformLocation(prog, "u_exposure"), float(l.exposure));
-    glUniform1f(glGetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
-    glUniform1i(glGetUniformLocation(prog, "u_mat_grid"), 1);
-    glUniform2f(glGetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
+    gl.Uniform3f(gl.GetUniformLocation(prog, "u_sky"), float(l.sky_rgb[0]), float(l.sky_rgb[1]), float(l.sky_rgb[2]));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_exposure"), float(l.exposure));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_inv_gamma"), float(1.0 / l.gamma));
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_mat_grid"), 1);
+    gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_scale"), float(1.0 / (grid_step * grid_w)),
                 float(1.0 / (grid_step * grid_h)));
     // gl_FragCoord = pixel centre + 0.5; node k sits on pixel k * step, texel centre (k + 0.5) / n
     const double step = grid_step;
-    glUniform2f(glGetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
+    gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
                 float((0.5 - 0.5 / step) / grid_h));
-    glUniform1f(glGetUniformLocation(prog, "u_gamma"), float(l.gamma));
+    gl.Uniform1f(gl.GetUniformLocation(prog, "u_gamma"), float(l.gamma));
   }
 
   DrawStats stats;
@@ -612,8 +704,10 @@ struct Renderer::Impl {
     for (std::size_t i = 0; i < light_states.size(); ++i)
       light_states[i] = tracks::light_state_at(scene.light_faces[i].prop, time_s);
   }
+  VehiclePose last_pose;  // the pose of the pass being drawn (set_pass_uniforms)
 
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
+    last_pose = pose;
     Eigen::Vector3d eye;
     const Eigen::Matrix4d clip = clip_from_world(pose, &eye);
     const auto m = column_major(clip);
@@ -621,79 +715,111 @@ struct Renderer::Impl {
     for (const DrawRange& r : ranges) used[r.mode] = true;
     for (int k = 0; k < kModes; ++k)
       if (used[k]) set_pass_uniforms(progs[k], m, eye, ids);
-    glBindVertexArray(vao);
-    glActiveTexture(GL_TEXTURE0);
+    gl.BindVertexArray(vao);
+    gl.ActiveTexture(GL_TEXTURE0);
     GLuint current = 0;
     for (const DrawRange& r : ranges) {
       if (signs_only && !r.sign_front) continue;
       if (r.light >= 0 && (light_states[static_cast<std::size_t>(r.light)] == r.lamp) != r.lamp_lit) continue;
+      const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
+      Eigen::Vector4d q[8];
+      if (b.chunks.empty() && box_outside(clip, r.lo, r.hi, q)) continue;  // nothing of it in view
       const GLuint prog = progs[r.mode];
-      if (prog != current) glUseProgram(current = prog);
+      if (prog != current) gl.UseProgram(current = prog);
       if (!ids) {
-        glUniform1f(glGetUniformLocation(prog, "u_spec"), r.specular);
-        glUniform1f(glGetUniformLocation(prog, "u_shin"), r.shininess);
+        gl.Uniform1f(gl.GetUniformLocation(prog, "u_spec"), r.specular);
+        gl.Uniform1f(gl.GetUniformLocation(prog, "u_shin"), r.shininess);
       } else {
-        glUniform1ui(glGetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
+        gl.Uniform1ui(gl.GetUniformLocation(prog, "u_flag"), r.sign_front ? kSignFaceFlag : 0u);
       }
-      if (r.mode == 2 || r.mode == 3) glBindTexture(GL_TEXTURE_2D, r.texture);
+      if (r.mode == 2 || r.mode == 3) gl.BindTexture(GL_TEXTURE_2D, r.texture);
       if (r.paint >= 0) {
         const PaintStrip& p = scene.paint[static_cast<std::size_t>(r.paint)];
-        glUniform4f(glGetUniformLocation(prog, "u_strip"), float(p.half_width_m), float(p.dash_on_m),
+        gl.Uniform4f(gl.GetUniformLocation(prog, "u_strip"), float(p.half_width_m), float(p.dash_on_m),
                     float(p.dash_period_m), float(p.end_m - p.begin_m));
-        glUniform1i(glGetUniformLocation(prog, "u_loop"), p.loop ? 1 : 0);
+        gl.Uniform1i(gl.GetUniformLocation(prog, "u_loop"), p.loop ? 1 : 0);
       }
       if (r.marking) {
-        glEnable(GL_POLYGON_OFFSET_FILL);
-        glPolygonOffset(-1.0f, -4.0f);
+        gl.Enable(GL_POLYGON_OFFSET_FILL);
+        gl.PolygonOffset(-1.0f, -4.0f);
       }
-      const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
       if (b.chunks.empty()) {
-        glDrawArrays(GL_TRIANGLES, r.first, r.count);
+        gl.DrawArrays(GL_TRIANGLES, r.first, r.count);
         stats.triangles += r.count / 3;
       } else {
         select_chunks(b, r.first, clip, chunk_first, chunk_count);
         if (!chunk_first.empty())
-          glMultiDrawArrays(GL_TRIANGLES, chunk_first.data(), chunk_count.data(),
+          gl.MultiDrawArrays(GL_TRIANGLES, chunk_first.data(), chunk_count.data(),
                             static_cast<GLsizei>(chunk_first.size()));
       }
-      if (r.marking) glDisable(GL_POLYGON_OFFSET_FILL);
+      if (r.marking) gl.Disable(GL_POLYGON_OFFSET_FILL);
     }
-    glBindVertexArray(0);
+    gl.BindVertexArray(0);
+  }
+
+  bool time_stages = false;
+  FrameTimings timings;
+  using Clock = std::chrono::steady_clock;
+  // seconds since `t` (and t reset to now) when stage timing is on
+  double lap(Clock::time_point& t) const {
+    if (!time_stages) return 0.0;
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
   }
 
   cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index, double time_s) {
     context->make_current();
     stats = {};
     set_time(time_s);
+    timings = {};
+    auto t = time_stages ? Clock::now() : Clock::time_point{};
     const int w = size.width, h = size.height;
     const LightingConfig& l = config.lighting;
-    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
-    glViewport(0, 0, w, h);
-    glEnable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    if (samples > 0) glEnable(GL_MULTISAMPLE);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+    gl.Viewport(0, 0, w, h);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    if (samples > 0) gl.Enable(GL_MULTISAMPLE);
     auto tone = [&](double v) { return float(std::pow(std::clamp(v * l.exposure, 0.0, 1.0), 1.0 / l.gamma)); };
     const auto bg = background_linear();
-    glClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.ClearColor(tone(bg[0]), tone(bg[1]), tone(bg[2]), 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    timings.submit_s += lap(t);
     fill_mat_grid(pose);
+    timings.grid_s = lap(t);
     draw(scene_prog, pose, false, false);
+    timings.submit_s += lap(t);
 
     GLuint read_fbo = ms_fbo;
     if (samples > 0) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
-      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+      gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       read_fbo = resolve_fbo;
     }
+    if (time_stages) {
+      gl.Finish();
+      timings.raster_s = lap(t);
+    }
+    // read back RGBA (llvmpipe's own layout: a copy, where BGR costs a per-pixel repack), then
+    // one pass to the stack's BGR with the sensor noise added on the way
+    quad.create(h, w, CV_8UC4);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, quad.data);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    timings.readback_s = lap(t);
+    if (samples == 0 && mat_marked) {
+      fill_mat_pixels(quad);
+      timings.mat_fill_s = lap(t);
+    }
     cv::Mat ideal(h, w, CV_8UC3);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, ideal.data);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    apply_sensor(ideal, frame_index);
+    apply_sensor(quad, ideal, frame_index, t);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_LINEAR);
+    timings.distort_s = lap(t);
     return out;
   }
 
@@ -729,9 +855,7 @@ struct Renderer::Impl {
     }
   }
 
-  // vignetting, then noise, in place on the BGR8 frame. Row r of frame f takes the noise
-  // values from table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
-  cv::Mat wide;  // a row in 16 bits (apply_sensor)
+  cv::Mat quad;  // the read-back in four channels (apply_sensor)
 
   // The mat's toned colour on a screen grid (a node every mat_grid_px pixels, bilinear between):
   // flat, one albedo, a directional light, so each pixel's colour is a function of its ray,
@@ -741,20 +865,66 @@ struct Renderer::Impl {
   int grid_step = 16;
   GLuint mat_grid_tex = 0;
   int grid_w = 0, grid_h = 0;
-  std::vector<float> grid;
+  std::vector<std::uint8_t> grid;  // RGBA8: llvmpipe filters 8-bit texels in its fast integer path
+  std::array<double, 255> tone_step{};  // linear colour where the toned 8-bit code k becomes k + 1
+
+  bool mat_marked = false;  // some batch draws the mat as a mark (MODE 6)
+  std::vector<float> grid_row;  // the grid's nodes interpolated to one image row (fill_mat_pixels)
+
+  // The mat's pixels (alpha 0 after the read-back) get the grid's colour, bilinear between the
+  // nodes (node k on pixel k * step, as the shader's texture coordinates put it), rounded.
+  void fill_mat_pixels(cv::Mat& rgba) {
+    const int w = rgba.cols, step = grid_step;
+    grid_row.resize(static_cast<std::size_t>(grid_w) * 3);
+    const float inv = 1.0f / static_cast<float>(step);
+    for (int v = 0; v < rgba.rows; ++v) {
+      std::uint8_t* px = rgba.ptr<std::uint8_t>(v);
+      int u = 0;
+      while (u < w && px[4 * u + 3] != 0) ++u;
+      if (u == w) continue;  // no mat in this row
+      const int j = v / step;
+      const float fy = static_cast<float>(v - j * step) * inv;
+      const std::uint8_t* n0 = grid.data() + static_cast<std::size_t>(j) * grid_w * 4;
+      const std::uint8_t* n1 = n0 + static_cast<std::size_t>(grid_w) * 4;
+      for (int i = 0; i < grid_w; ++i)
+        for (int k = 0; k < 3; ++k)
+          grid_row[3 * i + k] = static_cast<float>(n0[4 * i + k]) + (static_cast<float>(n1[4 * i + k]) - n0[4 * i + k]) * fy;
+      // the row's colours cell by cell (contiguous: vectorizes), then taken where alpha is 0
+      row_rgba.resize(static_cast<std::size_t>(w));
+      for (int i = 0; i * step < w; ++i) {
+        const float* c = &grid_row[3 * i];
+        const int t_end = std::min(step, w - i * step);
+        std::uint32_t* out = row_rgba.data() + static_cast<std::size_t>(i) * step;
+        for (int t = 0; t < t_end; ++t) {
+          const float fx = static_cast<float>(t) * inv;
+          const auto r = static_cast<std::int32_t>(c[0] + (c[3] - c[0]) * fx + 0.5f);  // >= 0: truncation rounds
+          const auto g = static_cast<std::int32_t>(c[1] + (c[4] - c[1]) * fx + 0.5f);
+          const auto bl = static_cast<std::int32_t>(c[2] + (c[5] - c[2]) * fx + 0.5f);
+          out[t] = static_cast<std::uint32_t>(r | (g << 8) | (bl << 16)) | 0xff000000u;
+        }
+      }
+      static_assert(std::endian::native == std::endian::little, "RGBA bytes read as little-endian words");
+      auto* word = reinterpret_cast<std::uint32_t*>(px);
+      for (; u < w; ++u) word[u] = (word[u] >> 24) == 0 ? row_rgba[static_cast<std::size_t>(u)] : word[u];
+    }
+  }
+  std::vector<std::uint32_t> row_rgba;
 
   void build_mat_grid() {
     grid_step = config.mat_grid_px;
     grid_w = size.width / grid_step + 2;
     grid_h = size.height / grid_step + 2;
-    grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 3, 0.0f);
-    glGenTextures(1, &mat_grid_tex);
-    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, grid_w, grid_h, 0, GL_RGB, GL_FLOAT, grid.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    grid.assign(static_cast<std::size_t>(grid_w) * grid_h * 4, 255);
+    // code(c) = round(255 * clamp(c * exposure, 0, 1)^(1 / gamma)): the number of steps below c
+    const LightingConfig& l = config.lighting;
+    for (int k = 0; k < 255; ++k) tone_step[static_cast<std::size_t>(k)] = std::pow((k + 0.5) / 255.0, l.gamma) / l.exposure;
+    gl.GenTextures(1, &mat_grid_tex);
+    gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, grid_w, grid_h, 0, GL_RGBA, GL_UNSIGNED_BYTE, grid.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
 
   // the shader's Blinn-Phong + Fresnel + sky term of an up-facing plane, toned, per grid node
@@ -774,7 +944,7 @@ struct Renderer::Impl {
       diffuse[k] = scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl);
     }
     const double fx = camera.fx(), fy = camera.fy();
-    float* out = grid.data();
+    std::uint8_t* out = grid.data();
     for (int j = 0; j < grid_h; ++j)
       for (int i = 0; i < grid_w; ++i) {
         const Eigen::Vector3d ray = r * Eigen::Vector3d((i * grid_step - c.x()) / fx, (j * grid_step - c.y()) / fy, 1.0);
@@ -789,54 +959,85 @@ struct Renderer::Impl {
         for (int k = 0; k < 3; ++k) {
           const double d = nz > 0 ? diffuse[k] : scene.mat_rgb[k] * (l.ambient_rgb[k] + light[k] * ndl_v);
           const double col = d + spec * light[k] * blinn * ndl_v * (0.3 + fresnel) + spec * fresnel * l.sky_rgb[k] * 0.2;
-          *out++ = static_cast<float>(std::pow(std::clamp(col * l.exposure, 0.0, 1.0), 1.0 / l.gamma));
+          *out++ = static_cast<std::uint8_t>(std::upper_bound(tone_step.begin(), tone_step.end(), col) - tone_step.begin());
         }
+        ++out;  // alpha
       }
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, mat_grid_tex);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGB, GL_FLOAT, grid.data());
-    glActiveTexture(GL_TEXTURE0);
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
+    gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGBA, GL_UNSIGNED_BYTE, grid.data());
+    gl.ActiveTexture(GL_TEXTURE0);
   }
 
-  void apply_sensor(cv::Mat& img, std::uint64_t frame_index) {
-    if (noise_table.empty() && vignette_gain.empty()) return;
-    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
-    const int w = img.cols, n = 3 * w;
-    for (int v = 0; v < img.rows; ++v) {
-      std::uint8_t* px = img.ptr<std::uint8_t>(v);
-      if (!vignette_gain.empty()) {
+  // RGBA8 read-back in, BGR8 frame out: vignetting (in place on the read-back), then the
+  // channel swap with the noise added, one pass. Row r of frame f takes the noise values from
+  // table offset hash(noise_seed, f, r) on: the same inputs give the same bytes.
+  void apply_sensor(cv::Mat& rgba, cv::Mat& bgr, std::uint64_t frame_index, Clock::time_point& t) {
+    const int w = rgba.cols;
+    if (!vignette_gain.empty()) {
+      for (int v = 0; v < rgba.rows; ++v) {
+        std::uint8_t* px = rgba.ptr<std::uint8_t>(v);
         const std::uint16_t* g = vignette_gain.data() + static_cast<std::size_t>(v) * w;
         for (int u = 0; u < w; ++u) {
           const std::uint32_t gu = g[u];
           for (int k = 0; k < 3; ++k)
-            px[3 * u + k] = static_cast<std::uint8_t>((px[3 * u + k] * gu + 32767u) / 65535u);
+            px[4 * u + k] = static_cast<std::uint8_t>((px[4 * u + k] * gu + 32767u) / 65535u);
         }
       }
-      if (!noise_table.empty()) {
-        // saturating px + t in 16 bits, with OpenCV's SIMD conversions
-        const std::int16_t* t = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
-        const cv::Mat row(1, n, CV_8U, px), noise(1, n, CV_16S, const_cast<std::int16_t*>(t));
-        row.convertTo(wide, CV_16S);
-        wide += noise;
-        wide.convertTo(row, CV_8U);
-      }
+      timings.vignette_s = lap(t);
     }
+    if (noise_table.empty()) {
+      cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+      timings.convert_s = lap(t);
+      return;
+    }
+    const std::uint64_t seed = splitmix64(config.noise_seed ^ splitmix64(frame_index));
+    for (int v = 0; v < rgba.rows; ++v) {
+      const std::int16_t* tab = noise_table.data() + (splitmix64(seed + static_cast<std::uint64_t>(v)) % kNoiseTableSize);
+      add_noise_row(rgba.ptr<std::uint8_t>(v), tab, bgr.ptr<std::uint8_t>(v), w);
+    }
+    timings.noise_s = lap(t);
+  }
+
+  // out[3u + k] = saturate(in[4u + 2 - k] + noise[3u + k]): RGBA to BGR with the noise, in
+  // OpenCV's universal intrinsics (16 or 32 pixels per step), the same sums as the scalar tail
+  static void add_noise_row(const std::uint8_t* in, const std::int16_t* noise, std::uint8_t* out, int w) {
+    int u = 0;
+#if CV_SIMD
+    constexpr int kLanes = cv::v_uint8::nlanes, kHalf = kLanes / 2;
+    for (; u + kLanes <= w; u += kLanes) {
+      cv::v_uint8 r, g, b, a;
+      cv::v_load_deinterleave(in + 4 * u, r, g, b, a);
+      cv::v_int16 nb0, ng0, nr0, nb1, ng1, nr1;
+      cv::v_load_deinterleave(noise + 3 * u, nb0, ng0, nr0);
+      cv::v_load_deinterleave(noise + 3 * (u + kHalf), nb1, ng1, nr1);
+      auto add = [](const cv::v_uint8& c, const cv::v_int16& n0, const cv::v_int16& n1) {
+        cv::v_uint16 lo, hi;
+        cv::v_expand(c, lo, hi);
+        return cv::v_pack_u(cv::v_reinterpret_as_s16(lo) + n0, cv::v_reinterpret_as_s16(hi) + n1);
+      };
+      cv::v_store_interleave(out + 3 * u, add(b, nb0, nb1), add(g, ng0, ng1), add(r, nr0, nr1));
+    }
+#endif
+    for (; u < w; ++u)
+      for (int k = 0; k < 3; ++k)
+        out[3 * u + k] = static_cast<std::uint8_t>(std::clamp(in[4 * u + 2 - k] + noise[3 * u + k], 0, 255));
   }
 
   cv::Mat id_pass(const VehiclePose& pose, bool signs_only) {
     const int w = size.width, h = size.height;
-    glBindFramebuffer(GL_FRAMEBUFFER, id_fbo);
-    glViewport(0, 0, w, h);
-    glEnable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, id_fbo);
+    gl.Viewport(0, 0, w, h);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
     const GLuint zero[4] = {0, 0, 0, 0};
-    glClearBufferuiv(GL_COLOR, 0, zero);
-    glClear(GL_DEPTH_BUFFER_BIT);
+    gl.ClearBufferuiv(GL_COLOR, 0, zero);
+    gl.Clear(GL_DEPTH_BUFFER_BIT);
     draw(id_prog, pose, true, signs_only);
     cv::Mat ideal(h, w, CV_32S);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, ideal.data);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.ReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, ideal.data);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     cv::Mat out;
     distorter.apply(ideal, out, cv::INTER_NEAREST);
     return out;
@@ -930,5 +1131,9 @@ cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index, dou
 FrameTruth Renderer::truth(const VehiclePose& pose, double time_s) { return impl_->truth(pose, time_s); }
 
 const DrawStats& Renderer::last_draw_stats() const { return impl_->stats; }
+
+void Renderer::set_stage_timing(bool on) { impl_->time_stages = on; }
+
+const FrameTimings& Renderer::last_frame_timings() const { return impl_->timings; }
 
 }  // namespace auriga::render
