@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "auriga/sim/scenario.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
@@ -26,7 +27,7 @@ struct DriveOptions {
   std::string track;
   std::string out;
   int rate_hz = 50;
-  int physics_rate_hz = 500;
+  int physics_rate_hz = sim::default_scenario().sim.physics_rate_hz;  // the scenarios' default (600 Hz)
   std::uint64_t seed = 1;
 };
 
@@ -112,7 +113,7 @@ void register_drive(CLI::App& app) {
   cmd->add_option("--track", opts->track, "start in the driving lane of a preset road: oval, paper_fig8, sharp_turns");
   cmd->add_option("--out", opts->out, "output directory")->required();
   cmd->add_option("--rate", opts->rate_hz, "trajectory rows per second; must divide the physics rate")->capture_default_str();
-  cmd->add_option("--physics-rate", opts->physics_rate_hz, "physics tick rate, Hz")->capture_default_str();
+  cmd->add_option("--physics-rate", opts->physics_rate_hz, "physics tick rate, Hz (the scenarios' default)")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "scenario seed (sensor noise)")->capture_default_str();
   cmd->callback([opts] { run_drive(*opts); });
 }

@@ -47,7 +47,7 @@ void run_eval_lanes(const EvalOptions& o) {
                                                 : sim::load_scenario(o.scenario, o.set);
   sim::LaneEvalConfig c;
   if (o.quick) {
-    // a grid small enough for CI: every tracker, the extremes of each factor
+    // a grid small enough for CI: every tracker, the extremes of each factor and its middle
     c.radii_m = {0.6, 1.0, 0.0};
     c.lightings = {"nominal", "dim"};
     c.laterals_m = {-0.10, 0.0, 0.10};
@@ -243,7 +243,7 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--laterals-cm", o->laterals_cm, "lateral offsets in cm, left positive (default -10 -5 0 5 10)");
   lanes->add_option("--headings-deg", o->headings_deg, "headings relative to the road in deg (default -15 -7.5 0 7.5 15)");
   lanes->add_option("--trackers", o->trackers, "ribbon, sliding_window, dbscan (default all)");
-  lanes->add_flag("--quick", o->quick, "a small grid (radii 0.6 1 straight, nominal and dim, extremes of offset and heading)");
+  lanes->add_flag("--quick", o->quick, "a small grid: radii 0.6 1 and straight, nominal and dim light, offsets -10 0 10 cm, headings -15 0 15 deg");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
   lanes->add_option("--out", o->out, "output folder")->required();
   lanes->callback([o] { run_eval_lanes(*o); });

@@ -179,7 +179,7 @@ std::string csv_row(int frame, const std::string& source, const stack::LaneResul
   const stack::LaneEstimate& e = r.estimate;
   char buf[1024];
   auto poly = [](const stack::LanePolynomial& p, char* out, size_t n) {
-    std::snprintf(out, n, "%d,%.6g,%.6g,%.6g,%d", p.valid ? 1 : 0, p.c[0], p.c[1], p.c[2], p.pixels);
+    std::snprintf(out, n, "%d,%.6g,%.6g,%.6g,%.6g,%d", p.valid ? 1 : 0, p.c[0], p.c[1], p.c[2], p.frame_rad, p.pixels);
   };
   char l[160], rr[160], pa[160];
   poly(e.left, l, sizeof l);
@@ -199,8 +199,9 @@ void run_lanes(const LanesOptions& o) {
   stack::LanePipeline pipeline(cfg);
   std::string csv =
       "frame,source,quality,valid,distance_error_m,angle_error_rad,lane_width_m,x_eval_m,"
-      "left_valid,left_c0,left_c1,left_c2,left_pixels,right_valid,right_c0,right_c1,right_c2,right_pixels,"
-      "path_valid,path_c0,path_c1,path_c2,path_pixels\n";
+      "left_valid,left_c0,left_c1,left_c2,left_frame_rad,left_pixels,"
+      "right_valid,right_c0,right_c1,right_c2,right_frame_rad,right_pixels,"
+      "path_valid,path_c0,path_c1,path_c2,path_frame_rad,path_pixels\n";
   int frame = 0, valid = 0;
   auto handle = [&](const cv::Mat& img, const std::string& source) {
     const stack::LaneResult& r = pipeline.process(img);

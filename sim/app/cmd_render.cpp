@@ -15,6 +15,7 @@
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/io.hpp"
 #include "auriga/sim/scenario.hpp"
+#include "auriga/sim/truth_pictures.hpp"
 #include "commands.hpp"
 #include "png.hpp"
 
@@ -41,24 +42,6 @@ struct RenderOptions {
   int width = 640, height = 480;
   int msaa = -1;  // -1: the scenario's or the default
 };
-
-// a colour picture of the truth: markings coloured by id, sign boxes drawn
-cv::Mat truth_picture(const cv::Mat& frame, const render::FrameTruth& t) {
-  static const cv::Vec3b colours[] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}, {0, 255, 255}, {255, 0, 255},
-                                      {255, 255, 0}, {128, 128, 255}};
-  cv::Mat out = frame / 3;
-  for (int v = 0; v < out.rows; ++v)
-    for (int u = 0; u < out.cols; ++u) {
-      const int l = t.marking_labels.at<std::uint8_t>(v, u);
-      if (l > 0) out.at<cv::Vec3b>(v, u) = colours[(l - 1) % 7];
-    }
-  for (const auto& s : t.signs) {
-    cv::rectangle(out, s.box, cv::Scalar(0, 255, 255), 1);
-    cv::putText(out, std::to_string(s.prop_id), s.box.tl() + cv::Point(0, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
-  }
-  return out;
-}
 
 void run(const RenderOptions& o, bool lighting_given, bool size_given) {
   if (o.scenario.empty() == o.preset.empty())
@@ -108,10 +91,12 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
     const render::FrameTruth t = renderer.truth(pose);
     std::filesystem::path base(o.out);
     const auto stem = base.parent_path() / base.stem();
+    const int lane = road.layout().driving_lane;
     write_png(stem.string() + "_labels.png", t.marking_labels);
-    write_png(stem.string() + "_truth.png", truth_picture(frame, t));
-    std::cout << "wrote " << stem.string() << "_labels.png (marking id + 1 per pixel) and " << stem.string()
-              << "_truth.png\n";
+    write_png(stem.string() + "_labels_colour.png", sim::label_picture(t.marking_labels, lane));
+    write_png(stem.string() + "_truth.png", sim::truth_picture(frame, t, lane));
+    std::cout << "wrote " << stem.string() << "_labels.png (raw: marking index + 1 per pixel, 0 = none; looks black), "
+              << stem.string() << "_labels_colour.png (the same, coloured) and " << stem.string() << "_truth.png\n";
     for (const auto& b : t.signs)
       std::cout << "sign " << b.prop_id << " " << kSignNames[static_cast<int>(b.type)] << " box " << b.box.x << ","
                 << b.box.y << "," << b.box.width << "x" << b.box.height << " visible " << b.visible_pixels << "/"
@@ -131,7 +116,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("--lateral", opts->lateral_m, "offset left of the driving lane centre (m)");
   cmd->add_option("--heading-deg", opts->heading_deg, "heading relative to the road (deg, left positive)");
   auto* lighting = cmd->add_option("--lighting", opts->lighting, "lighting preset: nominal, dim, bright, low_sun_glare, coloured");
-  cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png and <out>_truth.png, print sign boxes");
+  cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png (ids), <out>_labels_colour.png, <out>_truth.png; print sign boxes");
   cmd->add_option("--out", opts->out, "output PNG")->required();
   cmd->add_option("--signs", opts->signs, "place N signs beside the road (cycling the nine types)");
   cmd->add_option("--sign-dir", opts->sign_dir, "folder of <type>.png sign artwork (default: the embedded official artwork)");

@@ -1,6 +1,8 @@
 // aurigasim run / plot / sweep / merge / compare / scenario-doc
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +12,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "auriga/sim/compare.hpp"
 #include "auriga/sim/runner.hpp"
@@ -59,12 +63,43 @@ struct PlotOpts {
   std::vector<std::string> labels;
 };
 
+std::string folder_name(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+// a run's legend label: the name in its scenario.yaml, else the folder's name
+std::string run_label(const fs::path& run) {
+  const fs::path yaml = run / "scenario.yaml";
+  if (fs::exists(yaml)) {
+    try {
+      const YAML::Node root = YAML::LoadFile(yaml.string());
+      if (root.IsMap() && root["name"] && root["name"].IsScalar() && !root["name"].Scalar().empty())
+        return root["name"].Scalar();
+    } catch (const YAML::Exception&) {
+    }
+  }
+  return folder_name(run);
+}
+
 void plot_cmd(const PlotOpts& o) {
+  if (o.labels.size() > o.runs.size())
+    throw std::invalid_argument("plot: " + std::to_string(o.labels.size()) + " --label for " +
+                                std::to_string(o.runs.size()) + " runs");
   std::vector<std::pair<std::string, fs::path>> runs;
+  std::vector<std::string> names;
   for (std::size_t i = 0; i < o.runs.size(); ++i) {
     const fs::path csv = fs::path(o.runs[i]) / "timeseries.csv";
     if (!fs::exists(csv)) throw std::invalid_argument("plot: " + csv.string() + ": no such file (a run folder?)");
-    runs.emplace_back(i < o.labels.size() ? o.labels[i] : fs::path(o.runs[i]).filename().string(), csv);
+    names.push_back(run_label(o.runs[i]));
+  }
+  for (std::size_t i = 0; i < o.runs.size(); ++i) {
+    std::string label = i < o.labels.size() ? o.labels[i] : names[i];
+    // two runs of one scenario (a sweep, an override) are told apart by their folders
+    if (i >= o.labels.size() && std::count(names.begin(), names.end(), names[i]) > 1)
+      label += " (" + folder_name(o.runs[i]) + ")";
+    runs.emplace_back(label, fs::path(o.runs[i]) / "timeseries.csv");
   }
   // shade by the first run's road curvature
   std::vector<sim::TickRecord> shading;
@@ -127,25 +162,14 @@ struct CompareOpts {
   std::string max_rms_increase = "10%";
 };
 
-double parse_fraction(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    double v = std::stod(text, &used);
-    const std::string rest = text.substr(used);
-    if (rest == "%") v /= 100.0;
-    else if (!rest.empty()) throw std::invalid_argument("");
-    if (v < 0) throw std::invalid_argument("");
-    return v;
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--max-rms-increase " + text + ": expected a percentage (10%) or a fraction (0.1)");
-  }
-}
-
 void compare_cmd(const CompareOpts& o) {
   sim::CompareOptions opt;
-  opt.max_rms_increase = parse_fraction(o.max_rms_increase);
+  opt.max_rms_increase = sim::parse_rms_increase(o.max_rms_increase);
   opt.out_dir = o.out;
   const auto r = sim::compare_runs(o.baseline, o.candidate, opt);
+  // echo the reading, so a threshold is never taken silently in another sense than meant
+  std::printf("threshold: rms_lateral_m may rise by at most %g %% of the baseline (--max-rms-increase %s)\n\n",
+              100.0 * opt.max_rms_increase, o.max_rms_increase.c_str());
   std::cout << r.table_markdown;
   if (!r.passed) throw CheckFailed("compare: the candidate regressed against the baseline");
 }
@@ -228,8 +252,8 @@ void register_run(CLI::App& app) {
     auto* c = app.add_subcommand("plot", "Overlay the distance from the midline of several runs (the paper's Fig. 8)");
     c->add_option("runs", o->runs, "run folders")->required();
     c->add_option("--out", o->out, "PNG file (its .gp script goes beside it)")->required();
-    c->add_option("--title", o->title, "figure title");
-    c->add_option("--label", o->labels, "legend label per run (repeatable, in order)");
+    c->add_option("--title", o->title, "figure title (default \"Distance from the midline\")");
+    c->add_option("--label", o->labels, "legend label per run, repeatable, in the runs' order (default: each run's scenario name)");
     c->callback([o] { plot_cmd(*o); });
   }
   {
@@ -259,7 +283,7 @@ void register_run(CLI::App& app) {
     auto* c = app.add_subcommand("compare", "Compare a candidate run with a baseline; exit 1 on regression");
     c->add_option("baseline", o->baseline, "baseline run folder or metrics.json")->required();
     c->add_option("candidate", o->candidate, "candidate run folder or metrics.json")->required();
-    c->add_option("--max-rms-increase", o->max_rms_increase, "allowed rise of rms_lateral_m (default 10%)");
+    c->add_option("--max-rms-increase", o->max_rms_increase, "allowed rise of rms_lateral_m: a percentage (10%) or a fraction in (0, 1] (0.1); default 10%");
     c->add_option("--out", o->out, "folder for the overlay plots and compare.md");
     c->callback([o] { compare_cmd(*o); });
   }

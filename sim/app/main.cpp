@@ -1,10 +1,13 @@
 // aurigasim: the headless closed-loop simulator's command line.
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "auriga/sim/archive.hpp"
 #include "auriga/tracks/generator.hpp"
@@ -14,6 +17,15 @@
 int main(int argc, char** argv) {
   CLI::App app{"AurigaSim: headless closed-loop simulator for 1:10 autonomous cars"};
   app.require_subcommand(0, 1);
+  app.fallthrough();  // --verbose is accepted after the command too
+  // OpenCV logs its own warnings (a file it cannot read) before the message that names the
+  // cause; keep its errors only, unless asked (--verbose, or OPENCV_LOG_LEVEL set)
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) verbose = verbose || std::strcmp(argv[i], "--verbose") == 0;
+  if (!verbose && std::getenv("OPENCV_LOG_LEVEL") == nullptr)
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  bool verbose_flag = false;  // read from argv above, before any command runs
+  app.add_flag("--verbose", verbose_flag, "also show OpenCV's own log messages (warnings)");
   auriga::app::register_track(app);
   auriga::app::register_drive(app);
   auriga::app::register_render(app);

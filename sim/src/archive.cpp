@@ -75,9 +75,11 @@ void apply_override(YAML::Node& root, const std::string& assignment, OverrideSou
   const auto parts = split_path(path, source);
   YAML::Node cur;
   cur.reset(root);
+  std::string walked;  // the key path down to parts[k]
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const bool last = k + 1 == parts.size();
     const PathPart& p = parts[k];
+    walked += p.index >= 0 ? "[" + std::to_string(p.index) + "]" : (walked.empty() ? "" : ".") + p.key;
     if (p.index >= 0) {
       if (!cur.IsSequence() || p.index >= static_cast<int>(cur.size()))
         throw ScenarioError(source + ": no list element [" + std::to_string(p.index) + "] to set");
@@ -94,7 +96,11 @@ void apply_override(YAML::Node& root, const std::string& assignment, OverrideSou
     if (last) {
       cur[p.key] = value;
     } else {
-      if (!cur[p.key] || cur[p.key].IsNull()) cur[p.key] = YAML::Node(YAML::NodeType::Map);
+      if (!cur[p.key] || cur[p.key].IsNull()) {
+        // a map the file does not have: an unknown key here is the override's typo
+        cur[p.key] = YAML::Node(YAML::NodeType::Map);
+        sources.emplace(walked, source);
+      }
       YAML::Node next = cur[p.key];
       cur.reset(next);
     }

@@ -38,6 +38,28 @@ std::string fmt(double v) {
 
 }  // namespace
 
+double parse_rms_increase(const std::string& text) {
+  const std::string expected = "--max-rms-increase " + text +
+                               ": expected a percentage above 0 (10%) or a fraction in (0, 1] (0.1)";
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw std::invalid_argument(expected);
+  }
+  std::string rest = text.substr(used);
+  rest.erase(0, rest.find_first_not_of(' '));
+  if (!std::isfinite(v) || !(v > 0)) throw std::invalid_argument(expected);
+  if (rest == "%") return v / 100.0;
+  if (!rest.empty()) throw std::invalid_argument(expected);
+  if (v > 1.0)
+    throw std::invalid_argument(expected + "; a bare " + text + " could mean " + text + " % or " +
+                                std::to_string(static_cast<long long>(std::lround(100 * v))) + " %: write " + text +
+                                "% for the first");
+  return v;
+}
+
 CompareResult compare_runs(const fs::path& baseline, const fs::path& candidate, const CompareOptions& opt) {
   const auto b = read_metrics(baseline);
   const auto c = read_metrics(candidate);

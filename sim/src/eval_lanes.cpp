@@ -394,7 +394,7 @@ cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& cfg, doub
     lc.tracker = k;
     stack::LanePipeline pipeline(lc);
     pipeline.process(frame);
-    panels.push_back(stack::draw_birds_eye_debug(pipeline));
+    panels.push_back(stack::draw_birds_eye_debug(pipeline, stack::DebugViewConfig{.draw_legend = false}));
     labels.emplace_back(tracker_name(k));
   }
   const int h = frame.rows;
@@ -414,6 +414,14 @@ cv::Mat tracker_comparison(const Scenario& base, const LaneEvalConfig& cfg, doub
                          : std::string("straight"));
   cv::copyMakeBorder(out, out, 34, 0, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
   cv::putText(out, title.str(), {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  // one legend for the panels (stack::palette, as in every debug view)
+  namespace pal = stack::palette;
+  const std::vector<stack::LegendEntry> legend{
+      {pal::kLeft, "left lane: pixels and fit"}, {pal::kRight, "right lane: pixels and fit"},
+      {pal::kPath, "ideal path", true},          {pal::kSquare, "ribbon: capture square; sliding window: window; dbscan: cluster step", true},
+      {pal::kRibbon, "ribbon outline", true},    {pal::kUnassigned, "binarized, no lane"},
+      {pal::kSeenGround, "ground the camera sees"}};
+  cv::vconcat(out, stack::legend_strip(out.cols, legend, 0.5), out);
   return out;
 }
 
@@ -588,9 +596,10 @@ std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std
   };
   const std::string factor = rows.empty() ? "" : rows.front().factor;
   os << "| tracker | " << factor << " | frames | left det. | right det. | false lanes |";
-  for (double x : la) os << " RMS @" << fixed(x, 2) << " m (cm) |";
-  os << " max @" << (la.empty() ? "" : fixed(la.front(), 2)) << " m (cm) | RMS @" << (la.empty() ? "" : fixed(la.front(), 2))
-     << " m, right markings (cm) | distance RMS (cm) | angle RMS (deg) | distance / angle RMS, right lanes (cm / deg) | hit rate |\n|---|---|---|---|---|---|";
+  // look-aheads as the CSV columns name them (3 decimals); "correct" = the marking / lane it should be
+  for (double x : la) os << " RMS @" << num(x, 3) << " m (cm) |";
+  os << " max @" << (la.empty() ? "" : num(la.front(), 3)) << " m (cm) | RMS @" << (la.empty() ? "" : num(la.front(), 3))
+     << " m, correct markings (cm) | distance RMS (cm) | angle RMS (deg) | distance / angle RMS, correct lanes (cm / deg) | hit rate |\n|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < la.size(); ++i) os << "---|";
   os << "---|---|---|---|---|---|\n";
   for (const auto& s : rows) {

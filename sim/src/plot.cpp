@@ -97,20 +97,19 @@ void run_gnuplot(const std::filesystem::path& gp, const std::filesystem::path& p
 std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm, double min_duration_s) {
   std::vector<Band> bands;
   if (rows.empty()) return bands;
-  const char* curve_colors[] = {"#9ecae1", "#fdd66b"};
-  int curves = 0;
+  // -1 right curve, 0 straight, +1 left curve (positive curvature turns left)
+  auto kind = [&](const TickRecord& r) {
+    return std::abs(r.curvature_1pm) <= threshold_1pm ? 0 : (r.curvature_1pm > 0 ? 1 : -1);
+  };
   std::size_t start = 0;
-  auto is_curve = [&](const TickRecord& r) { return std::abs(r.curvature_1pm) > threshold_1pm; };
   for (std::size_t i = 1; i <= rows.size(); ++i) {
-    if (i < rows.size() && is_curve(rows[i]) == is_curve(rows[start])) continue;
+    if (i < rows.size() && kind(rows[i]) == kind(rows[start])) continue;
     const double t0 = rows[start].t_s, t1 = rows[i - 1].t_s;
     if (t1 - t0 >= min_duration_s) {
-      if (is_curve(rows[start])) {
-        bands.push_back({t0, t1, curve_colors[curves % 2], "curve"});
-        ++curves;
-      } else {
-        bands.push_back({t0, t1, "#b7e4b0", "straight"});
-      }
+      const int k = kind(rows[start]);
+      if (k > 0) bands.push_back({t0, t1, kLeftCurveBand, "left curve"});
+      else if (k < 0) bands.push_back({t0, t1, kRightCurveBand, "right curve"});
+      else bands.push_back({t0, t1, kStraightBand, "straight"});
     }
     start = i;
   }

@@ -270,7 +270,8 @@ Metrics Runner::metrics() const {
 
 void write_midline_figure(const std::vector<std::pair<std::string, fs::path>>& runs,
                           const std::vector<TickRecord>& shading_from, const fs::path& png, const std::string& title) {
-  static const char* colours[] = {"#d62728", "#1f4e9c", "#2ca02c", "#9467bd", "#ff7f0e"};
+  // the first run blue, the second red: compare's baseline and candidate colours
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
   PlotSpec spec;
   spec.title = title;
   spec.bands = curve_bands(shading_from);

@@ -15,8 +15,9 @@ void validate(const DebugViewConfig& c) { detail::check_int("debug_view.scale", 
 
 namespace {
 
-const cv::Scalar kLeft(60, 60, 255), kRight(255, 120, 40), kPath(255, 0, 255), kFit(0, 220, 0),
-    kSquare(0, 230, 255), kRibbon(255, 255, 0);
+using namespace palette;
+const cv::Scalar kBlack(0, 0, 0);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 std::string summary(const LaneEstimate& e) {
   char buf[160];
@@ -40,6 +41,55 @@ std::vector<cv::Point> curve_px(const LanePolynomial& p, const BirdsEye& g, doub
 
 }  // namespace
 
+cv::Mat legend_strip(int width, const std::vector<LegendEntry>& entries, double font_scale) {
+  width = std::max(width, 1);
+  const int row_h = static_cast<int>(std::lround(34 * font_scale)) + 2, swatch = row_h - 6, gap = 10;
+  // lay the entries out in rows first, then draw
+  std::vector<std::pair<cv::Point, const LegendEntry*>> placed;
+  int x = 4, row = 0;
+  for (const LegendEntry& e : entries) {
+    int base = 0;
+    const int w = swatch + 4 + cv::getTextSize(e.text, kFont, font_scale, 1, &base).width;
+    if (x > 4 && x + w > width - 4) {
+      x = 4;
+      ++row;
+    }
+    placed.emplace_back(cv::Point(x, row * row_h), &e);
+    x += w + gap;
+  }
+  cv::Mat out(entries.empty() ? 0 : (row + 1) * row_h + 4, width, CV_8UC3, kBlack);
+  for (const auto& [p, e] : placed) {
+    const cv::Point tl(p.x, p.y + 5);
+    if (e->line) cv::line(out, {tl.x, tl.y + swatch / 2}, {tl.x + swatch, tl.y + swatch / 2}, e->colour, 2);
+    else cv::rectangle(out, cv::Rect(tl.x, tl.y, swatch, swatch), e->colour, cv::FILLED);
+    cv::putText(out, e->text, {tl.x + swatch + 4, tl.y + swatch}, kFont, font_scale, kText, 1, cv::LINE_AA);
+  }
+  return out;
+}
+
+cv::Rect draw_legend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point corner, double font_scale) {
+  if (image.empty() || entries.empty()) return {};
+  int widest = 0, base = 0;
+  for (const LegendEntry& e : entries)
+    widest = std::max(widest, cv::getTextSize(e.text, kFont, font_scale, 1, &base).width);
+  const int row_h = static_cast<int>(std::lround(34 * font_scale)) + 2, swatch = row_h - 6;
+  const cv::Rect box = cv::Rect(corner.x, corner.y, widest + swatch + 14, static_cast<int>(entries.size()) * row_h + 6) &
+                       cv::Rect(0, 0, image.cols, image.rows);
+  if (box.empty()) return box;
+  cv::Mat roi = image(box);
+  roi *= 0.35;  // darkened, the picture stays faintly visible
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const LegendEntry& e = entries[i];
+    const cv::Point tl(corner.x + 5, corner.y + 5 + static_cast<int>(i) * row_h);
+    if (e.line) cv::line(image, {tl.x, tl.y + swatch / 2}, {tl.x + swatch, tl.y + swatch / 2}, e.colour, 2, cv::LINE_AA);
+    else cv::rectangle(image, cv::Rect(tl.x, tl.y, swatch, swatch), e.colour, cv::FILLED);
+    cv::putText(image, e.text, {tl.x + swatch + 4, tl.y + swatch}, kFont, font_scale, kText, 1, cv::LINE_AA);
+  }
+  return box;
+}
+
+int birds_eye_debug_header_rows(const DebugViewConfig& config) { return config.draw_text ? 20 : 0; }
+
 cv::Mat draw_birds_eye_debug(const LanePipeline& pipeline, const DebugViewConfig& config) {
   try {
     const LaneResult& res = pipeline.result();
@@ -47,10 +97,13 @@ cv::Mat draw_birds_eye_debug(const LanePipeline& pipeline, const DebugViewConfig
     const int s = std::clamp(config.scale, 1, 16);
     cv::Mat valid = pipeline.preprocessor().valid_mask();
     cv::Mat base(res.binary.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-    base.setTo(cv::Scalar(40, 40, 40), valid);                    // ground the camera sees
-    base.setTo(cv::Scalar(150, 150, 150), res.binary);            // unassigned white: noise
-    for (const cv::Point& p : res.tracks.left.pixels) base.at<cv::Vec3b>(p) = {60, 60, 255};
-    for (const cv::Point& p : res.tracks.right.pixels) base.at<cv::Vec3b>(p) = {255, 120, 40};
+    base.setTo(kSeenGround, valid);    // ground the camera sees
+    base.setTo(kUnassigned, res.binary);  // white pixels no lane took: noise
+    auto bgr = [](const cv::Scalar& c) {
+      return cv::Vec3b(static_cast<uchar>(c[0]), static_cast<uchar>(c[1]), static_cast<uchar>(c[2]));
+    };
+    for (const cv::Point& p : res.tracks.left.pixels) base.at<cv::Vec3b>(p) = bgr(kLeft);
+    for (const cv::Point& p : res.tracks.right.pixels) base.at<cv::Vec3b>(p) = bgr(kRight);
     cv::Mat out;
     cv::resize(base, out, {base.cols * s, base.rows * s}, 0, 0, cv::INTER_NEAREST);
 
@@ -78,16 +131,36 @@ cv::Mat draw_birds_eye_debug(const LanePipeline& pipeline, const DebugViewConfig
       }
     }
     const LaneEstimate& e = res.estimate;
-    for (const LanePolynomial* p : {&e.left, &e.right})
-      if (p->valid) cv::polylines(out, curve_px(*p, g, p->x_min_m, p->x_max_m, s), false, kFit, 2);
+    // fits in their side's colour over a black core's edge, to stand out on their own pixels
+    for (const auto& [p, colour] : {std::pair{&e.left, kLeft}, std::pair{&e.right, kRight}}) {
+      if (!p->valid) continue;
+      const auto pts = curve_px(*p, g, p->x_min_m, p->x_max_m, s);
+      cv::polylines(out, pts, false, kBlack, 5);
+      cv::polylines(out, pts, false, colour, 2);
+    }
     if (e.valid) {
       cv::polylines(out, curve_px(e.path, g, g.x_bottom_m(), std::max(e.path.x_max_m, g.x_bottom_m() + 0.1), s), false, kPath, 2);
       // the car's axis, for the distance error
       const int cc = static_cast<int>(std::lround((g.centre_col() + 0.5) * s));
-      cv::line(out, {cc, out.rows - 1}, {cc, out.rows - 12 * s}, cv::Scalar(255, 255, 255), 1);
+      cv::line(out, {cc, out.rows - 1}, {cc, out.rows - 12 * s}, kText, 1);
     }
+    // text and legend in strips of their own, so they never hide the ribbons
     if (config.draw_text) {
-      cv::putText(out, summary(e), {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+      cv::Mat header(birds_eye_debug_header_rows(config), out.cols, CV_8UC3, kBlack);
+      cv::putText(header, summary(e), {4, 14}, kFont, 0.4, kText, 1, cv::LINE_AA);
+      cv::vconcat(header, out, out);
+    }
+    if (config.draw_legend) {
+      std::vector<LegendEntry> legend{{kLeft, "left lane"}, {kRight, "right lane"}, {kPath, "ideal path", true}};
+      if (kind == TrackerKind::Ribbon) {
+        legend.push_back({kSquare, "capture square", true});
+        if (config.draw_ribbons) legend.push_back({kRibbon, "ribbon", true});
+      } else {
+        legend.push_back({kSquare, kind == TrackerKind::SlidingWindow ? "window" : "cluster step", true});
+      }
+      legend.push_back({kUnassigned, "unassigned"});
+      legend.push_back({kSeenGround, "seen ground"});
+      cv::vconcat(out, legend_strip(out.cols, legend), out);
     }
     return out;
   } catch (...) {
@@ -123,13 +196,22 @@ cv::Mat draw_camera_overlay(const cv::Mat& frame, const LanePipeline& pipeline, 
       if (pre.ground_to_raw(x, y, px) && std::abs(px.x) < 1e5 && std::abs(px.y) < 1e5)
         roi.emplace_back(static_cast<int>(std::lround(px.x * sx)), static_cast<int>(std::lround(px.y * sy)));
     }
-    if (roi.size() == 4) cv::polylines(out, roi, true, cv::Scalar(90, 90, 90), 1);
+    if (roi.size() == 4) cv::polylines(out, roi, true, kRegion, 1);
     const LaneEstimate& e = pipeline.result().estimate;
     if (e.left.valid) draw(e.left, e.left.x_min_m, e.left.x_max_m, kLeft);
     if (e.right.valid) draw(e.right, e.right.x_min_m, e.right.x_max_m, kRight);
     if (e.valid) draw(e.path, g.x_bottom_m(), std::max(e.path.x_max_m, g.x_bottom_m() + 0.1), kPath);
-    if (config.draw_text)
-      cv::putText(out, summary(e), {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+    if (config.draw_text) cv::putText(out, summary(e), {8, 20}, kFont, 0.6, kText, 2, cv::LINE_AA);
+    if (config.draw_legend) {
+      const std::vector<LegendEntry> legend{{kLeft, "left lane fit", true}, {kRight, "right lane fit", true},
+                                            {kPath, "ideal path", true}, {kRegion, "bird's-eye area", true}};
+      // top right: above the horizon of a forward camera, clear of the status text
+      const double fs = out.cols >= 480 ? 0.4 : 0.3;
+      int widest = 0, base = 0;
+      for (const LegendEntry& l : legend) widest = std::max(widest, cv::getTextSize(l.text, kFont, fs, 1, &base).width);
+      const int w = widest + static_cast<int>(std::lround(34 * fs)) - 4 + 14;
+      draw_legend(out, legend, {std::max(0, out.cols - w - 4), 4}, fs);
+    }
     return out;
   } catch (...) {
     return {};

@@ -12,6 +12,8 @@ auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim 
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
 # closed loop on every shipped lane layout (issue 17)
 auriga_add_test(layouts_test SOURCES layouts_test.cpp LIBS auriga::sim LABELS sim closed_loop)
+# the truth pictures for people: colour labels and legends (issue 19)
+auriga_add_test(truth_pictures_test SOURCES truth_pictures_test.cpp LIBS auriga::sim LABELS sim)
 # the lane accuracy harness (issue 5)
 auriga_add_test(eval_lanes_test SOURCES eval_lanes_test.cpp LIBS auriga::sim LABELS sim)
 add_test(NAME aurigasim_eval_lanes_writes_results

@@ -137,6 +137,42 @@ TEST(Override, SetsNestedKeysAndListElementsAndReportsItsSource) {
   EXPECT_THROW(apply_override(root, "spares[5].ticks=1", sources), ScenarioError);
 }
 
+// a typo in an override's path creates a map the file never had: the error must name the
+// --set, not blame the scenario file for a key it does not contain
+TEST(Override, MisspeltKeyInTheOverridesPathNamesTheOverrideNotTheFile) {
+  YAML::Node root = parse_yaml("mass_kg: 3\nwheel:\n  ticks: 4\n", "car.yaml");
+  OverrideSources sources;
+  apply_override(root, "wheeel.radius_m=0.05", sources);
+  demo::Car car;
+  try {
+    YamlReader::read(root, "car.yaml", car, &sources);
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set wheeel.radius_m=0.05: wheeel: unknown key", 0), 0u) << e.what();
+  }
+  // a typo below a map the file has is the override's too
+  root = parse_yaml("mass_kg: 3\nwheel:\n  ticks: 4\n", "car.yaml");
+  sources.clear();
+  apply_override(root, "wheel.radious_m=0.05", sources);
+  try {
+    YamlReader::read(root, "car.yaml", car, &sources);
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set wheel.radious_m=0.05: wheel.radious_m: unknown key", 0), 0u)
+        << e.what();
+  }
+  // the file's own typo keeps its line and column even when an override touches the same map
+  root = parse_yaml("wheel:\n  radious_m: 0.1\n", "car.yaml");
+  sources.clear();
+  apply_override(root, "wheel.ticks=9", sources);
+  try {
+    YamlReader::read(root, "car.yaml", car, &sources);
+    FAIL() << "expected an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("car.yaml:2:3: wheel.radious_m: unknown key", 0), 0u) << e.what();
+  }
+}
+
 TEST(DocWriter, ListsEveryKeyWithUnitDefaultAndRange) {
   const auto rows = DocWriter::collect(demo::Car{});
   std::vector<std::string> paths;

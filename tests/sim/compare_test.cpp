@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -78,6 +79,30 @@ TEST(Compare, GateOnRmsIncreaseDeparturesAndCollisions) {
   EXPECT_TRUE(compare_runs(dir / "b", dir / "hits.json", opt).passed);
 }
 
+// "4" once passed as 400 %: a bare number above 1 is ambiguous and must be refused
+TEST(Compare, RmsThresholdIsAPercentageOrAFractionUpToOne) {
+  EXPECT_DOUBLE_EQ(parse_rms_increase("10%"), 0.10);
+  EXPECT_DOUBLE_EQ(parse_rms_increase("2.5 %"), 0.025);
+  EXPECT_DOUBLE_EQ(parse_rms_increase("150%"), 1.5);
+  EXPECT_DOUBLE_EQ(parse_rms_increase("0.1"), 0.1);
+  EXPECT_DOUBLE_EQ(parse_rms_increase("1"), 1.0);
+  for (const char* bad : {"4", "10", "1.01", "0", "0%", "-5%", "-0.1", "abc", "", "10%%", "5 percent", "nan", "inf%"}) {
+    try {
+      parse_rms_increase(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--max-rms-increase ") + bad + ": expected a percentage"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    parse_rms_increase("4");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("4 % or 400 %"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Compare, MissingOrBrokenMetricsAreErrors) {
   const fs::path dir = test::temp_dir("compare_missing");
   test::write_file(dir / "ok.json", metrics(0.02, 0, 0));
@@ -127,6 +152,15 @@ TEST(CompareCli, FailsOnAWorseGainSetPassesOnItselfAndPlotsOverlays) {
   EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "worse").string() +
                 " --max-rms-increase abc > " + log + " 2>&1"),
             2);
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "worse").string() +
+                " --max-rms-increase 4 > " + log + " 2>&1"),
+            2)
+      << test::read_file(log);
+  // the reading is echoed
+  EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "good").string() +
+                " --max-rms-increase 0.25 > " + log + " 2>&1"),
+            0);
+  EXPECT_NE(test::read_file(log).find("at most 25 % of the baseline"), std::string::npos) << test::read_file(log);
   EXPECT_EQ(run(exe + " compare " + (dir / "good").string() + " " + (dir / "nothing").string() + " > " + log +
                 " 2>&1"),
             2);

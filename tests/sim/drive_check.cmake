@@ -16,6 +16,6 @@ if(NOT n EQUAL 102)
 endif()
 execute_process(COMMAND ${EXE} drive --steer-deg 10 --rate 7 --out ${OUT}/bad RESULT_VARIABLE rc2
   OUTPUT_QUIET ERROR_VARIABLE err2)
-if(NOT rc2 EQUAL 2 OR NOT err2 MATCHES "must divide the physics rate 500 Hz")
+if(NOT rc2 EQUAL 2 OR NOT err2 MATCHES "must divide the physics rate 600 Hz")
   message(FATAL_ERROR "a bad --rate must be rejected with exit code 2: ${rc2} ${err2}")
 endif()

@@ -72,13 +72,34 @@ TEST(Plot, GnuplotWritesPngAndScriptBesideIt) {
   spec.bands = curve_bands(rows);
   ASSERT_EQ(spec.bands.size(), 4u);
   EXPECT_EQ(spec.bands[0].label, "straight");
-  EXPECT_EQ(spec.bands[1].label, "curve");
+  EXPECT_EQ(spec.bands[1].label, "left curve");
   write_plot(spec, dir / "lateral.png");
   ASSERT_TRUE(std::filesystem::exists(dir / "lateral.png"));
   EXPECT_GT(std::filesystem::file_size(dir / "lateral.png"), 5000u);
   const std::string gp = test::read_file(dir / "lateral.gp");
   EXPECT_NE(gp.find("\"timeseries.csv\""), std::string::npos) << "the script reads its data relative to itself";
   EXPECT_FALSE(std::filesystem::exists(dir / "lateral.png.tmp"));
+}
+
+// the shading must say which way a curve turns: the paper's Fig. 8 course alternates them
+TEST(Plot, CurveBandsAreLabelledByTheirDirection) {
+  std::vector<TickRecord> rows;
+  for (int i = 0; i < 300; ++i) {
+    TickRecord r;
+    r.t_s = 0.01 * i;
+    r.curvature_1pm = i < 100 ? 0.0 : (i < 200 ? 2.0 : -2.0);
+    rows.push_back(r);
+  }
+  const auto bands = curve_bands(rows);
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[0].label, "straight");
+  EXPECT_EQ(bands[0].color, kStraightBand);
+  EXPECT_EQ(bands[1].label, "left curve");
+  EXPECT_EQ(bands[1].color, kLeftCurveBand);
+  EXPECT_EQ(bands[2].label, "right curve");
+  EXPECT_EQ(bands[2].color, kRightCurveBand);
+  EXPECT_NEAR(bands[1].x0, 1.0, 1e-9);
+  EXPECT_NEAR(bands[2].x0, 2.0, 1e-9);
 }
 
 }  // namespace

@@ -429,7 +429,9 @@ class DocWriter {
 std::string doc_table_markdown(const std::vector<FieldDoc>& rows);
 
 /// Applies `key.path=value` to a YAML tree (value parsed as YAML), creating maps on the way;
-/// list elements are addressed as `props[2].x_m`. Records the source for error messages.
+/// list elements are addressed as `props[2].x_m`. Records the source for error messages: the
+/// key path set, and every map the override had to create on the way (so a misspelt key in
+/// the override is reported as the `--set` that made it, not as the file's).
 /// Throws ScenarioError for a malformed override.
 void apply_override(YAML::Node& root, const std::string& assignment, OverrideSources& sources);
 

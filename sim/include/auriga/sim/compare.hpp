@@ -28,6 +28,11 @@ struct CompareResult {
   std::string table_markdown;
 };
 
+/// Reads a --max-rms-increase threshold as a fraction: a percentage ("10%", "2.5 %": above 0)
+/// or a fraction in (0, 1] ("0.1"). A bare number above 1 ("4", "10") is rejected, since it
+/// reads equally as 4 % or 400 %. Throws std::invalid_argument naming the text and the forms.
+double parse_rms_increase(const std::string& text);
+
 /// `baseline` and `candidate` are run folders (metrics.json, and timeseries.csv for the plots)
 /// or metrics.json files (golden baselines keep metrics only). Throws std::invalid_argument
 /// when a metrics file is missing or unreadable.

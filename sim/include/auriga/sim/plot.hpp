@@ -49,8 +49,14 @@ void write_plot(const PlotSpec& spec, const std::filesystem::path& png);
 /// gnuplot's messages when it fails.
 void run_gnuplot(const std::filesystem::path& gp, const std::filesystem::path& png);
 
-/// The paper's Fig. 8 highlights: curves alternately blue and yellow, straights green,
-/// from the road curvature seen along a run (|curvature| above `threshold_1pm` is a curve).
+/// Band colours of the midline figures: left curves, right curves, straights.
+inline constexpr const char* kLeftCurveBand = "#9ecae1";   // light blue
+inline constexpr const char* kRightCurveBand = "#fdd66b";  // yellow
+inline constexpr const char* kStraightBand = "#b7e4b0";    // light green
+
+/// The paper's Fig. 8 highlights from the road curvature seen along a run (|curvature| above
+/// `threshold_1pm` is a curve): left curves light blue, right curves yellow, straights green,
+/// each band labelled by what it is ("left curve", "right curve", "straight").
 std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm = 0.2,
                               double min_duration_s = 0.5);
 
