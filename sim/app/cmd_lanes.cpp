@@ -197,6 +197,8 @@ void run_lanes(const LanesOptions& o) {
   const stack::LanePipelineConfig cfg = load_config(o);
   const fs::path dir = make_out_dir("lanes", o.out);
   stack::LanePipeline pipeline(cfg);
+  // the frame itself warped to the bird's-eye view: checks a camera file or point pairs by eye
+  stack::Preprocessor warper(cfg.preprocess);
   std::string csv =
       "frame,source,quality,valid,distance_error_m,angle_error_rad,lane_width_m,x_eval_m,"
       "left_valid,left_c0,left_c1,left_c2,left_frame_rad,left_pixels,"
@@ -213,6 +215,14 @@ void run_lanes(const LanesOptions& o) {
       write_png(dir / name, stack::draw_camera_overlay(img, pipeline));
       std::snprintf(name, sizeof name, "birdseye_%05d.png", frame);
       write_png(dir / name, stack::draw_birds_eye_debug(pipeline));
+      cv::Mat raw = img, warped;
+      if (raw.size() != warper.image_size()) cv::resize(img, raw, warper.image_size(), 0, 0, cv::INTER_AREA);
+      if (warper.accepts(raw)) {
+        warper.warp_raw(raw, warped);
+        cv::resize(warped, warped, {}, 4, 4, cv::INTER_NEAREST);
+        std::snprintf(name, sizeof name, "warped_%05d.png", frame);
+        write_png(dir / name, warped);
+      }
     }
     ++frame;
   };
@@ -235,7 +245,8 @@ void run_lanes(const LanesOptions& o) {
   std::cout << "lanes: " << frame << " frames, " << valid << " with a lane estimate (tracker "
             << (cfg.tracker == stack::TrackerKind::Ribbon ? "ribbon"
                 : cfg.tracker == stack::TrackerKind::SlidingWindow ? "sliding_window" : "dbscan")
-            << ")\nwrote " << (dir / "estimates.csv").string() << (o.no_images ? "" : " and an overlay per frame") << "\n";
+            << ")\nwrote " << (dir / "estimates.csv").string()
+            << (o.no_images ? "" : " and per frame overlay_N.png, birdseye_N.png, warped_N.png") << "\n";
 }
 
 void run_calibrate(const CalibrateOptions& o) {
@@ -244,6 +255,8 @@ void run_calibrate(const CalibrateOptions& o) {
   std::istringstream in(o.board);
   if (!(in >> cols >> x >> rows) || x != 'x' || !in.eof())
     throw std::invalid_argument("calibrate: --board = '" + o.board + "': expected COLSxROWS of inner corners, e.g. 9x6");
+  // the output's folder first: a bad --out must not cost the whole calibration
+  if (fs::path(o.out).has_parent_path()) make_out_dir("calibrate", fs::path(o.out).parent_path().string());
   std::vector<cv::Mat> images;
   for (const std::string& f : o.images) {
     cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);

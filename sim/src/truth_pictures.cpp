@@ -37,12 +37,8 @@ void paint_markings(const cv::Mat& labels, int driving_lane, bool signs, cv::Mat
                                          {p::kRight, "right marking (driving lane)"},
                                          {p::kOtherMarking, "other marking"}};
   if (signs) legend.push_back({p::kSign, "sign box (prop id)", true});
-  const double fs = out.cols >= 480 ? 0.4 : 0.3;
-  int widest = 0, base = 0;
-  for (const auto& e : legend)
-    widest = std::max(widest, cv::getTextSize(e.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base).width);
-  const int w = widest + static_cast<int>(std::lround(34 * fs)) - 4 + 14;
-  stack::draw_legend(out, legend, {std::max(0, out.cols - w - 4), 4}, fs);
+  // below the picture, so that nothing is hidden and pixel (u, v) stays where the labels have it
+  cv::vconcat(out, stack::legend_strip(out.cols, legend, out.cols >= 480 ? 0.4 : 0.3), out);
 }
 
 }  // namespace
@@ -58,12 +54,12 @@ cv::Mat label_picture(const cv::Mat& marking_labels, int driving_lane) {
 cv::Mat truth_picture(const cv::Mat& frame, const render::FrameTruth& t, int driving_lane) {
   cv::Mat out = frame / 3;
   if (out.channels() == 1) cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
-  paint_markings(t.marking_labels, driving_lane, true, out);
   for (const auto& s : t.signs) {
     cv::rectangle(out, s.box, stack::palette::kSign, 1);
     cv::putText(out, std::to_string(s.prop_id), s.box.tl() + cv::Point(0, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 stack::palette::kSign, 1, cv::LINE_AA);
   }
+  paint_markings(t.marking_labels, driving_lane, true, out);
   return out;
 }
 

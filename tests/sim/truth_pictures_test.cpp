@@ -32,7 +32,8 @@ TEST(LabelPicture, ColoursTheDrivingLanesMarkingsLikeTheDebugViews) {
   EXPECT_LE(cv::mean(labels(cv::Rect(50, 120, 210, 120)))[0], 3.0);
   const cv::Mat right_lane = label_picture(labels, 0);
   ASSERT_EQ(right_lane.type(), CV_8UC3);
-  ASSERT_EQ(right_lane.size(), labels.size());
+  ASSERT_EQ(right_lane.cols, labels.cols);
+  ASSERT_GE(right_lane.rows, labels.rows);
   EXPECT_EQ(right_lane.at<cv::Vec3b>(200, 255), bgr(stack::palette::kRight));
   EXPECT_EQ(right_lane.at<cv::Vec3b>(200, 155), bgr(stack::palette::kLeft));
   EXPECT_EQ(right_lane.at<cv::Vec3b>(200, 55), bgr(stack::palette::kOtherMarking));
@@ -49,14 +50,23 @@ TEST(LabelPicture, ColoursTheDrivingLanesMarkingsLikeTheDebugViews) {
   EXPECT_EQ(left_lane.at<cv::Vec3b>(200, 55), bgr(stack::palette::kLeft));
 }
 
-TEST(LabelPicture, CarriesALegendInTheTopRightCorner) {
-  const cv::Mat pic = label_picture(two_lane_labels(), 0);
-  // the legend's text is white on the otherwise black background above the markings
-  cv::Mat grey;
-  cv::cvtColor(pic(cv::Rect(160, 0, 160, 80)), grey, cv::COLOR_BGR2GRAY);
+TEST(LabelPicture, CarriesALegendBelowTheLabelsWithoutMovingThem) {
+  const cv::Mat labels = two_lane_labels();
+  const cv::Mat pic = label_picture(labels, 0);
+  ASSERT_GT(pic.rows, labels.rows + 10);
+  ASSERT_EQ(pic.cols, labels.cols);
+  // above the strip the picture is the labels, pixel for pixel: black where there is no marking
+  cv::Mat grey, marked;
+  cv::cvtColor(pic(cv::Rect(0, 0, labels.cols, labels.rows)), grey, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::countNonZero(grey), cv::countNonZero(labels));
+  // the strip holds the legend's white text and its three swatches
+  const cv::Mat strip = pic(cv::Rect(0, labels.rows, pic.cols, pic.rows - labels.rows));
+  cv::cvtColor(strip, grey, cv::COLOR_BGR2GRAY);
   EXPECT_GT(cv::countNonZero(grey > 200), 50);
-  cv::cvtColor(pic(cv::Rect(0, 0, 40, 80)), grey, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(cv::countNonZero(grey), 0);
+  for (const cv::Scalar& c : {stack::palette::kLeft, stack::palette::kRight, stack::palette::kOtherMarking}) {
+    cv::inRange(strip, c, c, marked);
+    EXPECT_GT(cv::countNonZero(marked), 9) << c;
+  }
 }
 
 TEST(LabelPicture, RejectsAnImageThatIsNotALabelImage) {

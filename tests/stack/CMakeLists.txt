@@ -10,6 +10,7 @@ auriga_add_test(stack_lane_fit_test SOURCES lane_fit_test.cpp LIBS auriga::stack
 auriga_add_test(stack_preprocess_test SOURCES preprocess_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_calibration_test SOURCES calibration_test.cpp LIBS auriga::stack opencv_imgcodecs LABELS stack)
 auriga_add_test(stack_lane_config_test SOURCES lane_config_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_test(stack_debug_view_test SOURCES debug_view_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_lanes SOURCES bench_lanes.cpp LIBS auriga::stack)
 auriga_add_test(stack_signs_test SOURCES signs_test.cpp LIBS auriga::stack LABELS stack)
 # lane identity across frames (issue 17)

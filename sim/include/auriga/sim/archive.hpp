@@ -237,12 +237,20 @@ class YamlReader {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const {
     std::ostringstream ss;
     if (overrides_) {
-      // an override's path, or any path below one, is reported as the --set that made it
+      // an override's path, or any path below one, is reported as the --set that made it (the
+      // most specific one: a map created by one override may hold keys set by another)
+      const std::string* found = nullptr;
+      std::size_t found_length = 0;
       for (const auto& [p, source] : *overrides_) {
-        if (path == p || path.rfind(p + ".", 0) == 0 || path.rfind(p + "[", 0) == 0) {
-          ss << source << ": " << path << ": " << what;
-          throw ScenarioError(ss.str());
+        if ((path == p || path.rfind(p + ".", 0) == 0 || path.rfind(p + "[", 0) == 0) &&
+            (!found || p.size() > found_length)) {
+          found = &source;
+          found_length = p.size();
         }
+      }
+      if (found) {
+        ss << *found << ": " << path << ": " << what;
+        throw ScenarioError(ss.str());
       }
     }
     const YAML::Mark m = node.Mark();
