@@ -91,10 +91,10 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
     const render::FrameTruth t = renderer.truth(pose);
     std::filesystem::path base(o.out);
     const auto stem = base.parent_path() / base.stem();
-    const int lane = road.layout().driving_lane;
+    const int driving_lane = road.layout().driving_lane;
     write_png(stem.string() + "_labels.png", t.marking_labels);
-    write_png(stem.string() + "_labels_colour.png", sim::label_picture(t.marking_labels, lane));
-    write_png(stem.string() + "_truth.png", sim::truth_picture(frame, t, lane));
+    write_png(stem.string() + "_labels_colour.png", sim::label_picture(t.marking_labels, driving_lane));
+    write_png(stem.string() + "_truth.png", sim::truth_picture(frame, t, driving_lane));
     std::cout << "wrote " << stem.string() << "_labels.png (raw: marking index + 1 per pixel, 0 = none; looks black), "
               << stem.string() << "_labels_colour.png (the same, coloured) and " << stem.string() << "_truth.png\n";
     for (const auto& b : t.signs)

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/stack/debug_view.hpp"
 #include "auriga/tracks/generator.hpp"
 
 using namespace auriga;
@@ -74,12 +75,21 @@ int main(int argc, char** argv) {
     shots.push_back(s);
     if (truth) {
       const render::FrameTruth t = r.truth(pose);
+      // the colours of every debug picture (stack::palette): the driving lane's (lane 0's) right
+      // marking (id 1) blue, its left marking (id 2) red, others green
+      namespace pal = stack::palette;
       cv::Mat pic = s.frame / 3;
-      static const cv::Vec3b colours[] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}};
+      auto bgr = [](const cv::Scalar& c) {
+        return cv::Vec3b(static_cast<uchar>(c[0]), static_cast<uchar>(c[1]), static_cast<uchar>(c[2]));
+      };
       for (int v = 0; v < pic.rows; ++v)
         for (int u = 0; u < pic.cols; ++u)
-          if (int l = t.marking_labels.at<std::uint8_t>(v, u)) pic.at<cv::Vec3b>(v, u) = colours[(l - 1) % 3];
-      for (const auto& b : t.signs) cv::rectangle(pic, b.box, cv::Scalar(0, 255, 255), 1);
+          if (int l = t.marking_labels.at<std::uint8_t>(v, u))
+            pic.at<cv::Vec3b>(v, u) = l == 1 ? bgr(pal::kRight) : l == 2 ? bgr(pal::kLeft) : bgr(pal::kOtherMarking);
+      for (const auto& b : t.signs) cv::rectangle(pic, b.box, pal::kSign, 1);
+      stack::draw_legend(pic, {{pal::kLeft, "left marking"}, {pal::kRight, "right marking"},
+                               {pal::kOtherMarking, "other marking"}, {pal::kSign, "sign box", true}},
+                         {4, 4}, 0.7);
       save(out / (name + "_truth.png"), pic);
       shots.push_back({name + "_truth", caption + ": truth", pic});
     }

@@ -127,6 +127,25 @@ TEST(Scenario, TheStacksLaneGeometryComesFromTheRoadUnlessSet) {
   EXPECT_EQ(off.stack.lanes.fit.lane_width_m, stack::FitConfig{}.lane_width_m);
   // the resolved scenario runs the same stack
   EXPECT_EQ(save_scenario(load_scenario_text(save_scenario(h), "resolved.yaml")), save_scenario(h));
+
+// why: the README's first look must show a curve within its run; a run of paper_fig8 from
+// station 0 spends its first 16 s on the straight
+TEST(Scenario, QuickstartDrivesIntoACurveWithinItsDuration) {
+  const auto curve_seen = [](const Scenario& sc, double seconds) {
+    const tracks::Road road = build_road(sc);
+    // the stations the car covers at its cruise speed (it keeps close to it on this course)
+    const double end = sc.start.station_m + sc.stack.cruise_speed_mps * seconds;
+    double covered_m = 0.0;
+    for (double st = sc.start.station_m; st <= end; st += 0.01)
+      if (std::abs(road.centerline().curvature_at(st)) > 0.5) covered_m += 0.01;
+    return covered_m;
+  };
+  const Scenario quick = load_scenario(test::source_dir() / "scenarios" / "quickstart.yaml");
+  EXPECT_LE(quick.duration_s, 20.0);
+  // the 1.2 m curve's arc (2.8 rad, 3.4 m between its clothoids) lies within the drive
+  EXPECT_GT(curve_seen(quick, quick.duration_s), 3.0);
+  const Scenario full = load_scenario(test::source_dir() / "scenarios" / "paper_fig8_full.yaml");
+  EXPECT_EQ(curve_seen(full, quick.duration_s), 0.0);
 }
 
 TEST(Scenario, PropsPlacedByStationSitBesideTheRoad) {
