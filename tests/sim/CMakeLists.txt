@@ -30,6 +30,10 @@ add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
     -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
 set_tests_properties(aurigasim_drive_writes_trajectory PROPERTIES LABELS sim)
+add_test(NAME aurigasim_messages_name_the_cause
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR}
+    -DOUT=${CMAKE_BINARY_DIR}/test-cli-messages -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_messages_check.cmake)
+set_tests_properties(aurigasim_messages_name_the_cause PROPERTIES LABELS sim)
 # sweeps, shards, merge and regression comparison (issue 7); the CLI tests spawn aurigasim
 auriga_add_test(sweep_test SOURCES sweep_test.cpp LIBS auriga::sim LABELS sim sweep)
 target_compile_definitions(sweep_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
