@@ -36,7 +36,7 @@ void paint_markings(const cv::Mat& labels, int driving_lane, bool signs, cv::Mat
   std::vector<stack::LegendEntry> legend{{p::kLeft, "left marking (driving lane)"},
                                          {p::kRight, "right marking (driving lane)"},
                                          {p::kOtherMarking, "other marking"}};
-  if (signs) legend.push_back({p::kSign, "sign box (prop id)", true});
+  if (signs) legend.push_back({p::kSign, "sign / light box (prop id)", true});
   // below the picture, so that nothing is hidden and pixel (u, v) stays where the labels have it
   cv::vconcat(out, stack::legend_strip(out.cols, legend, out.cols >= 480 ? 0.4 : 0.3), out);
 }

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
             pic.at<cv::Vec3b>(v, u) = l == 1 ? bgr(pal::kRight) : l == 2 ? bgr(pal::kLeft) : bgr(pal::kOtherMarking);
       for (const auto& b : t.signs) cv::rectangle(pic, b.box, pal::kSign, 1);
       stack::draw_legend(pic, {{pal::kLeft, "left marking"}, {pal::kRight, "right marking"},
-                               {pal::kOtherMarking, "other marking"}, {pal::kSign, "sign box", true}},
+                               {pal::kOtherMarking, "other marking"}, {pal::kSign, "sign / light box", true}},
                          {4, 4}, 0.7);
       save(out / (name + "_truth.png"), pic);
       shots.push_back({name + "_truth", caption + ": truth", pic});
