@@ -27,11 +27,8 @@ add_library(auriga_sim
   src/signs/sign_tools.cpp
   src/eval_signs.cpp
   src/dataset_signs.cpp
-<<<<<<< HEAD
   src/eval_signs_run.cpp
-=======
   src/truth_pictures.cpp
->>>>>>> c747fa9 (newcomer (issue 19): --set typos name the override; compare threshold parsed strictly and echoed; one colour scheme with legends; colour label image; plot labels from scenario names; quickstart scenario; README set-up and words)
 )
 add_library(auriga::sim ALIAS auriga_sim)
 target_include_directories(auriga_sim PUBLIC include ${BULLET_INCLUDE_DIRS})
