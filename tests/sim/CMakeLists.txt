@@ -12,6 +12,8 @@ auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim 
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
 # closed loop on every shipped lane layout (issue 17)
 auriga_add_test(layouts_test SOURCES layouts_test.cpp LIBS auriga::sim LABELS sim closed_loop)
+# the truth pictures for people: colour labels and legends (issue 19)
+auriga_add_test(truth_pictures_test SOURCES truth_pictures_test.cpp LIBS auriga::sim LABELS sim)
 # the lane accuracy harness (issue 5)
 auriga_add_test(eval_lanes_test SOURCES eval_lanes_test.cpp LIBS auriga::sim LABELS sim)
 add_test(NAME aurigasim_eval_lanes_writes_results
@@ -28,6 +30,10 @@ add_test(NAME aurigasim_drive_writes_trajectory
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-drive
     -P ${CMAKE_CURRENT_SOURCE_DIR}/drive_check.cmake)
 set_tests_properties(aurigasim_drive_writes_trajectory PROPERTIES LABELS sim)
+add_test(NAME aurigasim_messages_name_the_cause
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DSRC=${PROJECT_SOURCE_DIR}
+    -DOUT=${CMAKE_BINARY_DIR}/test-cli-messages -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_messages_check.cmake)
+set_tests_properties(aurigasim_messages_name_the_cause PROPERTIES LABELS sim)
 # sweeps, shards, merge and regression comparison (issue 7); the CLI tests spawn aurigasim
 auriga_add_test(sweep_test SOURCES sweep_test.cpp LIBS auriga::sim LABELS sim sweep)
 target_compile_definitions(sweep_test PRIVATE AURIGASIM_EXE="$<TARGET_FILE:aurigasim>")
