@@ -148,6 +148,7 @@ TEST(Scenario, TheStacksLaneGeometryComesFromTheRoadUnlessSet) {
   EXPECT_EQ(off.stack.lanes.fit.lane_width_m, stack::FitConfig{}.lane_width_m);
   // the resolved scenario runs the same stack
   EXPECT_EQ(save_scenario(load_scenario_text(save_scenario(h), "resolved.yaml")), save_scenario(h));
+}
 
 // why: the README's first look must show a curve within its run; a run of paper_fig8 from
 // station 0 spends its first 16 s on the straight
