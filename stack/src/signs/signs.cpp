@@ -61,7 +61,7 @@ void validate(const SignsConfig& c) {
   check_range("signs.classic.work_scale", c.classic.work_scale, 0.1, 1);
   check_int("signs.classic.min_box_px", c.classic.min_box_px, 1, 1000);
   check_int("signs.classic.max_proposals", c.classic.max_proposals, 1, 1000);
-  check_int("signs.yolo.input_size", c.yolo.input_size, 0, 4096);
+  detail::validate_yolo(c.yolo);
   if (c.enabled && c.model.empty()) detail::fail("signs.model", "\"\"", "must name a model file when signs.enabled");
 }
 
