@@ -1,0 +1,69 @@
+// Training smoke test (label `train`, not in the default run): scripts/train-signs runs one epoch
+// on a 20-image YOLO-format dataset and exports an ONNX model, names and sidecar that the
+// yolo_onnx backend loads. Skipped where Debian's python3-torch is absent
+// (scripts/install-deps --train installs it).
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "auriga/stack/signs.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace auriga::stack;
+
+namespace {
+
+int run(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+bool have_torch() {
+  return run("/usr/bin/python3 -c 'import torch, torchvision, onnx, PIL, yaml' >/dev/null 2>&1") == 0;
+}
+
+}  // namespace
+
+TEST(TrainSigns, OneEpochOnTwentyImagesExportsAModelTheBackendLoads) {
+  if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
+  const fs::path dir = auriga::test::temp_dir("train_signs_smoke");
+  const fs::path src = auriga::test::source_dir();
+  const fs::path ds = dir / "ds";
+  const fs::path model = dir / "model" / "smoke.onnx";
+  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
+                " --images 20 --seed 3"),
+            0);
+  const std::string log = (dir / "train.log").string();
+  const int rc = run("/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
+                     " --out " + model.string() + " --epochs 1 --batch 8 > " + log + " 2>&1");
+  ASSERT_EQ(rc, 0) << auriga::test::read_file(log);
+  ASSERT_TRUE(fs::exists(model));
+  ASSERT_TRUE(fs::exists(dir / "model" / "smoke.yaml"));
+  const std::string record = auriga::test::read_file(dir / "model" / "smoke.train.yaml");
+  EXPECT_NE(record.find("epochs: 1\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("dataset_sha256: "), std::string::npos) << record;
+  EXPECT_NE(record.find("val_map50: "), std::string::npos) << record;
+  EXPECT_NE(record.find("wall_time_s: "), std::string::npos) << record;
+
+  SignsConfig c;
+  c.enabled = true;
+  c.backend = SignBackend::YoloOnnx;
+  c.model = model.string();
+  c.score_threshold = 0.01;  // an untrained net: the decode path runs on many cells
+  auto det = make_sign_detector(c);
+  ASSERT_EQ(det->class_names().size(), 12u);
+  EXPECT_EQ(det->class_names()[0], "stop");
+  EXPECT_EQ(det->class_names()[11], "traffic_light_green");
+  const auto d = det->detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 100, 110)), 0.0);
+  EXPECT_LE(static_cast<int>(d.size()), c.max_detections);
+  for (const auto& x : d) {
+    EXPECT_GE(x.class_id, 0);
+    EXPECT_LT(x.class_id, 12);
+    EXPECT_GE(x.box.x, 0.0f);
+    EXPECT_LE(x.box.x + x.box.width, 640.0f + 1e-3f);
+  }
+}
