@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/core/version.hpp>
 
 #include "auriga/stack/signs.hpp"
 #include "test_support.hpp"
@@ -66,4 +67,40 @@ TEST(TrainSigns, OneEpochOnTwentyImagesExportsAModelTheBackendLoads) {
     EXPECT_GE(x.box.x, 0.0f);
     EXPECT_LE(x.box.x + x.box.width, 640.0f + 1e-3f);
   }
+}
+
+// A graph with the export path of a stock YOLOv8 detection export (in-graph DFL and anchor
+// decode): OpenCV 4.6 refuses it with a clear error; cut at its head maps by
+// scripts/cut-yolo-heads it loads and runs through the heads layout (16 DFL bins).
+TEST(TrainSigns, YoloV8LikeExportLoadsOnceCutAtTheHeadMaps) {
+  if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
+  const fs::path dir = auriga::test::temp_dir("yolov8_like");
+  const fs::path src = auriga::test::source_dir();
+  const fs::path full = dir / "v8.onnx";
+  const fs::path cut = dir / "v8_heads.onnx";
+  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_yolov8_like.py").string() + " " + full.string() +
+                " >/dev/null 2>&1"),
+            0);
+  SignsConfig c;
+  c.enabled = true;
+  c.backend = SignBackend::YoloOnnx;
+  c.model = full.string();
+  if (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR < 7) {
+    try {
+      make_sign_detector(c);
+      ADD_FAILURE() << "OpenCV " CV_VERSION " imported the in-graph decode: docs/signs.md is out of date";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(full.string() + ": cv::dnn"), std::string::npos) << e.what();
+    }
+  }
+  ASSERT_EQ(run("/usr/bin/python3 " + (src / "scripts/cut-yolo-heads").string() + " " + full.string() + " " +
+                cut.string() + " --nc 12 >/dev/null"),
+            0);
+  fs::copy_file(dir / "v8.yaml", dir / "v8_heads.yaml");
+  c.model = cut.string();
+  auto det = make_sign_detector(c);
+  EXPECT_EQ(det->class_names().size(), 12u);
+  c.score_threshold = 0.01;
+  const auto d = make_sign_detector(c)->detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 100, 110)), 0.0);
+  EXPECT_FALSE(d.empty());  // random weights: many cells above 1 %
 }
