@@ -20,3 +20,6 @@ auriga_add_benchmark(bench_signs SOURCES bench_signs.cpp LIBS auriga::stack)
 target_compile_definitions(bench_signs PRIVATE AURIGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # opt-in (label train, excluded by the presets): ctest --test-dir build -L train
 auriga_add_test(stack_signs_train_test SOURCES signs/train_signs_test.cpp LIBS auriga::stack LABELS train)
+# development data for scripts/train-signs (a tool, not a test): render_sign_set OUT N SEED
+add_executable(render_sign_set signs/render_sign_set.cpp)
+target_link_libraries(render_sign_set PRIVATE auriga::render auriga::tracks opencv_imgcodecs auriga::options)
