@@ -23,3 +23,6 @@ auriga_add_test(stack_signs_train_test SOURCES signs/train_signs_test.cpp LIBS a
 # development data for scripts/train-signs (a tool, not a test): render_sign_set OUT N SEED
 add_executable(render_sign_set signs/render_sign_set.cpp)
 target_link_libraries(render_sign_set PRIVATE auriga::render auriga::tracks opencv_imgcodecs auriga::options)
+# a model judged on a dataset split with the project's metrics (a tool): eval_sign_set MODEL DATASET [SPLIT]
+add_executable(eval_sign_set signs/eval_sign_set.cpp)
+target_link_libraries(eval_sign_set PRIVATE auriga::sim auriga::stack opencv_imgcodecs auriga::options)
