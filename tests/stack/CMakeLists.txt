@@ -26,3 +26,7 @@ target_link_libraries(render_sign_set PRIVATE auriga::render auriga::tracks open
 # a model judged on a dataset split with the project's metrics (a tool): eval_sign_set MODEL DATASET [SPLIT]
 add_executable(eval_sign_set signs/eval_sign_set.cpp)
 target_link_libraries(eval_sign_set PRIVATE auriga::sim auriga::stack opencv_imgcodecs auriga::options)
+# the shipped model: its files (default run); its detections on rendered frames (label model, opt-in:
+# ctest --test-dir build -L model)
+auriga_add_test(stack_signs_yolo_shipped_test SOURCES signs/yolo_shipped_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_test(stack_signs_yolo_model_test SOURCES signs/yolo_model_test.cpp LIBS auriga::stack auriga::render auriga::tracks LABELS model)

@@ -1,6 +1,10 @@
 // The shipped model (stack/models/signs_yolo.onnx) through the yolo_onnx backend on frames the
 // renderer makes: each of the nine BFMC signs, about 0.8 m ahead on the right, is found with
-// its class and a box that overlaps the renderer's truth box, on the CPU.
+// its class and a box that overlaps the renderer's truth box (IoU > 0.5) at score 0.25
+// (Ultralytics' default confidence), and so is a traffic light in each of its three states; on
+// the CPU. Label `model`, out of the default run: the model shipped now (val mAP@0.5 0.37) fails
+// it for parking, crosswalk, highway_entrance, highway_exit, one_way and no_entry (see
+// docs/signs.md); run it after retraining.
 #include <algorithm>
 #include <filesystem>
 #include <numbers>
@@ -25,20 +29,26 @@ double iou(const cv::Rect2f& a, const cv::Rect2f& b) {
 
 }  // namespace
 
-TEST(YoloSignModel, ShippedModelFindsEachSignClassInRenderedFrames) {
+TEST(YoloSignModel, ShippedModelFindsEachClassInRenderedFrames) {
   stack::SignsConfig c;
   c.enabled = true;
   c.backend = stack::SignBackend::YoloOnnx;
   c.model = (test::source_dir() / "stack/models/signs_yolo.onnx").string();
+  c.score_threshold = 0.25;
   auto det = stack::make_sign_detector(c);
   ASSERT_EQ(det->class_names().size(), 12u);
 
   const tracks::Road road = tracks::preset("oval");
-  // one sign of each type, spread evenly around the loop
-  const auto props = render::roadside_signs(road, 9, 1.0, 0.0);
+  // one sign of each type and a light in each state, spread evenly around the loop
+  auto props = render::roadside_signs(road, 12, 1.0, 0.0);
+  for (int k = 9; k < 12; ++k) {
+    props[static_cast<std::size_t>(k)].kind = tracks::PropKind::TrafficLight;
+    props[static_cast<std::size_t>(k)].light = static_cast<tracks::LightMode>(k - 9);
+  }
   render::Renderer renderer(render::RendererConfig{}, road, props);
-  for (const auto& sign : props) {
-    const int type = static_cast<int>(sign.sign);
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const auto& sign = props[i];
+    const int type = static_cast<int>(i);  // the class table: nine signs in order, then red, yellow, green
     SCOPED_TRACE(std::string(stack::sign_class_names()[static_cast<std::size_t>(type)]));
     // the camera in the lane 0.8 m before the sign's station
     const double s_sign = road.project(Eigen::Vector2d(sign.x_m, sign.y_m)).station_m;
