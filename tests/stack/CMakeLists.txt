@@ -15,3 +15,18 @@ auriga_add_benchmark(bench_lanes SOURCES bench_lanes.cpp LIBS auriga::stack)
 auriga_add_test(stack_signs_test SOURCES signs_test.cpp LIBS auriga::stack LABELS stack)
 # lane identity across frames (issue 17)
 auriga_add_test(stack_lane_identity_test SOURCES lane_identity_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_test(stack_signs_yolo_onnx_test SOURCES signs/yolo_onnx_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_benchmark(bench_signs SOURCES bench_signs.cpp LIBS auriga::stack)
+target_compile_definitions(bench_signs PRIVATE AURIGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# opt-in (label train, excluded by the presets): ctest --test-dir build -L train
+auriga_add_test(stack_signs_train_test SOURCES signs/train_signs_test.cpp LIBS auriga::stack LABELS train)
+# development data for scripts/train-signs (a tool, not a test): render_sign_set OUT N SEED
+add_executable(render_sign_set signs/render_sign_set.cpp)
+target_link_libraries(render_sign_set PRIVATE auriga::render auriga::tracks opencv_imgcodecs auriga::options)
+# a model judged on a dataset split with the project's metrics (a tool): eval_sign_set MODEL DATASET [SPLIT]
+add_executable(eval_sign_set signs/eval_sign_set.cpp)
+target_link_libraries(eval_sign_set PRIVATE auriga::sim auriga::stack opencv_imgcodecs auriga::options)
+# the shipped model: its files (default run); its detections on rendered frames (label model, opt-in:
+# ctest --test-dir build -L model)
+auriga_add_test(stack_signs_yolo_shipped_test SOURCES signs/yolo_shipped_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_test(stack_signs_yolo_model_test SOURCES signs/yolo_model_test.cpp LIBS auriga::stack auriga::render auriga::tracks LABELS model)
