@@ -10,6 +10,7 @@
 
 #include "auriga/render/lighting.hpp"
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/runner.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "test_support.hpp"
@@ -140,6 +141,27 @@ TEST(YoloDataset, LabelsOutOfRangeOrBeyondTheNamesNameFileAndLine) {
   } catch (const DatasetError& e) {
     EXPECT_NE(std::string(e.what()).find("x.png"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace auriga::sim
+
+namespace auriga::sim {
+namespace {
+
+// why: the closed loop is where a sign must be seen in time: each sign passed is observed at
+// least once between 1.5 m and 0.3 m before it (measured: 7 of 7, docs/signs.md)
+TEST(SignsClosedLoop, SignsCourseSeesTheSignsItPasses) {
+  const auto file = test::source_dir() / "scenarios" / "signs_course.yaml";
+  Runner r(load_scenario(file), file.parent_path());
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  ASSERT_TRUE(m.signs.enabled);
+  EXPECT_GE(m.signs.events, 5);
+  EXPECT_GE(m.signs.recall, 0.8);
+  EXPECT_LE(m.signs.first_error_median_rel, 0.10);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.lane_departures, 0);
 }
 
 }  // namespace
