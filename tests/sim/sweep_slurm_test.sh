@@ -116,7 +116,11 @@ case "$case_name" in
     done
     # private /tmp per job (node-local /tmp as on a real cluster) needs root for the mounts
     args=() private=0
-    if [[ "$(id -u)" == 0 ]]; then args=(--private-tmp); private=1; fi
+    # (not when this tree lives under /tmp itself: the jobs would not see it)
+    case "$(realpath "$src")/ $(realpath "$PWD")/" in
+      /tmp/*|*" /tmp/"*) ;;
+      *) if [[ "$(id -u)" == 0 ]]; then args=(--private-tmp); private=1; fi ;;
+    esac
     set +e
     line="$("$src/scripts/slurm-local" up "${args[@]}" 2>"$state/up.err")"
     rc=$?
@@ -296,7 +300,11 @@ case "$case_name" in
     # an output folder on node-local storage: every job has its own /tmp (job_container/tmpfs),
     # as every node of a real cluster has its own; the tasks run, the merge sees nothing of them
     use_cluster
-    [[ "$private_tmp" == 1 ]] || skip "the cluster has no private /tmp per job (needs root): cannot make a non-shared folder on one node"
+    if [[ "$private_tmp" != 1 ]]; then
+      # not a fault of the cluster (root is needed, and the tree must live outside /tmp): a plain skip
+      echo "SKIP: the cluster has no private /tmp per job (needs root and a tree outside /tmp): cannot make a non-shared folder on one node" >&2
+      exit 77
+    fi
     d="$state/not-shared"
     rm -rf "$d"
     mkdir -p "$d"
