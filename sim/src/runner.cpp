@@ -61,6 +61,7 @@ Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
   resolve(pc.signs.distance.file);
   resolve(pc.signs.yolo.names);
   pipeline_ = std::make_unique<stack::Pipeline>(pc);
+  half_fov_rad_ = std::atan2(0.5 * scenario_.camera.width_px, render::CameraModel(scenario_.camera).fx());
   control_period_ticks_ = std::llround(scenario_.sim.physics_rate_hz / scenario_.stack.controller.rate_hz);
   end_tick_ = std::llround(scenario_.duration_s * scenario_.sim.physics_rate_hz);
   records_.reserve(static_cast<std::size_t>(end_tick_ / control_period_ticks_ + 1));
@@ -142,8 +143,6 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
   const double ex = truth.vehicle.x_m + c * cam.mount_x_m - s * cam.mount_y_m;
   const double ey = truth.vehicle.y_m + s * cam.mount_x_m + c * cam.mount_y_m;
   const double cam_yaw = truth.vehicle.yaw_rad + cam.yaw_deg * M_PI / 180.0;
-  const render::CameraModel model(cam);
-  const double half_fov = std::atan2(0.5 * cam.width_px, model.fx());
   for (const auto& p : props_) {
     if (p.kind == tracks::PropKind::Box) continue;
     const double dx = p.x_m - ex, dy = p.y_m - ey;
@@ -152,7 +151,7 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
     const double d = std::hypot(dx, dy);
     // ahead within the field of view, its face turned to the camera
     const bool facing = std::cos(p.yaw_rad) * -dx + std::sin(p.yaw_rad) * -dy > 0.0;
-    if (!facing || d > 3.0 || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov) continue;
+    if (!facing || d > 3.0 || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
     SignTickTruth st;
     st.id = p.id;
     st.class_id = p.kind == tracks::PropKind::Sign

@@ -95,7 +95,7 @@ class Runner {
   std::string pending_events_;
   std::vector<stack::SignObservation> pending_signs_;
   std::vector<SignTick> sign_ticks_;
-  std::uint64_t last_sign_frames_ = 0;
+  double half_fov_rad_ = 0.0;           // the camera's horizontal half field of view (signs in view)
   double station_unwrapped_ = 0.0;
   double last_station_ = 0.0;
   bool have_station_ = false;
