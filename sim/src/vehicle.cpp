@@ -126,7 +126,7 @@ Vehicle::Vehicle(World& world, const VehicleConfig& config, const tracks::Pose2&
   ci.m_friction = 0.5;
   m.chassis = std::make_unique<btRigidBody>(ci);
   m.chassis->setActivationState(DISABLE_DEACTIVATION);
-  world.dynamics().addRigidBody(m.chassis.get(), kVehicleGroup, kGroundGroup | kPropGroup);
+  world.dynamics().addRigidBody(m.chassis.get(), kVehicleGroup, kGroundGroup | kPropGroup | kActorGroup);
 
   m.raycaster = std::make_unique<FilteredRaycaster>(&world.dynamics());
   btRaycastVehicle::btVehicleTuning tuning;
