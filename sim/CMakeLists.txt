@@ -14,6 +14,7 @@ target_link_libraries(auriga_sim_report PUBLIC auriga::tracks auriga::sim_archiv
 # Bullet world, vehicle, actuators, sensors, scheduler, closed loop, recorder, CLI.
 add_library(auriga_sim
   src/world.cpp
+  src/actors.cpp
   src/vehicle.cpp
   src/actuators.cpp
   src/sensors.cpp

@@ -42,14 +42,16 @@ layout(location = 2) in vec2 a_uv;
 layout(location = 3) in vec3 a_col;
 layout(location = 4) in uint a_id;
 uniform mat4 u_mvp;
+uniform mat4 u_model;  // a dynamic part's frame to the world; the identity for everything else
 out vec3 v_pos;
 out vec3 v_nrm;
 out vec2 v_uv;
 out vec3 v_col;
 flat out uint v_id;
 void main() {
-  v_pos = a_pos; v_nrm = a_nrm; v_uv = a_uv; v_col = a_col; v_id = a_id;
-  gl_Position = u_mvp * vec4(a_pos, 1.0);
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  v_pos = w.xyz; v_nrm = mat3(u_model) * a_nrm; v_uv = a_uv; v_col = a_col; v_id = a_id;
+  gl_Position = u_mvp * w;
 }
 )";
 
@@ -322,6 +324,7 @@ struct DrawRange {
   int light = -1;  // a traffic light's lamp: drawn when (state of light == lamp) == lamp_lit
   tracks::LightState lamp = tracks::LightState::Red;
   bool lamp_lit = false;
+  int dynamic = -1;  // a movable part: its vertices (and lo, hi) are in the part's frame
   std::array<float, 3> lo{}, hi{};  // world bounding box of the batch's vertices
 };
 
@@ -504,6 +507,9 @@ struct Renderer::Impl {
         throw std::invalid_argument("render: a marking batch without its paint strip");
       r.sign_front = (b.kind == BatchKind::SignFace && b.texture_color) || b.truth_face;
       r.light = b.light;
+      r.dynamic = b.dynamic;
+      if (r.dynamic >= scene.dynamic_parts)
+        throw std::invalid_argument("render: a dynamic batch without its part (Scene::dynamic_parts)");
       r.lamp = b.lamp;
       r.lamp_lit = b.lamp_lit;
       if (r.light >= static_cast<int>(scene.light_faces.size()))
@@ -670,6 +676,7 @@ struct Renderer::Impl {
       gl.Uniform3f(gl.GetUniformLocation(prog, "u_cam_z"), float(rot(2, 0)), float(rot(2, 1)), float(rot(2, 2)));
       gl.Uniform2f(gl.GetUniformLocation(prog, "u_focal"), float(camera.fx()), float(camera.fy()));
     }
+    gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_model"), 1, GL_FALSE, kIdentity.data());
     if (ids) return;
     const LightingConfig& l = config.lighting;
     const double az = l.light_azimuth_deg * kDeg, el = l.light_elevation_deg * kDeg;
@@ -691,6 +698,34 @@ struct Renderer::Impl {
     gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
                 float((0.5 - 0.5 / step) / grid_h));
     gl.Uniform1f(gl.GetUniformLocation(prog, "u_gamma"), float(l.gamma));
+  }
+
+  static constexpr std::array<float, 16> kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  // each dynamic part's frame to the world (Renderer::set_dynamic_pose), as the shader takes it
+  std::vector<Eigen::Isometry3d> dynamic_pose = std::vector<Eigen::Isometry3d>(scene.dynamic_parts, Eigen::Isometry3d::Identity());
+  std::vector<std::array<float, 16>> dynamic_model = std::vector<std::array<float, 16>>(scene.dynamic_parts, kIdentity);
+
+  void set_dynamic_pose(int part, const Eigen::Isometry3d& pose) {
+    if (part < 0 || part >= scene.dynamic_parts)
+      throw std::invalid_argument("render: dynamic part " + std::to_string(part) + " of " +
+                                  std::to_string(scene.dynamic_parts));
+    dynamic_pose[static_cast<std::size_t>(part)] = pose;
+    dynamic_model[static_cast<std::size_t>(part)] = column_major(pose.matrix());
+  }
+
+  // world bounding box of a dynamic part's local box
+  void dynamic_box(const DrawRange& r, std::array<float, 3>& lo, std::array<float, 3>& hi) const {
+    const Eigen::Isometry3d& t = dynamic_pose[static_cast<std::size_t>(r.dynamic)];
+    lo = {INFINITY, INFINITY, INFINITY};
+    hi = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d p = t * Eigen::Vector3d((i & 1) ? r.hi[0] : r.lo[0], (i & 2) ? r.hi[1] : r.lo[1],
+                                                    (i & 4) ? r.hi[2] : r.lo[2]);
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], static_cast<float>(p[k]));
+        hi[k] = std::max(hi[k], static_cast<float>(p[k]));
+      }
+    }
   }
 
   DrawStats stats;
@@ -723,9 +758,18 @@ struct Renderer::Impl {
       if (r.light >= 0 && (light_states[static_cast<std::size_t>(r.light)] == r.lamp) != r.lamp_lit) continue;
       const Batch& b = scene.batches[static_cast<std::size_t>(r.batch)];
       Eigen::Vector4d q[8];
-      if (b.chunks.empty() && box_outside(clip, r.lo, r.hi, q)) continue;  // nothing of it in view
+      if (r.dynamic >= 0) {
+        std::array<float, 3> lo, hi;
+        dynamic_box(r, lo, hi);
+        if (box_outside(clip, lo, hi, q)) continue;
+      } else if (b.chunks.empty() && box_outside(clip, r.lo, r.hi, q)) {
+        continue;  // nothing of it in view
+      }
       const GLuint prog = progs[r.mode];
       if (prog != current) gl.UseProgram(current = prog);
+      if (r.dynamic >= 0)
+        gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_model"), 1, GL_FALSE,
+                            dynamic_model[static_cast<std::size_t>(r.dynamic)].data());
       if (!ids) {
         gl.Uniform1f(gl.GetUniformLocation(prog, "u_spec"), r.specular);
         gl.Uniform1f(gl.GetUniformLocation(prog, "u_shin"), r.shininess);
@@ -753,6 +797,7 @@ struct Renderer::Impl {
                             static_cast<GLsizei>(chunk_first.size()));
       }
       if (r.marking) gl.Disable(GL_POLYGON_OFFSET_FILL);
+      if (r.dynamic >= 0) gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "u_model"), 1, GL_FALSE, kIdentity.data());
     }
     gl.BindVertexArray(0);
   }
@@ -1131,6 +1176,15 @@ cv::Mat Renderer::render(const VehiclePose& pose, std::uint64_t frame_index, dou
 FrameTruth Renderer::truth(const VehiclePose& pose, double time_s) { return impl_->truth(pose, time_s); }
 
 const DrawStats& Renderer::last_draw_stats() const { return impl_->stats; }
+
+void Renderer::set_dynamic_pose(int part, const Eigen::Isometry3d& world_from_part) {
+  impl_->set_dynamic_pose(part, world_from_part);
+}
+
+void Renderer::pose_pedestrian(const PedestrianFigure& f, double x_m, double y_m, double yaw_rad, double walked_m) {
+  const auto poses = f.part_poses(x_m, y_m, yaw_rad, walked_m);
+  for (int k = 0; k < PedestrianFigure::kParts; ++k) impl_->set_dynamic_pose(f.first_part + k, poses[k]);
+}
 
 void Renderer::set_stage_timing(bool on) { impl_->time_stages = on; }
 

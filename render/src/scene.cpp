@@ -206,9 +206,7 @@ void add_ground(Scene& scene, const SceneConfig& config, const Eigen::Vector2d& 
   scene.floor_rgb = config.ground_rgb;
 }
 
-namespace {
-
-// an axis-aligned box in a local frame (centre of the footprint at `base`, yaw), all six faces
+// a box in a local frame (centre of the footprint at `base`, yaw): five faces, no bottom
 void add_box(Batch& b, const Eigen::Vector3d& base, double yaw, double lx, double ly, double lz,
              const std::array<double, 3>& rgb, std::uint32_t id) {
   const Eigen::Vector3d ex(std::cos(yaw), std::sin(yaw), 0), ey(-std::sin(yaw), std::cos(yaw), 0),
@@ -222,6 +220,8 @@ void add_box(Batch& b, const Eigen::Vector3d& base, double yaw, double lx, doubl
   add_quad(b, P3(-1, -1, 0), P3(1, -1, 0), P3(1, -1, 1), P3(-1, -1, 1), -ey, rgb, id);
   add_quad(b, P3(-1, -1, 1), P3(1, -1, 1), P3(1, 1, 1), P3(-1, 1, 1), ez, rgb, id);
 }
+
+namespace {
 
 void add_disc(Batch& b, const Eigen::Vector3d& c, const Eigen::Vector3d& right, const Eigen::Vector3d& up,
               const Eigen::Vector3d& n, double r, const std::array<double, 3>& rgb, std::uint32_t id) {
@@ -371,6 +371,81 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
 }
 
 }  // namespace detail
+
+namespace {
+
+// a closed box (sole included: a swinging leg shows it) with its bottom face centre at `base`
+void add_part_box(Batch& b, const Eigen::Vector3d& base, double lx, double ly, double lz,
+                  const std::array<double, 3>& rgb, std::uint32_t id) {
+  detail::add_box(b, base, 0.0, lx, ly, lz, rgb, id);
+  const Eigen::Vector3d ex(lx / 2, 0, 0), ey(0, ly / 2, 0);
+  detail::add_quad(b, base - ex + ey, base + ex + ey, base + ex - ey, base - ex - ey, -Eigen::Vector3d::UnitZ(), rgb, id);
+}
+
+// the doll's proportions, fractions of its height (legs to the hips, torso to the shoulders)
+constexpr double kHip = 0.45, kShoulder = 0.80, kHead = 0.17, kArm = 0.34;
+
+}  // namespace
+
+PedestrianFigure add_pedestrian(Scene& scene, const PedestrianLook& look, std::uint32_t truth_id) {
+  if (!(look.height_m > 0 && look.width_m > 0 && look.depth_m > 0 && look.stride_m > 0))
+    throw std::invalid_argument("pedestrian: height_m, width_m, depth_m and stride_m must be > 0");
+  PedestrianFigure f;
+  f.first_part = scene.dynamic_parts;
+  f.look = look;
+  const double h = look.height_m, w = look.width_m, d = look.depth_m;
+  const double torso_w = 0.70 * w, arm_w = 0.15 * w, leg_w = 0.30 * w;
+  auto part = [&](int k) {
+    Batch b;
+    b.kind = BatchKind::Solid;
+    b.specular = 0.15;
+    b.shininess = 12;
+    b.dynamic = f.first_part + k;
+    return b;
+  };
+  // body: the torso on the hips, the neck and the head (its frame: the ground below the figure)
+  Batch body = part(0);
+  add_part_box(body, {0, 0, kHip * h}, 0.8 * d, torso_w, (kShoulder - kHip) * h, look.shirt_rgb, truth_id);
+  add_part_box(body, {0, 0, kShoulder * h}, 0.3 * d, 0.25 * w, (1.0 - kShoulder - kHead) * h, look.skin_rgb, truth_id);
+  add_part_box(body, {0, 0, (1.0 - kHead) * h}, 0.9 * kHead * h, 0.9 * kHead * h, kHead * h, look.skin_rgb, truth_id);
+  scene.batches.push_back(std::move(body));
+  // legs and arms hang from their joint (the part's origin)
+  for (int k = 0; k < 2; ++k) {
+    Batch leg = part(1 + k);
+    add_part_box(leg, {0, 0, -kHip * h}, 0.6 * d, leg_w, kHip * h, look.trousers_rgb, truth_id);
+    scene.batches.push_back(std::move(leg));
+  }
+  for (int k = 0; k < 2; ++k) {
+    Batch arm = part(3 + k);
+    add_part_box(arm, {0, 0, -kArm * h}, 0.5 * d, arm_w, kArm * h, look.shirt_rgb, truth_id);
+    scene.batches.push_back(std::move(arm));
+  }
+  scene.dynamic_parts += PedestrianFigure::kParts;
+  return f;
+}
+
+std::array<Eigen::Isometry3d, PedestrianFigure::kParts> PedestrianFigure::part_poses(double x_m, double y_m,
+                                                                                   double yaw_rad,
+                                                                                   double walked_m) const {
+  const double h = look.height_m, w = look.width_m;
+  Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+  root.translate(Eigen::Vector3d(x_m, y_m, 0.0));
+  root.rotate(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  // one gait cycle is two steps; the legs swing opposite, each arm against its leg
+  const double swing = look.swing_rad * std::sin(std::numbers::pi * walked_m / look.stride_m);
+  auto joint = [&](double y, double z, double angle) {
+    Eigen::Isometry3d t = root;
+    t.translate(Eigen::Vector3d(0.0, y, z));
+    t.rotate(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()));
+    return t;
+  };
+  const double leg_y = 0.15 * w, arm_y = 0.5 * (0.70 * w + 0.15 * w);
+  return {root,
+          joint(leg_y, kHip * h, swing),
+          joint(-leg_y, kHip * h, -swing),
+          joint(arm_y, kShoulder * h, -0.8 * swing),
+          joint(-arm_y, kShoulder * h, 0.8 * swing)};
+}
 
 Scene build_props_scene(const std::vector<tracks::Prop>& props, const SceneConfig& config,
                         std::array<double, 2> floor_center) {

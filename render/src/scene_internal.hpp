@@ -21,6 +21,9 @@ void add_quad(Batch& b, const Eigen::Vector3d& a, const Eigen::Vector3d& c, cons
               std::uint32_t id);
 /// A square floor of side config.ground_size_m centred on `center`.
 void add_ground(Scene& scene, const SceneConfig& config, const Eigen::Vector2d& center);
+/// A box standing on `base` (its bottom face centre), yawed; five faces (no bottom).
+void add_box(Batch& b, const Eigen::Vector3d& base, double yaw, double lx, double ly, double lz,
+             const std::array<double, 3>& rgb, std::uint32_t id);
 /// Boxes, signs and traffic lights.
 void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const SceneConfig& config);
 

@@ -44,6 +44,18 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
   return out;
 }
 
+std::string actors_csv(const std::vector<ActorRecord>& rows) {
+  std::string out = "t_s,id,x_m,y_m,yaw_rad,offset_m,walking,on_crosswalk,in_driving_lane\n";
+  char buf[256];
+  for (const auto& r : rows) {
+    const int n = std::snprintf(buf, sizeof buf, "%.4f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", r.t_s, r.id, r.x_m, r.y_m,
+                                r.yaw_rad, r.offset_m, r.walking ? 1 : 0, r.on_crosswalk ? 1 : 0,
+                                r.in_driving_lane ? 1 : 0);
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
 Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double road_length_m) {
   Metrics m;
   if (rows.empty()) return m;
@@ -110,6 +122,18 @@ std::string metrics_json(const Metrics& m) {
   j["lane_departures"] = m.lane_departures;
   j["time_out_of_lane_s"] = m.time_out_of_lane_s;
   j["collisions"] = m.collisions;
+  if (!m.contacts.empty()) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& c : m.contacts)
+      list.push_back({{"id", c.id},
+                      {"kind", c.actor ? "pedestrian" : "prop"},
+                      {"t_s", c.t_s},
+                      {"closing_speed_mps", c.closing_speed_mps},
+                      {"peak_impulse_ns", c.peak_impulse_ns},
+                      {"total_impulse_ns", c.total_impulse_ns},
+                      {"duration_s", c.duration_s}});
+    j["contacts"] = list;
+  }
   j["distance_m"] = m.distance_m;
   j["mean_speed_mps"] = m.mean_speed_mps;
   j["steering_total_variation_rad"] = m.steering_total_variation_rad;

@@ -47,11 +47,34 @@ tracks::Pose2 start_pose(const Scenario& s, const tracks::Road& road) {
 }  // namespace
 
 Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
-    : scenario_(scenario), road_(build_road(scenario, base_dir)), props_(place_props(scenario.props, road_)) {
+    : scenario_(scenario), road_(build_road(scenario, base_dir)), props_(world_props(scenario, road_)) {
   validate(scenario_);
-  sim_ = std::make_unique<VehicleSim>(scenario_.sim, road_, props_, start_pose(scenario_, road_), scenario_.seed);
-  if (scenario_.sim.sensors.camera.enabled)
-    renderer_ = std::make_unique<render::Renderer>(renderer_config(scenario_), road_, props_);
+  try {
+    validate(scenario_.actors, road_, scenario_.props);
+  } catch (const ActorError& e) {
+    throw ScenarioError(scenario_.name + ": " + e.what());
+  }
+  std::vector<PedestrianPath> walkers;
+  for (const auto& p : scenario_.actors.pedestrians) walkers.emplace_back(p, road_);
+  sim_ = std::make_unique<VehicleSim>(scenario_.sim, road_, props_, start_pose(scenario_, road_), scenario_.seed,
+                                      walkers);
+  on_crosswalk_.assign(walkers.size(), 0);
+  if (scenario_.sim.sensors.camera.enabled) {
+    const render::RendererConfig rc = renderer_config(scenario_);
+    render::validate(rc);
+    render::Scene scene = render::build_scene(road_, props_, rc.scene);
+    // truth ids after the props'
+    for (std::size_t k = 0; k < walkers.size(); ++k) {
+      const PedestrianSpec& p = walkers[k].spec();
+      render::PedestrianLook look;
+      look.height_m = p.height_m;
+      look.width_m = p.width_m;
+      look.depth_m = p.depth_m;
+      figures_.push_back(render::add_pedestrian(
+          scene, look, render::kPropIdBase + static_cast<std::uint32_t>(props_.size() + k)));
+    }
+    renderer_ = std::make_unique<render::Renderer>(rc, std::move(scene));
+  }
   stack::PipelineConfig pc = pipeline_config(scenario_);
   // model and calibration files are relative to the scenario file
   auto resolve = [&](std::string& f) {
@@ -97,6 +120,12 @@ void Runner::tick() {
     } else if (camera_override_ && cap.stamp_s >= camera_override_->first) {
       frame = camera_override_->second;
     } else {
+      // the pedestrians where they were at capture
+      for (std::size_t k = 0; k < figures_.size(); ++k) {
+        const PedestrianState st = sim_->pedestrians()[k].at(cap.stamp_s);
+        // standing: legs together (a whole stride); walking: swung by the distance walked
+        renderer_->pose_pedestrian(figures_[k], st.x_m, st.y_m, st.yaw_rad, st.walking ? st.walked_m : 0.0);
+      }
       frame = renderer_->render(to_render_pose(cap.base_pose), frame_index_, cap.stamp_s);
     }
     if (cap.exposure_gain != 1.0 && !cap.frozen) {
@@ -233,6 +262,20 @@ void Runner::record() {
     pending_signs_.clear();
     if (pipeline_->sign_detector()) sign_ticks_.push_back(std::move(st));
   }
+  // pedestrians: ground truth, and an event when one steps onto or off the road
+  const auto& walkers = sim_->pedestrians();
+  for (std::size_t k = 0; k < walkers.size(); ++k) {
+    const PedestrianState st = walkers[k].at(r.t_s);
+    const int id = walkers[k].spec().id;
+    actor_records_.push_back({r.t_s, id, st.x_m, st.y_m, st.yaw_rad, st.offset_m, st.walking, st.on_crosswalk,
+                              st.in_driving_lane});
+    r.pedestrian_on_crosswalk = r.pedestrian_on_crosswalk || st.on_crosswalk;
+    r.pedestrian_in_lane = r.pedestrian_in_lane || st.in_driving_lane;
+    if (st.on_crosswalk != static_cast<bool>(on_crosswalk_[k])) {
+      add_event((st.on_crosswalk ? "pedestrian_on_road:" : "pedestrian_off_road:") + std::to_string(id));
+      on_crosswalk_[k] = st.on_crosswalk;
+    }
+  }
   r.events = std::move(pending_events_);
   pending_events_.clear();
   records_.push_back(std::move(r));
@@ -260,6 +303,17 @@ Metrics Runner::metrics() const {
   m.timing.recording_s = times_.recording_s;
   m.timing.signs_s = times_.signs_s;
   m.timing.sign_frames = static_cast<long long>(pipeline_->telemetry().sign_frames);
+  for (const ContactRecord& c : sim_->world().contacts()) {
+    ContactSummary cs;
+    cs.id = c.start.prop_id;
+    cs.actor = c.actor;
+    cs.t_s = c.start.t_s;
+    cs.closing_speed_mps = c.start.closing_speed_mps;
+    cs.peak_impulse_ns = c.peak_impulse_ns;
+    cs.total_impulse_ns = c.total_impulse_ns;
+    cs.duration_s = (c.end_t_s >= 0.0 ? c.end_t_s : sim_->t()) - c.start.t_s;
+    m.contacts.push_back(cs);
+  }
   if (pipeline_->sign_detector()) {
     const SignEventMetrics e = sign_event_metrics(sign_ticks_);
     m.signs.enabled = true;
@@ -357,12 +411,15 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
   RunResult result;
   result.metrics = runner.metrics();
   result.records = runner.records();
+  result.actor_records = runner.actor_records();
   result.out_dir = opt.out_dir;
   if (opt.out_dir.empty()) return result;
 
   fs::create_directories(opt.out_dir);
   tracks::write_file_atomic(opt.out_dir / "scenario.yaml", save_scenario(scenario));
   tracks::write_file_atomic(opt.out_dir / "timeseries.csv", timeseries_csv(result.records));
+  if (!scenario.actors.pedestrians.empty())
+    tracks::write_file_atomic(opt.out_dir / "actors.csv", actors_csv(result.actor_records));
   if (scenario.outputs.plot) {
     write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
                          opt.out_dir / "midline_error.png",

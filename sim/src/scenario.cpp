@@ -88,6 +88,32 @@ bool has_key(const YAML::Node& root, std::initializer_list<const char*> path) {
   return true;
 }
 
+// file:line:column of the node at `path` (keys and list indices), or of the deepest node of it
+// that the document has; just the file when none has a mark (a --set override)
+std::string where_in(const YAML::Node& root, const std::vector<std::string>& path, const std::string& source) {
+  // const lookups: they never add the keys they miss to the document
+  const YAML::Node doc = root;
+  std::vector<YAML::Node> chain = {doc};
+  YAML::Mark mark = doc.Mark();
+  for (const std::string& k : path) {
+    const YAML::Node& n = chain.back();
+    YAML::Node next;
+    if (n.IsSequence()) {
+      const std::size_t i = std::stoul(k);
+      if (i >= n.size()) break;
+      next = n[i];
+    } else if (n.IsMap() && n[k]) {
+      next = n[k];
+    } else {
+      break;
+    }
+    chain.push_back(next);
+    if (next.Mark().line >= 0) mark = next.Mark();
+  }
+  if (mark.line < 0) return source;
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
 bool divides(double rate_hz, int physics_hz) {
   const double ticks = physics_hz / rate_hz;
   return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
@@ -233,6 +259,12 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     if (!s.track.allow_infeasible_turns) throw ScenarioError(where + ": " + m);
     std::cerr << "warning: " << where << ": " << m << " (allowed: track.allow_infeasible_turns)\n";
   }
+  // actors against the road: on the track, schedules that can be walked, unique ids
+  try {
+    validate(s.actors, road, s.props);
+  } catch (const ActorError& e) {
+    throw ScenarioError(where_in(root, e.path, source) + ": " + e.what());
+  }
   // the stack's lane geometry is the road's, except what the scenario sets
   if (s.stack_lanes_from_road) {
     const StackLaneGeometry g = stack_lane_geometry(road.layout());
@@ -288,6 +320,12 @@ std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, co
     p.yaw_rad = road.centerline().heading_at(s) + p.yaw_rad;
     p.station_m = -1.0;  // resolved
   }
+  return out;
+}
+
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road) {
+  std::vector<tracks::Prop> out = place_props(s.props, road);
+  for (const auto& p : obstacle_props(s.actors, road)) out.push_back(p);
   return out;
 }
 

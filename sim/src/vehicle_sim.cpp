@@ -33,7 +33,8 @@ void validate(const VehicleSimConfig& c, std::string_view prefix) {
 }
 
 VehicleSim::VehicleSim(const VehicleSimConfig& config, std::optional<tracks::Road> road,
-                       const std::vector<tracks::Prop>& props, const tracks::Pose2& start, std::uint64_t seed)
+                       const std::vector<tracks::Prop>& props, const tracks::Pose2& start, std::uint64_t seed,
+                       const std::vector<PedestrianPath>& pedestrians)
     : c_(checked(config)),
       clock_(c_.physics_rate_hz),
       world_(std::make_unique<World>(c_.world, props)),
@@ -56,6 +57,7 @@ VehicleSim::VehicleSim(const VehicleSimConfig& config, std::optional<tracks::Roa
   camera_latency_ = clock_.latency_ticks(c_.sensors.camera.latency_s);
   if (road) truth_tracker_ = std::make_unique<GroundTruthTracker>(std::move(*road), c_.ground_truth);
   drive_ = DriveOutput{0.0, c_.vehicle.speed_loop.max_brake_force_n};
+  add_pedestrians(pedestrians);
   observe();
 }
 
@@ -73,10 +75,25 @@ void VehicleSim::step() {
     drive_ = speed_loop_.update(command_.speed_mps, measured);
   }
   vehicle_->apply(steer, drive_.force_n, drive_.brake_n, dt);
+  // kinematic actors: where they are at the end of this step
+  for (std::size_t i = 0; i < pedestrians_.size(); ++i) {
+    const PedestrianState st = pedestrians_[i].at(clock_.time_of(clock_.tick() + 1));
+    world_->move_actor(pedestrian_handles_[i], {st.x_m, st.y_m, st.yaw_rad});
+  }
   world_->step(dt, clock_.tick() + 1, clock_.time_of(clock_.tick() + 1));
   vehicle_->after_step();
   clock_.advance();
   observe();
+}
+
+void VehicleSim::add_pedestrians(const std::vector<PedestrianPath>& pedestrians) {
+  for (const PedestrianPath& p : pedestrians) {
+    const PedestrianState st = p.at(clock_.t());
+    // the box's x axis is its facing (walking) direction
+    pedestrian_handles_.push_back(
+        world_->add_actor(p.spec().id, p.spec().depth_m, p.spec().width_m, p.spec().height_m, {st.x_m, st.y_m, st.yaw_rad}));
+    pedestrians_.push_back(p);
+  }
 }
 
 void VehicleSim::run_until(double t_s) {

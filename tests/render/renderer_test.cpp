@@ -3,6 +3,8 @@
 #include "auriga/tracks/generator.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <initializer_list>
 #include <string>
 #include <thread>
@@ -586,6 +588,82 @@ TEST(Renderer, VignettingDarkensTheCornersByTheConfiguredAmount) {
     }
   }
   EXPECT_EQ(cv::norm(b, vig.render({}, 4), cv::NORM_INF), 0);
+}
+
+}  // namespace
+}  // namespace auriga::render
+
+namespace auriga::render {
+namespace {
+
+// pixels of the frame's truth with `id`, and their centroid
+int id_pixels(const cv::Mat& ids, std::int32_t id, cv::Point2d* centroid = nullptr) {
+  int n = 0;
+  double su = 0, sv = 0;
+  for (int v = 0; v < ids.rows; ++v)
+    for (int u = 0; u < ids.cols; ++u)
+      if (ids.at<std::int32_t>(v, u) == id) {
+        ++n;
+        su += u;
+        sv += v;
+      }
+  if (centroid && n > 0) *centroid = {su / n, sv / n};
+  return n;
+}
+
+// a pedestrian is drawn where its pose says, moved per frame without rebuilding the scene (the
+// closed loop poses it at every capture), and its limbs swing with the distance walked
+TEST(Renderer, DynamicPedestrianIsDrawnAtItsCurrentPoseEachFrame) {
+  RendererConfig c = marker_config();
+  c.msaa_samples = 0;
+  Scene scene = build_props_scene({}, c.scene);
+  const std::uint32_t id = kPropIdBase + 7;
+  const PedestrianFigure fig = add_pedestrian(scene, PedestrianLook{}, id);
+  EXPECT_EQ(fig.first_part, 0);
+  EXPECT_EQ(scene.dynamic_parts, PedestrianFigure::kParts);
+  Renderer r(c, std::move(scene));
+  const VehiclePose car{};
+  // the torso's centre (its frame: the ground below the figure) projects onto the figure's pixels
+  double last_u = 1e9;
+  for (double y : {-0.10, 0.0, 0.12}) {
+    r.pose_pedestrian(fig, 1.2, y, std::numbers::pi / 2, 0.0);
+    const FrameTruth t = r.truth(car);
+    cv::Point2d centroid;
+    const int n = id_pixels(t.object_ids, static_cast<std::int32_t>(id), &centroid);
+    Eigen::Vector2d px;
+    ASSERT_TRUE(r.camera().project({1.2, y, 0.6 * PedestrianLook{}.height_m}, car, &px));
+    std::cout << "[ figures ] pedestrian at y " << y << ": " << n << " px, centroid (" << centroid.x << ", "
+              << centroid.y << "), torso centre projects to (" << px.x() << ", " << px.y() << ")\n";
+    EXPECT_GT(n, 400);
+    EXPECT_NEAR(centroid.x, px.x(), 3.0);
+    EXPECT_NEAR(centroid.y, px.y(), 25.0);  // the head and legs pull it along the figure's axis
+    EXPECT_LT(centroid.x, last_u) << "further left in the world is further left in the image";
+    last_u = centroid.x;
+  }
+  // the gait: half a stride swings the legs apart; a whole cycle (two strides) is the same bytes
+  const double stride = PedestrianLook{}.stride_m;
+  auto frame_at = [&](double walked) {
+    r.pose_pedestrian(fig, 1.0, 0.0, std::numbers::pi / 2, walked);  // walking across the view: the legs swing in it
+    return r.render(car, 0);
+  };
+  const cv::Mat standing = frame_at(0.0), striding = frame_at(0.5 * stride), again = frame_at(2.0 * stride);
+  EXPECT_GT(cv::norm(standing, striding, cv::NORM_L1), 1000.0);
+  cv::Mat diff;
+  cv::absdiff(standing, again, diff);
+  EXPECT_LE(cv::norm(diff, cv::NORM_INF), 1.0);
+  // out of view: nothing of it is drawn
+  r.pose_pedestrian(fig, -2.0, 0.0, 0.0, 0.0);
+  EXPECT_EQ(id_pixels(r.truth(car).object_ids, static_cast<std::int32_t>(id)), 0);
+  if (const char* dir = std::getenv("AURIGA_TEST_PICTURES")) {
+    cv::imwrite(std::string(dir) + "/pedestrian_standing.png", standing);
+    cv::imwrite(std::string(dir) + "/pedestrian_striding.png", striding);
+  }
+}
+
+TEST(Renderer, DynamicPoseOfAnUnknownPartIsRejected) {
+  RendererConfig c = marker_config();
+  Renderer r(c, build_props_scene({}, c.scene));
+  EXPECT_THROW(r.set_dynamic_pose(0, Eigen::Isometry3d::Identity()), std::invalid_argument);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS si
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
 # contacts counted with contact impulses, kinematic actors (issues 14, 15)
 auriga_add_test(world_test SOURCES world_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(actors_test SOURCES actors_test.cpp LIBS auriga::sim opencv_imgcodecs LABELS sim closed_loop)
 auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
 # closed loop on every shipped lane layout (issue 17)

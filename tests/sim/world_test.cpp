@@ -121,3 +121,24 @@ TEST(WorldContacts, AnActorWalkingIntoTheStandingCarIsAContact) {
 
 }  // namespace
 }  // namespace auriga::sim
+
+namespace auriga::sim {
+namespace {
+
+// the range sensors see actors: a ray meets the actor's near face, wherever it was moved
+TEST(WorldActors, RaysMeetAnActorsNearFaceWhereverItWasMoved) {
+  World w(WorldConfig{}, {});
+  // 6 cm deep along its facing, 10 cm wide: facing +y, its 10 cm side lies along x
+  const int h = w.add_actor(5, 0.06, 0.10, 0.25, {1.0, 0.0, 1.5707963267948966});
+  const auto d = w.ray_cast_props({0, 0, 0.05}, {3, 0, 0.05});
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, 1.0 - 0.05, 1e-3);
+  w.move_actor(h, {2.0, 0.0, 0.0});
+  w.step(1.0 / 600, 1, 1.0 / 600);
+  const auto e = w.ray_cast_props({0, 0, 0.05}, {3, 0, 0.05});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(*e, 2.0 - 0.03, 1e-3);  // yaw 0 now: its 6 cm depth along x
+}
+
+}  // namespace
+}  // namespace auriga::sim

@@ -116,6 +116,11 @@ class Renderer {
   cv::Mat render(const VehiclePose& pose, std::uint64_t frame_index, double time_s = 0.0);
   /// Ground truth for the same pose and time (independent of frame_index: no noise in it).
   FrameTruth truth(const VehiclePose& pose, double time_s = 0.0);
+  /// Places dynamic part `part` (Batch::dynamic) in the world from the next frame on: the
+  /// part's frame to world. Parts start at the identity. Cheap: a uniform per part per frame.
+  void set_dynamic_pose(int part, const Eigen::Isometry3d& world_from_part);
+  /// All parts of a pedestrian figure at once (PedestrianFigure::part_poses).
+  void pose_pedestrian(const PedestrianFigure& figure, double x_m, double y_m, double yaw_rad, double walked_m);
   /// What the last render() or truth() call drew.
   const DrawStats& last_draw_stats() const;
   /// Times each stage of render() from now on (off by default: costs a glFinish per frame).

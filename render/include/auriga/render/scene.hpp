@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "auriga/tracks/props.hpp"
@@ -126,6 +127,10 @@ struct Batch {
   int light = -1;
   tracks::LightState lamp = tracks::LightState::Red;
   bool lamp_lit = false;
+  /// A movable part (index into the scene's dynamic parts, -1: static): its vertices are in the
+  /// part's own frame, placed in the world each frame by Renderer::set_dynamic_pose (a model
+  /// matrix in the vertex shader: nothing is re-uploaded or rebuilt).
+  int dynamic = -1;
 };
 
 /// Truth ids: markings are 1..kPropIdBase-1, props kPropIdBase + index in the prop list.
@@ -166,7 +171,37 @@ struct Scene {
   std::array<double, 2> floor_center = {0, 0}; // world x, y of the floor square's centre
   double floor_size_m = 0.0;                   // side of the floor square
   std::array<double, 3> floor_rgb = {0, 0, 0}; // floor albedo, linear RGB
+  int dynamic_parts = 0;                       // movable parts (Batch::dynamic 0..dynamic_parts-1)
 };
+
+/// How a pedestrian figure looks: a boxed doll of six parts (body and head, two legs, two arms),
+/// its legs and arms swinging about the hips and shoulders with the gait. The BFMC rulebook
+/// names a pedestrian doll without its size: 0.25 m tall by default.
+struct PedestrianLook {
+  double height_m = 0.25;                       // feet to the top of the head
+  double width_m = 0.10;                        // across the shoulders, arms included
+  double depth_m = 0.06;                        // front to back
+  std::array<double, 3> shirt_rgb = {0.85, 0.55, 0.05};    // linear RGB
+  std::array<double, 3> trousers_rgb = {0.08, 0.10, 0.30};
+  std::array<double, 3> skin_rgb = {0.75, 0.50, 0.35};
+  double swing_rad = 0.45;                      // amplitude of the legs' swing while walking
+  double stride_m = 0.10;                       // walked distance per step (two steps a gait cycle)
+};
+
+/// A pedestrian figure added to a scene (add_pedestrian): its parts are the dynamic parts
+/// first_part .. first_part + kParts - 1, in the order body, left leg, right leg, left arm, right arm.
+struct PedestrianFigure {
+  static constexpr int kParts = 5;
+  int first_part = 0;
+  PedestrianLook look;
+  /// World-from-part transforms of its parts when it stands at (x_m, y_m) facing yaw_rad,
+  /// having walked walked_m (the gait phase; 0 and every whole stride: legs together).
+  std::array<Eigen::Isometry3d, kParts> part_poses(double x_m, double y_m, double yaw_rad, double walked_m) const;
+};
+
+/// Adds a pedestrian figure (its parts in their own frames, dynamic) with truth id `truth_id`
+/// (FrameTruth::object_ids). Throws std::invalid_argument on non-positive sizes.
+PedestrianFigure add_pedestrian(Scene& scene, const PedestrianLook& look, std::uint32_t truth_id);
 
 /// The built-in artwork of a BFMC sign (256x256 BGRA, transparent outside the sign),
 /// drawn by this project's own code.

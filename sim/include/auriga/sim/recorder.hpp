@@ -35,6 +35,35 @@ struct TickRecord {
   std::string signs_seen;          // the stack's sign observations published since the last tick:
                                    // "class:distance_m" ('|'-separated; distance "-" when unknown)
   std::string events;              // ';'-separated events of this tick ("departure", "contact:3", ...)
+  // actors (their own file, actors.csv: the timeseries columns stay as they are)
+  bool pedestrian_on_crosswalk = false;  // some pedestrian's footprint overlaps the painted road
+  bool pedestrian_in_lane = false;       // some pedestrian's footprint overlaps the driving lane
+};
+
+/// One pedestrian at one control tick (actors.csv).
+struct ActorRecord {
+  double t_s = 0.0;
+  int id = 0;
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;  // world footprint centre and facing
+  double offset_m = 0.0;           // from the road centre, left positive
+  bool walking = false;
+  bool on_crosswalk = false;       // footprint overlaps the painted road
+  bool in_driving_lane = false;    // footprint overlaps the driving lane
+};
+
+/// Deterministic CSV text of the actor records (header t_s,id,x_m,y_m,yaw_rad,offset_m,walking,
+/// on_crosswalk,in_driving_lane).
+std::string actors_csv(const std::vector<ActorRecord>& rows);
+
+/// One contact of the run (metrics.json "contacts"), from sim::World's contact records.
+struct ContactSummary {
+  int id = 0;                      // the prop's or actor's id
+  bool actor = false;              // a pedestrian (kinematic actor), else a prop
+  double t_s = 0.0;                // when it began
+  double closing_speed_mps = 0.0;  // approach speed along the contact normal just before
+  double peak_impulse_ns = 0.0;    // N s: largest normal impulse of one physics step
+  double total_impulse_ns = 0.0;   // N s: summed over the contact
+  double duration_s = 0.0;         // until the bodies came apart (to the run's end if they did not)
 };
 
 /// Deterministic CSV text of the records (fixed column order, fixed precision).
@@ -50,7 +79,8 @@ struct Metrics {
   double rms_heading_rad = 0.0;
   int lane_departures = 0;         // transitions from in lane to out of lane
   double time_out_of_lane_s = 0.0;
-  int collisions = 0;              // distinct contact starts with props
+  int collisions = 0;              // distinct contact starts with props and actors
+  std::vector<ContactSummary> contacts;  // each of them (filled by the runner; "contacts" when any)
   double distance_m = 0.0;         // path length driven
   double mean_speed_mps = 0.0;
   double steering_total_variation_rad = 0.0;  // sum of |delta steer| over ticks

@@ -70,6 +70,8 @@ class Runner {
   const StageTimes& times() const { return times_; }
   /// Per control tick: the signs in view ahead and what the stack observed (for sign events).
   const std::vector<SignTick>& sign_ticks() const { return sign_ticks_; }
+  /// Per control tick and pedestrian: its ground-truth pose (actors.csv).
+  const std::vector<ActorRecord>& actor_records() const { return actor_records_; }
   /// Metrics of the record so far (timing included).
   Metrics metrics() const;
 
@@ -95,6 +97,9 @@ class Runner {
   std::string pending_events_;
   std::vector<stack::SignObservation> pending_signs_;
   std::vector<SignTick> sign_ticks_;
+  std::vector<render::PedestrianFigure> figures_;  // one per pedestrian, in the renderer's scene
+  std::vector<ActorRecord> actor_records_;
+  std::vector<char> on_crosswalk_;                 // per pedestrian, at the last control tick
   double half_fov_rad_ = 0.0;           // the camera's horizontal half field of view (signs in view)
   double station_unwrapped_ = 0.0;
   double last_station_ = 0.0;
@@ -117,12 +122,13 @@ struct RunOptions {
 struct RunResult {
   Metrics metrics;
   std::vector<TickRecord> records;
+  std::vector<ActorRecord> actor_records;  // empty without pedestrians
   std::filesystem::path out_dir;
 };
 
 /// Runs a scenario to its end and writes the outputs of ARCHITECTURE.md into out_dir:
-/// scenario.yaml, timeseries.csv, metrics.json, midline_error.png (+ .gp), track.png and
-/// optionally camera.mp4. Every file appears atomically.
+/// scenario.yaml, timeseries.csv, metrics.json, midline_error.png (+ .gp), track.png,
+/// actors.csv with pedestrians, and optionally camera.mp4. Every file appears atomically.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
 
 /// The paper's Fig. 8 figure: distance from the midline of several runs over time, with the

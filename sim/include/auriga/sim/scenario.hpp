@@ -7,6 +7,7 @@
 //   camera, lighting, render        the rendered camera
 //   stack                           the robot's software (tracker, controller, gains, failsafe)
 //   props                           signs, boxes, traffic lights
+//   actors                          stopped cars in the lane, pedestrians on a schedule
 //   outputs                         what a run writes
 //
 // Loading goes through the field lists (archive.hpp): unknown keys, wrong types and values out
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/actors.hpp"
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
@@ -121,6 +123,7 @@ struct Scenario {
                                       // the road's driving lane's, except keys the scenario sets
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
+  ActorsSpec actors;
   OutputSpec outputs;
 };
 template <class Ar>
@@ -145,6 +148,7 @@ void fields(Ar& ar, Scenario& c) {
      "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
+  ar("actors", c.actors, "stopped cars in the lane and pedestrians on a schedule");
   ar("outputs", c.outputs, "optional outputs");
 }
 
@@ -184,6 +188,8 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});
 /// Props with station placement resolved to world coordinates.
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road);
+/// The run's props: place_props of the scenario's, then its obstacles (actors.obstacles) as boxes.
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road);
 /// The renderer's settings from the scenario.
 render::RendererConfig renderer_config(const Scenario& s);
 /// The stack's settings with the camera model taken from the renderer when asked to.

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "auriga/sim/actors.hpp"
 #include "auriga/sim/actuators.hpp"
 #include "auriga/sim/ground_truth.hpp"
 #include "auriga/sim/scheduler.hpp"
@@ -73,8 +74,11 @@ class VehicleSim {
  public:
   /// `road` may be empty (flat ground, no ground truth). `start` is the base pose on the ground.
   /// Throws std::invalid_argument for a bad config.
+  /// `pedestrians` become kinematic boxes, moved every tick to their scheduled pose at the end
+  /// of the step (the sensors see them from the first sample on).
   VehicleSim(const VehicleSimConfig& config, std::optional<tracks::Road> road,
-             const std::vector<tracks::Prop>& props, const tracks::Pose2& start, std::uint64_t seed);
+             const std::vector<tracks::Prop>& props, const tracks::Pose2& start, std::uint64_t seed,
+             const std::vector<PedestrianPath>& pedestrians = {});
   ~VehicleSim();
   VehicleSim(const VehicleSim&) = delete;
   VehicleSim& operator=(const VehicleSim&) = delete;
@@ -86,6 +90,7 @@ class VehicleSim {
   void step();
   /// Steps until t() >= t_s (whole ticks).
   void run_until(double t_s);
+  const std::vector<PedestrianPath>& pedestrians() const { return pedestrians_; }
 
   const Scheduler& clock() const { return clock_; }
   std::int64_t tick() const { return clock_.tick(); }
@@ -107,11 +112,13 @@ class VehicleSim {
   std::uint64_t state_hash() const;
 
   World& world() { return *world_; }
+  const World& world() const { return *world_; }
   const Vehicle& vehicle() const { return *vehicle_; }
   const std::vector<RangeSensor>& range_sensors() const { return ranges_; }
 
  private:
   void observe();
+  void add_pedestrians(const std::vector<PedestrianPath>& pedestrians);
   double rear_distance_m() const;
 
   VehicleSimConfig c_;
@@ -141,6 +148,8 @@ class VehicleSim {
   DelayQueue<CameraCapture> camera_queue_;
   SensorDeliveries delivered_;
   std::vector<CameraCapture> captured_;
+  std::vector<PedestrianPath> pedestrians_;
+  std::vector<int> pedestrian_handles_;
 };
 
 }  // namespace auriga::sim
