@@ -44,6 +44,29 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
   return out;
 }
 
+namespace {
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + '"';
+}
+}  // namespace
+
+std::string events_csv(const std::vector<EventRecord>& events) {
+  std::string out = "t_s,stamp_s,source,what,cause\n";
+  char buf[64];
+  for (const auto& e : events) {
+    std::snprintf(buf, sizeof buf, "%.4f,%.4f,", e.t_s, e.stamp_s);
+    out += buf;
+    out += csv_field(e.source) + ',' + csv_field(e.what) + ',' + csv_field(e.cause) + '\n';
+  }
+  return out;
+}
+
 Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double road_length_m) {
   Metrics m;
   if (rows.empty()) return m;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -233,6 +234,13 @@ void Runner::record() {
     pending_signs_.clear();
     if (pipeline_->sign_detector()) sign_ticks_.push_back(std::move(st));
   }
+  // the stack's events of this control period: in the tick's events column and events.csv
+  for (const auto& e : tm.events) {
+    std::string name = e.source + ":" + e.what;
+    std::replace_if(name.begin(), name.end(), [](char c) { return c == ',' || c == ';' || c == '\n' || c == '\r'; }, '_');
+    add_event(name);
+    events_.push_back({.t_s = r.t_s, .stamp_s = e.stamp_s, .source = e.source, .what = e.what, .cause = e.cause});
+  }
   r.events = std::move(pending_events_);
   pending_events_.clear();
   records_.push_back(std::move(r));
@@ -357,12 +365,14 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
   RunResult result;
   result.metrics = runner.metrics();
   result.records = runner.records();
+  result.events = runner.events();
   result.out_dir = opt.out_dir;
   if (opt.out_dir.empty()) return result;
 
   fs::create_directories(opt.out_dir);
   tracks::write_file_atomic(opt.out_dir / "scenario.yaml", save_scenario(scenario));
   tracks::write_file_atomic(opt.out_dir / "timeseries.csv", timeseries_csv(result.records));
+  tracks::write_file_atomic(opt.out_dir / "events.csv", events_csv(result.events));
   if (scenario.outputs.plot) {
     write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
                          opt.out_dir / "midline_error.png",

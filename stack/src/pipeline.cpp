@@ -51,6 +51,7 @@ void Pipeline::reset() {
   fusion_.reset();
   controller_.reset();
   telemetry_ = Telemetry{};
+  pending_events_.clear();
   ranges_.clear();
   stepped_ = false;
   ever_valid_ = false;
@@ -152,8 +153,11 @@ void Pipeline::on_range(const RangeSample& s) {
   ranges_[static_cast<std::size_t>(s.sensor)] = s;
 }
 
+void Pipeline::emit(StackEvent event) { pending_events_.push_back(std::move(event)); }
+
 Command Pipeline::step(Seconds t) {
   Telemetry& tm = telemetry_;
+  const DriveState state_before = tm.state;
   const double dt = stepped_ ? t - last_step_t_ : controller_.period_s();
   last_step_t_ = t;
   stepped_ = true;
@@ -217,6 +221,14 @@ Command Pipeline::step(Seconds t) {
   }
   tm.terms = controller_.terms();
   tm.command = cmd;
+  if (tm.state != state_before) {
+    emit({.stamp_s = t, .source = "pipeline", .what = std::string("state:") + to_string(tm.state),
+          .cause = tm.state == DriveState::Drive       ? "valid lane feedback"
+                   : tm.state == DriveState::Failsafe ? "lane feedback lost"
+                                                       : "failsafe stopped the car"});
+  }
+  tm.events = std::move(pending_events_);
+  pending_events_.clear();
   return cmd;
 }
 

@@ -62,6 +62,17 @@ TEST(Timeseries, CsvIsFixedPrecisionWithHeader) {
   EXPECT_EQ(csv, timeseries_csv(rows));
 }
 
+TEST(Events, CsvQuotesFieldsThatHoldCommasOrQuotes) {
+  std::vector<EventRecord> ev;
+  ev.push_back({.t_s = 1.5, .stamp_s = 1.49, .source = "behaviour", .what = "stop", .cause = "stop sign, 0.40 m"});
+  ev.push_back({.t_s = 2.0, .stamp_s = 2.0, .source = "parking", .what = "phase:reverse", .cause = "say \"go\""});
+  EXPECT_EQ(events_csv(ev),
+            "t_s,stamp_s,source,what,cause\n"
+            "1.5000,1.4900,behaviour,stop,\"stop sign, 0.40 m\"\n"
+            "2.0000,2.0000,parking,phase:reverse,\"say \"\"go\"\"\"\n");
+  EXPECT_EQ(events_csv({}), "t_s,stamp_s,source,what,cause\n");
+}
+
 TEST(Plot, GnuplotWritesPngAndScriptBesideIt) {
   const auto dir = test::temp_dir("plot");
   const auto rows = sine_run(0.02, 20.0, 0.01);

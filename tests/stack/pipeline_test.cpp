@@ -118,6 +118,31 @@ TEST(Pipeline, DarkCameraTriggersFailsafeThenStops) {
   EXPECT_EQ(p.telemetry().command.speed_mps, 0.0);
 }
 
+TEST(Pipeline, PublishesEachStateChangeAndEmittedEventOnceAtTheNextStep) {
+  // why: the run's record (events.csv) and the robot's log must see every decision exactly once
+  Pipeline p(config());
+  const cv::Mat road = straight_road_frame(p.config().lanes.preprocess.camera, 0.0, 0.0);
+  std::vector<StackEvent> seen;
+  double t = 0.0;
+  for (int i = 0; i < 30; ++i, t += 0.01) {
+    feed_sensors(p, t, 0.0);
+    if (i % 3 == 0) p.on_camera(t, road);
+    if (i == 10) p.emit({.stamp_s = t, .source = "test", .what = "mark", .cause = "a caller's event"});
+    p.step(t);
+    seen.insert(seen.end(), p.telemetry().events.begin(), p.telemetry().events.end());
+  }
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].source, "pipeline");
+  EXPECT_EQ(seen[0].what, "state:drive");
+  EXPECT_EQ(seen[1].what, "mark");
+  EXPECT_NEAR(seen[1].stamp_s, 0.10, 1e-9);
+  p.reset();
+  p.emit({.stamp_s = t, .source = "test", .what = "dropped"});
+  p.reset();  // a reset forgets what was not yet published
+  p.step(t);
+  EXPECT_TRUE(p.telemetry().events.empty());
+}
+
 TEST(Pipeline, RejectsBadConfigNamingTheField) {
   PipelineConfig c = config();
   c.failsafe.lost_timeout_s = 0.0;

@@ -42,6 +42,18 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows);
 /// Column names of timeseries.csv, in order.
 const std::vector<std::string>& timeseries_columns();
 
+/// One event of the stack (a decision or a phase change), as the run recorded it.
+struct EventRecord {
+  double t_s = 0.0;               // simulated time of the control tick that published it
+  double stamp_s = 0.0;           // its stamp on the robot's clock
+  std::string source;             // the stack's module ("behaviour", "parking", "pipeline")
+  std::string what;               // what happened
+  std::string cause;              // why
+};
+/// events.csv: `t_s,stamp_s,source,what,cause`, one row per stack event in order; text
+/// fields quoted as RFC 4180 asks when they hold a comma, a quote or a line break.
+std::string events_csv(const std::vector<EventRecord>& events);
+
 /// Summary of a run. All fields except `timing` are deterministic.
 struct Metrics {
   double rms_lateral_m = 0.0;

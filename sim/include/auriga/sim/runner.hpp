@@ -65,6 +65,8 @@ class Runner {
   const tracks::Road& road() const { return road_; }
   const std::vector<tracks::Prop>& props() const { return props_; }
   const std::vector<TickRecord>& records() const { return records_; }
+  /// The stack's events (decisions, phase changes) in the order they were published.
+  const std::vector<EventRecord>& events() const { return events_; }
   const stack::Pipeline& stack() const { return *pipeline_; }
   const VehicleSim& vehicle_sim() const { return *sim_; }
   const StageTimes& times() const { return times_; }
@@ -92,6 +94,7 @@ class Runner {
   std::uint64_t frame_index_ = 0;
   stack::Command command_;
   std::vector<TickRecord> records_;
+  std::vector<EventRecord> events_;
   std::string pending_events_;
   std::vector<stack::SignObservation> pending_signs_;
   std::vector<SignTick> sign_ticks_;
@@ -117,11 +120,12 @@ struct RunOptions {
 struct RunResult {
   Metrics metrics;
   std::vector<TickRecord> records;
+  std::vector<EventRecord> events;   // the stack's events (events.csv)
   std::filesystem::path out_dir;
 };
 
 /// Runs a scenario to its end and writes the outputs of ARCHITECTURE.md into out_dir:
-/// scenario.yaml, timeseries.csv, metrics.json, midline_error.png (+ .gp), track.png and
+/// scenario.yaml, timeseries.csv, events.csv, metrics.json, midline_error.png (+ .gp), track.png and
 /// optionally camera.mp4. Every file appears atomically.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
 

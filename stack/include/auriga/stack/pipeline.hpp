@@ -113,6 +113,8 @@ struct Telemetry {
   std::uint64_t frames_relabelled = 0; // frames where it changed any
   bool vision_mixup = false;           // latest frame left out by the fusion as a lane mix-up
   std::uint64_t frames_mixup = 0;      // frames left out so
+  // the modules' decisions and phase changes since the previous step() (handed out by step())
+  EventLog events;
 };
 
 /// The robot's stack behind one facade.
@@ -138,6 +140,10 @@ class Pipeline {
   /// Back to Waiting, integral and fusion cleared.
   void reset();
 
+  /// Records an event of one of the stack's modules; the next step() publishes it in
+  /// `telemetry().events` (the events of one control period, in the order they happened).
+  void emit(StackEvent event);
+
   const Telemetry& telemetry() const { return telemetry_; }
   const LaneResult& lane_result() const { return lanes_.result(); }
   const LanePipeline& lanes() const { return lanes_; }
@@ -153,6 +159,7 @@ class Pipeline {
   HeadingFusion fusion_;
   LateralController controller_;
   Telemetry telemetry_;
+  EventLog pending_events_;             // emitted since the last step()
   std::vector<RangeSample> ranges_;
   std::unique_ptr<SignDetector> signs_;
   bool have_distance_ = false;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace auriga::stack {
 
@@ -36,5 +38,18 @@ struct Command {
   double steer_rad = 0.0;      // front-wheel steering angle, positive turns left
   double speed_mps = 0.0;      // wanted forward speed
 };
+
+/// A decision or a phase change of one of the stack's modules ("behaviour", "parking", ...),
+/// with its cause, for the robot's log and the simulator's record (events.csv).
+struct StackEvent {
+  Seconds stamp_s = 0.0;       // when it happened, on the robot's clock
+  std::string source;          // the module: "behaviour", "parking", "pipeline"
+  std::string what;            // what happened: a short identifier ("stop", "phase:reverse_right")
+  std::string cause;           // why, in words a log reader understands ("stop sign at 0.42 m")
+  bool operator==(const StackEvent&) const = default;
+};
+
+/// Where modules append their events; the pipeline hands them out once per control tick.
+using EventLog = std::vector<StackEvent>;
 
 }  // namespace auriga::stack
