@@ -1093,9 +1093,16 @@ struct Renderer::Impl {
       if (vis[i] == 0) continue;
       const bool light = i >= n_signs;
       const auto& corners = light ? scene.light_faces[i - n_signs].corners : scene.sign_faces[i].corners;
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (const auto& c : corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
       SignBox b;
       if (light) {
         const LightFace& f = scene.light_faces[static_cast<std::size_t>(i - n_signs)];
+        // the housing is visible from every side, its lamps only from the front: seen from
+        // behind or nearly edge-on (over ~78 deg off its axis) it shows no state, so it is no
+        // labelled light
+        const Eigen::Vector3d to_eye = eye - centre;
+        if (Eigen::Vector3d(f.normal[0], f.normal[1], f.normal[2]).dot(to_eye) <= 0.2 * to_eye.norm()) continue;
         b.prop_id = f.prop_id;
         b.kind = SignBox::Kind::Light;
         b.light = light_states[static_cast<std::size_t>(i - n_signs)];
@@ -1107,8 +1114,6 @@ struct Renderer::Impl {
       b.truncated = x0[i] == 0 || y0[i] == 0 || x1[i] == ids.cols - 1 || y1[i] == ids.rows - 1;
       b.visible_pixels = vis[i];
       b.projected_pixels = proj[i];
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      for (const auto& c : corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
       b.distance_m = (centre - eye).norm();
       t.signs.push_back(b);
     }

@@ -347,6 +347,7 @@ void add_props(Scene& scene, const std::vector<tracks::Prop>& props, const Scene
         const Eigen::Vector3d corners[4] = {c - right * (hw / 2) + up * (hh / 2), c + right * (hw / 2) + up * (hh / 2),
                                             c + right * (hw / 2) - up * (hh / 2), c - right * (hw / 2) - up * (hh / 2)};
         for (int k = 0; k < 4; ++k) f.corners[k] = {corners[k].x(), corners[k].y(), corners[k].z()};
+        f.normal = {n.x(), n.y(), n.z()};
         scene.light_faces.push_back(f);
         break;
       }

@@ -506,6 +506,22 @@ TEST(Renderer, TrafficLightTruthBoxLandsOnTheRenderedLight) {
   EXPECT_EQ(t.object_ids.at<std::int32_t>(static_cast<int>(foot.y()), static_cast<int>(foot.x())), light_id);
 }
 
+TEST(Renderer, TrafficLightSeenFromBehindOrEdgeOnIsNoTruthBox) {
+  // why: the housing is visible from every side but its lamps only from the front; a light
+  // for the opposite traffic showed its dark back and was labelled with its state
+  RendererConfig c = marker_config();
+  for (const auto& [yaw, labelled] : {std::pair{std::numbers::pi, true}, std::pair{0.0, false},
+                                      std::pair{std::numbers::pi / 2, false}, std::pair{0.75 * std::numbers::pi, true}}) {
+    Prop p = light_at(7, 0.7, -0.05, tracks::LightMode::Red);
+    p.yaw_rad = yaw;
+    Renderer r(c, build_props_scene({p}, c.scene));
+    const FrameTruth t = r.truth(VehiclePose{}, 0.0);
+    EXPECT_EQ(t.signs.size(), labelled ? 1u : 0u) << "yaw " << yaw;
+    // the housing is still drawn, and still the light's in the object ids
+    EXPECT_GT(cv::countNonZero(t.object_ids == static_cast<int>(kPropIdBase)), 50) << "yaw " << yaw;
+  }
+}
+
 // A face cut by the image edge is flagged truncated; one fully inside is not.
 TEST(Renderer, TruthBoxCutByTheImageEdgeIsTruncated) {
   RendererConfig c = marker_config();

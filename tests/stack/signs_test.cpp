@@ -117,6 +117,29 @@ cv::Mat shapes_frame(std::mt19937_64& rng, std::vector<LabelledBox>& boxes) {
   return img;
 }
 
+TEST(ClassicSigns, ProposalOfAFaceOnAPoleOfItsHueIsTheFaceAlone) {
+  // why: under a tinted light (the `coloured` preset) a grey pole takes the blue paint's hue; the
+  // face and pole then form one region three times the sign's height, matching no sign box
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  const cv::Rect face(300, 100, 30, 30);
+  cv::rectangle(img, face, cv::Scalar(200, 40, 10), cv::FILLED);                     // saturated blue face
+  cv::rectangle(img, cv::Rect(312, 130, 6, 90), cv::Scalar(80, 56, 50), cv::FILLED);  // bluish pole, S ~ 0.38
+  const auto props = classic_sign_proposals(img, ClassicSignConfig{});
+  ASSERT_FALSE(props.empty());
+  const auto& p = props.front();
+  EXPECT_EQ(p.channel, static_cast<int>(PaintChannel::Blue));
+  EXPECT_NEAR(p.box.y, face.y, 2);
+  EXPECT_NEAR(p.box.height, face.height, 3) << p.box;
+  EXPECT_NEAR(p.box.width, face.width, 2) << p.box;
+  EXPECT_GT(p.fill, 0.9f);
+  // a tall face of its own (a narrow sign, no pole) keeps its height
+  cv::Mat tall(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::rectangle(tall, cv::Rect(300, 100, 20, 50), cv::Scalar(200, 40, 10), cv::FILLED);
+  const auto tp = classic_sign_proposals(tall, ClassicSignConfig{});
+  ASSERT_FALSE(tp.empty());
+  EXPECT_NEAR(tp.front().box.height, 50, 3);
+}
+
 TEST(ClassicSigns, ProposalsFindEachPaintRegionInTheBand) {
   std::mt19937_64 rng(3);
   std::vector<LabelledBox> boxes;

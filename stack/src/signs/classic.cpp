@@ -113,9 +113,32 @@ std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame, co
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
     const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
     for (int i = 1; i < n; ++i) {
-      const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
-      const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-      const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+      const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
+      int y = stats.at<int>(i, cv::CC_STAT_TOP);
+      const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
+      int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+      int area = stats.at<int>(i, cv::CC_STAT_AREA);
+      if (2 * h >= 3 * w && h >= 6) {  // taller than 1.5 x its width: a face on its pole?
+        // a tinted light can give a grey pole the paint's hue: keep the run of rows around the
+        // widest one that are at least 45 % as wide (the face), drop the thin rows (the pole)
+        std::vector<int> width(static_cast<std::size_t>(h), 0);
+        for (int r = 0; r < h; ++r) {
+          const int* lab = labels.ptr<int>(y + r);
+          for (int k = x; k < x + w; ++k) width[static_cast<std::size_t>(r)] += lab[k] == i;
+        }
+        const int widest = static_cast<int>(std::max_element(width.begin(), width.end()) - width.begin());
+        const int keep = std::max(1, (width[static_cast<std::size_t>(widest)] * 45 + 99) / 100);
+        int top = widest, bottom = widest;
+        while (top > 0 && width[static_cast<std::size_t>(top - 1)] >= keep) --top;
+        while (bottom + 1 < h && width[static_cast<std::size_t>(bottom + 1)] >= keep) ++bottom;
+        if (bottom - top + 1 < h) {
+          int kept = 0;
+          for (int r = top; r <= bottom; ++r) kept += width[static_cast<std::size_t>(r)];
+          y += top;
+          h = bottom - top + 1;
+          area = kept;
+        }
+      }
       ClassicSignProposal p;
       p.box = cv::Rect(static_cast<int>(std::floor(x * sx)), r0 + static_cast<int>(std::floor(y * sy)),
                        static_cast<int>(std::ceil(w * sx)), static_cast<int>(std::ceil(h * sy)));
@@ -195,7 +218,7 @@ void classic_sign_features(const cv::Mat& frame, const ClassicSignProposal& p, f
 std::vector<SignDetection> classic_detect(const ClassicSignModel& m, const cv::Mat& frame, const SignsConfig& c) {
   std::vector<SignDetection> dets;
   if (!m.forest || frame.empty() || frame.type() != CV_8UC3) return dets;
-  ClassicSignConfig pc = c.classic;
+  const ClassicSignConfig& pc = c.classic;
   const auto proposals = classic_sign_proposals(frame, pc);
   if (proposals.empty()) return dets;
   cv::Mat features(static_cast<int>(proposals.size()), kClassicFeatureSize, CV_32F);

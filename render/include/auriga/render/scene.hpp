@@ -147,6 +147,7 @@ struct LightFace {
   int prop_id = 0;
   tracks::Prop prop;
   std::array<std::array<double, 3>, 4> corners{};
+  std::array<double, 3> normal{};  // unit, the way the lamps face: a housing seen from behind is no light
 };
 
 /// CPU scene: batches, RGBA textures (CV_8UC4, BGRA order as OpenCV loads them), sign faces.

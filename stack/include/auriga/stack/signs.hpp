@@ -105,7 +105,7 @@ struct ClassicSignConfig {
   double roi_top = 0.0;        // fraction of the image height: proposals only below this row
   double roi_bottom = 0.75;    // fraction of the image height: proposals only above this row
   double work_scale = 0.5;     // proposals are found on the frame scaled by this (speed)
-  int min_box_px = 8;          // px (in the frame): smaller proposals are ignored
+  int min_box_px = 4;          // px (in the frame): smaller proposals are ignored (a far sign's paint is 4-8 px)
   int max_proposals = 24;      // per frame, largest first
 };
 template <class Ar>
