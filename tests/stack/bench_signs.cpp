@@ -1,6 +1,9 @@
-// Cost of the yolo_onnx sign detector per 640x480 frame (letterbox, cv::dnn forward, decode,
-// NMS), OpenCV on one thread, with the shipped model (stack/models/signs_yolo.onnx) or the one
-// named by AURIGA_SIGNS_MODEL. Budget (ARCHITECTURE.md): <= 15 ms per frame on one core.
+// Cost of the sign detectors per 640x480 frame, OpenCV on one and two threads:
+// - yolo_onnx (letterbox, cv::dnn forward, decode, NMS) with the shipped model
+//   (stack/models/signs_yolo.onnx) or the one named by AURIGA_SIGNS_MODEL. Budget
+//   (ARCHITECTURE.md): <= 15 ms per frame on one core.
+// - classic (colour proposals, descriptors, forest, box correction) with the shipped
+//   stack/models/signs_classic.yml.gz or AURIGA_SIGNS_CLASSIC_MODEL, and its proposal stage alone.
 // Run: bench_signs --benchmark_min_time=2
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/stack/signs.hpp"
+#include "auriga/stack/signs_classic.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -55,6 +59,48 @@ void BM_YoloOnnxDetect640x480(benchmark::State& st) {
   st.counters["detections"] = static_cast<double>(n) / static_cast<double>(st.iterations());
 }
 BENCHMARK(BM_YoloOnnxDetect640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+std::string classic_model_file() {
+  if (const char* m = std::getenv("AURIGA_SIGNS_CLASSIC_MODEL")) return m;
+  return std::string(AURIGA_SOURCE_DIR) + "/stack/models/signs_classic.yml.gz";
+}
+
+void BM_ClassicDetect640x480(benchmark::State& st) {
+  cv::setNumThreads(static_cast<int>(st.range(0)));
+  SignsConfig c;
+  c.enabled = true;
+  c.backend = SignBackend::Classic;
+  c.model = classic_model_file();
+  if (!std::filesystem::exists(c.model)) {
+    st.SkipWithError(("no model " + c.model).c_str());
+    return;
+  }
+  auto det = make_sign_detector(c);
+  const cv::Mat f = frame();
+  det->detect(f, 0.0);
+  std::size_t n = 0;
+  for (auto _ : st) {
+    auto d = det->detect(f, 0.0);
+    n += d.size();
+    benchmark::DoNotOptimize(d);
+  }
+  st.counters["detections"] = static_cast<double>(n) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_ClassicDetect640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ClassicProposals640x480(benchmark::State& st) {
+  cv::setNumThreads(static_cast<int>(st.range(0)));
+  const cv::Mat f = frame();
+  const ClassicSignConfig c;
+  std::size_t n = 0;
+  for (auto _ : st) {
+    auto p = classic_sign_proposals(f, c);
+    n += p.size();
+    benchmark::DoNotOptimize(p);
+  }
+  st.counters["proposals"] = static_cast<double>(n) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_ClassicProposals640x480)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace auriga::stack
