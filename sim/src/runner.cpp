@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -276,6 +277,13 @@ void Runner::record() {
       on_crosswalk_[k] = st.on_crosswalk;
     }
   }
+  // the stack's events of this control period: in the tick's events column and events.csv
+  for (const auto& e : tm.events) {
+    std::string name = e.source + ":" + e.what;
+    std::replace_if(name.begin(), name.end(), [](char c) { return c == ',' || c == ';' || c == '\n' || c == '\r'; }, '_');
+    add_event(name);
+    events_.push_back({.t_s = r.t_s, .stamp_s = e.stamp_s, .source = e.source, .what = e.what, .cause = e.cause});
+  }
   r.events = std::move(pending_events_);
   pending_events_.clear();
   records_.push_back(std::move(r));
@@ -412,6 +420,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
   result.metrics = runner.metrics();
   result.records = runner.records();
   result.actor_records = runner.actor_records();
+  result.events = runner.events();
   result.out_dir = opt.out_dir;
   if (opt.out_dir.empty()) return result;
 
@@ -420,6 +429,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
   tracks::write_file_atomic(opt.out_dir / "timeseries.csv", timeseries_csv(result.records));
   if (!scenario.actors.pedestrians.empty())
     tracks::write_file_atomic(opt.out_dir / "actors.csv", actors_csv(result.actor_records));
+  tracks::write_file_atomic(opt.out_dir / "events.csv", events_csv(result.events));
   if (scenario.outputs.plot) {
     write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
                          opt.out_dir / "midline_error.png",
