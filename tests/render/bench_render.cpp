@@ -102,6 +102,45 @@ void BM_DefaultVsEmpty(benchmark::State& state) {
   alternate(state, full, empty, "default");
 }
 
+// The default scene with a walking pedestrian figure 1 m ahead in the lane, posed every frame
+// (Renderer::pose_pedestrian: five dynamic parts), against the same scene without it, frames
+// alternating; counters: with_fps, without_fps, ratio (with / without, < 1 is its cost).
+void BM_PedestrianVsNone(benchmark::State& state) {
+  render::RendererConfig c = config_of_width(state);
+  const tracks::Road road = tracks::preset("oval");
+  render::Scene scene = render::build_scene(road, render::roadside_signs(road, 10), c.scene);
+  const render::PedestrianFigure fig = render::add_pedestrian(scene, {}, render::kPropIdBase + 100);
+  render::Renderer with(c, std::move(scene));
+  render::Renderer without(c, road, render::roadside_signs(road, 10));
+  std::vector<double> tw, tn;
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    const double s = road.centerline().normalize_station(0.5 * frame / 30.0);
+    const tracks::Pose2 p = road.lane_pose_at(s);
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    const tracks::Pose2 ahead = road.lane_pose_at(road.centerline().normalize_station(s + 1.2));
+    auto t0 = std::chrono::steady_clock::now();
+    with.pose_pedestrian(fig, ahead.position_m.x(), ahead.position_m.y(), ahead.heading_rad + 1.57, 0.01 * frame);
+    cv::Mat a = with.render(pose, frame);
+    auto t1 = std::chrono::steady_clock::now();
+    cv::Mat b = without.render(pose, frame);
+    auto t2 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(a.data);
+    benchmark::DoNotOptimize(b.data);
+    tw.push_back(std::chrono::duration<double>(t1 - t0).count());
+    tn.push_back(std::chrono::duration<double>(t2 - t1).count());
+    ++frame;
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double w = 1.0 / median(tw), n = 1.0 / median(tn);
+  state.counters["with_fps"] = w;
+  state.counters["without_fps"] = n;
+  state.counters["ratio"] = w / n;
+}
+
 // The default scene on a road of growing length (arg 0: the oval; else a generated loop of
 // at least that many metres), 10 signs: culling keeps the frame's cost to what is in view.
 void BM_TrackLength(benchmark::State& state) {
@@ -294,6 +333,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 
 BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FlatRoadVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PedestrianVsNone)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrackLength)->Arg(0)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameBreakdown)->Arg(640)->Arg(320)->Iterations(120)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultScene)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
