@@ -152,7 +152,7 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
     const double d = std::hypot(dx, dy);
     // ahead within the field of view, its face turned to the camera
     const bool facing = std::cos(p.yaw_rad) * -dx + std::sin(p.yaw_rad) * -dy > 0.0;
-    if (!facing || d > 3.0 || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
+    if (!facing || d > SignEventConfig{}.attribution_max_m || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
     SignTickTruth st;
     st.id = p.id;
     st.class_id = p.kind == tracks::PropKind::Sign

@@ -178,7 +178,10 @@ struct SignTick {
 struct SignEventConfig {
   double window_far_m = 1.5;    // a sign is detected when observed at least once while its
   double window_near_m = 0.3;   // true distance ahead is in [window_near_m, window_far_m]
-  double attribution_max_m = 3.0;  // observations may belong to signs up to this far ahead
+  // observations may belong to signs up to this far ahead: a detector that sees a real sign 5 m
+  // away (the BFMC camera resolves a 6 cm face there) is not wrong; the run's truth lists the
+  // signs in view this far (Runner::signs_in_view)
+  double attribution_max_m = 6.0;
   /// An observation with a distance belongs to a sign of its class only when
   /// |observed - true| <= association_rel * true.
   double association_rel = 0.5;

@@ -80,7 +80,8 @@ class Runner {
   void record();
   /// Appends an event of this control period (';'-separated in the record).
   void add_event(const std::string& event);
-  /// Signs and lights in the camera's view ahead, nearest first (class at time t).
+  /// Signs and lights in the camera's view ahead up to SignEventConfig::attribution_max_m, nearest
+  /// first (class at time t).
   std::vector<SignTickTruth> signs_in_view(double t) const;
 
   Scenario scenario_;
