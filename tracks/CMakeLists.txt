@@ -6,6 +6,7 @@ add_library(auriga_tracks
   src/presets.cpp
   src/io.cpp
   src/props.cpp
+  src/features.cpp
 )
 add_library(auriga::tracks ALIAS auriga_tracks)
 target_include_directories(auriga_tracks PUBLIC include)

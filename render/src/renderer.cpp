@@ -217,7 +217,12 @@ void main() {
   // the mat under the paint: the same grid as the mat's own pixels (no seam at the strip's
   // margin), back in exposed linear light for the mix
   vec3 mat = pow(texture(u_mat_grid, gl_FragCoord.xy * u_grid_scale + u_grid_offset).rgb, vec3(u_gamma));
-  c = mix(mat, clamp(c * u_exposure, 0.0, 1.0), paint_coverage(v_uv));
+  float coverage = paint_coverage(v_uv);
+#ifdef OVERLAY
+  // a road feature's paint over the lane markings: nothing of it where it has no paint
+  if (coverage <= 0.0) discard;
+#endif
+  c = mix(mat, clamp(c * u_exposure, 0.0, 1.0), coverage);
   c = pow(c, vec3(u_inv_gamma));
 #endif
 #endif
@@ -241,6 +246,9 @@ void main() {
   if (texture(u_tex, v_uv).a < 0.5) discard;
 #endif
 #if MODE == 5
+#ifdef OVERLAY
+  if (!paint_at_centre(v_uv)) discard;
+#endif
   o_id = paint_at_centre(v_uv) ? v_id : 0u;
 #else
   o_id = v_id | u_flag;
@@ -257,8 +265,12 @@ std::uint64_t splitmix64(std::uint64_t x) {
 
 GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) {
   GLuint s = gl.CreateShader(type);
-  const std::string head = mode < 0 ? "" : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
-  const char* parts[3] = {head.c_str(), mode == 5 && type == GL_FRAGMENT_SHADER ? kPaintGlsl : "", src};
+  // mode 7 is mode 5 for a feature's paint drawn over the lane markings (OVERLAY)
+  const std::string head = mode < 0 ? ""
+                           : mode == 7 ? "#version 330 core\n#define MODE 5\n#define OVERLAY 1\n"
+                                       : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
+  const bool paint = mode == 5 || mode == 7;
+  const char* parts[3] = {head.c_str(), paint && type == GL_FRAGMENT_SHADER ? kPaintGlsl : "", src};
   gl.ShaderSource(s, 3, parts, nullptr);
   gl.CompileShader(s);
   GLint ok = 0;
@@ -306,7 +318,7 @@ int batch_mode(const Batch& b) {
   }
 }
 
-constexpr int kModes = 7;  // shader variants (MODE above; 6: the mat marked for the CPU)
+constexpr int kModes = 8;  // shader variants (MODE above; 6: the mat marked for the CPU; 7: overlay paint)
 
 struct DrawRange {
   GLint first = 0;
@@ -451,7 +463,7 @@ struct Renderer::Impl {
 
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
-      const char* vs = m == 5 ? kPaintVs : kSceneVs;
+      const char* vs = m == 5 || m == 7 ? kPaintVs : kSceneVs;
       scene_prog[m] = link(gl, vs, kSceneFs, m);
       id_prog[m] = link(gl, vs, kIdFs, m);
     }
@@ -502,6 +514,7 @@ struct Renderer::Impl {
       r.paint = r.marking ? b.paint : -1;
       if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
         throw std::invalid_argument("render: a marking batch without its paint strip");
+      if (r.marking && scene.paint[static_cast<std::size_t>(r.paint)].overlay) r.mode = 7;
       r.sign_front = (b.kind == BatchKind::SignFace && b.texture_color) || b.truth_face;
       r.light = b.light;
       r.lamp = b.lamp;
@@ -1075,7 +1088,7 @@ struct Renderer::Impl {
       for (int u = 0; u < ids.cols; ++u) {
         const std::uint32_t id = row[u];
         obj[u] = static_cast<std::int32_t>(id & ~kSignFaceFlag);
-        if (id > 0 && id < kPropIdBase) lab[u] = static_cast<std::uint8_t>(std::min<std::uint32_t>(id, 255));
+        if (id > 0 && id < kFeaturePaintIdBase) lab[u] = static_cast<std::uint8_t>(std::min<std::uint32_t>(id, 255));
         const int f = face_index(id);
         if (f >= 0) {
           ++vis[f];

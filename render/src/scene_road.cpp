@@ -130,6 +130,42 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
   // the footprint of a pixel at the line's edge lies on it up to ~8 m away; it never leaves
   // the mat (margin <= road_margin_m), and on an open road it stops at the road's ends
   scene.paint = paint_strips(road);
+  if (!road.features().empty()) {
+    // the features' extra mat (parking bays beyond the road's edge), abutting the road's mat
+    for (const tracks::StationBox& m : tracks::feature_mat(road, config.road_margin_m)) {
+      const double lo = m.lateral_min_m, hi = m.lateral_max_m;
+      Batch ext;
+      ext.kind = BatchKind::Road;
+      ext.specular = config.road_specular;
+      ext.shininess = config.road_shininess;
+      add_chunked(ext, road, m.station_begin_m, m.station_end_m, std::max(std::abs(lo), std::abs(hi)),
+                  [&](Batch& b, const std::vector<double>& st) {
+                    for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+                      const double s0 = cl.normalize_station(st[i]), s1 = cl.normalize_station(st[i + 1]);
+                      const Eigen::Vector2d r0 = road.point_at(s0, lo), l0 = road.point_at(s0, hi);
+                      const Eigen::Vector2d r1 = road.point_at(s1, lo), l1 = road.point_at(s1, hi);
+                      detail::add_quad(b, {r0.x(), r0.y(), 0}, {r1.x(), r1.y(), 0}, {l1.x(), l1.y(), 0},
+                                       {l0.x(), l0.y(), 0}, up, config.road_rgb, 0);
+                    }
+                  });
+      scene.batches.push_back(std::move(ext));
+    }
+    // the features' paint first: drawn before the lane markings, over them
+    std::vector<PaintStrip> strips;
+    for (const tracks::FeaturePaint& f : tracks::feature_paint(road)) {
+      PaintStrip p;
+      p.marking = static_cast<int>(kFeaturePaintIdBase) + static_cast<int>(f.kind) - 1;
+      p.offset_m = 0.5 * (f.box.lateral_min_m + f.box.lateral_max_m);
+      p.half_width_m = 0.5 * (f.box.lateral_max_m - f.box.lateral_min_m);
+      p.begin_m = f.box.station_begin_m;
+      p.end_m = f.box.station_end_m;
+      p.dash_on_m = p.dash_period_m = p.end_m - p.begin_m;
+      p.overlay = true;
+      strips.push_back(p);
+    }
+    strips.insert(strips.end(), scene.paint.begin(), scene.paint.end());
+    scene.paint = std::move(strips);
+  }
   const double length = road.length_m();
   const bool closed = road.centerline().closed();
   for (std::size_t k = 0; k < scene.paint.size(); ++k) {

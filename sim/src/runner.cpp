@@ -363,6 +363,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
   fs::create_directories(opt.out_dir);
   tracks::write_file_atomic(opt.out_dir / "scenario.yaml", save_scenario(scenario));
   tracks::write_file_atomic(opt.out_dir / "timeseries.csv", timeseries_csv(result.records));
+  if (!runner.road().features().empty()) {
+    // the road with its features, and their ground truth (bays, parked cars' true extents, ...)
+    tracks::save_road(runner.road(), opt.out_dir / "road.yaml");
+    tracks::write_file_atomic(opt.out_dir / "features.yaml", tracks::features_truth_yaml(runner.road()));
+  }
   if (scenario.outputs.plot) {
     write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
                          opt.out_dir / "midline_error.png",

@@ -1,5 +1,6 @@
 #include "auriga/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include "auriga/render/camera.hpp"
 #include "auriga/render/lighting.hpp"
 #include "auriga/tracks/io.hpp"
+#include "auriga/tracks/yaml_key_path.hpp"
 
 namespace auriga::sim {
 
@@ -91,6 +93,44 @@ bool has_key(const YAML::Node& root, std::initializer_list<const char*> path) {
 bool divides(double rate_hz, int physics_hz) {
   const double ticks = physics_hz / rate_hz;
   return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
+}
+
+// "parking[2].bay_depth_m" of the road's merged features -> the scenario's own key (its lists
+// follow the road's own entries), positioned at the scenario's node
+std::string feature_error_message(const tracks::FeatureError& e, const YAML::Node& root, const std::string& source,
+                                  const tracks::Road& road, const Scenario& s) {
+  std::string key = e.key(), what = e.what();
+  const auto bracket = key.find('[');
+  if (bracket != std::string::npos) {
+    const std::string list = key.substr(0, bracket);
+    const std::size_t close = key.find(']', bracket);
+    const std::size_t i = std::stoul(key.substr(bracket + 1, close - bracket - 1));
+    const tracks::RoadFeatures& all = road.features();
+    const std::size_t total = list == "parking" ? all.parking.size()
+                              : list == "stop_lines" ? all.stop_lines.size()
+                              : list == "crosswalks" ? all.crosswalks.size()
+                                                     : all.highway.size();
+    const std::size_t mine = list == "parking" ? s.track.features.parking.size()
+                             : list == "stop_lines" ? s.track.features.stop_lines.size()
+                             : list == "crosswalks" ? s.track.features.crosswalks.size()
+                                                    : s.track.features.highway.size();
+    const std::size_t own = total - mine;
+    if (i >= own && own > 0) {
+      // rename every mention of the merged index in the message
+      const std::string from = list + "[" + std::to_string(i) + "]", to = list + "[" + std::to_string(i - own) + "]";
+      for (std::size_t p = what.find(from); p != std::string::npos; p = what.find(from, p + to.size()))
+        what.replace(p, from.size(), to);
+      key.replace(0, close + 1, to);
+    } else if (i < own) {
+      what = "(the road's own features) " + what;
+    }
+  }
+  std::string where = source;
+  if (root.IsMap() && root["track"] && root["track"]["features"]) {
+    const YAML::Node n = tracks::yaml_node_at(root["track"]["features"], key);
+    if (n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+  }
+  return where + ": track.features." + key + ": " + what;
 }
 
 }  // namespace
@@ -223,6 +263,27 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
   } catch (const ScenarioError& e) {
     throw ScenarioError(source + ": track.file: " + e.what());
   }
+  // the scenario's features against the road (after the road's own, which its file checked)
+  if (!s.track.features.empty()) {
+    try {
+      tracks::validate_features(road.features(), road);
+    } catch (const tracks::FeatureError& e) {
+      throw ScenarioError(feature_error_message(e, root, source, road, s));
+    }
+  }
+  {
+    std::vector<int> ids;
+    for (const auto& p : tracks::feature_props(road)) ids.push_back(p.id);
+    for (std::size_t i = 0; i < s.props.size(); ++i)
+      if (std::find(ids.begin(), ids.end(), s.props[i].id) != ids.end()) {
+        std::string where = source;
+        const YAML::Node n = tracks::yaml_node_at(root, "props[" + std::to_string(i) + "].id");
+        if (n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+        throw ScenarioError(where + ": props[" + std::to_string(i) + "].id = " + std::to_string(s.props[i].id) +
+                            ": taken by a road feature's prop (ids from " +
+                            std::to_string(tracks::kFeaturePropIdBase) + " on)");
+      }
+  }
   if (const std::string m = infeasible_turn_message(s, road); !m.empty()) {
     // at the track map's position when the file has one
     std::string where = source;
@@ -259,7 +320,9 @@ std::string save_scenario(const Scenario& s) {
   return "# resolved AurigaSim scenario: every key, defaults filled in\n" + YamlWriter::write(s);
 }
 
-tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
+namespace {
+
+tracks::Road base_road(const Scenario& s, const fs::path& base_dir) {
   switch (s.track.source) {
     case TrackSource::Preset: return tracks::preset(s.track.preset);
     case TrackSource::Generated: return tracks::generate(s.track.generator, s.track.seed);
@@ -276,6 +339,24 @@ tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
   throw ScenarioError("track.source: unknown");
 }
 
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+}  // namespace
+
+tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
+  tracks::Road road = base_road(s, base_dir);
+  if (s.track.features.empty()) return road;
+  tracks::RoadFeatures f = road.features();
+  append(f.parking, s.track.features.parking);
+  append(f.stop_lines, s.track.features.stop_lines);
+  append(f.crosswalks, s.track.features.crosswalks);
+  append(f.highway, s.track.features.highway);
+  return road.with_features(std::move(f));
+}
+
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road) {
   std::vector<tracks::Prop> out = props;
   for (auto& p : out) {
@@ -288,6 +369,8 @@ std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, co
     p.yaw_rad = road.centerline().heading_at(s) + p.yaw_rad;
     p.station_m = -1.0;  // resolved
   }
+  const std::vector<tracks::Prop> features = tracks::feature_props(road);
+  out.insert(out.end(), features.begin(), features.end());
   return out;
 }
 

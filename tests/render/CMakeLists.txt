@@ -16,3 +16,5 @@ foreach(suite render_renderer_test render_scene_test)
     ENVIRONMENT "AURIGA_GL=egl;AURIGA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 auriga_add_benchmark(bench_render SOURCES bench_render.cpp LIBS auriga::render auriga::tracks)
+auriga_add_test(render_scene_features_test SOURCES scene_features_test.cpp
+  LIBS auriga::render auriga::tracks LABELS render)

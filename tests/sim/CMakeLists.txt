@@ -4,6 +4,7 @@ auriga_add_test(recorder_test SOURCES recorder_test.cpp LIBS auriga::sim_report 
 # vehicle physics, actuators, sensors, scheduler and ground truth (issue 3)
 auriga_add_test(vehicle_test SOURCES vehicle_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(scenario_test SOURCES scenario_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(road_features_test SOURCES road_features_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(actuators_test SOURCES actuators_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS sim)

@@ -19,6 +19,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "auriga/tracks/yaml_duplicate_keys.hpp"
+#include "auriga/tracks/yaml_key_path.hpp"
+#include "field_yaml.hpp"
 #include "geometry.hpp"
 
 namespace auriga::tracks {
@@ -111,6 +113,15 @@ std::string road_to_yaml(const Road& road) {
         break;
     }
   }
+  if (!road.features().empty()) {
+    YAML::Emitter out;
+    out.SetIndent(2);
+    out << YAML::BeginMap << YAML::Key << "features" << YAML::Value;
+    detail::FieldWriter w(out);
+    w.write_struct(road.features());
+    out << YAML::EndMap;
+    os << out.c_str() << "\n";
+  }
   return os.str();
 }
 
@@ -200,7 +211,7 @@ Road road_from_yaml(const std::string& text, const std::string& source) {
     throw RoadFileError(source + ":1:1: <document>: expected a map with keys name, closed, start, layout, segments");
   }
   if (std::string dup = duplicate_key_message(root, source); !dup.empty()) throw RoadFileError(dup);
-  r.expect_map(root, "<document>", {"name", "closed", "start", "layout", "segments"});
+  r.expect_map(root, "<document>", {"name", "closed", "start", "layout", "segments", "features"});
   std::string name = "road";
   if (root["name"]) name = r.string(root["name"], "name");
   const bool closed = r.boolean(r.required(root, "", "closed"), "closed");
@@ -300,7 +311,96 @@ Road road_from_yaml(const std::string& text, const std::string& source) {
                                    " m away with a heading off by " + num(dh) + " rad");
     }
   }
-  return Road(std::move(line), std::move(layout), std::move(name));
+  Road road(std::move(line), std::move(layout), std::move(name));
+  if (const YAML::Node fn = root["features"]) {
+    RoadFeatures features;
+    detail::FieldReader<RoadFileError>::read_struct(fn, source, "features", features);
+    road = road.with_features(features);
+    try {
+      validate_features(road.features(), road);
+    } catch (const FeatureError& e) {
+      r.fail(yaml_node_at(fn, e.key()), "features." + e.key(), e.what());
+    }
+  }
+  return road;
+}
+
+std::string features_truth_yaml(const Road& road) {
+  std::ostringstream os;
+  const RoadFeatures& f = road.features();
+  auto box = [&](const StationBox& b) {
+    os << "station_begin_m: " << num(b.station_begin_m) << ", station_end_m: " << num(b.station_end_m)
+       << ", lateral_min_m: " << num(b.lateral_min_m) << ", lateral_max_m: " << num(b.lateral_max_m);
+  };
+  os << "# AurigaSim road features: ground truth (world frame x east, y north; stations along the centerline;\n"
+        "# lateral offsets from the road's centre, left +; SI units)\n";
+  os << "road_length_m: " << num(road.length_m()) << "\n";
+  os << "parking:" << (f.parking.empty() ? " []" : "") << "\n";
+  for (std::size_t z = 0; z < f.parking.size(); ++z) {
+    const ParkingZone& pz = f.parking[z];
+    os << "  - {zone: " << z << ", side: " << (pz.side == RoadSide::Right ? "right" : "left")
+       << ", station_begin_m: " << num(pz.station_m) << ", station_end_m: " << num(pz.station_m + pz.length_m())
+       << "}\n";
+  }
+  std::vector<Bay> bays;
+  for (std::size_t z = 0; z < f.parking.size(); ++z)
+    for (const Bay& b : parking_bays(road, static_cast<int>(z))) bays.push_back(b);
+  os << "bays:" << (bays.empty() ? " []" : "") << "\n";
+  for (const Bay& b : bays) {
+    os << "  - {zone: " << b.zone << ", bay: " << b.index << ", ";
+    box(b.box);
+    os << ", x_m: " << num(b.center_m.x()) << ", y_m: " << num(b.center_m.y()) << ", heading_rad: "
+       << num(b.heading_rad) << "}\n";
+  }
+  const std::vector<PlacedCar> cars = parked_cars(road);
+  os << "parked_cars:" << (cars.empty() ? " []" : "") << "\n";
+  for (const PlacedCar& c : cars) {
+    os << "  - {zone: " << c.zone << ", bay: " << c.bay << ", prop_id: " << c.prop_id << ", x_m: " << num(c.center_m.x())
+       << ", y_m: " << num(c.center_m.y()) << ", yaw_rad: " << num(c.yaw_rad) << ", length_m: " << num(c.length_m)
+       << ", width_m: " << num(c.width_m) << ", height_m: " << num(c.height_m) << ", ";
+    box(c.extent);
+    os << "}\n";
+  }
+  std::vector<FeaturePaint> paint = feature_paint(road);
+  auto list = [&](const char* name, FeatureKind kind) {
+    os << name << ":";
+    bool first = true;
+    int last = -1;
+    for (const FeaturePaint& p : paint) {
+      if (p.kind != kind || p.feature == last) continue;
+      // one entry per feature: the union of its rectangles
+      StationBox u = p.box;
+      for (const FeaturePaint& q : paint)
+        if (q.kind == kind && q.feature == p.feature) {
+          u.station_begin_m = std::min(u.station_begin_m, q.box.station_begin_m);
+          u.station_end_m = std::max(u.station_end_m, q.box.station_end_m);
+          u.lateral_min_m = std::min(u.lateral_min_m, q.box.lateral_min_m);
+          u.lateral_max_m = std::max(u.lateral_max_m, q.box.lateral_max_m);
+        }
+      os << (first ? "\n" : "") << "  - {index: " << p.feature << ", ";
+      box(u);
+      os << "}\n";
+      first = false;
+      last = p.feature;
+    }
+    if (first) os << " []\n";
+  };
+  list("stop_lines", FeatureKind::StopLine);
+  list("crosswalks", FeatureKind::Crosswalk);
+  os << "highway:" << (f.highway.empty() ? " []" : "") << "\n";
+  for (std::size_t i = 0; i < f.highway.size(); ++i)
+    os << "  - {index: " << i << ", station_begin_m: " << num(f.highway[i].station_m)
+       << ", station_end_m: " << num(f.highway[i].station_m + f.highway[i].length_m) << "}\n";
+  os << "signs:";
+  bool first = true;
+  for (const Prop& p : feature_props(road)) {
+    if (p.kind != PropKind::Sign) continue;
+    os << (first ? "\n" : "") << "  - {prop_id: " << p.id << ", type: " << sign_type_names()[static_cast<std::size_t>(p.sign)]
+       << ", x_m: " << num(p.x_m) << ", y_m: " << num(p.y_m) << ", yaw_rad: " << num(p.yaw_rad) << "}\n";
+    first = false;
+  }
+  if (first) os << " []\n";
+  return os.str();
 }
 
 Road load_road(const std::filesystem::path& file) {
@@ -382,6 +482,18 @@ void fill_strip(cv::Mat& img, const Canvas& c, const std::vector<Eigen::Vector2d
   }
 }
 
+// a station box of the road as a polygon strip (its two long edges at the same stations)
+void fill_box(cv::Mat& img, const Canvas& c, const Road& road, const StationBox& b, double tol, const cv::Scalar& color) {
+  const double dmax = std::max(std::abs(b.lateral_min_m), std::abs(b.lateral_max_m));
+  std::vector<Eigen::Vector2d> lo, hi;
+  for (double s : road.sample_stations(b.station_begin_m, b.station_end_m, tol, dmax)) {
+    const double st = road.centerline().normalize_station(s);
+    lo.push_back(road.point_at(st, b.lateral_min_m));
+    hi.push_back(road.point_at(st, b.lateral_max_m));
+  }
+  fill_strip(img, c, hi, lo, color);
+}
+
 void arrow(cv::Mat& img, const Canvas& c, const Pose2& pose, double length_m, const cv::Scalar& color, int thickness) {
   const Eigen::Vector2d dir(std::cos(pose.heading_rad), std::sin(pose.heading_rad));
   cv::arrowedLine(img, c.px(pose.position_m), c.px(pose.position_m + length_m * dir), color, thickness, cv::LINE_AA, 4,
@@ -421,8 +533,23 @@ void write_map_png(const Road& road, const std::filesystem::path& file, const Ma
   const Canvas c{lo.x(), hi.y(), ppm};
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(150, 165, 150));  // light grey-green ground (BGR)
   fill_strip(img, c, left, right, cv::Scalar(48, 48, 48));  // dark road surface
+  for (const StationBox& m : feature_mat(road, 0.05)) fill_box(img, c, road, m, 0.25 / ppm, cv::Scalar(48, 48, 48));
   for (const MarkingPiece& piece : road.marking_pieces(0.25 / ppm)) {
     fill_strip(img, c, piece.left_edge, piece.right_edge, cv::Scalar(245, 245, 245));
+  }
+  for (const FeaturePaint& f : feature_paint(road)) fill_box(img, c, road, f.box, 0.25 / ppm, cv::Scalar(245, 245, 245));
+  // parked cars (their true footprints) and the features' signs
+  for (const PlacedCar& car : parked_cars(road)) {
+    std::vector<cv::Point> poly;
+    for (const auto& q : car.corners_m) poly.push_back(c.px(q));
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(190, 110, 40), cv::LINE_AA, 4);
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(90, 40, 10),
+                  std::max(1, static_cast<int>(ppm / 150.0)), cv::LINE_AA, 4);
+  }
+  for (const Prop& p : feature_props(road)) {
+    if (p.kind != PropKind::Sign) continue;
+    cv::circle(img, c.px({p.x_m, p.y_m}), static_cast<int>(0.025 * ppm * 16), cv::Scalar(30, 30, 200), cv::FILLED,
+               cv::LINE_AA, 4);
   }
   // driving direction along the driving lane, every 2 m
   const double thick = std::max(1.0, ppm / 100.0);

@@ -239,12 +239,47 @@ struct Road::Index {
   double trust_m = 0.0;  // a local minimum closer than this is the global one (within the reach)
 };
 
-Road::Road(Centerline centerline, LaneLayout layout, std::string name)
-    : centerline_(std::move(centerline)), layout_(std::move(layout)), name_(std::move(name)) {
+Road::Road(Centerline centerline, LaneLayout layout, std::string name, RoadFeatures features)
+    : centerline_(std::move(centerline)), layout_(std::move(layout)), features_(std::move(features)),
+      name_(std::move(name)) {
   if (!centerline_.segments().empty()) index_ = build_index(centerline_);
   if (layout_.driving_lane >= 0 && layout_.driving_lane < layout_.lane_count) {
     lane_offset_m_ = layout_.lane_center_offset_m(layout_.driving_lane);
   }
+  highway_layout_ = LaneLayout::highway(layout_.lane_count);
+  highway_layout_.driving_lane = layout_.driving_lane;
+  if (layout_.driving_lane >= 0 && layout_.driving_lane < layout_.lane_count)
+    highway_lane_offset_m_ = highway_layout_.lane_center_offset_m(layout_.driving_lane);
+  for (const HighwaySection& h : features_.highway) highway_ranges_.emplace_back(h.station_m, h.station_m + h.length_m);
+}
+
+Road Road::with_features(RoadFeatures features) const {
+  Road r = *this;
+  r.features_ = std::move(features);
+  r.highway_ranges_.clear();
+  for (const HighwaySection& h : r.features_.highway) r.highway_ranges_.emplace_back(h.station_m, h.station_m + h.length_m);
+  return r;
+}
+
+namespace {
+// whether station s lies in [a, b) on the road (b may exceed the length on a loop)
+bool in_range(const Centerline& cl, double s, double a, double b) {
+  if (s >= a && s < b) return true;
+  return cl.closed() && s + cl.length_m() >= a && s + cl.length_m() < b;
+}
+}  // namespace
+
+const LaneLayout& Road::layout_at(double s) const {
+  if (highway_ranges_.empty()) return layout_;
+  const double st = centerline_.normalize_station(s);
+  for (const auto& [a, b] : highway_ranges_)
+    if (in_range(centerline_, st, a, b)) return highway_layout_;
+  return layout_;
+}
+
+double Road::lane_offset_at(double s) const {
+  if (highway_ranges_.empty()) return lane_offset_m_;
+  return &layout_at(s) == &highway_layout_ ? highway_lane_offset_m_ : lane_offset_m_;
 }
 
 std::shared_ptr<const Road::Index> Road::build_index(const Centerline& cl) {
@@ -405,7 +440,7 @@ Frenet Road::project(const Eigen::Vector2d& q, std::optional<double> hint_statio
   if (closed && station >= cl.length_m()) station -= cl.length_m();
   out.station_m = station;
   out.road_lateral_m = n.dot(q - p.position_m);
-  out.lateral_m = out.road_lateral_m - lane_offset_m_;
+  out.lateral_m = out.road_lateral_m - (highway_ranges_.empty() ? lane_offset_m_ : lane_offset_at(station));
   out.heading_rad = detail::wrap_angle(p.heading_rad);
   out.curvature_1pm = p.curvature_1pm;
   out.segment = best_i;
@@ -422,7 +457,7 @@ Eigen::Vector2d Road::point_at(double s, double road_lateral_m) const {
 
 Pose2 Road::lane_pose_at(double s) const {
   const Pose2 p = centerline_.pose_at(s);
-  const double d = lane_offset_m_;
+  const double d = lane_offset_at(s);
   return {p.position_m + d * Eigen::Vector2d(-std::sin(p.heading_rad), std::cos(p.heading_rad)), p.heading_rad};
 }
 

@@ -89,6 +89,9 @@ struct PaintStrip {
   double begin_m = 0.0;          // first painted station
   double end_m = 0.0;            // last painted station (the end of the last dash)
   bool loop = false;             // a solid line all round a closed road: no ends
+  /// A road feature's paint (bay lines, stop lines, zebra stripes): drawn before and over the
+  /// lane markings, its fragments without paint discarded (so the markings show beside it).
+  bool overlay = false;
 };
 
 /// A piece of a batch that the renderer draws or skips per frame, at one of the batch's levels
@@ -128,7 +131,11 @@ struct Batch {
   bool lamp_lit = false;
 };
 
-/// Truth ids: markings are 1..kPropIdBase-1, props kPropIdBase + index in the prop list.
+/// Truth ids: lane markings are 1..kFeaturePaintIdBase-1 (marking index + 1), a road feature's
+/// paint kFeaturePaintIdBase + tracks::FeatureKind (bay lines 512, stop lines 513, zebra
+/// stripes 514: in FrameTruth::object_ids, not in marking_labels), props kPropIdBase + index in
+/// the prop list.
+inline constexpr std::uint32_t kFeaturePaintIdBase = 512;
 inline constexpr std::uint32_t kPropIdBase = 1024;
 
 /// A sign face's four world corners (top-left, top-right, bottom-right, bottom-left as seen

@@ -24,6 +24,7 @@
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
+#include "auriga/tracks/features.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/props.hpp"
 #include "auriga/tracks/road.hpp"
@@ -45,6 +46,9 @@ struct TrackSpec {
   /// false: a road whose driving lane bends tighter than the vehicle can turn is an error at
   /// load; true: a warning (studies of the limit)
   bool allow_infeasible_turns = false;
+  /// road features (parking zones, stop lines, crosswalks, highway sections), added to the
+  /// road's own (a road file's `features`); checked against the road at load
+  tracks::RoadFeatures features;
 };
 template <class Ar>
 void fields(Ar& ar, TrackSpec& c) {
@@ -59,6 +63,7 @@ void fields(Ar& ar, TrackSpec& c) {
      "generated roads keep the lanes driven at this times the vehicle's smallest turning radius");
   ar("allow_infeasible_turns", c.allow_infeasible_turns, "", 0, 1,
      "a driving lane tighter than the vehicle can turn is a warning, not an error");
+  ar("features", c.features, "road features placed by station (docs/tracks.md), added to the road's own");
 }
 
 /// Start pose on the road.
@@ -182,7 +187,8 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});
-/// Props with station placement resolved to world coordinates.
+/// Props with station placement resolved to world coordinates, followed by the props of the
+/// road's features (parked cars, feature signs; ids from tracks::kFeaturePropIdBase on).
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road);
 /// The renderer's settings from the scenario.
 render::RendererConfig renderer_config(const Scenario& s);

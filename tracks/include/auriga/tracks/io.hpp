@@ -23,6 +23,10 @@ std::string road_to_yaml(const Road& road);
 /// Parses a road; `source` names the file in error messages. Unknown keys are errors.
 Road road_from_yaml(const std::string& text, const std::string& source = "<road>");
 Road load_road(const std::filesystem::path& file);
+/// The ground truth of the road's features as YAML: zones, bays (station box, centre pose),
+/// parked cars (pose, extents, station box, prop id), stop lines, crosswalks, highway sections,
+/// the features' signs. A run writes it as features.yaml.
+std::string features_truth_yaml(const Road& road);
 /// Written to a temporary file, then renamed.
 void save_road(const Road& road, const std::filesystem::path& file);
 

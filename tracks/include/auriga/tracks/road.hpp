@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "auriga/tracks/features.hpp"
+
 namespace auriga::tracks {
 
 /// A planar pose on the ground.
@@ -155,14 +157,23 @@ struct MarkingPiece {
   std::vector<Eigen::Vector2d> right_edge;  // same count, same stations
 };
 
-/// A road: centerline + lane layout + name.
+/// A road: centerline + lane layout + name + road features (features.hpp).
 class Road {
  public:
   Road() = default;
-  Road(Centerline centerline, LaneLayout layout, std::string name = "road");
+  /// The features are taken as given; `validate_features(road.features(), road)` checks them.
+  Road(Centerline centerline, LaneLayout layout, std::string name = "road", RoadFeatures features = {});
 
   const Centerline& centerline() const { return centerline_; }
+  /// The road's layout (outside highway sections).
   const LaneLayout& layout() const { return layout_; }
+  /// The layout at station s: the highway layout inside a highway section, else layout().
+  const LaneLayout& layout_at(double s) const;
+  /// Offset of the driving lane's centre from the road centre at station s (left +).
+  double lane_offset_at(double s) const;
+  const RoadFeatures& features() const { return features_; }
+  /// The same road with other features.
+  Road with_features(RoadFeatures features) const;
   const std::string& name() const { return name_; }
   double length_m() const { return centerline_.length_m(); }
 
@@ -190,12 +201,16 @@ class Road {
   std::vector<MarkingPiece> marking_pieces(double max_chord_error_m = 0.0005) const;
 
   bool operator==(const Road& o) const {
-    return centerline_ == o.centerline_ && layout_ == o.layout_ && name_ == o.name_;
+    return centerline_ == o.centerline_ && layout_ == o.layout_ && name_ == o.name_ && features_ == o.features_;
   }
 
  private:
   Centerline centerline_;
   LaneLayout layout_;
+  RoadFeatures features_;
+  LaneLayout highway_layout_;             // the layout inside highway sections
+  double highway_lane_offset_m_ = 0.0;    // its driving lane's centre from the road centre
+  std::vector<std::pair<double, double>> highway_ranges_;  // [begin, end) stations, end may exceed length
   std::string name_ = "road";
   double lane_offset_m_ = 0.0;  // driving lane centre from the road centre (cached)
   struct Index;  // spatial index for hint-less projection
