@@ -53,37 +53,56 @@ void add_chunked(Batch& b, const tracks::Road& road, double a, double b_m, doubl
 }
 
 // The paint strips, read from tracks' own marking pieces so that the paint is exactly
-// where tracks places it: a solid line is one piece, a dashed one a periodic run of pieces.
+// where tracks places it: a solid line is one piece, a dashed one a periodic run of pieces. A
+// marking whose layout changes along the road (highway sections) becomes several strips: a
+// strip runs while the offset, the width and the dash pattern stay the same.
 std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
   const auto pieces = road.marking_pieces();
-  const auto marks = road.layout().resolved_markings();
   std::vector<PaintStrip> out;
+  const bool one_layout = road.features().highway.empty();
   for (int m = 0; m <= road.layout().lane_count; ++m) {
-    std::vector<const tracks::MarkingPiece*> mine;
-    for (const auto& p : pieces)
-      if (p.marking == m) mine.push_back(&p);
-    if (mine.empty()) continue;
-    const tracks::Marking& mk = marks[static_cast<std::size_t>(m)];
-    PaintStrip strip;
-    strip.marking = m;
-    strip.offset_m = road.layout().marking_offset_m(m);
-    strip.half_width_m = 0.5 * mk.width_m;
-    strip.begin_m = mine.front()->station_begin_m;
-    strip.end_m = mine.back()->station_end_m;
-    strip.dash_on_m = strip.dash_period_m = strip.end_m - strip.begin_m;
-    strip.loop = mk.style == tracks::MarkingStyle::Solid && road.centerline().closed();
-    if (mk.style == tracks::MarkingStyle::Dashed) {
-      strip.dash_on_m = mine.front()->station_end_m - mine.front()->station_begin_m;
-      strip.dash_period_m = mine.size() > 1 ? mine[1]->station_begin_m - mine[0]->station_begin_m
-                                            : 2.0 * strip.dash_on_m + (strip.end_m - strip.begin_m);
-      for (std::size_t k = 0; k < mine.size(); ++k) {
-        const double a = strip.begin_m + static_cast<double>(k) * strip.dash_period_m;
-        const double b = std::min(a + strip.dash_on_m, strip.end_m);
-        if (std::abs(mine[k]->station_begin_m - a) > 1e-9 || std::abs(mine[k]->station_end_m - b) > 1e-9)
-          throw std::logic_error("render: marking " + std::to_string(m) + " is not a periodic dash pattern");
+    std::vector<std::vector<const tracks::MarkingPiece*>> runs;
+    for (const auto& p : pieces) {
+      if (p.marking != m) continue;
+      bool joins = false;
+      if (!runs.empty()) {
+        const auto& run = runs.back();
+        const tracks::MarkingPiece& last = *run.back();
+        const double on = run.front()->station_end_m - run.front()->station_begin_m;
+        joins = p.style == tracks::MarkingStyle::Dashed && last.style == tracks::MarkingStyle::Dashed &&
+                p.offset_m == last.offset_m && p.width_m == last.width_m &&
+                std::abs((p.station_end_m - p.station_begin_m) - on) < 1e-9 &&
+                (run.size() < 2 || std::abs((p.station_begin_m - last.station_begin_m) -
+                                            (run[1]->station_begin_m - run[0]->station_begin_m)) < 1e-9);
+        // on one layout every piece of a marking is one strip, as it always was
+        joins = joins || one_layout;
       }
+      if (joins) runs.back().push_back(&p);
+      else runs.push_back({&p});
     }
-    out.push_back(strip);
+    for (const auto& mine : runs) {
+      const tracks::MarkingPiece& first = *mine.front();
+      PaintStrip strip;
+      strip.marking = m;
+      strip.offset_m = first.offset_m;
+      strip.half_width_m = 0.5 * first.width_m;
+      strip.begin_m = first.station_begin_m;
+      strip.end_m = mine.back()->station_end_m;
+      strip.dash_on_m = strip.dash_period_m = strip.end_m - strip.begin_m;
+      strip.loop = one_layout && first.style == tracks::MarkingStyle::Solid && road.centerline().closed();
+      if (first.style == tracks::MarkingStyle::Dashed) {
+        strip.dash_on_m = first.station_end_m - first.station_begin_m;
+        strip.dash_period_m = mine.size() > 1 ? mine[1]->station_begin_m - mine[0]->station_begin_m
+                                              : 2.0 * strip.dash_on_m + (strip.end_m - strip.begin_m);
+        for (std::size_t k = 0; k < mine.size(); ++k) {
+          const double a = strip.begin_m + static_cast<double>(k) * strip.dash_period_m;
+          const double b = std::min(a + strip.dash_on_m, strip.end_m);
+          if (std::abs(mine[k]->station_begin_m - a) > 1e-9 || std::abs(mine[k]->station_end_m - b) > 1e-9)
+            throw std::logic_error("render: marking " + std::to_string(m) + " is not a periodic dash pattern");
+        }
+      }
+      out.push_back(strip);
+    }
   }
   return out;
 }
@@ -163,6 +182,10 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
       p.overlay = true;
       strips.push_back(p);
     }
+    // on a road with features every strip discards its unpainted fragments: where paint meets
+    // paint (a stop line and the lane's edge, a highway section's first dash and the last city
+    // one) no strip's margin hides another's paint; elsewhere the mat beneath shows the same colour
+    for (PaintStrip& p : scene.paint) p.overlay = true;
     strips.insert(strips.end(), scene.paint.begin(), scene.paint.end());
     scene.paint = std::move(strips);
   }

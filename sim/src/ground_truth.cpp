@@ -58,11 +58,15 @@ const GroundTruth& GroundTruthTracker::update(std::int64_t tick, double t_s, con
     wheel_hint_[w] = fw.station_m;
     const double d = fw.road_lateral_m;
     g.wheel_road_lateral_m[w] = d;
-    if (d < lo || d > hi) g.in_lane = false;
+    // inside a highway section the lane is the highway layout's
+    const tracks::LaneLayout& at = road_.layout_at(fw.station_m);
+    const bool local = &at != &road_.layout();
+    if (local ? (d < at.marking_offset_m(lane_right_) || d > at.marking_offset_m(lane_left_)) : (d < lo || d > hi))
+      g.in_lane = false;
     if (first_) continue;
     const double prev = truth_.wheel_road_lateral_m[w];
     for (std::size_t k = 0; k < markings_.size(); ++k) {
-      const double m = marking_offsets_m_[k];
+      const double m = local ? at.marking_offset_m(markings_[k]) : marking_offsets_m_[k];
       const bool was_left = prev > m, is_left = d > m;
       if (was_left == is_left) continue;
       const int idx = markings_[k];

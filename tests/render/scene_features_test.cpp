@@ -62,8 +62,34 @@ TEST(SceneFeatures, StopLineZebraAndBayLinesArePaintedWhereTracksPutsThem) {
   }
 }
 
-// A road without features renders the same bytes whatever its features would have been built of:
-// the features' paint and mat are only there when the road has features.
+// Inside a highway section the edge line is the highway's (4 cm at 0.41 m), outside the city's.
+TEST(SceneFeatures, HighwaySectionPaintsTheHighwayEdgeLine) {
+  tracks::RoadFeatures f;
+  f.highway.push_back({.station_m = 3.0, .length_m = 3.0});
+  f.highway[0].sign.enabled = false;
+  const tracks::Road road = tracks::preset("paper_fig8").with_features(f);
+  RendererConfig c;
+  c.lighting.noise_sigma = 0;
+  Renderer r(c, road, {});
+  const std::vector<Probe> probes = {
+      {"highway edge", 4.5, -0.41, true, 1},      {"city edge inside the highway", 4.5, -0.365, false, 0},
+      {"city edge", 2.0, -0.37, true, 1},         {"highway edge outside it", 2.0, -0.415, false, 0},
+  };
+  for (const Probe& q : probes) {
+    const tracks::Pose2 p = road.lane_pose_at(q.station_m - 1.2);
+    const VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+    const cv::Mat frame = r.render(pose, 0);
+    const Eigen::Vector2d w = road.point_at(q.station_m, q.lateral_m);
+    Eigen::Vector2d px;
+    ASSERT_TRUE(r.camera().project({w.x(), w.y(), 0.0}, pose, &px)) << q.what;
+    const cv::Vec3b bgr = frame.at<cv::Vec3b>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x())));
+    const int grey = (bgr[0] + bgr[1] + bgr[2]) / 3;
+    if (q.paint) EXPECT_GT(grey, 170) << q.what;
+    else EXPECT_LT(grey, 110) << q.what;
+  }
+}
+
+// A road without features builds the scene it always did: no overlay strips, no extra mat.
 TEST(SceneFeatures, RoadWithoutFeaturesBuildsTheSameScene) {
   const tracks::Road plain = tracks::preset("oval");
   const Scene a = build_scene(plain, {}), b = build_scene(plain.with_features({}), {});

@@ -195,6 +195,124 @@ TEST(FeatureQueries, NextFeatureAheadWrapsOnALoop) {
   EXPECT_FALSE(in_highway(r, 1.5));
 }
 
+TEST(HighwaySection, MarkingsAndTheDrivingLaneFollowTheHighwayLayoutInsideOnly) {
+  RoadFeatures f;
+  f.highway.push_back(HighwaySection{.station_m = 2.0, .length_m = 3.0});
+  const Road plain = preset("paper_fig8"), r = fig8_with(f);
+  int inside = 0;
+  for (const auto& p : r.marking_pieces()) {
+    const bool in = p.station_begin_m >= 2.0 - 1e-12 && p.station_end_m <= 5.0 + 1e-12;
+    if (!in) continue;
+    ++inside;
+    // 0.37 m lanes, 4 cm lines: markings at -0.41, 0, +0.41; dashes 9 cm (cut at the section's ends)
+    EXPECT_NEAR(std::abs(p.offset_m), p.marking == 1 ? 0.0 : 0.41, 1e-12);
+    EXPECT_NEAR(p.width_m, 0.04, 1e-12);
+    if (p.style == MarkingStyle::Dashed) EXPECT_LE(p.station_end_m - p.station_begin_m, 0.09 + 1e-12);
+  }
+  EXPECT_EQ(inside, 2 + 17);  // both edges, and the 9 cm dashes from 2.0 (cut) to 4.86 m
+  // outside the section every piece is the plain road's
+  std::vector<MarkingPiece> a, b;
+  // (the edges are cut at the section's ends, so compare the dashes clear of them)
+  for (const auto& p : plain.marking_pieces())
+    if (p.style == MarkingStyle::Dashed && (p.station_end_m <= 1.95 || p.station_begin_m >= 5.05)) a.push_back(p);
+  for (const auto& p : r.marking_pieces())
+    if (p.style == MarkingStyle::Dashed && (p.station_end_m <= 1.95 || p.station_begin_m >= 5.05)) b.push_back(p);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].station_begin_m, b[i].station_begin_m);
+    EXPECT_EQ(a[i].left_edge, b[i].left_edge);
+  }
+  // the Frenet lateral is from the highway lane's centre (-0.205 m) inside, the city one outside
+  EXPECT_NEAR(r.project(r.point_at(3.0, -0.205)).lateral_m, 0.0, 1e-9);
+  EXPECT_NEAR(r.project(r.point_at(6.0, -0.185)).lateral_m, 0.0, 1e-9);
+  EXPECT_NEAR(r.lane_pose_at(3.0).position_m.y(), -0.205, 1e-12);
+  EXPECT_EQ(r.layout_at(3.0), LaneLayout::highway(2));
+  EXPECT_EQ(&r.layout_at(1.0), &r.layout());
+}
+
+GeneratorConfig placing() {
+  GeneratorConfig g;
+  g.min_length_m = 20;
+  g.max_length_m = 40;
+  g.max_straight_m = 4.5;
+  g.features = {.parking_zones = 1, .stop_lines = 1, .crosswalks = 1, .highway_sections = 1};
+  return g;
+}
+
+TEST(GeneratorFeatures, PlacesEveryFeatureOnStraightsSeededAndValid) {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    const Road r = generate(placing(), seed);
+    const RoadFeatures& f = r.features();
+    ASSERT_EQ(f.parking.size(), 1u) << seed;
+    ASSERT_EQ(f.stop_lines.size(), 1u);
+    ASSERT_EQ(f.crosswalks.size(), 1u);
+    ASSERT_EQ(f.highway.size(), 1u);
+    EXPECT_EQ(feature_error(r), "") << seed;
+    // every feature and its sign on one straight, clearance_m from its ends
+    const Centerline& cl = r.centerline();
+    auto on_straight = [&](double a, double b) {
+      const std::size_t i = cl.segment_at(a);
+      return cl.segments()[i].kind == SegmentKind::Line && a >= cl.segment_start_m(i) + 0.4 - 1e-9 &&
+             b <= cl.segment_start_m(i + 1) - 0.4 + 1e-9;
+    };
+    EXPECT_TRUE(on_straight(f.parking[0].station_m - 0.3, f.parking[0].station_m + f.parking[0].length_m())) << seed;
+    EXPECT_TRUE(on_straight(f.stop_lines[0].station_m - 0.3, f.stop_lines[0].station_m + 0.02)) << seed;
+    EXPECT_TRUE(on_straight(f.highway[0].station_m - 0.3, f.highway[0].station_m + 1.5)) << seed;
+    EXPECT_EQ(generate(placing(), seed), r) << "not deterministic for seed " << seed;
+  }
+  // the placement has its own random stream: where the loop generated without features has room
+  // for them, the generator keeps that loop and places them on it
+  GeneratorConfig bare = placing();
+  bare.features = {};
+  int kept = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Road plain = generate(bare, seed);
+    try {
+      const Road placed = place_features(plain, placing().features, seed);
+      EXPECT_EQ(generate(placing(), seed), placed) << seed;
+      ++kept;
+    } catch (const GenerationError&) {
+      EXPECT_NE(generate(placing(), seed).centerline(), plain.centerline()) << seed;
+    }
+  }
+  EXPECT_GE(kept, 1);
+}
+
+TEST(GeneratorFeatures, TooShortStraightsAreAGenerationErrorNamingTheKey) {
+  GeneratorConfig g;
+  g.max_attempts = 200;
+  g.features.parking_zones = 1;
+  g.features.parking_bays = 10;  // 7.9 m of bays on straights of at most 3 m
+  try {
+    generate(g, 1);
+    FAIL() << "placed 10 bays on a 3 m straight";
+  } catch (const GenerationError& e) {
+    EXPECT_NE(std::string(e.what()).find("generator.features: no straight of the loop has room for a parking zone of 10 bays"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(FeatureValidation, RejectsBaysRunningOntoAnotherPartOfTheRoad) {
+  // sharp_turns' straights run close to each other: bays on the left of one reach the next
+  RoadFeatures f;
+  ParkingZone z;
+  z.side = RoadSide::Left;
+  z.bay_count = 1;
+  f.parking.push_back(z);
+  const Road oval = preset("oval").with_features(f);
+  // the oval's straights are 3 m apart (R = 1.5 m): bays on the inner (left) side still fit
+  EXPECT_EQ(feature_error(oval), "");
+  RoadFeatures g = f;
+  const Road narrow(Centerline(Pose2{}, {Segment::line(2.0), Segment::arc(std::numbers::pi * 0.5, 2.0),
+                                          Segment::line(2.0), Segment::arc(std::numbers::pi * 0.5, 2.0)},
+                               true),
+                    LaneLayout{}, "narrow");
+  g.parking[0].station_m = 0.5;
+  const std::string e = feature_error(narrow.with_features(g));
+  EXPECT_NE(e.find("runs onto the road near station"), std::string::npos) << e;
+}
+
 TEST(FeatureValidation, RejectsAZoneOverlappingACurve) {
   RoadFeatures f;
   f.parking.push_back(zone_at(6.0));  // to 9.16 m: the curve starts at 8.33 m

@@ -251,7 +251,9 @@ TEST(GeneratorConfig, FieldListCoversEveryMember) {
       "min_radius_m", "min_lane_radius_m", "max_radius_m", "min_length_m", "max_length_m", "min_straight_m", "max_straight_m",
       "clothoid_length_m", "margin_m", "max_attempts", "layout.lane_count", "layout.lane_width_m",
       "layout.driving_lane", "layout.markings.style", "layout.markings.width_m", "layout.markings.dash_on_m",
-      "layout.markings.dash_off_m"};
+      "layout.markings.dash_off_m", "features.parking_zones", "features.parking_bays",
+      "features.parking_fill_probability", "features.stop_lines", "features.crosswalks", "features.highway_sections",
+      "features.highway_length_m", "features.clearance_m"};
   EXPECT_EQ(rec.keys, want);
 }
 

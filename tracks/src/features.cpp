@@ -407,8 +407,20 @@ void validate_features(const RoadFeatures& f, const Road& road) {
       if (ranges_overlap(cl, z.station_m, z.station_m + z.length_m(), h.station_m, h.station_m + h.length_m))
         throw FeatureError(key + ".station_m", key + ".station_m = " + num(z.station_m) +
                                                    ": the zone overlaps a highway section (not supported)");
-    std::vector<CarSpec> cars = zone_cars(road, z);
     const ZoneLateral g = zone_lateral(road, z);
+    // the bays must not reach another part of the road: every point of the outer line projects
+    // back onto the zone itself (another part's centerline would be nearer otherwise)
+    for (double s = z.station_m; s <= z.station_m + z.length_m() + 1e-9; s += 0.05) {
+      const double st = cl.normalize_station(s);
+      const Frenet fr = road.project(road.point_at(st, g.sign * g.line_outer));
+      double d = std::abs(fr.station_m - st);
+      if (cl.closed()) d = std::min(d, L - d);
+      if (d > 0.01)
+        throw FeatureError(key + ".station_m", key + ".station_m = " + num(z.station_m) +
+                                                   ": the zone's outer line at station " + num(st) +
+                                                   " m runs onto the road near station " + num(fr.station_m) + " m");
+    }
+    std::vector<CarSpec> cars = zone_cars(road, z);
     for (std::size_t k = 0; k < cars.size(); ++k) {
       const CarSpec& c = cars[k];
       const std::string ck = c.source >= 0 ? key + ".cars[" + std::to_string(c.source) + "]"

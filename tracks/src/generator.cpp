@@ -3,6 +3,7 @@
 #include "auriga/tracks/generator.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -185,6 +186,100 @@ struct RawTurn {
 
 }  // namespace
 
+Road place_features(const Road& road, const FeaturePlacement& fp, std::uint64_t seed) {
+  const Centerline& cl = road.centerline();
+  // free intervals of the straights, each a [begin, end) station range
+  std::vector<std::pair<double, double>> free;
+  for (std::size_t i = 0; i < cl.segments().size(); ++i) {
+    if (cl.segments()[i].kind != SegmentKind::Line) continue;
+    const double a = cl.segment_start_m(i) + fp.clearance_m, b = cl.segment_start_m(i + 1) - fp.clearance_m;
+    if (b > a) free.emplace_back(a, b);
+  }
+  // the road's own features keep their stations
+  RoadFeatures f = road.features();
+  auto take = [&](double a, double b) {
+    std::vector<std::pair<double, double>> next;
+    for (const auto& [x, y] : free) {
+      if (b <= x || a >= y) {
+        next.emplace_back(x, y);
+        continue;
+      }
+      if (a - fp.clearance_m > x) next.emplace_back(x, a - fp.clearance_m);
+      if (b + fp.clearance_m < y) next.emplace_back(b + fp.clearance_m, y);
+    }
+    free = std::move(next);
+  };
+  for (const auto& z : f.parking) take(z.station_m - z.sign.distance_m, z.station_m + z.length_m());
+  for (const auto& l : f.stop_lines) take(l.station_m - l.sign.distance_m, l.station_m + l.width_m);
+  for (const auto& c : f.crosswalks) take(c.station_m - c.sign.distance_m, c.station_m + c.length_m);
+  for (const auto& h : f.highway) take(h.station_m - h.sign.distance_m, h.station_m + h.length_m);
+  // its own stream: the loop's shape does not depend on the placement
+  detail::Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x46454154ULL);  // "FEAT"
+  // a start where `length` (plus `before` for the sign) fits, uniform over the room there is
+  auto place = [&](double before, double length, const std::string& what) {
+    double room = 0.0;
+    for (const auto& [a, b] : free) room += std::max(0.0, (b - a) - before - length);
+    if (!(room > 0.0)) {
+      std::ostringstream os;
+      os << "generator.features: no straight of the loop has room for " << what << " (" << before + length
+         << " m with its sign, plus clearance_m = " << fp.clearance_m
+         << " at each end); raise generator.min_straight_m / max_straight_m or place fewer features";
+      throw GenerationError(os.str());
+    }
+    double u = rng.uniform(0.0, room);
+    for (const auto& [a, b] : free) {
+      const double r = std::max(0.0, (b - a) - before - length);
+      if (u <= r && r > 0.0) {
+        const double s = a + before + u;
+        take(s - before, s + length);
+        return s;
+      }
+      u -= r;
+    }
+    const auto& [a, b] = free.back();
+    const double s = b - length;
+    take(s - before, s + length);
+    return s;
+  };
+  for (int i = 0; i < fp.parking_zones; ++i) {
+    ParkingZone z;
+    z.bay_count = fp.parking_bays;
+    z.fill_probability = fp.parking_fill_probability;
+    z.fill_seed = rng.integer(0, 1 << 30);
+    z.station_m = place(z.sign.distance_m, z.length_m(), "a parking zone of " + std::to_string(z.bay_count) + " bays");
+    f.parking.push_back(z);
+  }
+  for (int i = 0; i < fp.highway_sections; ++i) {
+    HighwaySection h;
+    h.length_m = fp.highway_length_m;
+    h.station_m = place(h.sign.distance_m, h.length_m, "a highway section");
+    f.highway.push_back(h);
+  }
+  for (int i = 0; i < fp.crosswalks; ++i) {
+    Crosswalk c;
+    c.station_m = place(c.sign.distance_m, c.length_m, "a crosswalk");
+    f.crosswalks.push_back(c);
+  }
+  for (int i = 0; i < fp.stop_lines; ++i) {
+    StopLine l;
+    l.station_m = place(l.sign.distance_m, l.width_m, "a stop line");
+    f.stop_lines.push_back(l);
+  }
+  // in station order, each list
+  auto by_station = [](const auto& a, const auto& b) { return a.station_m < b.station_m; };
+  std::stable_sort(f.parking.begin(), f.parking.end(), by_station);
+  std::stable_sort(f.highway.begin(), f.highway.end(), by_station);
+  std::stable_sort(f.crosswalks.begin(), f.crosswalks.end(), by_station);
+  std::stable_sort(f.stop_lines.begin(), f.stop_lines.end(), by_station);
+  Road out = road.with_features(std::move(f));
+  try {
+    validate_features(out.features(), out);
+  } catch (const FeatureError& e) {
+    throw GenerationError(std::string("generator.features: ") + e.what());
+  }
+  return out;
+}
+
 Road generate(const GeneratorConfig& config, std::uint64_t seed) {
   validate(config);
   detail::Rng rng(seed);
@@ -195,7 +290,8 @@ Road generate(const GeneratorConfig& config, std::uint64_t seed) {
   // a hairpin brings the road back beside itself: its radius must leave the clearance
   const double hairpin_rmin = std::max(rmin, 0.5 * clearance + 0.05);
   const bool hairpins = hairpin_rmin <= rmax;
-  int fail_turning = 0, fail_closure = 0, fail_straights = 0, fail_length = 0, fail_crossing = 0;
+  int fail_turning = 0, fail_closure = 0, fail_straights = 0, fail_length = 0, fail_crossing = 0, fail_features = 0;
+  std::exception_ptr last_features_error;
 
   for (int attempt = 0; attempt < config.max_attempts; ++attempt) {
     const double dir = rng.chance(0.5) ? 1.0 : -1.0;
@@ -320,14 +416,31 @@ Road generate(const GeneratorConfig& config, std::uint64_t seed) {
       ++fail_crossing;
       continue;
     }
-    return Road(std::move(line), config.layout, "seed_" + std::to_string(seed));
+    Road road(std::move(line), config.layout, "seed_" + std::to_string(seed));
+    if (config.features == FeaturePlacement{}) return road;
+    try {
+      return place_features(road, config.features, seed);
+    } catch (const GenerationError&) {
+      // the straights of this loop cannot hold them: another loop
+      ++fail_features;
+      last_features_error = std::current_exception();
+    }
+  }
+  std::string features_reason;
+  if (last_features_error) {
+    try {
+      std::rethrow_exception(last_features_error);
+    } catch (const GenerationError& e) {
+      features_reason = std::string(e.what()) + "; ";
+    }
   }
   std::ostringstream os;
-  os << "generator: seed " << seed << ": no loop met the config in max_attempts = " << config.max_attempts
+  os << features_reason << "generator: seed " << seed << ": no loop met the config in max_attempts = " << config.max_attempts
      << " (rejected: " << fail_turning << " turning, " << fail_closure << " closure, " << fail_straights
      << " straights outside [min_straight_m, max_straight_m], " << fail_length
      << " length outside [min_length_m, max_length_m], " << fail_crossing
-     << " self-intersection with margin_m); widen the length or straight ranges, or lower min_radius_m or margin_m";
+     << " self-intersection with margin_m, " << fail_features
+     << " straights too short for generator.features); widen the length or straight ranges, or lower min_radius_m or margin_m";
   throw GenerationError(os.str());
 }
 

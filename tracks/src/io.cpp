@@ -534,6 +534,11 @@ void write_map_png(const Road& road, const std::filesystem::path& file, const Ma
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(150, 165, 150));  // light grey-green ground (BGR)
   fill_strip(img, c, left, right, cv::Scalar(48, 48, 48));  // dark road surface
   for (const StationBox& m : feature_mat(road, 0.05)) fill_box(img, c, road, m, 0.25 / ppm, cv::Scalar(48, 48, 48));
+  for (const HighwaySection& h : road.features().highway) {
+    // the highway layout is wider than the city road
+    const double hh = road.layout_at(h.station_m).half_width_m();
+    fill_box(img, c, road, {h.station_m, h.station_m + h.length_m, -hh, hh}, 0.25 / ppm, cv::Scalar(48, 48, 48));
+  }
   for (const MarkingPiece& piece : road.marking_pieces(0.25 / ppm)) {
     fill_strip(img, c, piece.left_edge, piece.right_edge, cv::Scalar(245, 245, 245));
   }

@@ -521,42 +521,65 @@ std::vector<double> Road::sample_stations(double s0, double s1, double max_chord
 std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
   std::vector<MarkingPiece> out;
   if (centerline_.segments().empty()) return out;
-  const std::vector<Marking> marks = layout_.resolved_markings();
   const double length = length_m();
   const bool closed = centerline_.closed();
+  // station spans of one layout each, in [0, length]: the whole road, or split at the highway
+  // sections' ends (a section across a loop's seam splits there too)
+  struct Span {
+    double a, b;
+    const LaneLayout* layout;
+  };
+  std::vector<Span> spans;
+  if (highway_ranges_.empty()) {
+    spans.push_back({0.0, length, &layout_});
+  } else {
+    std::vector<double> cuts = {0.0, length};
+    for (const auto& [a, b] : highway_ranges_)
+      for (double s : {a, b}) cuts.push_back(closed ? centerline_.normalize_station(s) : std::clamp(s, 0.0, length));
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+      if (cuts[i + 1] > cuts[i]) spans.push_back({cuts[i], cuts[i + 1], &layout_at(0.5 * (cuts[i] + cuts[i + 1]))});
+  }
   for (int m = 0; m <= layout_.lane_count; ++m) {
-    const Marking& mk = marks[static_cast<std::size_t>(m)];
-    if (mk.style == MarkingStyle::None) continue;
-    const double off = layout_.marking_offset_m(m);
-    const double hw = 0.5 * mk.width_m;
-    auto add = [&](double a, double b) {
-      MarkingPiece piece;
-      piece.marking = m;
-      piece.station_begin_m = a;
-      piece.station_end_m = b;
-      for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
-        piece.left_edge.push_back(point_at(s, off + hw));
-        piece.right_edge.push_back(point_at(s, off - hw));
+    for (const Span& span : spans) {
+      const Marking mk = span.layout->resolved_markings()[static_cast<std::size_t>(m)];
+      if (mk.style == MarkingStyle::None) continue;
+      const double off = span.layout->marking_offset_m(m);
+      const double hw = 0.5 * mk.width_m;
+      auto add = [&](double a, double b) {
+        MarkingPiece piece;
+        piece.marking = m;
+        piece.station_begin_m = a;
+        piece.station_end_m = b;
+        piece.offset_m = off;
+        piece.width_m = mk.width_m;
+        piece.style = mk.style;
+        for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
+          piece.left_edge.push_back(point_at(s, off + hw));
+          piece.right_edge.push_back(point_at(s, off - hw));
+        }
+        out.push_back(std::move(piece));
+      };
+      if (mk.style == MarkingStyle::Solid) {
+        add(span.a, span.b);
+        continue;
       }
-      out.push_back(std::move(piece));
-    };
-    if (mk.style == MarkingStyle::Solid) {
-      add(0.0, length);
-      continue;
-    }
-    // dashes start at k * period; on a loop a dash is kept only if it ends at least half a
-    // gap before the seam, so the seam never merges two dashes
-    const double period = mk.dash_on_m + mk.dash_off_m;
-    for (long k = 0;; ++k) {
-      const double a = static_cast<double>(k) * period;
-      if (a >= length) break;
-      double b = a + mk.dash_on_m;
-      if (closed) {
-        if (b > length - 0.5 * mk.dash_off_m) break;
-      } else {
-        b = std::min(b, length);
+      // dashes start at k * period; on a loop a dash is kept only if it ends at least half a
+      // gap before the seam, so the seam never merges two dashes; a span's ends cut its dashes
+      const double period = mk.dash_on_m + mk.dash_off_m;
+      for (long k = static_cast<long>(std::floor(span.a / period));; ++k) {
+        const double a = static_cast<double>(k) * period;
+        if (a >= span.b) break;
+        double b = a + mk.dash_on_m;
+        if (closed) {
+          if (b > length - 0.5 * mk.dash_off_m) break;
+        } else {
+          b = std::min(b, length);
+        }
+        const double a1 = std::max(a, span.a), b1 = std::min(b, span.b);
+        if (b1 - a1 > 1e-9) add(a1, b1);
       }
-      add(a, b);
     }
   }
   return out;

@@ -89,8 +89,9 @@ struct PaintStrip {
   double begin_m = 0.0;          // first painted station
   double end_m = 0.0;            // last painted station (the end of the last dash)
   bool loop = false;             // a solid line all round a closed road: no ends
-  /// A road feature's paint (bay lines, stop lines, zebra stripes): drawn before and over the
-  /// lane markings, its fragments without paint discarded (so the markings show beside it).
+  /// Fragments without paint are discarded (so other paint beside it shows): a road feature's
+  /// paint (bay lines, stop lines, zebra stripes, drawn before the lane markings), and every
+  /// lane marking of a road that has features.
   bool overlay = false;
 };
 

@@ -10,6 +10,32 @@
 
 namespace auriga::tracks {
 
+/// Road features the generator places on the straights of a loop (seeded, from its own random
+/// stream: the loop's shape is the same as without them). Each feature keeps `clearance_m` from
+/// the straight's ends and from the other features; its sign stands in front of it.
+struct FeaturePlacement {
+  int parking_zones = 0;            // parallel parking zones (right side)
+  int parking_bays = 3;             // bays per zone
+  double parking_fill_probability = 0.5;  // chance of a parked car in each bay
+  int stop_lines = 0;
+  int crosswalks = 0;
+  int highway_sections = 0;
+  double highway_length_m = 1.5;    // m: length of each highway section
+  double clearance_m = 0.4;         // m: from a straight's ends and between features
+  bool operator==(const FeaturePlacement&) const = default;
+};
+template <class Ar>
+void fields(Ar& ar, FeaturePlacement& c) {
+  ar("parking_zones", c.parking_zones, "", 0, 20, "parallel parking zones placed on straights (right side)");
+  ar("parking_bays", c.parking_bays, "", 1, 20, "bays per placed zone");
+  ar("parking_fill_probability", c.parking_fill_probability, "", 0, 1, "chance of a parked car in each placed bay");
+  ar("stop_lines", c.stop_lines, "", 0, 50, "stop lines placed on straights");
+  ar("crosswalks", c.crosswalks, "", 0, 50, "crosswalks placed on straights");
+  ar("highway_sections", c.highway_sections, "", 0, 20, "highway sections placed on straights");
+  ar("highway_length_m", c.highway_length_m, "m", 0.2, 100, "length of each placed highway section");
+  ar("clearance_m", c.clearance_m, "m", 0, 10, "free road from a straight's ends and between placed features");
+}
+
 /// Settings of the procedural generator. Every field is validated by `validate`.
 struct GeneratorConfig {
   double min_radius_m = 0.6;        // smallest turning radius of the centerline
@@ -28,6 +54,7 @@ struct GeneratorConfig {
   double margin_m = 0.3;            // free space beyond the painted road between non-adjacent parts
   int max_attempts = 2000;          // bounded search; exceeding it throws GenerationError
   LaneLayout layout;                // lanes of the generated road
+  FeaturePlacement features;        // road features placed on the straights
 };
 
 /// Field list of the generator settings for the scenario loader.
@@ -45,7 +72,12 @@ void fields(Ar& ar, GeneratorConfig& c) {
   ar("margin_m", c.margin_m, "m", 0, 100, "free space beyond the painted road between non-adjacent parts");
   ar("max_attempts", c.max_attempts, "", 1, 1000000, "bounded search; exceeding it is an error");
   ar("layout", c.layout, "lanes of the generated road");
+  ar("features", c.features, "road features placed on the straights (seeded)");
 }
+
+/// Places `placement` on the straights of `road` (seeded): the road with those features added
+/// to its own. Throws GenerationError when the straights cannot hold them.
+Road place_features(const Road& road, const FeaturePlacement& placement, std::uint64_t seed);
 
 /// The generator could not meet its config within max_attempts.
 class GenerationError : public std::runtime_error {

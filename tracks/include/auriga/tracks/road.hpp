@@ -153,6 +153,9 @@ struct MarkingPiece {
   int marking = 0;                          // marking index (0 = right edge)
   double station_begin_m = 0.0;             // along the centerline
   double station_end_m = 0.0;
+  double offset_m = 0.0;                    // centre's offset from the road centre (left +)
+  double width_m = 0.0;                     // painted width
+  MarkingStyle style = MarkingStyle::Solid; // of the marking where the piece lies
   std::vector<Eigen::Vector2d> left_edge;   // world points of the piece's left edge
   std::vector<Eigen::Vector2d> right_edge;  // same count, same stations
 };
@@ -196,8 +199,9 @@ class Road {
   /// segment boundary in between is included.
   std::vector<double> sample_stations(double s0, double s1, double max_chord_error_m,
                                       double max_abs_offset_m) const;
-  /// Every painted piece of every marking; dashes placed exactly by station (a dash
-  /// period starts at station 0).
+  /// Every painted piece of every marking (marking by marking, in station order); dashes
+  /// placed exactly by station (a dash period starts at station 0). Inside highway sections
+  /// the pieces follow the highway layout (offsets, widths, dashes), cut at the sections' ends.
   std::vector<MarkingPiece> marking_pieces(double max_chord_error_m = 0.0005) const;
 
   bool operator==(const Road& o) const {
