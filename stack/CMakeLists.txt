@@ -35,6 +35,9 @@ add_library(auriga_stack
   src/signs/signs.cpp
   src/signs/classic.cpp
   src/signs/yolo_onnx.cpp
+  src/parking/roadside.cpp
+  src/parking/planner.cpp
+  src/parking/sequence.cpp
 )
 add_library(auriga::stack ALIAS auriga_stack)
 set_target_properties(auriga_stack PROPERTIES EXPORT_NAME stack)

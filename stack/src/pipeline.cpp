@@ -20,6 +20,7 @@ void validate(const PipelineConfig& c) {
   validate(c.fusion);
   validate(c.failsafe);
   validate(c.signs);
+  validate(c.parking);
   if (!(c.cruise_speed_mps >= 0.0)) detail::fail("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
 }
 
@@ -34,7 +35,11 @@ const char* to_string(DriveState s) {
 }
 
 Pipeline::Pipeline(const PipelineConfig& config)
-    : config_(config), lanes_(config.lanes), fusion_(config.fusion), controller_(config.controller) {
+    : config_(config),
+      lanes_(config.lanes),
+      fusion_(config.fusion),
+      controller_(config.controller),
+      parking_(config.parking) {
   validate(config.signs);
   if (config.signs.enabled) {
     signs_ = make_sign_detector(config.signs);
@@ -60,6 +65,15 @@ void Pipeline::reset() {
   last_signs_stamp_ = -1e300;
   have_frame_ = false;
   lanes_.reset_identity();
+  parking_.reset();
+  parking_request_ = false;
+  parking_owned_ = false;
+}
+
+void Pipeline::request_parking(double sign_distance_m, Seconds stamp_s) {
+  parking_request_ = true;
+  parking_request_distance_m_ = sign_distance_m;
+  parking_request_stamp_ = stamp_s;
 }
 
 void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
@@ -93,6 +107,9 @@ bool Pipeline::on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     o.distance_m = d.distance_m;
     o.lateral_m = d.lateral_m;
     tm.signs.push_back(o);
+    if (config_.parking.enabled && cls == static_cast<int>(SignClass::Parking) && o.has_distance &&
+        o.distance_m <= config_.parking.trigger_distance_m && !parking_.active())
+      request_parking(o.distance_m, capture_stamp_s);
   }
   return true;
 }
@@ -139,10 +156,14 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   tm.frames_mixup = fusion_.stats().frames_mixup;
 }
 
-void Pipeline::on_imu(const ImuSample& s) { fusion_.on_imu(s); }
+void Pipeline::on_imu(const ImuSample& s) {
+  fusion_.on_imu(s);
+  parking_.on_imu(s);
+}
 
 void Pipeline::on_encoder(const EncoderSample& s) {
   fusion_.on_encoder(s);
+  parking_.on_encoder(s);
   if (std::isfinite(s.speed_mps)) encoder_speed_ = s.speed_mps;
 }
 
@@ -150,6 +171,7 @@ void Pipeline::on_range(const RangeSample& s) {
   if (s.sensor < 0 || s.sensor > 255) return;
   if (ranges_.size() <= static_cast<std::size_t>(s.sensor)) ranges_.resize(static_cast<std::size_t>(s.sensor) + 1);
   ranges_[static_cast<std::size_t>(s.sensor)] = s;
+  parking_.on_range(s);
 }
 
 Command Pipeline::step(Seconds t) {
@@ -177,8 +199,32 @@ Command Pipeline::step(Seconds t) {
   tm.heading_rad = theta;
   tm.feedback_valid = valid;
 
+  // parking: the sign's hand-over, then the sequence's tick (its command replaces the lane
+  // controller's while it steers; in its search and approach it sets the speed only)
+  if (parking_request_) {
+    parking_request_ = false;
+    const double cam_x = config_.lanes.preprocess.camera.mount.x_m;
+    parking_.request_parking(parking_request_distance_m_ + cam_x, parking_request_stamp_);
+  }
+  const bool parking = parking_.step(t, LaneContext{.valid = valid, .theta_rad = theta, .offset_m = e});
+  const bool parking_steers = parking && parking_.steers();
+  tm.parking_phase = parking_.phase();
+  tm.parking_owns_command = parking;
+  tm.parking_events = parking_.take_events();
+  if (parking_owned_ && !parking) {
+    // lane keeping takes over again: a fresh integral, and the lane gets its timeout anew
+    controller_.reset();
+    last_valid_lane_t_ = t;
+    tm.lane_lost_for_s = 0.0;
+    valid = ever_valid_;
+  }
+  parking_owned_ = parking;
+
   // behaviour
-  switch (tm.state) {
+  if (parking_steers) {
+    // the manoeuvre does without the lane: no failsafe while it runs
+    if (tm.state != DriveState::Stopped) tm.state = DriveState::Drive;
+  } else switch (tm.state) {
     case DriveState::Waiting:
       if (valid) tm.state = DriveState::Drive;
       break;
@@ -200,9 +246,14 @@ Command Pipeline::step(Seconds t) {
       cmd = {0.0, 0.0};
       break;
     case DriveState::Drive:
+      if (parking_steers) {
+        cmd = parking_.command();
+        wanted_speed_ = std::abs(cmd.speed_mps);
+        break;
+      }
       wanted_speed_ = config_.cruise_speed_mps;
       cmd.steer_rad = controller_.step(step_dt, e, theta, encoder_speed_);
-      cmd.speed_mps = wanted_speed_;
+      cmd.speed_mps = parking ? parking_.command().speed_mps : wanted_speed_;
       break;
     case DriveState::Failsafe:
       wanted_speed_ = std::max(0.0, wanted_speed_ - config_.failsafe.decel_mps2 * step_dt);

@@ -28,6 +28,7 @@
 #include "auriga/stack/control.hpp"
 #include "auriga/stack/heading_fusion.hpp"
 #include "auriga/stack/lane.hpp"
+#include "auriga/stack/parking.hpp"
 #include "auriga/stack/signs.hpp"
 #include "auriga/stack/types.hpp"
 
@@ -58,6 +59,7 @@ struct PipelineConfig {
   HeadingFusionConfig fusion;         // multi-rate heading (and distance) fusion
   FailsafeConfig failsafe;
   SignsConfig signs;                  // traffic-sign detection (off by default)
+  ParkingConfig parking;              // parking on the parking sign (off by default)
   FeedbackSource feedback = FeedbackSource::Fused;
   double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
   /// Vehicle-frame x (m) where the distance and angle errors are taken from the fitted path.
@@ -73,6 +75,7 @@ void fields(Ar& ar, PipelineConfig& c) {
   ar("fusion", c.fusion, "multi-rate heading fusion");
   ar("failsafe", c.failsafe, "lane-loss failsafe");
   ar("signs", c.signs, "traffic-sign detection (paper section 3.3)");
+  ar("parking", c.parking, "parking sequence on the parking sign (paper section 3.3.2)");
   ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
             "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
   ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
@@ -113,6 +116,10 @@ struct Telemetry {
   std::uint64_t frames_relabelled = 0; // frames where it changed any
   bool vision_mixup = false;           // latest frame left out by the fusion as a lane mix-up
   std::uint64_t frames_mixup = 0;      // frames left out so
+  // parking
+  ParkingPhase parking_phase = ParkingPhase::Idle;
+  bool parking_owns_command = false;   // the parking sequence's command replaced the lane controller's
+  std::vector<std::string> parking_events;  // this step's parking events ("parking:search", ...)
 };
 
 /// The robot's stack behind one facade.
@@ -131,6 +138,12 @@ class Pipeline {
   void on_imu(const ImuSample& s);
   void on_encoder(const EncoderSample& s);
   void on_range(const RangeSample& s);
+
+  /// Starts the parking sequence (the parking sign `sign_distance_m` ahead of the camera at
+  /// `stamp_s`); the pipeline calls it itself when the detector reports the parking sign within
+  /// parking.trigger_distance_m. Takes effect at the next step().
+  void request_parking(double sign_distance_m, Seconds stamp_s);
+  const ParkingSequence& parking() const { return parking_; }
 
   /// One control tick at time t: returns the command for the actuators.
   Command step(Seconds t);
@@ -155,6 +168,11 @@ class Pipeline {
   Telemetry telemetry_;
   std::vector<RangeSample> ranges_;
   std::unique_ptr<SignDetector> signs_;
+  ParkingSequence parking_;
+  bool parking_request_ = false;
+  double parking_request_distance_m_ = 0.0;
+  Seconds parking_request_stamp_ = 0.0;
+  bool parking_owned_ = false;         // the sequence owned the command at the last step
   bool have_distance_ = false;
   SignDistanceModel distance_;
   std::vector<int> sign_class_of_model_;   // model class index -> SignClass id (-1: not in the table)

@@ -1,0 +1,132 @@
+// RoadsideMapper and find_gap: the side sensor's readings against distance, cleaned, and the
+// free stretches in them.
+#include <algorithm>
+#include <cmath>
+
+#include "auriga/stack/parking.hpp"
+
+namespace auriga::stack {
+
+void RoadsideMapper::add(double s_m, double range_m, bool valid) {
+  DepthPoint p;
+  p.s_m = s_m;
+  p.raw_valid = valid && std::isfinite(range_m) && range_m <= c_.max_depth_m;
+  p.raw_m = p.raw_valid ? std::max(0.0, range_m) : c_.max_depth_m;
+  p.depth_m = p.raw_m;
+  points_.push_back(p);
+}
+
+namespace {
+
+struct Run {
+  std::size_t first = 0, last = 0;  // sample indices, inclusive
+  bool obstacle = false;
+};
+
+std::vector<Run> runs_of(const std::vector<DepthPoint>& pts, double free_depth) {
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool obst = pts[i].depth_m < free_depth;
+    if (runs.empty() || runs.back().obstacle != obst) runs.push_back({i, i, obst});
+    else runs.back().last = i;
+  }
+  return runs;
+}
+
+double median3(double a, double b, double c) { return std::max(std::min(a, b), std::min(std::max(a, b), c)); }
+
+}  // namespace
+
+std::vector<DepthPoint> RoadsideMapper::profile() const {
+  std::vector<DepthPoint> out = points_;
+  const std::size_t n = out.size();
+  // a lone depth outlier on an obstacle: the median of it and its two neighbours
+  constexpr double kOutlier = 0.05;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const DepthPoint &a = points_[i - 1], &b = points_[i], &c = points_[i + 1];
+    if (!(a.raw_valid && b.raw_valid && c.raw_valid)) continue;
+    const double m = median3(a.raw_m, b.raw_m, c.raw_m);
+    if (std::abs(b.raw_m - m) > kOutlier) {
+      out[i].depth_m = m;
+      out[i].repaired = true;
+    }
+  }
+  // short runs between two runs of the other kind: spikes in a gap, dropouts on a car; their
+  // depth interpolated between the samples either side (linear in distance)
+  const std::vector<Run> runs = runs_of(out, c_.free_depth_m);
+  for (std::size_t r = 1; r + 1 < runs.size(); ++r) {
+    const Run& run = runs[r];
+    if (out[run.last].s_m - out[run.first].s_m >= c_.glitch_length_m) continue;
+    // the neighbours must themselves be longer than a glitch to be trusted
+    const Run &before = runs[r - 1], &after = runs[r + 1];
+    if (out[before.last].s_m - out[before.first].s_m < c_.glitch_length_m &&
+        out[after.last].s_m - out[after.first].s_m < c_.glitch_length_m)
+      continue;
+    const DepthPoint &a = out[before.last], &b = out[after.first];
+    const double span = b.s_m - a.s_m;
+    for (std::size_t i = run.first; i <= run.last; ++i) {
+      const double w = span > 0.0 ? (out[i].s_m - a.s_m) / span : 0.5;
+      out[i].depth_m = a.depth_m + w * (b.depth_m - a.depth_m);
+      out[i].repaired = true;
+    }
+  }
+  return out;
+}
+
+GapResult find_gap(const std::vector<DepthPoint>& profile, const ParkingConfig& c, const GapQuery& q) {
+  GapResult res;
+  if (profile.empty()) return res;
+  // the nearest return of the sensor's cone: a car's end shows up this much early / late
+  const double half_fov_tan = std::tan(0.5 * c.side_fov_rad);
+  const auto& p = profile;
+  std::vector<Run> runs = runs_of(p, c.free_depth_m);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const Run& run = runs[r];
+    if (run.obstacle) continue;
+    Gap g;
+    g.open_start = r == 0;
+    g.open_end = r + 1 == runs.size();
+    // an edge halfway between the last obstacle reading and the first free one, then moved
+    // out by the cone's reach at the neighbour's depth
+    if (g.open_start) {
+      g.start_m = p[run.first].s_m;
+    } else {
+      const DepthPoint& o = p[run.first - 1];
+      g.start_m = 0.5 * (o.s_m + p[run.first].s_m) - o.depth_m * half_fov_tan;
+    }
+    if (g.open_end) {
+      g.end_m = p[run.last].s_m;
+    } else {
+      const DepthPoint& o = p[run.last + 1];
+      g.end_m = 0.5 * (o.s_m + p[run.last].s_m) + o.depth_m * half_fov_tan;
+    }
+    if (g.end_m <= q.from_m) continue;
+    if (g.start_m < q.from_m) {
+      g.start_m = q.from_m;
+      g.open_start = true;
+    }
+    // the neighbours' side: median depth of the obstacle readings just around the stretch
+    std::vector<double> d;
+    auto collect = [&](std::size_t i) {
+      if (p[i].depth_m < c.free_depth_m) d.push_back(p[i].depth_m);
+    };
+    for (std::size_t i = run.first; i-- > 0 && p[run.first].s_m - p[i].s_m < 0.3;) collect(i);
+    for (std::size_t i = run.last + 1; i < p.size() && p[i].s_m - p[run.last].s_m < 0.3; ++i) collect(i);
+    if (!d.empty()) {
+      std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+      g.neighbour_depth_m = d[d.size() / 2];
+    }
+    res.stretches.push_back(g);
+    if (res.found) continue;
+    // a stretch still open at the mapped end is taken once it is long enough with room to spare
+    // (what lies beyond is unknown): its end is then where mapping stands
+    const double need = q.min_length_m + (g.open_end ? q.open_end_extra_m : 0.0);
+    if (g.length_m() >= need - 1e-9) {
+      res.found = true;
+      res.gap = g;
+    }
+  }
+  return res;
+}
+
+}  // namespace auriga::stack

@@ -1,0 +1,434 @@
+// ParkingSequence: the phases of section 3.3.2 on odometry (encoder + IMU heading) and the
+// four range sensors. Every move stands still while the steering settles, then runs at the
+// manoeuvre speed until its end rule (the planner's), the mapped room or a front / rear reading
+// ends it.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "../check.hpp"
+#include "parking_internal.hpp"
+
+namespace auriga::stack {
+
+void validate(const ParkingConfig& c) {
+  auto pos = [](const char* key, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) detail::fail(std::string("stack.parking.") + key, v, "must be > 0");
+  };
+  pos("wheelbase_m", c.wheelbase_m);
+  pos("width_m", c.width_m);
+  pos("max_steer_rad", c.max_steer_rad);
+  pos("search_speed_mps", c.search_speed_mps);
+  pos("approach_speed_mps", c.approach_speed_mps);
+  pos("maneuver_speed_mps", c.maneuver_speed_mps);
+  pos("search_length_m", c.search_length_m);
+  pos("max_depth_m", c.max_depth_m);
+  if (c.front_overhang_m + c.rear_overhang_m <= 0.0)
+    detail::fail("stack.parking.front_overhang_m", c.front_overhang_m, "the car must have a length (front + rear overhang > 0)");
+  if (!(c.free_depth_m < c.max_depth_m))
+    detail::fail("stack.parking.free_depth_m", c.free_depth_m, "must be below max_depth_m");
+  if (!(c.bay_offset_m > 0.5 * c.width_m))
+    detail::fail("stack.parking.bay_offset_m", c.bay_offset_m, "must exceed half the car's width");
+  const int ids[4] = {c.front_sensor, c.rear_sensor, c.left_sensor, c.right_sensor};
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+      if (ids[i] == ids[j]) detail::fail("stack.parking.right_sensor", ids[j], "the four sensor indices must differ");
+}
+
+const char* to_string(ParkingPhase p) {
+  switch (p) {
+    case ParkingPhase::Idle: return "idle";
+    case ParkingPhase::Search: return "search";
+    case ParkingPhase::Approach: return "approach";
+    case ParkingPhase::ReverseIn: return "reverse_in";
+    case ParkingPhase::ShuffleIn: return "shuffle_in";
+    case ParkingPhase::Centre: return "centre";
+    case ParkingPhase::Parked: return "parked";
+    case ParkingPhase::ExitMeasure: return "exit_measure";
+    case ParkingPhase::ShuffleOut: return "shuffle_out";
+    case ParkingPhase::ExitOut: return "exit_out";
+    case ParkingPhase::Merge: return "merge";
+    case ParkingPhase::Declined: return "declined";
+    case ParkingPhase::Failed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+// the steepest the car turns while working its way out of a short slot
+constexpr double kMaxShuffleHeading = 1.0;
+
+double wrap(double a) {
+  a = std::remainder(a, 2.0 * M_PI);
+  return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+std::string fmt(const char* f, double a, double b = 0.0) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+}  // namespace
+
+ParkingSequence::ParkingSequence(const ParkingConfig& c) : c_(c), mapper_(c) { validate(c); }
+
+void ParkingSequence::reset() {
+  const ParkingConfig c = c_;
+  *this = ParkingSequence(c);
+}
+
+double ParkingSequence::car_length() const { return c_.front_overhang_m + c_.rear_overhang_m; }
+
+void ParkingSequence::event(const std::string& e) { events_.push_back("parking:" + e); }
+
+std::vector<std::string> ParkingSequence::take_events() {
+  std::vector<std::string> out;
+  out.swap(events_);
+  return out;
+}
+
+void ParkingSequence::set_phase(ParkingPhase p, Seconds t) {
+  if (p == phase_) return;
+  phase_ = p;
+  phase_t0_ = t;
+  event(to_string(p));
+}
+
+RoadPose ParkingSequence::pose() const {
+  const double dx = ox_ - ox0_, dy = oy_ - oy0_;
+  const double c = std::cos(road_heading_), s = std::sin(road_heading_);
+  RoadPose p;
+  p.x_m = c * dx + s * dy;
+  p.y_m = side_sign() * (-s * dx + c * dy);
+  p.heading_rad = side_sign() * wrap(imu_heading_ - road_heading_);
+  return p;
+}
+
+bool ParkingSequence::steers() const {
+  switch (phase_) {
+    case ParkingPhase::Idle:
+    case ParkingPhase::Search:
+    case ParkingPhase::Approach:
+    case ParkingPhase::Declined: return false;
+    default: return true;
+  }
+}
+
+void ParkingSequence::request_parking(double sign_distance_m, Seconds stamp_s) {
+  if (!c_.enabled || active() || !have_heading_) return;
+  if (finished_once_ && travelled_ - finished_travelled_ < c_.search_length_m + 1.0) return;
+  mapper_.clear();
+  gap_ = GapResult{};
+  plan_ = ParkPlan{};
+  slot_ = SlotMap{};
+  direction_changes_ = 0;
+  moves_ = 0;
+  last_direction_ = 1;
+  ox0_ = ox_;
+  oy0_ = oy_;
+  // the road's direction: the car's heading less its angle to the lane (refined by the fit)
+  road_heading_ = wrap(imu_heading_ - lane_theta_rad_);
+  fit_n_ = fit_x_ = fit_y_ = fit_xx_ = fit_xy_ = 0.0;
+  frame_fixed_ = false;
+  lane_y0_ = 0.0;
+  sign_x_ = std::max(0.0, sign_distance_m);
+  search_from_m_ = sign_x_ + c_.sign_ahead_m;
+  request_stamp_ = stamp_s;
+  cmd_ = {};
+  set_phase(ParkingPhase::Search, stamp_s);
+  event(fmt("sign:%.3f", sign_x_));
+}
+
+void ParkingSequence::on_imu(const ImuSample& s) {
+  if (!std::isfinite(s.heading_rad)) return;
+  imu_heading_ = s.heading_rad;
+  have_heading_ = true;
+}
+
+void ParkingSequence::on_encoder(const EncoderSample& s) {
+  if (!std::isfinite(s.distance_m)) return;
+  if (have_distance_) {
+    const double ds = s.distance_m - last_distance_;
+    ox_ += ds * std::cos(imu_heading_);
+    oy_ += ds * std::sin(imu_heading_);
+    travelled_ += std::abs(ds);
+  }
+  last_distance_ = s.distance_m;
+  have_distance_ = true;
+  if (std::isfinite(s.speed_mps)) enc_speed_ = s.speed_mps;
+  enc_stamp_ = s.stamp_s;
+}
+
+void ParkingSequence::on_range(const RangeSample& s) {
+  if (s.sensor == c_.front_sensor) {
+    front_valid_ = s.valid;
+    front_range_ = s.range_m;
+  } else if (s.sensor == c_.rear_sensor) {
+    rear_valid_ = s.valid;
+    rear_range_ = s.range_m;
+  }
+  const int side = c_.side == ParkingSide::Right ? c_.right_sensor : c_.left_sensor;
+  if (s.sensor != side) return;
+  if (phase_ != ParkingPhase::Search && phase_ != ParkingPhase::Approach) return;
+  // where the sensor was when it read: the car has moved on by the reading's age
+  const RoadPose p = pose();
+  const double age = std::max(0.0, enc_stamp_ - s.stamp_s);
+  const double x = p.x_m + c_.side_sensor_x_m * std::cos(p.heading_rad) - enc_speed_ * age;
+  if (mapper_.size() > 0 && x < mapper_.last_s_m()) return;  // reversing or standing: keep s increasing
+  mapper_.add(x, s.range_m, s.valid);
+}
+
+void ParkingSequence::start_move(const Move& m, Seconds t) {
+  move_ = m;
+  moving_ = false;
+  stopping_ = false;
+  settle_t0_ = t;
+  move_start_ = pose();
+  ++moves_;
+  if (last_direction_ != 0 && m.direction != last_direction_) ++direction_changes_;
+  last_direction_ = m.direction;
+}
+
+double ParkingSequence::move_target_y() const {
+  const bool exit = phase_ == ParkingPhase::ExitOut || phase_ == ParkingPhase::Merge || phase_ == ParkingPhase::ShuffleOut;
+  return exit ? lane_y0_ : slot_.target_y_m;
+}
+
+bool ParkingSequence::move_done(const RoadPose& p) const {
+  // the end is judged where the car will be once stopped
+  const double lead = std::abs(enc_speed_) * c_.stop_lead_s;
+  const RoadPose ahead = detail::advance(p, move_.direction * lead, move_.steer_rad, c_.wheelbase_m);
+  if (detail::end_reached(c_, move_, move_start_, ahead, move_target_y())) return true;
+  if (detail::out_of_room(room(c_, slot_, ahead), move_.direction, c_.plan_margin_m)) return true;
+  if (move_.direction > 0 && front_valid_ && front_range_ < c_.tof_stop_m + lead) return true;
+  if (move_.direction < 0 && rear_valid_ && rear_range_ < c_.tof_stop_m + lead) return true;
+  return false;
+}
+
+void ParkingSequence::finish_search(Seconds t) {
+  const Gap& g = gap_.gap;
+  // the bay: its centre line from the lane's midline; the neighbours' sides from their depth
+  slot_.target_y_m = lane_y0_ - c_.bay_offset_m;
+  const double sensor_y = lane_y0_ - c_.side_sensor_y_m;
+  slot_.face_y_m = g.neighbour_depth_m > 0.0 ? sensor_y - g.neighbour_depth_m : slot_.target_y_m + 0.5 * c_.width_m;
+  slot_.rear_x_m = g.start_m;
+  slot_.front_x_m = g.end_m;
+  // centred between the neighbours (an open end: as near the car behind as the margin allows)
+  const double centre = g.open_end ? g.start_m + c_.margin_m + 0.5 * car_length() : 0.5 * (g.start_m + g.end_m);
+  slot_.target_x_m = centre - 0.5 * (c_.front_overhang_m - c_.rear_overhang_m);
+  plan_ = plan_parking(c_, slot_, lane_y0_);
+  event(fmt("gap:%.3f:%.3f", g.start_m, g.end_m));
+  if (!plan_.ok) {
+    event(fmt("no_plan:%.3f", g.length_m()));
+    // look on beyond this stretch
+    search_from_m_ = g.end_m + 0.01;
+    gap_ = GapResult{};
+    return;
+  }
+  event(fmt("plan:%.3f:%.3f", plan_.start_x_m, plan_.first_arc_bias_m));
+  set_phase(ParkingPhase::Approach, t);
+}
+
+void ParkingSequence::next_in_move(Seconds t) {
+  const RoadPose p = pose();
+  const int done_moves = moves_;
+  if (done_moves >= 2 && std::abs(p.heading_rad) <= c_.heading_tolerance_rad) {
+    set_phase(ParkingPhase::Centre, t);
+    centre_moves_ = 0;
+    next_centre_move(t);
+    return;
+  }
+  if (done_moves >= c_.max_moves) {
+    event("too_many_moves");
+    set_phase(ParkingPhase::Centre, t);
+    centre_moves_ = 0;
+    next_centre_move(t);
+    return;
+  }
+  if (done_moves >= 2) set_phase(ParkingPhase::ShuffleIn, t);
+  start_move(detail::entry_move(c_, done_moves, last_direction_, p.heading_rad, plan_.first_arc_bias_m), t);
+}
+
+void ParkingSequence::next_centre_move(Seconds t) {
+  const RoadPose p = pose();
+  // the neighbours measured again, now that the car is parallel to them
+  if (front_valid_ && front_range_ < 1.0) slot_.front_x_m = p.x_m + c_.front_sensor_x_m + front_range_;
+  if (rear_valid_ && rear_range_ < 1.0) slot_.rear_x_m = p.x_m + c_.rear_sensor_x_m - rear_range_;
+  const bool both = slot_.front_x_m < 1e8 && slot_.rear_x_m > -1e8 && !gap_.gap.open_end;
+  const double centre = 0.5 * (slot_.front_x_m + slot_.rear_x_m) - 0.5 * (c_.front_overhang_m - c_.rear_overhang_m);
+  if (both) slot_.target_x_m = centre;
+  const double dx = slot_.target_x_m - p.x_m;
+  if (std::abs(dx) <= c_.centre_tolerance_m || centre_moves_ >= 3) {
+    set_phase(ParkingPhase::Parked, t);
+    cmd_ = {0.0, 0.0};
+    return;
+  }
+  ++centre_moves_;
+  start_move({dx > 0.0 ? 1 : -1, 0.0, MoveEnd::Distance, std::abs(dx)}, t);
+}
+
+void ParkingSequence::next_out_move(Seconds t) {
+  const RoadPose p = pose();
+  if (detail::exit_feasible(c_, slot_, p, lane_y0_)) {
+    set_phase(ParkingPhase::ExitOut, t);
+    start_move({1, c_.max_steer_rad, MoveEnd::PredictedExit, std::max(c_.exit_heading_rad, p.heading_rad)}, t);
+    return;
+  }
+  if (out_moves_ >= c_.max_moves) {
+    event("exit_failed");
+    set_phase(ParkingPhase::Failed, t);
+    return;
+  }
+  set_phase(ParkingPhase::ShuffleOut, t);
+  ++out_moves_;
+  const Room rm = room(c_, slot_, p);
+  if (out_moves_ == 1 && rm.rear_m > c_.plan_margin_m + 0.01) {
+    start_move({-1, 0.0, MoveEnd::Room, 0.0}, t);  // all the room behind first
+  } else if (last_direction_ < 0) {
+    start_move({1, c_.max_steer_rad, MoveEnd::HeadingAbove, kMaxShuffleHeading}, t);
+  } else {
+    start_move({-1, -c_.max_steer_rad, MoveEnd::HeadingAbove, kMaxShuffleHeading}, t);
+  }
+}
+
+void ParkingSequence::move_finished(Seconds t) {
+  switch (phase_) {
+    case ParkingPhase::ReverseIn:
+    case ParkingPhase::ShuffleIn: next_in_move(t); break;
+    case ParkingPhase::Centre: next_centre_move(t); break;
+    case ParkingPhase::ShuffleOut: next_out_move(t); break;
+    case ParkingPhase::ExitOut: {
+      const RoadPose p = pose();
+      const Move straight{1, 0.0, MoveEnd::PredictedExitStraight, 0.0};
+      if (move_.end == MoveEnd::PredictedExit && !detail::end_reached(c_, straight, p, p, lane_y0_)) {
+        if (detail::out_of_room(room(c_, slot_, p), 1, c_.plan_margin_m)) {
+          next_out_move(t);  // the nose is too near the car ahead after all: more moves
+        } else {
+          start_move(straight, t);
+        }
+      } else {
+        set_phase(ParkingPhase::Merge, t);
+        start_move({1, -c_.max_steer_rad, MoveEnd::HeadingBelow, 0.0}, t);
+      }
+      break;
+    }
+    case ParkingPhase::Merge:
+      finish(t, "done");
+      break;
+    default: break;
+  }
+}
+
+void ParkingSequence::finish(Seconds t, const char* why) {
+  if (why) event(why);
+  set_phase(ParkingPhase::Idle, t);
+  finished_once_ = true;
+  finished_travelled_ = travelled_;
+  cmd_ = {};
+}
+
+void ParkingSequence::fix_road_frame() {
+  if (frame_fixed_) return;
+  frame_fixed_ = true;
+  const double den = fit_n_ * fit_xx_ - fit_x_ * fit_x_;
+  if (fit_n_ < 10.0 || std::abs(den) < 1e-9) return;
+  const double b = (fit_n_ * fit_xy_ - fit_x_ * fit_y_) / den;
+  const double a = (fit_y_ - b * fit_x_) / fit_n_;
+  if (std::abs(b) > 0.2) return;  // not a straight lane keeping: keep the first estimate
+  // turn the frame onto the fitted midline; the mapped points move by far less than a mm
+  road_heading_ = wrap(road_heading_ + side_sign() * std::atan(b));
+  lane_y0_ = a / std::sqrt(1.0 + b * b);
+}
+
+bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
+  if (lane.valid) lane_theta_rad_ = lane.theta_rad;
+  if (phase_ == ParkingPhase::Idle) return false;
+  const RoadPose p = pose();
+  switch (phase_) {
+    case ParkingPhase::Search: {
+      // the lane's midline in the request frame, as a line y = a + b x fitted while lane
+      // keeping on the straight: its direction is the road's
+      if (lane.valid) {
+        const double ym = p.y_m - side_sign() * lane.offset_m;
+        fit_n_ += 1.0;
+        fit_x_ += p.x_m;
+        fit_y_ += ym;
+        fit_xx_ += p.x_m * p.x_m;
+        fit_xy_ += p.x_m * ym;
+        lane_y0_ = fit_y_ / fit_n_;
+      }
+      cmd_ = {0.0, c_.search_speed_mps};
+      const GapQuery q{.from_m = search_from_m_,
+                       .min_length_m = car_length() + 2.0 * c_.margin_m,
+                       .open_end_extra_m = 0.3};
+      gap_ = find_gap(mapper_.profile(), c_, q);
+      if (gap_.found) {
+        fix_road_frame();
+        finish_search(t);
+      } else if (mapper_.last_s_m() > sign_x_ + c_.sign_ahead_m + c_.search_length_m) {
+        set_phase(ParkingPhase::Declined, t);
+        event(fmt("no_space:%.3f", mapper_.last_s_m()));
+      }
+      return true;
+    }
+    case ParkingPhase::Approach: {
+      const double to_go = plan_.start_x_m - p.x_m;
+      // brake into the start pose: the speed the remaining distance allows at 0.5 m/s^2
+      const double v = std::clamp(std::sqrt(std::max(0.0, 2.0 * 0.5 * to_go)), 0.04, c_.approach_speed_mps);
+      if (!approach_stopping_ && to_go <= std::abs(enc_speed_) * c_.stop_lead_s) approach_stopping_ = true;
+      cmd_ = {0.0, approach_stopping_ ? 0.0 : v};
+      if (approach_stopping_ && std::abs(enc_speed_) < 0.005) {
+        approach_stopping_ = false;
+        set_phase(ParkingPhase::ReverseIn, t);
+        start_move(detail::entry_move(c_, 0, 1, p.heading_rad, plan_.first_arc_bias_m), t);
+      }
+      return true;
+    }
+    case ParkingPhase::Parked:
+      cmd_ = {0.0, 0.0};
+      if (t - phase_t0_ >= c_.wait_s) {
+        set_phase(ParkingPhase::ExitMeasure, t);
+        out_moves_ = 0;
+      }
+      return true;
+    case ParkingPhase::ExitMeasure:
+      cmd_ = {0.0, 0.0};
+      // the readings of a car at rest: the room ahead and behind as it is now
+      if (t - phase_t0_ >= std::max(0.2, c_.settle_s) && std::abs(enc_speed_) < 0.005) {
+        slot_.front_x_m = front_valid_ && front_range_ < 1.5 ? p.x_m + c_.front_sensor_x_m + front_range_ : 1e9;
+        slot_.rear_x_m = rear_valid_ && rear_range_ < 1.5 ? p.x_m + c_.rear_sensor_x_m - rear_range_ : -1e9;
+        event(fmt("room:%.3f:%.3f", front_valid_ ? front_range_ : -1.0, rear_valid_ ? rear_range_ : -1.0));
+        last_direction_ = 0;
+        next_out_move(t);
+      }
+      return true;
+    case ParkingPhase::Declined:
+      finish(t, nullptr);
+      return false;
+    case ParkingPhase::Failed:
+      cmd_ = {0.0, 0.0};
+      return true;
+    default: break;
+  }
+
+  // a move: settle the steering standing, run, stop
+  const double steer = side_sign() * move_.steer_rad;
+  if (!moving_) {
+    cmd_ = {steer, 0.0};
+    if (t - settle_t0_ >= c_.settle_s && std::abs(enc_speed_) < 0.01) moving_ = true;
+    return true;
+  }
+  if (!stopping_) {
+    if (move_done(p)) {
+      stopping_ = true;
+      stop_t0_ = t;
+    } else {
+      cmd_ = {steer, move_.direction * c_.maneuver_speed_mps};
+      return true;
+    }
+  }
+  cmd_ = {steer, 0.0};
+  if (std::abs(enc_speed_) < 0.005 && t - stop_t0_ >= 0.05) move_finished(t);
+  return phase_ != ParkingPhase::Idle;
+}
+
+}  // namespace auriga::stack
