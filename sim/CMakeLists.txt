@@ -23,6 +23,7 @@ add_library(auriga_sim
   src/vehicle_sim.cpp
   src/scenario.cpp
   src/runner.cpp
+  src/parking.cpp
   src/eval_lanes.cpp
   src/signs/yolo_dataset.cpp
   src/signs/sign_tools.cpp

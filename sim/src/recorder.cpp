@@ -12,7 +12,7 @@ const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = {
       "t_s", "x_m", "y_m", "yaw_rad", "speed_mps", "steer_rad", "station_m", "lateral_m",
       "heading_error_rad", "curvature_1pm", "in_lane", "est_distance_m", "est_heading_rad",
-      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "sign_truth", "signs_seen", "events"};
+      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "parking_phase", "sign_truth", "signs_seen", "events"};
   return cols;
 }
 
@@ -33,6 +33,8 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
         r.lane_valid ? 1 : 0, r.cmd_steer_rad, r.cmd_speed_mps);
     out.append(buf, static_cast<std::size_t>(n));
     out += r.state;
+    out += ',';
+    out += r.parking_phase;
     out += ',';
     out += r.sign_truth;
     out += ',';
@@ -133,6 +135,24 @@ std::string metrics_json(const Metrics& m) {
                   {"observations", m.signs.observations},
                   {"first_detection_error_median_rel", m.signs.first_error_median_rel},
                   {"first_detection_error_p95_rel", m.signs.first_error_p95_rel}};
+  }
+  if (m.parking.enabled) {
+    const auto& p = m.parking;
+    j["parking"] = {{"requested", p.requested},
+                    {"declined", p.declined},
+                    {"parked", p.parked},
+                    {"reached_parked", p.reached_parked},
+                    {"lateral_offset_m", p.lateral_offset_m},
+                    {"heading_deg", p.heading_deg},
+                    {"clear_of_neighbours", p.clear_of_neighbours},
+                    {"rear_clearance_m", p.rear_clearance_m},
+                    {"front_clearance_m", p.front_clearance_m},
+                    {"gap_m", p.gap_m},
+                    {"parking_time_s", p.parking_time_s},
+                    {"direction_changes", p.direction_changes},
+                    {"min_clearance_m", p.min_clearance_m},
+                    {"exit_ok", p.exit_ok},
+                    {"collisions", p.collisions}};
   }
   return j.dump(2) + "\n";
 }

@@ -61,6 +61,11 @@ Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
   resolve(pc.signs.distance.file);
   resolve(pc.signs.yolo.names);
   pipeline_ = std::make_unique<stack::Pipeline>(pc);
+  if (pc.parking.enabled) {
+    const auto& v = scenario_.sim.vehicle;
+    parking_ = std::make_unique<ParkingJudge>(
+        parking_judge_config(road_, v.chassis_length_m, v.chassis_width_m, v.com_x_m), road_, props_);
+  }
   half_fov_rad_ = std::atan2(0.5 * scenario_.camera.width_px, render::CameraModel(scenario_.camera).fx());
   control_period_ticks_ = std::llround(scenario_.sim.physics_rate_hz / scenario_.stack.controller.rate_hz);
   end_tick_ = std::llround(scenario_.duration_s * scenario_.sim.physics_rate_hz);
@@ -129,6 +134,7 @@ void Runner::tick() {
     t0 = Clock::now();
     command_ = pipeline_->step(sim_->t());
     times_.control_s += seconds_since(t0);
+    for (const auto& e : pipeline_->telemetry().parking_events) add_event(e);
     t0 = Clock::now();
     record();
     times_.recording_s += seconds_since(t0);
@@ -209,6 +215,7 @@ void Runner::record() {
   r.cmd_steer_rad = tm.command.steer_rad;
   r.cmd_speed_mps = tm.command.speed_mps;
   r.state = stack::to_string(tm.state);
+  r.parking_phase = stack::to_string(tm.parking_phase);
   if (pipeline_->sign_detector() || !props_.empty()) {
     SignTick st;
     st.t_s = r.t_s;
@@ -235,6 +242,7 @@ void Runner::record() {
   }
   r.events = std::move(pending_events_);
   pending_events_.clear();
+  if (parking_) parking_->update(r, tm.parking_phase);
   records_.push_back(std::move(r));
 }
 
@@ -260,6 +268,7 @@ Metrics Runner::metrics() const {
   m.timing.recording_s = times_.recording_s;
   m.timing.signs_s = times_.signs_s;
   m.timing.sign_frames = static_cast<long long>(pipeline_->telemetry().sign_frames);
+  if (parking_) m.parking = parking_->metrics();
   if (pipeline_->sign_detector()) {
     const SignEventMetrics e = sign_event_metrics(sign_ticks_);
     m.signs.enabled = true;
@@ -373,6 +382,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
     map.title = scenario.name;
     for (const auto& r : result.records) map.trajectory.emplace_back(r.x_m, r.y_m);
     tracks::write_map_png(runner.road(), opt.out_dir / "track.png", map);
+  }
+  if (runner.parking() && runner.parking()->requested() && scenario.outputs.plot) {
+    runner.parking()->write_fig11(runner.stack().parking(), opt.out_dir / "fig11_parking_map.png",
+                                  scenario.name + ": roadside depth map (Fig. 11)");
+    runner.parking()->write_fig12(opt.out_dir / "fig12_parking_path.png", scenario.name + ": parking manoeuvre (Fig. 12)");
   }
   if (writer) {
     writer->release();

@@ -95,6 +95,25 @@ bool divides(double rate_hz, int physics_hz) {
 
 }  // namespace
 
+std::string parking_sensor_message(const Scenario& s) {
+  const auto& p = s.stack.parking;
+  if (!p.enabled) return {};
+  const int n = static_cast<int>(s.sim.sensors.range.size());
+  const int side = p.side == stack::ParkingSide::Right ? p.right_sensor : p.left_sensor;
+  const std::pair<const char*, int> need[] = {
+      {p.side == stack::ParkingSide::Right ? "right_sensor" : "left_sensor", side},
+      {"front_sensor", p.front_sensor},
+      {"rear_sensor", p.rear_sensor}};
+  for (const auto& [key, idx] : need) {
+    if (idx < n) continue;
+    std::ostringstream m;
+    m << "stack.parking." << key << " = " << idx << ": sim.sensors.range has " << n
+      << " sensor(s); parking needs this one (the side sensor maps the roadside, front and rear guard the moves)";
+    return m.str();
+  }
+  return {};
+}
+
 void validate(const Scenario& s) {
   auto section = [&](const std::string& name, auto&& check) {
     try {
@@ -145,6 +164,7 @@ void validate(const Scenario& s) {
       << s.camera.mount_y_m << ")";
     throw ScenarioError(m.str());
   }
+  if (const std::string m = parking_sensor_message(s); !m.empty()) throw ScenarioError(s.name + ": " + m);
   std::vector<int> ids;
   for (std::size_t i = 0; i < s.props.size(); ++i) {
     for (int id : ids)
@@ -206,6 +226,20 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
   // a generated road keeps the lanes driven where the vehicle can turn, with a margin
   if (s.track.source == TrackSource::Generated && !has_key(root, {"track", "generator", "min_lane_radius_m"}))
     s.track.generator.min_lane_radius_m = s.track.turn_radius_margin * vehicle_min_turn_radius_m(s);
+  if (const std::string m = parking_sensor_message(s); !m.empty()) {
+    // at the range list when the file has one, else at stack.parking
+    std::string where = source;
+    YAML::Node at;
+    if (root.IsMap() && root["sim"] && root["sim"]["sensors"] && root["sim"]["sensors"]["range"])
+      at = root["sim"]["sensors"]["range"];
+    else if (root.IsMap() && root["stack"] && root["stack"]["parking"])
+      at = root["stack"]["parking"];
+    if (at) {
+      const YAML::Mark mark = at.Mark();
+      if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    }
+    throw ScenarioError(where + ": " + m);
+  }
   try {
     validate(s);
   } catch (const ScenarioError& e) {

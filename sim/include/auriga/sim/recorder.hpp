@@ -31,6 +31,7 @@ struct TickRecord {
   double cmd_steer_rad = 0.0;
   double cmd_speed_mps = 0.0;
   std::string state;               // the stack's behaviour state ("drive", "failsafe", "stopped")
+  std::string parking_phase;       // the stack's parking phase ("idle", "search", ..., "parked", ...)
   std::string sign_truth;          // nearest sign or light in view ahead: "class:distance_m" ("" none)
   std::string signs_seen;          // the stack's sign observations published since the last tick:
                                    // "class:distance_m" ('|'-separated; distance "-" when unknown)
@@ -76,6 +77,25 @@ struct Metrics {
     double recall = 0.0, precision = 0.0;
     double first_error_median_rel = 0.0, first_error_p95_rel = 0.0;  // distance error at first detection
   } signs;
+  /// Parking (present when stack.parking is on), judged against the truth (sim/parking.hpp).
+  struct Parking {
+    bool enabled = false;
+    bool requested = false;        // the parking sign started the sequence
+    bool declined = false;         // no gap fitted: drove on
+    bool parked = false;           // |lateral offset| <= 3 cm, |heading| <= 5 deg, clear of both neighbours
+    bool reached_parked = false;   // the stack said "parked" (whatever the judgement)
+    double lateral_offset_m = 0.0; // body centre from the bay's centre line, left positive
+    double heading_deg = 0.0;      // from the road's direction
+    bool clear_of_neighbours = false;
+    double rear_clearance_m = -1.0;  // body to the car behind when parked (-1: none)
+    double front_clearance_m = -1.0; // body to the car ahead when parked (-1: none)
+    double gap_m = -1.0;           // true free length between those two cars (-1: not both)
+    double parking_time_s = 0.0;   // first reverse to parked
+    int direction_changes = 0;     // truth speed changing sign, from the request to the hand-over
+    double min_clearance_m = -1.0; // least body-to-car distance while manoeuvring (-1: no car)
+    bool exit_ok = false;          // left the bay and handed over to lane keeping, no contact
+    int collisions = 0;            // contacts from the request to the hand-over
+  } parking;
 };
 
 /// Metrics of a record. `dt_s` is the control period; `road_length_m` 0 for no laps.

@@ -21,6 +21,7 @@
 
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/eval_signs.hpp"
+#include "auriga/sim/parking.hpp"
 #include "auriga/sim/recorder.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
@@ -70,6 +71,8 @@ class Runner {
   const StageTimes& times() const { return times_; }
   /// Per control tick: the signs in view ahead and what the stack observed (for sign events).
   const std::vector<SignTick>& sign_ticks() const { return sign_ticks_; }
+  /// The parking judge (null when stack.parking is off).
+  const ParkingJudge* parking() const { return parking_.get(); }
   /// Metrics of the record so far (timing included).
   Metrics metrics() const;
 
@@ -87,6 +90,7 @@ class Runner {
   std::unique_ptr<VehicleSim> sim_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<stack::Pipeline> pipeline_;
+  std::unique_ptr<ParkingJudge> parking_;
   std::int64_t control_period_ticks_ = 1;
   std::int64_t end_tick_ = 0;
   std::uint64_t frame_index_ = 0;

@@ -163,6 +163,8 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
 std::string save_scenario(const Scenario& s);
 
 /// Cross-field checks; throws ScenarioError naming the field and the rule.
+/// Parking on but a sensor it needs missing from sim.sensors.range: the message ("" when fine).
+std::string parking_sensor_message(const Scenario& s);
 void validate(const Scenario& s);
 
 /// m: the smallest radius the vehicle's rear axle can drive (wheelbase / tan(steering limit)).
