@@ -15,6 +15,14 @@ track:
   preset: paper_fig8
 start:
   station_m: 0.3
+sim:
+  sensors:
+    # the AurigaBot's four VL53L1X-like sensors (the defaults), listed so that sweeps can vary them
+    range:
+      - {name: front, x_m: 0.33, y_m: 0.0, yaw_rad: 0.0}
+      - {name: rear, x_m: -0.07, y_m: 0.0, yaw_rad: 3.14159265}
+      - {name: left, x_m: 0.13, y_m: 0.095, yaw_rad: 1.57079633}
+      - {name: right, x_m: 0.13, y_m: -0.095, yaw_rad: -1.57079633}
 stack:
   cruise_speed_mps: 0.4
   signs:

@@ -303,7 +303,7 @@ void ParkingJudge::write_fig12(const fs::path& png, const std::string& title) co
   for (const auto& car : cars_)
     if (near(car.x_m, car.y_m)) polygon(gp, id++, car.corners(), 1.0, "#fdae6b", "#a63603");
   if (parked_seen_) polygon(gp, id++, body(parked_at_).corners(), 1.0, "#9ecae1", "#08519c", false);
-  gp << "plot '" << stem << ".csv' using 3:4 skip 1 with lines lw 2 lc rgb '#2ca02c' title 'forward',"
+  gp << "plot '" << stem << ".csv' using 3:4 skip 1 with lines lw 2 lc rgb '#2ca02c' title 'rear axle, forward',"
      << " '' using 5:6 skip 1 with lines lw 2 lc rgb '#d62728' title 'rear axle, reverse',"
      << " '" << stem << "_turns.csv' using 1:2 skip 1 with points pt 7 ps 1.2 lc rgb 'black' title 'direction change',"
      << " NaN with boxes fc rgb '#fdae6b' title 'parked cars', NaN with boxes fc rgb '#9ecae1' title 'car when parked'\n";

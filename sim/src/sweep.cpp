@@ -190,6 +190,12 @@ RunOutcome read_outcome(const fs::path& out_dir, const PlannedRun& run) {
         if (k == "timing" || k == "real_time_factor") continue;  // measured, not deterministic
         if (v.is_number()) o.metrics.emplace_back(k, v.get<double>());
         if (v.is_boolean()) o.metrics.emplace_back(k, v.get<bool>() ? 1.0 : 0.0);
+        // a section (signs, parking): its numbers as "section.key"
+        if (v.is_object())
+          for (const auto& [k2, v2] : v.items()) {
+            if (v2.is_number()) o.metrics.emplace_back(k + "." + k2, v2.get<double>());
+            if (v2.is_boolean()) o.metrics.emplace_back(k + "." + k2, v2.get<bool>() ? 1.0 : 0.0);
+          }
       }
       o.ok = true;
     } catch (const std::exception& e) {
