@@ -87,6 +87,8 @@ add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
 set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
+# parking in closed loop (issue 14)
+auriga_add_test(parking_test SOURCES parking_test.cpp LIBS auriga::sim LABELS sim closed_loop parking)
 # sensor faults (issue 16)
 auriga_add_test(faults_test SOURCES faults_test.cpp LIBS auriga::sim LABELS sim faults)
 auriga_add_test(faults_closed_loop_test SOURCES faults_closed_loop_test.cpp LIBS auriga::sim LABELS sim closed_loop faults)

@@ -1,0 +1,100 @@
+// Parking in closed loop (issue 14): the shipped scenarios through the whole chain (rendered
+// camera -> sign detector -> parking sequence -> servo and speed loop -> Bullet), judged against
+// the truth; a declined zone; determinism; a missing side sensor.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "auriga/sim/runner.hpp"
+#include "auriga/sim/scenario.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+RunResult run_shipped(const std::string& name, const std::vector<std::string>& overrides, const fs::path& out) {
+  const fs::path file = test::source_dir() / "scenarios" / name;
+  RunOptions o;
+  o.base_dir = file.parent_path();
+  o.out_dir = out;
+  return run_scenario(load_scenario(file, overrides), o);
+}
+
+bool has_event(const std::vector<TickRecord>& rows, const std::string& e) {
+  for (const auto& r : rows)
+    if (r.events.find(e) != std::string::npos) return true;
+  return false;
+}
+
+TEST(ParkingClosedLoop, ParksInTheFirstFittingGapWaitsLeavesAndDrivesOn) {
+  // the shipped scenario, shortened: parked by 26 s in the reference run, back in the lane by 42 s
+  const RunResult r = run_shipped("parking.yaml", {"duration_s=46", "stack.parking.wait_s=1"}, {});
+  const auto& p = r.metrics.parking;
+  ASSERT_TRUE(p.enabled);
+  EXPECT_TRUE(p.requested);
+  EXPECT_FALSE(p.declined);
+  EXPECT_TRUE(p.parked) << "offset " << p.lateral_offset_m << " m, heading " << p.heading_deg << " deg";
+  EXPECT_LE(std::abs(p.lateral_offset_m), 0.03);
+  EXPECT_LE(std::abs(p.heading_deg), 5.0);
+  EXPECT_TRUE(p.clear_of_neighbours);
+  EXPECT_NEAR(p.gap_m, 0.78, 0.01);  // the second stretch: the first (0.52 m) is too short
+  EXPECT_GE(p.direction_changes, 2);
+  EXPECT_GT(p.min_clearance_m, 0.0);
+  EXPECT_TRUE(p.exit_ok);
+  EXPECT_EQ(p.collisions, 0);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_TRUE(has_event(r.records, "parking:parked"));
+  EXPECT_TRUE(has_event(r.records, "parking:done"));
+  // reversing went through the servo and the speed loop: the truth speed went negative
+  double min_speed = 0.0;
+  for (const auto& row : r.records) min_speed = std::min(min_speed, row.speed_mps);
+  EXPECT_LT(min_speed, -0.05);
+  // lane keeping again at the end, in the lane
+  EXPECT_EQ(r.records.back().parking_phase, "idle");
+  EXPECT_EQ(r.records.back().state, "drive");
+  EXPECT_LT(std::abs(r.records.back().lateral_m), 0.05);
+}
+
+TEST(ParkingClosedLoop, DeclinesWhenNoStretchFitsAndDrivesOnByteIdentically) {
+  const fs::path a = test::temp_dir("parking_declined_a"), b = test::temp_dir("parking_declined_b");
+  const RunResult ra = run_shipped("parking_declined.yaml", {"duration_s=24", "outputs.plot=false"}, a);
+  const auto& p = ra.metrics.parking;
+  EXPECT_TRUE(p.requested);
+  EXPECT_TRUE(p.declined);
+  EXPECT_FALSE(p.reached_parked);
+  EXPECT_EQ(p.collisions, 0);
+  EXPECT_EQ(ra.metrics.collisions, 0);
+  EXPECT_EQ(ra.records.back().parking_phase, "idle");
+  EXPECT_EQ(ra.records.back().state, "drive");
+  EXPECT_GT(ra.records.back().station_m, 6.0);  // past the zone
+  // same scenario, same seed: the same bytes
+  run_shipped("parking_declined.yaml", {"duration_s=24", "outputs.plot=false"}, b);
+  EXPECT_EQ(test::read_file(a / "timeseries.csv"), test::read_file(b / "timeseries.csv"));
+}
+
+TEST(ParkingScenario, ParkingWithoutASideSensorIsAnErrorAtTheRangeList) {
+  const std::string yaml = R"(name: no_side
+sim:
+  sensors:
+    range:
+      - {name: front, x_m: 0.33}
+      - {name: rear, x_m: -0.07, yaw_rad: 3.14159}
+stack:
+  parking:
+    enabled: true
+)";
+  try {
+    load_scenario_text(yaml, "bad.yaml");
+    FAIL() << "accepted a parking scenario without a side sensor";
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.yaml:5:7"), std::string::npos) << m;
+    EXPECT_NE(m.find("stack.parking.right_sensor = 3"), std::string::npos) << m;
+    EXPECT_NE(m.find("sim.sensors.range has 2 sensor(s)"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace auriga::sim
