@@ -110,7 +110,7 @@ void ParkingJudge::update(const TickRecord& r, stack::ParkingPhase phase) {
     request_y_ = r.y_m;
     request_heading_ = road_.project(Eigen::Vector2d(r.x_m, r.y_m)).heading_rad;
   }
-  if (r.events.find("parking:declined") != std::string::npos) m_.declined = true;
+  if (phase == P::Declined) m_.declined = true;
   const bool maneuvering = active && phase != P::Search && phase != P::Approach;
   if (active) {
     if (r.events.find("contact:") != std::string::npos) {

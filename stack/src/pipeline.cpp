@@ -56,6 +56,7 @@ void Pipeline::reset() {
   fusion_.reset();
   controller_.reset();
   telemetry_ = Telemetry{};
+  pending_events_.clear();
   ranges_.clear();
   stepped_ = false;
   ever_valid_ = false;
@@ -174,8 +175,11 @@ void Pipeline::on_range(const RangeSample& s) {
   parking_.on_range(s);
 }
 
+void Pipeline::emit(StackEvent event) { pending_events_.push_back(std::move(event)); }
+
 Command Pipeline::step(Seconds t) {
   Telemetry& tm = telemetry_;
+  const DriveState state_before = tm.state;
   const double dt = stepped_ ? t - last_step_t_ : controller_.period_s();
   last_step_t_ = t;
   stepped_ = true;
@@ -210,7 +214,7 @@ Command Pipeline::step(Seconds t) {
   const bool parking_steers = parking && parking_.steers();
   tm.parking_phase = parking_.phase();
   tm.parking_owns_command = parking;
-  tm.parking_events = parking_.take_events();
+  for (auto& ev : parking_.take_events()) emit(std::move(ev));
   if (parking_owned_ && !parking) {
     // lane keeping takes over again: a fresh integral, and the lane gets its timeout anew
     controller_.reset();
@@ -268,6 +272,14 @@ Command Pipeline::step(Seconds t) {
   }
   tm.terms = controller_.terms();
   tm.command = cmd;
+  if (tm.state != state_before) {
+    emit({.stamp_s = t, .source = "pipeline", .what = std::string("state:") + to_string(tm.state),
+          .cause = tm.state == DriveState::Drive       ? "valid lane feedback"
+                   : tm.state == DriveState::Failsafe ? "lane feedback lost"
+                                                       : "failsafe stopped the car"});
+  }
+  tm.events = std::move(pending_events_);
+  pending_events_.clear();
   return cmd;
 }
 

@@ -78,19 +78,22 @@ void ParkingSequence::reset() {
 
 double ParkingSequence::car_length() const { return c_.front_overhang_m + c_.rear_overhang_m; }
 
-void ParkingSequence::event(const std::string& e) { events_.push_back("parking:" + e); }
+void ParkingSequence::event(Seconds t, const std::string& what, const std::string& cause) {
+  events_.push_back({.stamp_s = t, .source = "parking", .what = what, .cause = cause});
+}
 
-std::vector<std::string> ParkingSequence::take_events() {
-  std::vector<std::string> out;
+EventLog ParkingSequence::take_events() {
+  EventLog out;
   out.swap(events_);
   return out;
 }
 
 void ParkingSequence::set_phase(ParkingPhase p, Seconds t) {
   if (p == phase_) return;
+  const char* from = to_string(phase_);
   phase_ = p;
   phase_t0_ = t;
-  event(to_string(p));
+  event(t, std::string("phase:") + to_string(p), std::string("after ") + from);
 }
 
 RoadPose ParkingSequence::pose() const {
@@ -135,7 +138,7 @@ void ParkingSequence::request_parking(double sign_distance_m, Seconds stamp_s) {
   request_stamp_ = stamp_s;
   cmd_ = {};
   set_phase(ParkingPhase::Search, stamp_s);
-  event(fmt("sign:%.3f", sign_x_));
+  event(stamp_s, "sign", fmt("parking sign %.3f m ahead of the rear axle", sign_x_));
 }
 
 void ParkingSequence::on_imu(const ImuSample& s) {
@@ -216,15 +219,16 @@ void ParkingSequence::finish_search(Seconds t) {
   const double centre = g.open_end ? g.start_m + c_.margin_m + 0.5 * car_length() : 0.5 * (g.start_m + g.end_m);
   slot_.target_x_m = centre - 0.5 * (c_.front_overhang_m - c_.rear_overhang_m);
   plan_ = plan_parking(c_, slot_, lane_y0_);
-  event(fmt("gap:%.3f:%.3f", g.start_m, g.end_m));
+  event(t, "gap", fmt("free stretch from %.3f m to %.3f m", g.start_m, g.end_m));
   if (!plan_.ok) {
-    event(fmt("no_plan:%.3f", g.length_m()));
+    event(t, "no_plan", fmt("no collision-free entry found for the %.3f m stretch: searching on", g.length_m()));
     // look on beyond this stretch
     search_from_m_ = g.end_m + 0.01;
     gap_ = GapResult{};
     return;
   }
-  event(fmt("plan:%.3f:%.3f", plan_.start_x_m, plan_.first_arc_bias_m));
+  event(t, "plan", fmt("reverse from x %.3f m (first arc bias %.3f m)", plan_.start_x_m, plan_.first_arc_bias_m) +
+                       fmt(", %.0f moves, least clearance %.3f m", plan_.moves, plan_.min_clearance_m));
   set_phase(ParkingPhase::Approach, t);
 }
 
@@ -238,7 +242,7 @@ void ParkingSequence::next_in_move(Seconds t) {
     return;
   }
   if (done_moves >= c_.max_moves) {
-    event("too_many_moves");
+    event(t, "too_many_moves", "still not parallel after max_moves: centring as it stands");
     set_phase(ParkingPhase::Centre, t);
     centre_moves_ = 0;
     next_centre_move(t);
@@ -274,7 +278,7 @@ void ParkingSequence::next_out_move(Seconds t) {
     return;
   }
   if (out_moves_ >= c_.max_moves) {
-    event("exit_failed");
+    event(t, "exit_failed", "no way out within max_moves: standing");
     set_phase(ParkingPhase::Failed, t);
     return;
   }
@@ -319,7 +323,7 @@ void ParkingSequence::move_finished(Seconds t) {
 }
 
 void ParkingSequence::finish(Seconds t, const char* why) {
-  if (why) event(why);
+  if (why) event(t, why, "lane keeping takes over");
   set_phase(ParkingPhase::Idle, t);
   finished_once_ = true;
   finished_travelled_ = travelled_;
@@ -365,8 +369,8 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
         fix_road_frame();
         finish_search(t);
       } else if (mapper_.last_s_m() > sign_x_ + c_.sign_ahead_m + c_.search_length_m) {
+        event(t, "no_space", fmt("no free stretch fits up to %.3f m beyond the sign", mapper_.last_s_m() - sign_x_));
         set_phase(ParkingPhase::Declined, t);
-        event(fmt("no_space:%.3f", mapper_.last_s_m()));
       }
       return true;
     }
@@ -396,7 +400,8 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
       if (t - phase_t0_ >= std::max(0.2, c_.settle_s) && std::abs(enc_speed_) < 0.005) {
         slot_.front_x_m = front_valid_ && front_range_ < 1.5 ? p.x_m + c_.front_sensor_x_m + front_range_ : 1e9;
         slot_.rear_x_m = rear_valid_ && rear_range_ < 1.5 ? p.x_m + c_.rear_sensor_x_m - rear_range_ : -1e9;
-        event(fmt("room:%.3f:%.3f", front_valid_ ? front_range_ : -1.0, rear_valid_ ? rear_range_ : -1.0));
+        event(t, "room", fmt("front %.3f m, rear %.3f m (-1: out of range)", front_valid_ ? front_range_ : -1.0,
+                             rear_valid_ ? rear_range_ : -1.0));
         last_direction_ = 0;
         next_out_move(t);
       }

@@ -282,9 +282,9 @@ class ParkingSequence {
   bool steers() const;
   bool active() const { return phase_ != ParkingPhase::Idle; }
   ParkingPhase phase() const { return phase_; }
-  /// Phase changes and decisions since the last call ("parking:search", "parking:gap:0.62",
-  /// "parking:declined", ...), oldest first; cleared by the call.
-  std::vector<std::string> take_events();
+  /// Phase changes ("phase:reverse_in") and decisions ("gap", "plan", "no_space", "declined",
+  /// "done", ...) since the last call, source "parking", oldest first; cleared by the call.
+  EventLog take_events();
 
   // for the record and the figures
   const RoadsideMapper& mapper() const { return mapper_; }
@@ -298,7 +298,7 @@ class ParkingSequence {
 
  private:
   void set_phase(ParkingPhase p, Seconds t);
-  void event(const std::string& e);
+  void event(Seconds t, const std::string& what, const std::string& cause);
   void start_move(const Move& m, Seconds t);
   bool move_done(const RoadPose& p) const;
   double move_target_y() const;
@@ -316,7 +316,7 @@ class ParkingSequence {
   RoadsideMapper mapper_;
   ParkingPhase phase_ = ParkingPhase::Idle;
   Command cmd_;
-  std::vector<std::string> events_;
+  EventLog events_;
   // odometry (odometry frame: start at the request)
   bool have_heading_ = false;
   double imu_heading_ = 0.0;
