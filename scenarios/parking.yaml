@@ -1,18 +1,27 @@
 # Parking (the paper's section 3.3.2, issue 14): the car drives the first straight of the
 # paper_fig8 course, sees the parking sign (classic detector + distance calibration), maps the
 # roadside with its right time-of-flight sensor and the encoder, skips the first stretch between
-# parked cars (0.52 m: too short for the car and its margins), parks in the next one (0.78 m,
+# parked cars (0.515 m: too short for the car and its margins), parks in the next one (0.78 m,
 # 1.95 car lengths), waits, leaves and drives on through the curve.
-# metrics.json gains `parking`; timeseries.csv's `parking_phase` column and `events` follow the
-# procedure; fig11_parking_map.png and fig12_parking_path.png are the paper's Figs. 11 and 12.
-# The bays are BFMC's (76.5 cm long, one lane deep beyond the right marking, from station 2.0 on);
-# the parked cars are boxes the size of the robot, in bays 0, 1 and 3.
+# metrics.json gains `parking`; timeseries.csv's `parking_phase` column and `events` (and
+# events.csv) follow the procedure; fig11_parking_map.png and fig12_parking_path.png are the
+# paper's Figs. 11 and 12. The zone is a BFMC one (track.features.parking: five 76.5 cm bays from
+# station 2.0, the parking sign 0.30 m before it); cars in bays 0, 1, 3 (moved 0.26 m back) and 4.
 name: parking
 seed: 1
 duration_s: 60
 track:
   source: preset
   preset: paper_fig8
+  features:
+    parking:
+      - station_m: 2.0
+        bay_count: 5
+        cars:
+          - {bay: 0}
+          - {bay: 1, offset_long_m: 0.13}
+          - {bay: 3, offset_long_m: -0.26}
+          - {bay: 4}
 start:
   station_m: 0.3
 sim:
@@ -34,8 +43,3 @@ stack:
       file: ../stack/models/sign_distance.yml
   parking:
     enabled: true
-props:
-  - {kind: sign, id: 1, sign: parking, station_m: 1.8, offset_m: -0.42, yaw_rad: 3.14159}
-  - {kind: box, id: 11, station_m: 2.3825, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12}
-  - {kind: box, id: 12, station_m: 3.2975, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12}
-  - {kind: box, id: 14, station_m: 4.4775, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12}

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "auriga/sim/plot.hpp"
+#include "auriga/tracks/features.hpp"
 #include "auriga/tracks/io.hpp"
 
 namespace auriga::sim {
@@ -91,6 +92,15 @@ ParkingJudge::ParkingJudge(const ParkingJudgeConfig& c, const tracks::Road& road
     car_ids_.push_back(p.id);
   }
   m_.enabled = true;
+  // the road's parking zones, when it has them: their bays are the truth
+  for (int z = 0; z < static_cast<int>(road.features().parking.size()); ++z)
+    for (const auto& b : tracks::parking_bays(road, z)) bays_.push_back(b.box);
+  if (!bays_.empty()) {
+    const auto& b = bays_.front();
+    c_.bay_lateral_m = 0.5 * (b.lateral_min_m + b.lateral_max_m);
+    c_.bay_depth_m = b.lateral_max_m - b.lateral_min_m;
+    c_.bay_length_m = b.station_end_m - b.station_begin_m;
+  }
 }
 
 Footprint ParkingJudge::body(const TickRecord& r) const {
@@ -111,7 +121,7 @@ void ParkingJudge::update(const TickRecord& r, stack::ParkingPhase phase) {
     request_heading_ = road_.project(Eigen::Vector2d(r.x_m, r.y_m)).heading_rad;
   }
   if (phase == P::Declined) m_.declined = true;
-  const bool maneuvering = active && phase != P::Search && phase != P::Approach;
+  const bool maneuvering = active && phase != P::Search && phase != P::Approach && phase != P::Declined;
   if (active) {
     if (r.events.find("contact:") != std::string::npos) {
       std::size_t pos = 0;
@@ -287,8 +297,20 @@ void ParkingJudge::write_fig12(const fs::path& png, const std::string& title) co
   gp << "set xrange [" << num(mx0 - pad) << ":" << num(mx1 + pad) << "]\n";
   gp << "set yrange [" << num(my0 - pad) << ":" << num(my1 + pad) << "]\n";
   auto near = [&](double x, double y) { return x > mx0 - 2 * pad && x < mx1 + 2 * pad && y > my0 - 2 * pad && y < my1 + 2 * pad; };
-  // the row of bays beside the lane (one lane deep beyond the driving lane's right marking)
-  if (!path_.empty()) {
+  // the bays of the road's zones; without zones, the row beside the lane where bays would be
+  if (!bays_.empty()) {
+    for (const auto& b : bays_) {
+      const Eigen::Vector2d p[4] = {road_.point_at(b.station_begin_m, b.lateral_min_m),
+                                    road_.point_at(b.station_end_m, b.lateral_min_m),
+                                    road_.point_at(b.station_end_m, b.lateral_max_m),
+                                    road_.point_at(b.station_begin_m, b.lateral_max_m)};
+      if (!near(p[0].x(), p[0].y())) continue;
+      std::array<std::array<double, 2>, 4> c;
+      for (int i = 0; i < 4; ++i) c[i] = {p[i].x(), p[i].y()};
+      polygon(gp, id++, c, 1.0, "#f0f0f0", "#555555", false);
+    }
+    gp << "set label 1 'bays' at graph 0.02, graph 0.04 tc rgb '#555555'\n";
+  } else if (!path_.empty()) {
     const tracks::Frenet f0 = road_.project(Eigen::Vector2d(mx0, my0));
     const tracks::Frenet f1 = road_.project(Eigen::Vector2d(mx1, my1), f0.station_m);
     const double s0 = std::min(f0.station_m, f1.station_m) - 2 * pad, s1 = std::max(f0.station_m, f1.station_m) + 2 * pad;
@@ -296,9 +318,7 @@ void ParkingJudge::write_fig12(const fs::path& png, const std::string& title) co
     const Eigen::Vector2d mid = road_.point_at(0.5 * (s0 + s1), c_.bay_lateral_m);
     const Footprint row{mid.x(), mid.y(), h, s1 - s0, c_.bay_depth_m};
     polygon(gp, id++, row.corners(), 1.0, "#f0f0f0", "#555555", false);
-    const Eigen::Vector2d lane = road_.point_at(0.5 * (s0 + s1), c_.bay_lateral_m + 0.5 * c_.bay_depth_m + 0.01);
     gp << "set label 1 'bay row' at graph 0.02, graph 0.04 tc rgb '#555555'\n";
-    (void)lane;
   }
   for (const auto& car : cars_)
     if (near(car.x_m, car.y_m)) polygon(gp, id++, car.corners(), 1.0, "#fdae6b", "#a63603");

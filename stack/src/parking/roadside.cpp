@@ -105,17 +105,20 @@ GapResult find_gap(const std::vector<DepthPoint>& profile, const ParkingConfig& 
       g.start_m = q.from_m;
       g.open_start = true;
     }
-    // the neighbours' side: median depth of the obstacle readings just around the stretch
-    std::vector<double> d;
-    auto collect = [&](std::size_t i) {
-      if (p[i].depth_m < c.free_depth_m) d.push_back(p[i].depth_m);
-    };
-    for (std::size_t i = run.first; i-- > 0 && p[run.first].s_m - p[i].s_m < 0.3;) collect(i);
-    for (std::size_t i = run.last + 1; i < p.size() && p[i].s_m - p[run.last].s_m < 0.3; ++i) collect(i);
-    if (!d.empty()) {
+    // the neighbours' sides: the median depth of each one's readings next to the stretch, the
+    // nearer of the two (a neighbour parked closer to the lane is the one to clear)
+    auto median = [](std::vector<double> d) {
+      if (d.empty()) return 0.0;
       std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-      g.neighbour_depth_m = d[d.size() / 2];
-    }
+      return d[d.size() / 2];
+    };
+    std::vector<double> before, after;
+    for (std::size_t i = run.first; i-- > 0 && p[run.first].s_m - p[i].s_m < 0.3;)
+      if (p[i].depth_m < c.free_depth_m) before.push_back(p[i].depth_m);
+    for (std::size_t i = run.last + 1; i < p.size() && p[i].s_m - p[run.last].s_m < 0.3; ++i)
+      if (p[i].depth_m < c.free_depth_m) after.push_back(p[i].depth_m);
+    const double db = median(before), da = median(after);
+    g.neighbour_depth_m = db > 0.0 && da > 0.0 ? std::min(db, da) : std::max(db, da);
     res.stretches.push_back(g);
     if (res.found) continue;
     // a stretch still open at the mapped end is taken once it is long enough with room to spare

@@ -11,6 +11,7 @@
 
 #include "auriga/sim/recorder.hpp"
 #include "auriga/stack/parking.hpp"
+#include "auriga/tracks/features.hpp"
 #include "auriga/tracks/props.hpp"
 #include "auriga/tracks/road.hpp"
 
@@ -59,6 +60,7 @@ class ParkingJudge {
   const tracks::Road& road_;
   std::vector<Footprint> cars_;     // box props: the parked cars
   std::vector<int> car_ids_;
+  std::vector<tracks::StationBox> bays_;   // the road's parking bays (empty: none)
   bool requested_ = false;
   double request_x_ = 0.0, request_y_ = 0.0, request_heading_ = 0.0;  // the stack's road-frame origin, truth
   std::string last_phase_;

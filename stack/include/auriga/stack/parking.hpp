@@ -154,7 +154,7 @@ struct Gap {
   double end_m = 0.0;          // where the car ahead begins (its rear)
   bool open_start = false;     // nothing was mapped behind: the stretch starts at the first reading
   bool open_end = false;       // the stretch runs to the end of what was mapped
-  double neighbour_depth_m = 0.0;  // median depth of the neighbours' sides (0: none seen)
+  double neighbour_depth_m = 0.0;  // depth of the nearer neighbour's side (median of its readings; 0: none seen)
   double length_m() const { return end_m - start_m; }
 };
 
