@@ -222,7 +222,7 @@ void ParkingJudge::write_fig11(const stack::ParkingSequence& seq, const fs::path
   gp << "if (!exists(\"outfile\")) outfile = '" << png.filename().string() << "'\n";
   gp << "set output outfile\n";
   gp << "set title '" << title << "'\n";
-  gp << "set xlabel 'distance travelled since the parking sign (m, encoder + IMU heading)'\n";
+  gp << "set xlabel 'road-frame distance since the parking sign was seen (m; encoder + IMU heading)'\n";
   gp << "set ylabel 'side depth (mm; 2000 = out of range)'\n";
   gp << "set yrange [0:2200]\nset grid\nset key outside right top\nset datafile separator ','\n";
   int id = 1;
