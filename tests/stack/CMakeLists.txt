@@ -4,6 +4,7 @@ auriga_add_test(stack_heading_fusion_test SOURCES heading_fusion_test.cpp LIBS a
 auriga_add_test(stack_pipeline_test SOURCES pipeline_test.cpp LIBS auriga::stack LABELS stack)
 # parking (issue 14)
 auriga_add_test(stack_parking_test SOURCES parking_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_benchmark(bench_parking SOURCES bench_parking.cpp LIBS auriga::stack)
 # lane perception (issue 5)
 auriga_add_test(stack_lane_pipeline_test SOURCES lane_pipeline_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_ribbon_tracker_test SOURCES ribbon_tracker_test.cpp LIBS auriga::stack LABELS stack)
