@@ -21,6 +21,7 @@
 
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/eval_signs.hpp"
+#include "auriga/sim/parking.hpp"
 #include "auriga/sim/recorder.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
@@ -74,6 +75,8 @@ class Runner {
   const std::vector<SignTick>& sign_ticks() const { return sign_ticks_; }
   /// Per control tick and pedestrian: its ground-truth pose (actors.csv).
   const std::vector<ActorRecord>& actor_records() const { return actor_records_; }
+  /// The parking judge (null when stack.parking is off).
+  const ParkingJudge* parking() const { return parking_.get(); }
   /// Metrics of the record so far (timing included).
   Metrics metrics() const;
 
@@ -92,6 +95,7 @@ class Runner {
   std::unique_ptr<VehicleSim> sim_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<stack::Pipeline> pipeline_;
+  std::unique_ptr<ParkingJudge> parking_;
   std::int64_t control_period_ticks_ = 1;
   std::int64_t end_tick_ = 0;
   std::uint64_t frame_index_ = 0;
