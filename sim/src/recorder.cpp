@@ -12,7 +12,7 @@ const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = {
       "t_s", "x_m", "y_m", "yaw_rad", "speed_mps", "steer_rad", "station_m", "lateral_m",
       "heading_error_rad", "curvature_1pm", "in_lane", "est_distance_m", "est_heading_rad",
-      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "sign_truth", "signs_seen", "events"};
+      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "parking_phase", "sign_truth", "signs_seen", "events"};
   return cols;
 }
 
@@ -34,12 +34,26 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
     out.append(buf, static_cast<std::size_t>(n));
     out += r.state;
     out += ',';
+    out += r.parking_phase;
+    out += ',';
     out += r.sign_truth;
     out += ',';
     out += r.signs_seen;
     out += ',';
     out += r.events;
     out += '\n';
+  }
+  return out;
+}
+
+std::string actors_csv(const std::vector<ActorRecord>& rows) {
+  std::string out = "t_s,id,x_m,y_m,yaw_rad,offset_m,walking,on_crosswalk,in_driving_lane\n";
+  char buf[256];
+  for (const auto& r : rows) {
+    const int n = std::snprintf(buf, sizeof buf, "%.4f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", r.t_s, r.id, r.x_m, r.y_m,
+                                r.yaw_rad, r.offset_m, r.walking ? 1 : 0, r.on_crosswalk ? 1 : 0,
+                                r.in_driving_lane ? 1 : 0);
+    out.append(buf, static_cast<std::size_t>(n));
   }
   return out;
 }
@@ -133,6 +147,18 @@ std::string metrics_json(const Metrics& m) {
   j["lane_departures"] = m.lane_departures;
   j["time_out_of_lane_s"] = m.time_out_of_lane_s;
   j["collisions"] = m.collisions;
+  if (!m.contacts.empty()) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& c : m.contacts)
+      list.push_back({{"id", c.id},
+                      {"kind", c.actor ? "pedestrian" : "prop"},
+                      {"t_s", c.t_s},
+                      {"closing_speed_mps", c.closing_speed_mps},
+                      {"peak_impulse_ns", c.peak_impulse_ns},
+                      {"total_impulse_ns", c.total_impulse_ns},
+                      {"duration_s", c.duration_s}});
+    j["contacts"] = list;
+  }
   j["distance_m"] = m.distance_m;
   j["mean_speed_mps"] = m.mean_speed_mps;
   j["steering_total_variation_rad"] = m.steering_total_variation_rad;
@@ -156,6 +182,24 @@ std::string metrics_json(const Metrics& m) {
                   {"observations", m.signs.observations},
                   {"first_detection_error_median_rel", m.signs.first_error_median_rel},
                   {"first_detection_error_p95_rel", m.signs.first_error_p95_rel}};
+  }
+  if (m.parking.enabled) {
+    const auto& p = m.parking;
+    j["parking"] = {{"requested", p.requested},
+                    {"declined", p.declined},
+                    {"parked", p.parked},
+                    {"reached_parked", p.reached_parked},
+                    {"lateral_offset_m", p.lateral_offset_m},
+                    {"heading_deg", p.heading_deg},
+                    {"clear_of_neighbours", p.clear_of_neighbours},
+                    {"rear_clearance_m", p.rear_clearance_m},
+                    {"front_clearance_m", p.front_clearance_m},
+                    {"gap_m", p.gap_m},
+                    {"parking_time_s", p.parking_time_s},
+                    {"direction_changes", p.direction_changes},
+                    {"min_clearance_m", p.min_clearance_m},
+                    {"exit_ok", p.exit_ok},
+                    {"collisions", p.collisions}};
   }
   return j.dump(2) + "\n";
 }

@@ -90,6 +90,32 @@ bool has_key(const YAML::Node& root, std::initializer_list<const char*> path) {
   return true;
 }
 
+// file:line:column of the node at `path` (keys and list indices), or of the deepest node of it
+// that the document has; just the file when none has a mark (a --set override)
+std::string where_in(const YAML::Node& root, const std::vector<std::string>& path, const std::string& source) {
+  // const lookups: they never add the keys they miss to the document
+  const YAML::Node doc = root;
+  std::vector<YAML::Node> chain = {doc};
+  YAML::Mark mark = doc.Mark();
+  for (const std::string& k : path) {
+    const YAML::Node& n = chain.back();
+    YAML::Node next;
+    if (n.IsSequence()) {
+      const std::size_t i = std::stoul(k);
+      if (i >= n.size()) break;
+      next = n[i];
+    } else if (n.IsMap() && n[k]) {
+      next = n[k];
+    } else {
+      break;
+    }
+    chain.push_back(next);
+    if (next.Mark().line >= 0) mark = next.Mark();
+  }
+  if (mark.line < 0) return source;
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
 bool divides(double rate_hz, int physics_hz) {
   const double ticks = physics_hz / rate_hz;
   return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
@@ -134,6 +160,25 @@ std::string feature_error_message(const tracks::FeatureError& e, const YAML::Nod
 }
 
 }  // namespace
+
+std::string parking_sensor_message(const Scenario& s) {
+  const auto& p = s.stack.parking;
+  if (!p.enabled) return {};
+  const int n = static_cast<int>(s.sim.sensors.range.size());
+  const int side = p.side == stack::ParkingSide::Right ? p.right_sensor : p.left_sensor;
+  const std::pair<const char*, int> need[] = {
+      {p.side == stack::ParkingSide::Right ? "right_sensor" : "left_sensor", side},
+      {"front_sensor", p.front_sensor},
+      {"rear_sensor", p.rear_sensor}};
+  for (const auto& [key, idx] : need) {
+    if (idx < n) continue;
+    std::ostringstream m;
+    m << "stack.parking." << key << " = " << idx << ": sim.sensors.range has " << n
+      << " sensor(s); parking needs this one (the side sensor maps the roadside, front and rear guard the moves)";
+    return m.str();
+  }
+  return {};
+}
 
 void validate(const Scenario& s) {
   auto section = [&](const std::string& name, auto&& check) {
@@ -185,6 +230,7 @@ void validate(const Scenario& s) {
       << s.camera.mount_y_m << ")";
     throw ScenarioError(m.str());
   }
+  if (const std::string m = parking_sensor_message(s); !m.empty()) throw ScenarioError(s.name + ": " + m);
   std::vector<int> ids;
   for (std::size_t i = 0; i < s.props.size(); ++i) {
     for (int id : ids)
@@ -246,6 +292,20 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
   // a generated road keeps the lanes driven where the vehicle can turn, with a margin
   if (s.track.source == TrackSource::Generated && !has_key(root, {"track", "generator", "min_lane_radius_m"}))
     s.track.generator.min_lane_radius_m = s.track.turn_radius_margin * vehicle_min_turn_radius_m(s);
+  if (const std::string m = parking_sensor_message(s); !m.empty()) {
+    // at the range list when the file has one, else at stack.parking
+    std::string where = source;
+    YAML::Node at;
+    if (root.IsMap() && root["sim"] && root["sim"]["sensors"] && root["sim"]["sensors"]["range"])
+      at = root["sim"]["sensors"]["range"];
+    else if (root.IsMap() && root["stack"] && root["stack"]["parking"])
+      at = root["stack"]["parking"];
+    if (at) {
+      const YAML::Mark mark = at.Mark();
+      if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    }
+    throw ScenarioError(where + ": " + m);
+  }
   try {
     validate(s);
   } catch (const ScenarioError& e) {
@@ -293,6 +353,12 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     }
     if (!s.track.allow_infeasible_turns) throw ScenarioError(where + ": " + m);
     std::cerr << "warning: " << where << ": " << m << " (allowed: track.allow_infeasible_turns)\n";
+  }
+  // actors against the road: on the track, schedules that can be walked, unique ids
+  try {
+    validate(s.actors, road, s.props);
+  } catch (const ActorError& e) {
+    throw ScenarioError(where_in(root, e.path, source) + ": " + e.what());
   }
   // the stack's lane geometry is the road's, except what the scenario sets
   if (s.stack_lanes_from_road) {
@@ -371,6 +437,12 @@ std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, co
   }
   const std::vector<tracks::Prop> features = tracks::feature_props(road);
   out.insert(out.end(), features.begin(), features.end());
+  return out;
+}
+
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road) {
+  std::vector<tracks::Prop> out = place_props(s.props, road);
+  for (const auto& p : obstacle_props(s.actors, road)) out.push_back(p);
   return out;
 }
 

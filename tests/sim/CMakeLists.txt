@@ -9,6 +9,9 @@ auriga_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS auriga::sim LABEL
 auriga_add_test(actuators_test SOURCES actuators_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(vehicle_sim_test SOURCES vehicle_sim_test.cpp LIBS auriga::sim LABELS sim)
+# contacts counted with contact impulses, kinematic actors (issues 14, 15)
+auriga_add_test(world_test SOURCES world_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(actors_test SOURCES actors_test.cpp LIBS auriga::sim opencv_imgcodecs LABELS sim closed_loop)
 auriga_add_test(runner_test SOURCES runner_test.cpp LIBS auriga::sim LABELS sim closed_loop)
 auriga_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS auriga::sim LABELS sim)
 # closed loop on every shipped lane layout (issue 17)
@@ -88,6 +91,8 @@ add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
 set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
+# parking in closed loop (issue 14)
+auriga_add_test(parking_test SOURCES parking_test.cpp LIBS auriga::sim LABELS sim closed_loop parking)
 # sensor faults (issue 16)
 auriga_add_test(faults_test SOURCES faults_test.cpp LIBS auriga::sim LABELS sim faults)
 auriga_add_test(faults_closed_loop_test SOURCES faults_closed_loop_test.cpp LIBS auriga::sim LABELS sim closed_loop faults)
