@@ -21,10 +21,30 @@ skip() {
 }
 now() { date +%s.%N; }
 
+# A run of these tests (one ctest process: the parent of every case) owns STATE_DIR from `up` to
+# `down`. Two runs on one build tree (a rerun started while an interrupted one still polls) would
+# share STATE_DIR: the older one's `scancel --user` and `rm -rf` hit the newer one's jobs and
+# files (session 4's CI rehearsal: a frozen task CANCELLED instead of TIMEOUT, a log rewritten by
+# the other run). So each case checks that it belongs to the run that started the cluster.
+# The id is the parent's pid and start time (a reused pid is another process).
+run_id() { echo "$PPID:$(sed 's/.*) //' "/proc/$PPID/stat" 2>/dev/null | awk '{ print $20 }')"; }
+run_alive() {
+  local pid="${1%%:*}" start="${1#*:}"
+  [[ -n "$pid" && -r "/proc/$pid/stat" ]] || return 1
+  [[ "$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | awk '{ print $20 }')" == "$start" ]]
+}
+run_owner_check() {
+  local owner
+  owner="$(cat "$state/owner" 2>/dev/null || true)"
+  [[ "$owner" == "$(run_id)" ]] ||
+    fail "$state belongs to another run of the slurm tests (process ${owner%%:*}: $(tr '\0' ' ' <"/proc/${owner%%:*}/cmdline" 2>/dev/null || echo gone)), not to this one (process $PPID): two runs on one build tree cancel each other's jobs; run one at a time"
+}
+
 # the fixture's cluster
 use_cluster() {
   [[ -f "$state/skip" ]] && skip "$(cat "$state/skip")"
   [[ -f "$state/slurm_conf" ]] || fail "no cluster: run the slurm_cluster_up test first (ctest -L slurm does)"
+  run_owner_check
   SLURM_CONF="$(cat "$state/slurm_conf")"
   export SLURM_CONF
   scontrol ping >/dev/null 2>&1 || fail "the cluster of $SLURM_CONF does not answer: $(tail -n 5 "$(dirname "$SLURM_CONF")/log/slurmctld.log")"
@@ -106,8 +126,21 @@ finished_runs() {
 
 case "$case_name" in
   up)
+    # another run still owns this folder: refuse (it would cancel this run's jobs and vice versa)
+    if [[ -f "$state/owner" ]] && owner="$(cat "$state/owner")" && [[ "$owner" != "$(run_id)" ]] && run_alive "$owner"; then
+      fail "$state is in use by another run of the slurm tests that is still running (process ${owner%%:*}: $(tr '\0' ' ' <"/proc/${owner%%:*}/cmdline" 2>/dev/null)): wait for it or stop it (kill ${owner%%:*}), then rerun"
+    fi
+    # a cluster left by a run that was killed before its `down`
+    if [[ -f "$state/slurm_conf" ]]; then
+      left="$(dirname "$(cat "$state/slurm_conf")")"
+      if [[ -f "$left/slurm.conf" ]]; then
+        echo "stopping the cluster in $left, left by an interrupted run" >&2
+        "$src/scripts/slurm-local" down --dir "$left" || fail "could not stop the cluster in $left left by an interrupted run"
+      fi
+    fi
     rm -rf "$state"
     mkdir -p "$state"
+    run_id >"$state/owner"
     for exe_name in slurmctld slurmd sbatch munged; do
       if ! command -v "$exe_name" >/dev/null; then
         echo "$exe_name is not installed (scripts/install-deps --slurm)" >"$state/skip"
@@ -121,10 +154,34 @@ case "$case_name" in
       /tmp/*|*" /tmp/"*) ;;
       *) if [[ "$(id -u)" == 0 ]]; then args=(--private-tmp); private=1; fi ;;
     esac
-    set +e
-    line="$("$src/scripts/slurm-local" up "${args[@]}" 2>"$state/up.err")"
-    rc=$?
-    set -e
+    start_cluster() {
+      set +e
+      line="$("$src/scripts/slurm-local" up "$@" 2>>"$state/up.err")"
+      rc=$?
+      set -e
+    }
+    : >"$state/up.err"
+    start_cluster "${args[@]}"
+    if [[ $private -eq 1 ]]; then
+      # job_container/tmpfs needs mount namespaces: a container without CAP_SYS_ADMIN starts the
+      # daemons but fails every job (or drains the node). A probe job must run in its private
+      # /tmp; else the cluster starts again without it (and the not-shared case skips).
+      why=""
+      if [[ $rc -ne 0 ]]; then
+        why="the daemons did not start with job_container/tmpfs"
+      elif ! SLURM_CONF="${line#export SLURM_CONF=}" timeout 180 sbatch --wait --quiet --output=/dev/null --time=2 \
+          --job-name=probe --wrap='test -w /tmp && test -w /dev/shm' >>"$state/up.err" 2>&1; then
+        why="a probe job with a private /tmp did not run"
+        probe_dir="$(dirname "${line#export SLURM_CONF=}")"
+        tail -n 20 "$probe_dir/log/slurmd.log" "$probe_dir/log/slurmctld.log" >>"$state/up.err" 2>&1 || true
+        "$src/scripts/slurm-local" down --dir "$probe_dir" >>"$state/up.err" 2>&1 || true
+      fi
+      if [[ -n "$why" ]]; then
+        echo "$why here; starting the cluster without a private /tmp per job" | tee -a "$state/up.err" >&2
+        private=0
+        start_cluster
+      fi
+    fi
     cat "$state/up.err" >&2
     if [[ $rc -ne 0 ]]; then
       echo "the Slurm daemons cannot start here: $(tail -n 1 "$state/up.err")" >"$state/skip"
@@ -138,10 +195,11 @@ case "$case_name" in
 
   down)
     [[ -f "$state/slurm_conf" ]] || { echo "no cluster to stop"; exit 0; }
+    run_owner_check
     SLURM_CONF="$(cat "$state/slurm_conf")"
     export SLURM_CONF
     "$src/scripts/slurm-local" down
-    rm -f "$state/slurm_conf"
+    rm -f "$state/slurm_conf" "$state/owner"
     ;;
 
   array)
@@ -195,18 +253,28 @@ case "$case_name" in
       '{key: duration_s, values: ["2.0", "8.0", "8.5", "2.5"]}'
     "$exe" sweep "$d/faults.yaml" --jobs 2 --out "$d/single" 2>"$d/single.log" ||
       { cat "$d/single.log" >&2; fail "the --jobs 2 sweep failed"; }
-    # --time=1: a one-minute limit per task
-    jid="$(submit "$d/logs" shard --array=1-4 --cpus-per-task=1 --time=1 "$sbatch_script" "$d/faults.yaml" "$d/out")"
+    # a limit of 10 minutes per task, room for every run on a loaded machine (a one-minute limit
+    # at submission timed out tasks 1 and 4, or task 2 before its first run, when the machine was
+    # slow); task 3's limit is lowered to one minute below, once it is frozen
+    jid="$(submit "$d/logs" shard --array=1-4 --cpus-per-task=1 --time=10 "$sbatch_script" "$d/faults.yaml" "$d/out")"
     mid="$(submit "$d/logs" merge --dependency="afterany:$jid" --cpus-per-task=1 --time=5 \
       "$sbatch_script" --merge "$d/out" 4)"
     # once a task has finished its first run (two to go): task 2 is cancelled; task 3 is frozen
-    # (SIGSTOP to every process of the task, through Slurm) so that it overruns its limit however
-    # fast this machine is, as a task whose --time was too short does
+    # (SIGSTOP to every process of the task, through Slurm) and its time limit set to one minute,
+    # so that it overruns its limit however fast or slow this machine is, as a task whose --time
+    # was too short does. Waiting is by the task's own state, no fixed sleep: a task that ended
+    # before its first run is a failure at once, with its log.
     first_run_of() {
-      local t0
+      local t0 st
       t0="$(date +%s)"
       until compgen -G "$d/out/shard-$1/runs/*/metrics.json" >/dev/null; do
-        (($(date +%s) - t0 < 300)) || fail "shard $1 finished no run in 300 s"
+        st="$(squeue -h -j "${jid}_$1" -o %T 2>/dev/null)" || st=unknown
+        case "$st" in
+          PENDING|CONFIGURING|RUNNING|unknown) ;;
+          *) cat "$d/logs/shard-${jid}_$1.log" >&2 2>/dev/null || true
+             fail "task $1 of job $jid is ${st:-gone} before it finished its first run" ;;
+        esac
+        (($(date +%s) - t0 < 900)) || fail "shard $1 finished no run in 900 s"
         sleep 0.2
       done
     }
@@ -214,6 +282,7 @@ case "$case_name" in
     scancel "${jid}_2"
     first_run_of 3
     scancel --full --signal=STOP "${jid}_3"
+    scontrol update JobId="${jid}_3" TimeLimit=1
     wait_jobs 600 "$jid,$mid"
     expect_state "$jid" 1 COMPLETED 0:0
     expect_state "$jid" 2 CANCELLED '*' 
