@@ -7,8 +7,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace auriga::fuzz {
 
@@ -30,6 +34,27 @@ inline std::vector<std::string> set_lines(const std::string& text) {
     i = end + 1;
   }
   return out;
+}
+
+/// A folder of this process's own under the system's temporary folder (libFuzzer's -jobs run
+/// several processes at once), made on first use.
+inline const std::filesystem::path& scratch_dir() {
+  static const std::filesystem::path dir = [] {
+    auto d = std::filesystem::temp_directory_path() / ("auriga-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+/// Writes the input to scratch_dir()/name (for loaders that take a file path) and returns the path.
+inline std::string scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  const auto path = scratch_dir() / name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) invariant_failed("cannot write the scratch file " + path.string());
+  return path.string();
 }
 
 }  // namespace auriga::fuzz

@@ -143,6 +143,33 @@ TEST(YoloDataset, LabelsOutOfRangeOrBeyondTheNamesNameFileAndLine) {
   }
 }
 
+// why: yaml-cpp's conversions (as<int>, as<std::string>) threw YAML::TypedBadConversion out of
+// the reader on a count that is not a number or a name that is a list (found by fuzzing:
+// `nc: 3@`), and a repeated key was taken silently: each is a DatasetError naming the place
+TEST(YoloDataset, DataYamlOfTheWrongShapeIsADatasetErrorNamingThePlaceAndKey) {
+  const auto dir = test::temp_dir("yolo_dataset_shapes");
+  std::filesystem::create_directories(dir / "images" / "train");
+  auto message = [&](const std::string& yaml) {
+    test::write_file(dir / "data.yaml", yaml);
+    try {
+      load_yolo_dataset(dir);
+    } catch (const DatasetError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string f = (dir / "data.yaml").string();
+  EXPECT_EQ(message("train: images/train\nnc: 3@\nnames: [a, b, c]\n"),
+            f + ":2:5: nc: expected the number of classes, got '3@'");
+  EXPECT_EQ(message("train: images/train\nnames: [a, [b]]\n"), f + ":2:12: names[1]: expected a class name");
+  EXPECT_EQ(message("train: images/train\nnames: {0: a, x: b}\n"),
+            f + ":2:15: names: expected integer class ids as keys, got 'x'");
+  EXPECT_EQ(message("train: {a: b}\nnames: [a]\n"), f + ":1:8: train: expected a folder of images or a list of them");
+  EXPECT_EQ(message("train: images/train\nnames: [a]\nnames: [b]\n"),
+            f + ":3:1: names: duplicate key (first at " + f + ":2:1)");
+  EXPECT_EQ(message("train: images/train\nnames: [a, b]\nnc: 2\n"), "no error");
+}
+
 }  // namespace
 }  // namespace auriga::sim
 

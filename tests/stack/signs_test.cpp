@@ -90,6 +90,13 @@ TEST(SignDistance, FileRoundTripsAndBadFilesNameTheProblem) {
   text.erase(at, text.find("}", at) - at + 1);  // flow or block: drop the priority entry either way
   test::write_file(dir / "partial.yml", text);
   EXPECT_NE(message((dir / "partial.yml").string()).find("priority"), std::string::npos) << message((dir / "partial.yml").string());
+  // why: a document that is not a map made OpenCV assert (cv::Exception, not invalid_argument)
+  // on the first key looked up (found by fuzzing)
+  test::write_file(dir / "broken.yml", "%YAML:1.0\n--%");
+  EXPECT_NE(message((dir / "broken.yml").string()).find("broken.yml"), std::string::npos);
+  test::write_file(dir / "list.yml", "%YAML:1.0\n---\n- kind\n- auriga_sign_distance\n");
+  EXPECT_NE(message((dir / "list.yml").string()).find("list.yml: expected a map"), std::string::npos)
+      << message((dir / "list.yml").string());
 }
 
 // a grey noisy frame with drawn "signs": red discs and blue squares on the upper half
@@ -203,6 +210,45 @@ TEST(ClassicSigns, BadModelFilesAreClearErrors) {
   EXPECT_NE(message((dir / "distance.yml").string()).find("auriga_classic_signs"), std::string::npos);
   sc.model.clear();
   EXPECT_THROW(validate(sc), std::invalid_argument);
+}
+
+// why: OpenCV asserts (cv::Exception) on nodes of the wrong kind, and the detector ran with the
+// model's own proposal settings: fuzzing found a model whose correction matrix has too few
+// values (cv::Exception out of the loader), a document that is a list, and one with work_scale 0
+// (it loaded, then detect(), which must not throw, threw from cv::resize). All are load-time
+// errors naming the file.
+TEST(ClassicSigns, ModelsOpenCvCannotReadOrWithProposalsOutOfRangeAreLoadErrors) {
+  const auto dir = test::temp_dir("classic_fuzzed");
+  SignsConfig sc;
+  sc.enabled = true;
+  auto message = [&](const std::string& f) {
+    sc.model = f;
+    try {
+      make_sign_detector(sc);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  test::write_file(dir / "short.yml",
+                   "%YAML:1.0\n---\nkind: auriga_classic_signs\nnames: [a]\n"
+                   "proposals: {roi_top: 0., roi_bottom: 0.75, work_scale: 0.5, min_box_px: 8, max_proposals: 24}\n"
+                   "correction: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: f\n   data: [ 0., 0., 0. ]\n");
+  const std::string shortm = message((dir / "short.yml").string());
+  EXPECT_NE(shortm.find("short.yml: correction: expected a 1x4 float matrix"), std::string::npos) << shortm;
+  test::write_file(dir / "list.yml", "%YAML:1.0\n---\n- kind\n");
+  EXPECT_NE(message((dir / "list.yml").string()).find("list.yml"), std::string::npos);
+  // a complete one-tree model (the fuzz seed) with work_scale 0
+  const auto zero = test::source_dir() / "tests/fuzz/regressions/sign_classic_model/proposals_work_scale_zero_resize_assertion.yml";
+  const std::string zm = message(zero.string());
+  EXPECT_NE(zm.find("proposals.work_scale = 0.000000: expected 0.100000 to 1.000000"), std::string::npos) << zm;
+  // and the same model with its shipped work_scale loads and detects without throwing
+  std::string text = test::read_file(zero);
+  text.replace(text.find("work_scale: 0."), 14, "work_scale: 0.5");
+  test::write_file(dir / "ok.yml", text);
+  sc.model = (dir / "ok.yml").string();
+  const auto det = make_sign_detector(sc);
+  EXPECT_NO_THROW(det->detect(cv::Mat(120, 160, CV_8UC3, cv::Scalar(0, 0, 200)), 0.0));
 }
 
 TEST(PipelineSigns, DetectorRunsAtItsRateOnFramesTheLanesAlreadyHave) {

@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "auriga/tracks/yaml_duplicate_keys.hpp"
+
 namespace auriga::sim {
 namespace fs = std::filesystem;
 namespace {
@@ -23,6 +25,23 @@ bool is_image(const fs::path& p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff" || e == ".webp";
+}
+
+// a scalar's text; a list, a map or nothing is an error naming its place, the key and what was expected
+std::string scalar(const fs::path& file, const YAML::Node& n, const std::string& key, const std::string& expected) {
+  if (!n.IsScalar()) throw DatasetError(where(file, n) + ": " + key + ": expected " + expected);
+  return n.Scalar();
+}
+
+long long integer(const fs::path& file, const YAML::Node& n, const std::string& key, const std::string& expected) {
+  const std::string s = scalar(file, n, key, expected);
+  try {
+    std::size_t used = 0;
+    const long long v = std::stoll(s, &used);
+    if (used == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw DatasetError(where(file, n) + ": " + key + ": expected " + expected + ", got '" + s + "'");
 }
 
 fs::path label_for(const fs::path& image) {
@@ -44,42 +63,43 @@ fs::path label_for(const fs::path& image) {
 
 YoloDataset load_yolo_dataset(const fs::path& dir_or_yaml) {
   YoloDataset d;
-  d.data_yaml = fs::is_directory(dir_or_yaml) ? dir_or_yaml / "data.yaml" : dir_or_yaml;
-  if (!fs::exists(d.data_yaml)) throw DatasetError(d.data_yaml.string() + ": no such file (expected a YOLO data.yaml)");
+  std::error_code ec;
+  d.data_yaml = fs::is_directory(dir_or_yaml, ec) ? dir_or_yaml / "data.yaml" : dir_or_yaml;
+  const std::string file = d.data_yaml.string();
+  if (!fs::exists(d.data_yaml, ec)) throw DatasetError(file + ": no such file (expected a YOLO data.yaml)");
+  std::ifstream in(d.data_yaml, std::ios::binary);
+  if (!in) throw DatasetError(file + ": cannot read (expected a YOLO data.yaml)");
+  std::ostringstream text;
+  text << in.rdbuf();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(d.data_yaml.string());
+    root = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
-    throw DatasetError(d.data_yaml.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
-                       std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw DatasetError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw DatasetError(where(d.data_yaml, root) + ": expected a map with path, train, val, names");
+  if (const std::string dup = tracks::duplicate_key_message(root, file); !dup.empty()) throw DatasetError(dup);
   const fs::path base = d.data_yaml.parent_path().empty() ? fs::path(".") : d.data_yaml.parent_path();
   d.root = base;
   if (const auto p = root["path"]) {
-    if (!p.IsScalar()) throw DatasetError(where(d.data_yaml, p) + ": path: expected a folder name");
-    const fs::path rp = p.as<std::string>();
+    const fs::path rp = scalar(d.data_yaml, p, "path", "a folder name");
     d.root = (rp.is_absolute() ? rp : base / rp).lexically_normal();
     // Ultralytics resolves a relative path against its datasets folder; ours, against data.yaml,
     // falling back to data.yaml's own folder when that does not exist
-    if (!fs::is_directory(d.root)) d.root = base;
+    if (!fs::is_directory(d.root, ec)) d.root = base;
   }
   const auto names = root["names"];
   if (!names) throw DatasetError(where(d.data_yaml, root) + ": names: missing (the class names)");
   if (names.IsSequence()) {
-    for (const auto& n : names) d.names.push_back(n.as<std::string>());
+    for (std::size_t i = 0; i < names.size(); ++i)
+      d.names.push_back(scalar(d.data_yaml, names[i], "names[" + std::to_string(i) + "]", "a class name"));
   } else if (names.IsMap()) {
-    std::map<int, std::string> by_id;
+    std::map<long long, std::string> by_id;
     for (const auto& kv : names) {
-      int id = -1;
-      try {
-        id = kv.first.as<int>();
-      } catch (const YAML::Exception&) {
-        throw DatasetError(where(d.data_yaml, kv.first) + ": names: expected integer class ids as keys");
-      }
-      by_id[id] = kv.second.as<std::string>();
+      const long long id = integer(d.data_yaml, kv.first, "names", "integer class ids as keys");
+      by_id[id] = scalar(d.data_yaml, kv.second, "names." + kv.first.Scalar(), "a class name");
     }
-    int expect = 0;
+    long long expect = 0;
     for (const auto& [id, n] : by_id) {
       if (id != expect) throw DatasetError(where(d.data_yaml, names) + ": names: ids must be 0.." +
                                            std::to_string(by_id.size() - 1) + " without gaps (missing " +
@@ -92,25 +112,29 @@ YoloDataset load_yolo_dataset(const fs::path& dir_or_yaml) {
   }
   if (d.names.empty()) throw DatasetError(where(d.data_yaml, names) + ": names: no classes");
   if (const auto nc = root["nc"]) {
-    if (nc.as<int>() != static_cast<int>(d.names.size()))
-      throw DatasetError(where(d.data_yaml, nc) + ": nc = " + nc.as<std::string>() + " but names lists " +
+    if (integer(d.data_yaml, nc, "nc", "the number of classes") != static_cast<long long>(d.names.size()))
+      throw DatasetError(where(d.data_yaml, nc) + ": nc = " + nc.Scalar() + " but names lists " +
                          std::to_string(d.names.size()));
   }
   for (const char* split : {"train", "val", "test"}) {
     const auto s = root[split];
     if (!s || s.IsNull()) continue;
     std::vector<std::string> dirs;
-    if (s.IsSequence())
-      for (const auto& x : s) dirs.push_back(x.as<std::string>());
-    else
-      dirs.push_back(s.as<std::string>());
+    if (s.IsSequence()) {
+      for (std::size_t i = 0; i < s.size(); ++i)
+        dirs.push_back(scalar(d.data_yaml, s[i], std::string(split) + "[" + std::to_string(i) + "]", "a folder of images"));
+    } else {
+      dirs.push_back(scalar(d.data_yaml, s, split, "a folder of images or a list of them"));
+    }
     auto& items = d.splits[split];
     for (const auto& dir : dirs) {
       const fs::path p = fs::path(dir).is_absolute() ? fs::path(dir) : d.root / dir;
-      if (!fs::is_directory(p))
+      if (!fs::is_directory(p, ec))
         throw DatasetError(where(d.data_yaml, s) + ": " + split + ": " + p.string() + " is not a folder of images");
-      for (const auto& e : fs::directory_iterator(p))
-        if (e.is_regular_file() && is_image(e.path())) items.push_back({e.path(), label_for(e.path())});
+      fs::directory_iterator it(p, ec), end;
+      for (; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec) && is_image(it->path())) items.push_back({it->path(), label_for(it->path())});
+      if (ec) throw DatasetError(where(d.data_yaml, s) + ": " + split + ": cannot list " + p.string() + ": " + ec.message());
     }
     std::sort(items.begin(), items.end(), [](const YoloItem& a, const YoloItem& b) { return a.image < b.image; });
   }

@@ -256,6 +256,69 @@ void save_classic_sign_model(const ClassicSignModel& m, const std::string& file)
   fs << "}";
 }
 
+namespace {
+
+ClassicSignModel read_classic_sign_model(const cv::FileStorage& fs, const std::string& file);
+
+// cv::ml reads a forest without checking it, and predict() indexes by its numbers (a fuzzed
+// cat_var_count made getVotes() crash): the forest must have the shape this trainer writes, all
+// features ordered (numbers), the class the only categorical variable, labels 0..names (the last
+// is background)
+void check_forest_header(const cv::FileNode& f, const std::string& file, int names) {
+  auto integer = [&](const char* key) {
+    const cv::FileNode n = f[key];
+    if (!n.isInt()) bad_model(file, std::string("forest.") + key + ": expected an integer");
+    return static_cast<int>(n);
+  };
+  auto expect = [&](const char* key, int want) {
+    const int got = integer(key);
+    if (got != want)
+      bad_model(file, std::string("forest.") + key + " = " + std::to_string(got) + ": a classic sign forest has " +
+                          std::to_string(want));
+  };
+  expect("is_classifier", 1);
+  expect("var_count", kClassicFeatureSize);
+  expect("ord_var_count", kClassicFeatureSize);
+  expect("var_all", kClassicFeatureSize + 1);
+  expect("cat_var_count", 1);
+  std::vector<int> var_type;
+  f["var_type"] >> var_type;
+  bool ok = static_cast<int>(var_type.size()) == kClassicFeatureSize + 1 && var_type.back() == 1;
+  for (int i = 0; ok && i < kClassicFeatureSize; ++i) ok = var_type[static_cast<std::size_t>(i)] == 0;
+  if (!ok) bad_model(file, "forest.var_type: expected " + std::to_string(kClassicFeatureSize) + " ordered variables, then the class");
+  std::vector<int> labels;
+  f["class_labels"] >> labels;
+  if (labels.empty()) bad_model(file, "forest.class_labels: expected the class labels");
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] < 0 || labels[i] > names || (i > 0 && labels[i] <= labels[i - 1]))
+      bad_model(file, "forest.class_labels: expected increasing labels in 0.." + std::to_string(names) +
+                          " (the names, then background)");
+}
+
+// the trees as read: every index in range, children after their parent (no cycles), splits on
+// one of the features (all ordered, by the header)
+void check_forest_trees(const cv::ml::RTrees& forest, const std::string& file) {
+  const auto& nodes = forest.getNodes();
+  const auto& splits = forest.getSplits();
+  const int nn = static_cast<int>(nodes.size()), ns = static_cast<int>(splits.size());
+  if (forest.getRoots().empty()) bad_model(file, "forest: no trees");
+  for (const int r : forest.getRoots())
+    if (r < 0 || r >= nn) bad_model(file, "forest: a tree's root is not one of its nodes");
+  for (int i = 0; i < nn; ++i) {
+    const auto& n = nodes[static_cast<std::size_t>(i)];
+    if (n.split < 0) continue;
+    if (n.split >= ns || n.left <= i || n.left >= nn || n.right <= i || n.right >= nn)
+      bad_model(file, "forest: node " + std::to_string(i) + " refers to a split or child that does not exist");
+  }
+  for (int i = 0; i < ns; ++i) {
+    const auto& sp = splits[static_cast<std::size_t>(i)];
+    if (sp.varIdx < 0 || sp.varIdx >= kClassicFeatureSize || (sp.next >= 0 && (sp.next <= i || sp.next >= ns)))
+      bad_model(file, "forest: split " + std::to_string(i) + " is not a split on one of the features");
+  }
+}
+
+}  // namespace
+
 ClassicSignModel load_classic_sign_model(const std::string& file) {
   {
     std::ifstream probe(file);
@@ -266,7 +329,25 @@ ClassicSignModel load_classic_sign_model(const std::string& file) {
     if (!fs.open(file, cv::FileStorage::READ)) bad_model(file, "not an OpenCV YAML/XML file");
   } catch (const cv::Exception& e) {
     bad_model(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error out on some malformed keys (found by fuzzing)
+    bad_model(file, std::string("not an OpenCV YAML/XML file (") + e.what() + ")");
   }
+  // OpenCV asserts (cv::Exception) on a node of the wrong kind (a key looked up in a list, a
+  // matrix whose data does not match its rows x cols): every such file is bad input (found by fuzzing)
+  try {
+    return read_classic_sign_model(fs, file);
+  } catch (const cv::Exception& e) {
+    bad_model(file, std::string("not a classic sign model OpenCV can read (") + e.msg + ")");
+  }
+}
+
+namespace {
+
+ClassicSignModel read_classic_sign_model(const cv::FileStorage& fs, const std::string& file) {
+  if (!fs.root().isMap()) bad_model(file, "expected a map with kind: auriga_classic_signs at the top");
   const cv::FileNode kind = fs["kind"];
   if (kind.empty() || !kind.isString() || static_cast<std::string>(kind) != "auriga_classic_signs")
     bad_model(file, "kind: expected auriga_classic_signs (is this a classic sign model? a .onnx goes with "
@@ -285,14 +366,43 @@ ClassicSignModel load_classic_sign_model(const std::string& file) {
   p["work_scale"] >> m.proposals.work_scale;
   p["min_box_px"] >> m.proposals.min_box_px;
   p["max_proposals"] >> m.proposals.max_proposals;
+  // the detector runs with these (work_scale 0 made cv::resize assert in detect(), which must not
+  // throw: found by fuzzing), so they are held to the ranges of signs.classic
+  const ClassicSignConfig& q = m.proposals;
+  auto range = [&](const char* key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      bad_model(file, std::string("proposals.") + key + " = " + std::to_string(v) + ": expected " + std::to_string(lo) +
+                          " to " + std::to_string(hi));
+  };
+  range("roi_top", q.roi_top, 0.0, 1.0);
+  range("roi_bottom", q.roi_bottom, 0.0, 1.0);
+  if (q.roi_bottom <= q.roi_top) bad_model(file, "proposals.roi_bottom: must be greater than proposals.roi_top");
+  range("work_scale", q.work_scale, 0.1, 1.0);
+  range("min_box_px", q.min_box_px, 1, 1000);
+  range("max_proposals", q.max_proposals, 1, 1000);
   cv::Mat cor;
-  fs["correction"] >> cor;
+  {
+    // the declared size first: OpenCV allocates rows x cols before it reads the data (`rows: z2`
+    // ran out of memory: found by fuzzing)
+    const cv::FileNode n = fs["correction"];
+    const std::string want = "correction: expected a " + std::to_string(m.names.size()) + "x4 float matrix (one row per name)";
+    if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["data"].isSeq()) bad_model(file, want);
+    if (static_cast<int>(n["rows"]) != static_cast<int>(m.names.size()) || static_cast<int>(n["cols"]) != 4 ||
+        n["data"].size() != 4 * m.names.size())
+      bad_model(file, want);
+    n >> cor;
+  }
   if (cor.rows != static_cast<int>(m.names.size()) || cor.cols != 4 || cor.type() != CV_32F)
     bad_model(file, "correction: expected a " + std::to_string(m.names.size()) + "x4 float matrix (one row per name)");
-  for (int i = 0; i < cor.rows; ++i)
+  for (int i = 0; i < cor.rows; ++i) {
+    for (int j = 0; j < 4; ++j)
+      if (!(std::abs(cor.at<float>(i, j)) <= 10.0f))  // e^10: no box is corrected by more
+        bad_model(file, "correction: row " + std::to_string(i) + " has a value that is not finite or beyond +-10");
     m.correction.push_back({cor.at<float>(i, 0), cor.at<float>(i, 1), cor.at<float>(i, 2), cor.at<float>(i, 3)});
+  }
   const cv::FileNode forest = fs["forest"];
   if (!forest.isMap()) bad_model(file, "forest: expected the trained random forest");
+  check_forest_header(forest, file, static_cast<int>(m.names.size()));
   try {
     m.forest = cv::ml::RTrees::create();
     m.forest->read(forest);
@@ -303,8 +413,11 @@ ClassicSignModel load_classic_sign_model(const std::string& file) {
   if (m.forest->getVarCount() != kClassicFeatureSize)
     bad_model(file, "forest: expects " + std::to_string(m.forest->getVarCount()) + " features, this build computes " +
                         std::to_string(kClassicFeatureSize));
+  check_forest_trees(*m.forest, file);
   return m;
 }
+
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // training

@@ -129,6 +129,10 @@ SignDistanceCurve read_curve(const cv::FileNode& n, const std::string& file, con
 
 }  // namespace
 
+namespace {
+SignDistanceModel read_sign_distance(const cv::FileStorage& fs, const std::string& file);
+}  // namespace
+
 SignDistanceModel load_sign_distance(const std::string& file) {
   {
     std::ifstream probe(file);
@@ -139,14 +143,34 @@ SignDistanceModel load_sign_distance(const std::string& file) {
     if (!fs.open(file, cv::FileStorage::READ)) bad_file(file, "not an OpenCV YAML/XML file");
   } catch (const cv::Exception& e) {
     bad_file(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error out on some malformed keys (found by fuzzing)
+    bad_file(file, std::string("not an OpenCV YAML/XML file (") + e.what() + ")");
   }
+  // OpenCV asserts (cv::Exception) on a node of the wrong kind (a key looked up in a list, a
+  // matrix whose data does not match its size): every such file is bad input (found by fuzzing)
+  try {
+    return read_sign_distance(fs, file);
+  } catch (const cv::Exception& e) {
+    bad_file(file, std::string("not a sign distance calibration OpenCV can read (") + e.msg + ")");
+  }
+}
+
+namespace {
+
+SignDistanceModel read_sign_distance(const cv::FileStorage& fs, const std::string& file) {
   const cv::FileNode root = fs.root();
+  if (!root.isMap()) bad_file(file, "expected a map with kind: auriga_sign_distance at the top");
   const cv::FileNode kind = root["kind"];
   if (kind.empty() || !kind.isString() || static_cast<std::string>(kind) != "auriga_sign_distance")
     bad_file(file, "kind: expected auriga_sign_distance (is this a sign distance calibration?)");
   SignDistanceModel m;
-  m.calibration_height_px = static_cast<int>(read_number(root, "calibration_height_px", file, ""));
-  if (m.calibration_height_px < 1) bad_file(file, "calibration_height_px: must be >= 1");
+  // checked as a number before it becomes an int (6.2e11 overflowed the cast: found by fuzzing)
+  const double height = read_number(root, "calibration_height_px", file, "");
+  if (!(height >= 1 && height <= 100000)) bad_file(file, "calibration_height_px: must be 1 to 100000");
+  m.calibration_height_px = static_cast<int>(height);
   m.fx = read_number(root, "fx", file, "");
   m.cx = read_number(root, "cx", file, "");
   if (!(m.fx > 0)) bad_file(file, "fx: must be > 0");
@@ -162,6 +186,8 @@ SignDistanceModel load_sign_distance(const std::string& file) {
     bad_file(file, "min_distance_m, max_distance_m: must satisfy 0 <= min < max");
   return m;
 }
+
+}  // namespace
 
 void save_sign_distance(const SignDistanceModel& m, const std::string& file) {
   cv::FileStorage fs(file, cv::FileStorage::WRITE);

@@ -1,0 +1,8 @@
+path: .
+train: images/train
+val: images/val
+nc: 3@
+names: [stop, parking, priority]
+#labels
+0 0.5`0.5 0.25 0.25
+2 0.1 0.9001 1 1

@@ -1,0 +1,4 @@
+nc: 2
+names:
+  - stop
+  - 'no_entry'

@@ -1,0 +1,1 @@
+names: {0: stop, 1: 'traffic_light_red', 2: "one way"}
