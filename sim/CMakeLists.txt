@@ -14,6 +14,7 @@ target_link_libraries(auriga_sim_report PUBLIC auriga::tracks auriga::sim_archiv
 # Bullet world, vehicle, actuators, sensors, scheduler, closed loop, recorder, CLI.
 add_library(auriga_sim
   src/world.cpp
+  src/actors.cpp
   src/vehicle.cpp
   src/actuators.cpp
   src/sensors.cpp
@@ -23,6 +24,7 @@ add_library(auriga_sim
   src/vehicle_sim.cpp
   src/scenario.cpp
   src/runner.cpp
+  src/parking.cpp
   src/eval_lanes.cpp
   src/signs/yolo_dataset.cpp
   src/signs/sign_tools.cpp

@@ -7,6 +7,7 @@
 //   camera, lighting, render        the rendered camera
 //   stack                           the robot's software (tracker, controller, gains, failsafe)
 //   props                           signs, boxes, traffic lights
+//   actors                          stopped cars in the lane, pedestrians on a schedule
 //   outputs                         what a run writes
 //
 // Loading goes through the field lists (archive.hpp): unknown keys, wrong types and values out
@@ -21,9 +22,11 @@
 #include <vector>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/actors.hpp"
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
+#include "auriga/tracks/features.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/props.hpp"
 #include "auriga/tracks/road.hpp"
@@ -45,6 +48,9 @@ struct TrackSpec {
   /// false: a road whose driving lane bends tighter than the vehicle can turn is an error at
   /// load; true: a warning (studies of the limit)
   bool allow_infeasible_turns = false;
+  /// road features (parking zones, stop lines, crosswalks, highway sections), added to the
+  /// road's own (a road file's `features`); checked against the road at load
+  tracks::RoadFeatures features;
 };
 template <class Ar>
 void fields(Ar& ar, TrackSpec& c) {
@@ -59,6 +65,7 @@ void fields(Ar& ar, TrackSpec& c) {
      "generated roads keep the lanes driven at this times the vehicle's smallest turning radius");
   ar("allow_infeasible_turns", c.allow_infeasible_turns, "", 0, 1,
      "a driving lane tighter than the vehicle can turn is a warning, not an error");
+  ar("features", c.features, "road features placed by station (docs/tracks.md), added to the road's own");
 }
 
 /// Start pose on the road.
@@ -121,6 +128,7 @@ struct Scenario {
                                       // the road's driving lane's, except keys the scenario sets
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
+  ActorsSpec actors;
   OutputSpec outputs;
 };
 template <class Ar>
@@ -145,6 +153,7 @@ void fields(Ar& ar, Scenario& c) {
      "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
+  ar("actors", c.actors, "stopped cars in the lane and pedestrians on a schedule");
   ar("outputs", c.outputs, "optional outputs");
 }
 
@@ -163,6 +172,8 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
 std::string save_scenario(const Scenario& s);
 
 /// Cross-field checks; throws ScenarioError naming the field and the rule.
+/// Parking on but a sensor it needs missing from sim.sensors.range: the message ("" when fine).
+std::string parking_sensor_message(const Scenario& s);
 void validate(const Scenario& s);
 
 /// m: the smallest radius the vehicle's rear axle can drive (wheelbase / tan(steering limit)).
@@ -182,8 +193,11 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});
-/// Props with station placement resolved to world coordinates.
+/// Props with station placement resolved to world coordinates, followed by the props of the
+/// road's features (parked cars, feature signs; ids from tracks::kFeaturePropIdBase on).
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road);
+/// The run's props: place_props of the scenario's, then its obstacles (actors.obstacles) as boxes.
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road);
 /// The renderer's settings from the scenario.
 render::RendererConfig renderer_config(const Scenario& s);
 /// The stack's settings with the camera model taken from the renderer when asked to.
