@@ -11,6 +11,9 @@ struct Wheel {
   double radius_m = 0.0325;  // m
   int ticks = 20;
 };
+// before Car, whose defaulted == uses it: declared after it, clang (the sanitizer build of
+// scripts/ci-reliability) finds no == for the member and deletes Car's; gcc accepted it
+bool operator==(const Wheel& a, const Wheel& b) { return a.radius_m == b.radius_m && a.ticks == b.ticks; }
 template <class Ar>
 void fields(Ar& ar, Wheel& c) {
   ar("radius_m", c.radius_m, "m", 0.001, 1.0, "wheel radius");
@@ -41,7 +44,6 @@ void fields(Ar& ar, Car& c) {
   ar("wheel", c.wheel, "the wheel");
   ar("spares", c.spares, "spare wheels");
 }
-bool operator==(const Wheel& a, const Wheel& b) { return a.radius_m == b.radius_m && a.ticks == b.ticks; }
 
 }  // namespace demo
 
