@@ -11,7 +11,9 @@
 //    anchor decode (cell centre -+ distance x stride) is done here, on the cells whose best class
 //    passes the score threshold only.
 // The frame is letterboxed (aspect kept, grey 114 padding, centred, as Ultralytics does) to the
-// model's input size, read from the ONNX file's graph input.
+// model's input size, read from the ONNX file's graph input. A model whose ONNX metadata holds
+// `auriga_roi` = "TOP,BOTTOM" (fractions of the frame height, scripts/train-signs --roi) sees only
+// those frame rows (the band where signs can be): rows [floor(TOP H + 0.5), floor(BOTTOM H + 0.5)).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -442,6 +444,7 @@ class YoloOnnxDetector final : public SignDetector {
     const OnnxHeader header = read_onnx_header(bytes);
     if (!header.parsed) bad(model_, "not an ONNX model (its protobuf does not parse)");
     input_size(c, header);
+    read_roi(header);
     load_names(c, header);
     try {
       net_ = cv::dnn::readNetFromONNX(reinterpret_cast<const char*>(bytes.data()), bytes.size());
@@ -471,10 +474,13 @@ class YoloOnnxDetector final : public SignDetector {
     if (frame.empty() || frame.type() != CV_8UC3) return {};
     std::vector<SignDetection> dets;
     try {
-      // letterbox: scale to fit, centred on grey
-      const double r = std::min(static_cast<double>(in_w_) / frame.cols, static_cast<double>(in_h_) / frame.rows);
-      const int nw = std::clamp(static_cast<int>(std::lround(frame.cols * r)), 1, in_w_);
-      const int nh = std::clamp(static_cast<int>(std::lround(frame.rows * r)), 1, in_h_);
+      // the model's band of rows, then letterbox: scale to fit, centred on grey
+      const int y0 = std::clamp(static_cast<int>(std::floor(roi_top_ * frame.rows + 0.5)), 0, frame.rows - 1);
+      const int y1 = std::clamp(static_cast<int>(std::floor(roi_bottom_ * frame.rows + 0.5)), y0 + 1, frame.rows);
+      const cv::Mat band = frame.rowRange(y0, y1);
+      const double r = std::min(static_cast<double>(in_w_) / band.cols, static_cast<double>(in_h_) / band.rows);
+      const int nw = std::clamp(static_cast<int>(std::lround(band.cols * r)), 1, in_w_);
+      const int nh = std::clamp(static_cast<int>(std::lround(band.rows * r)), 1, in_h_);
       const int px = (in_w_ - nw) / 2, py = (in_h_ - nh) / 2;
       if (nw != last_w_ || nh != last_h_) {
         letterboxed_.setTo(cv::Scalar::all(114));
@@ -482,10 +488,10 @@ class YoloOnnxDetector final : public SignDetector {
         last_h_ = nh;
       }
       cv::Mat roi = letterboxed_(cv::Rect(px, py, nw, nh));
-      if (nw == frame.cols && nh == frame.rows)
-        frame.copyTo(roi);
+      if (nw == band.cols && nh == band.rows)
+        band.copyTo(roi);
       else
-        cv::resize(frame, roi, roi.size(), 0, 0, cv::INTER_LINEAR);
+        cv::resize(band, roi, roi.size(), 0, 0, cv::INTER_LINEAR);
       cv::dnn::blobFromImage(letterboxed_, blob_, 1.0 / 255.0, cv::Size(), cv::Scalar(), true, false, CV_32F);
       net_.setInput(blob_);
       net_.forward(outs_, outputs_);
@@ -497,7 +503,8 @@ class YoloOnnxDetector final : public SignDetector {
       const float inv = static_cast<float>(1.0 / r);
       const cv::Rect2f frame_box(0, 0, static_cast<float>(frame.cols), static_cast<float>(frame.rows));
       for (auto& d : dets) {
-        cv::Rect2f b((d.box.x - px) * inv, (d.box.y - py) * inv, d.box.width * inv, d.box.height * inv);
+        cv::Rect2f b((d.box.x - px) * inv, (d.box.y - py) * inv + static_cast<float>(y0), d.box.width * inv,
+                     d.box.height * inv);
         d.box = b & frame_box;
       }
       dets.erase(std::remove_if(dets.begin(), dets.end(), [](const SignDetection& d) { return d.box.area() <= 0; }),
@@ -537,6 +544,20 @@ class YoloOnnxDetector final : public SignDetector {
       in_w_ = in_h_ = want;
     }
     if (in_w_ > 4096 || in_h_ > 4096) bad(model_, "input " + std::to_string(in_w_) + "x" + std::to_string(in_h_) + " larger than 4096");
+  }
+
+  void read_roi(const OnnxHeader& h) {
+    for (const auto& [key, value] : h.metadata) {
+      if (key != "auriga_roi") continue;
+      std::istringstream in(value);
+      double top = -1, bottom = -1;
+      char comma = 0;
+      in >> top >> comma >> bottom;
+      if (!in || comma != ',' || !(in >> std::ws).eof() || !(top >= 0 && top < bottom && bottom <= 1))
+        bad(model_, "metadata auriga_roi = '" + value + "': expected 'TOP,BOTTOM', fractions of the frame height with 0 <= TOP < BOTTOM <= 1");
+      roi_top_ = top;
+      roi_bottom_ = bottom;
+    }
   }
 
   void load_names(const SignsConfig& c, const OnnxHeader& h) {
@@ -702,6 +723,7 @@ class YoloOnnxDetector final : public SignDetector {
   float nms_iou_;
   int max_detections_;
   int in_w_ = 0, in_h_ = 0;
+  double roi_top_ = 0.0, roi_bottom_ = 1.0;  // fractions of the frame height (metadata auriga_roi)
   cv::dnn::Net net_;
   std::vector<std::string> outputs_;
   Layout layout_ = Layout::Decoded;

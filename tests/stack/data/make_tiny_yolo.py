@@ -12,6 +12,10 @@ checks the decoder, the letterbox mapping and the per-class NMS exactly, without
   tiny_heads.onnx       [1, 18, 4, 4] + [1, 18, 2, 2]: head maps, 4 sides x 4 DFL bins + 2 class logits
   tiny_distances.onnx   [1, 6, 4, 4]: head map with the distances themselves (R = 1)
   tiny_unsupported.onnx a graph ending in an operator cv::dnn 4.6 does not import (NonZero)
+  tiny_roi.onnx         tiny_distances.onnx with metadata auriga_roi = 0.25,0.75 (the backend
+                        letterboxes only those frame rows); its class-1 logit is 4 - 40 x the
+                        input's mean of channel 0, so the box is found only on a black band
+  tiny_bad_roi.onnx     metadata auriga_roi = 0.8,0.2 (upside down)
 """
 import os
 import sys
@@ -23,15 +27,19 @@ from onnx import TensorProto, helper
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def constant_model(outputs, metadata=None, tail=None):
-    """outputs: list of (name, numpy array of the output's full shape)."""
+def constant_model(outputs, metadata=None, tail=None, weights=None):
+    """outputs: list of (name, numpy array of the output's full shape); weights: {name: {flat
+    output index: (w0, w1, w2)}} input-mean weights of some outputs (else zero)."""
     nodes = [helper.make_node("GlobalAveragePool", ["images"], ["pooled"])]
     inits = []
     graph_outputs = []
     for name, value in outputs:
         value = np.asarray(value, dtype=np.float32)
         n = int(value.size)
-        inits.append(helper.make_tensor(name + "_w", TensorProto.FLOAT, [n, 3, 1, 1], np.zeros(n * 3, np.float32)))
+        w = np.zeros((n, 3), np.float32)
+        for k, v in (weights or {}).get(name, {}).items():
+            w[k] = v
+        inits.append(helper.make_tensor(name + "_w", TensorProto.FLOAT, [n, 3, 1, 1], w.reshape(-1)))
         inits.append(helper.make_tensor(name + "_b", TensorProto.FLOAT, [n], value.reshape(-1)))
         inits.append(helper.make_tensor(name + "_shape", TensorProto.INT64, [value.ndim], list(value.shape)))
         nodes.append(helper.make_node("Conv", ["pooled", name + "_w", name + "_b"], [name + "_flat"], kernel_shape=[1, 1]))
@@ -111,6 +119,10 @@ def main():
         "tiny_heads.onnx": constant_model([("p3", heads()[0]), ("p4", heads()[1])]),
         "tiny_distances.onnx": constant_model([("p3", distances())]),
         "tiny_unsupported.onnx": constant_model([("output0", a.T[None])], tail="NonZero"),
+        # the class-1 logit of cell y=2 x=1 (flat index of [0, 5, 2, 1] in [1, 6, 4, 4])
+        "tiny_roi.onnx": constant_model([("p3", distances())], metadata={"auriga_roi": "0.25,0.75"},
+                                        weights={"p3": {5 * 16 + 2 * 4 + 1: (-40.0, 0.0, 0.0)}}),
+        "tiny_bad_roi.onnx": constant_model([("p3", distances())], metadata={"auriga_roi": "0.8,0.2"}),
     }
     for name, model in models.items():
         onnx.save(model, os.path.join(out, name))

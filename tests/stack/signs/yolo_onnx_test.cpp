@@ -114,6 +114,31 @@ TEST(YoloOnnx, DecodesHeadMapsThatEndAtTheDistances) {
   expect_box(d[0], 1, static_cast<float>(1.0 / (1.0 + std::exp(-4.0))), 2, 8, 12, 7);
 }
 
+// A model with metadata auriga_roi = 0.25,0.75 sees frame rows [16, 48) of a 64-row frame: the
+// 32x32 band goes into the 32x32 input unscaled, and boxes come back shifted down by 16. Its
+// class logit falls with the input's brightness, so it fires only when the band it sees is dark
+// (the white rows outside the band must not reach the network).
+TEST(YoloOnnx, ModelRegionOfInterestLetterboxesOnlyItsBandOfRows) {
+  const std::string model = stage("yolo_roi", "tiny_roi.onnx", "names: [stop, parking]\n");
+  auto det = make_sign_detector(config(model));
+  cv::Mat frame(64, 32, CV_8UC3, cv::Scalar::all(255));
+  frame.rowRange(16, 48).setTo(cv::Scalar::all(0));
+  const auto d = det->detect(frame, 0.0);
+  ASSERT_EQ(d.size(), 1u);
+  expect_box(d[0], 1, static_cast<float>(1.0 / (1.0 + std::exp(-4.0))), 4, 32, 24, 14);
+  // the same dark pixels outside the band only: nothing
+  cv::Mat outside(64, 32, CV_8UC3, cv::Scalar::all(0));
+  outside.rowRange(16, 48).setTo(cv::Scalar::all(255));
+  EXPECT_TRUE(det->detect(outside, 0.0).empty());
+}
+
+TEST(YoloOnnxBadInput, UpsideDownRegionOfInterestInTheMetadataIsNamed) {
+  const std::string model = stage("yolo_bad_roi", "tiny_bad_roi.onnx", "names: [stop, parking]\n");
+  const std::string e = load_error(config(model));
+  EXPECT_NE(e.find(model + ": metadata auriga_roi = '0.8,0.2'"), std::string::npos) << e;
+  EXPECT_NE(e.find("0 <= TOP < BOTTOM <= 1"), std::string::npos) << e;
+}
+
 TEST(YoloOnnx, MaxDetectionsKeepsTheBest) {
   auto c = config(stage("yolo_max", "tiny_decoded.onnx", kTwoNames));
   c.max_detections = 2;
