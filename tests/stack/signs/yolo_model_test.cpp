@@ -2,9 +2,9 @@
 // renderer makes: each of the nine BFMC signs, about 0.8 m ahead on the right, is found with
 // its class and a box that overlaps the renderer's truth box (IoU > 0.5) at score 0.25
 // (Ultralytics' default confidence), and so is a traffic light in each of its three states; on
-// the CPU. Label `model`, out of the default run: the model shipped now (val mAP@0.5 0.37) fails
-// it for parking, crosswalk, highway_entrance, highway_exit, one_way and no_entry (see
-// docs/signs.md); run it after retraining.
+// the CPU. Label `model`, out of the default run: the model shipped now (12 epochs on 3200
+// images, held-out mAP@0.5 0.57) finds 11 of the 12 classes and fails it for stop, which it
+// boxes well (IoU 0.95) but calls no_entry (see docs/signs.md); run it after retraining.
 #include <algorithm>
 #include <filesystem>
 #include <numbers>
@@ -63,8 +63,12 @@ TEST(YoloSignModel, ShippedModelFindsEachClassInRenderedFrames) {
     const cv::Rect2f want(it->box);
     const auto found = det->detect(frame, 0.0);
     double best = 0;
-    for (const auto& d : found)
+    std::string seen;
+    for (const auto& d : found) {
       if (d.class_id == type) best = std::max(best, iou(d.box, want));
-    EXPECT_GT(best, 0.5) << found.size() << " detections";
+      seen += " " + det->class_names()[static_cast<std::size_t>(d.class_id)] + " (score " + std::to_string(d.score) +
+              ", IoU " + std::to_string(iou(d.box, want)) + ")";
+    }
+    EXPECT_GT(best, 0.5) << found.size() << " detections:" << seen;
   }
 }
