@@ -1,5 +1,6 @@
 #include "auriga/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include "auriga/render/camera.hpp"
 #include "auriga/render/lighting.hpp"
 #include "auriga/tracks/io.hpp"
+#include "auriga/tracks/yaml_key_path.hpp"
 
 namespace auriga::sim {
 
@@ -88,12 +90,95 @@ bool has_key(const YAML::Node& root, std::initializer_list<const char*> path) {
   return true;
 }
 
+// file:line:column of the node at `path` (keys and list indices), or of the deepest node of it
+// that the document has; just the file when none has a mark (a --set override)
+std::string where_in(const YAML::Node& root, const std::vector<std::string>& path, const std::string& source) {
+  // const lookups: they never add the keys they miss to the document
+  const YAML::Node doc = root;
+  std::vector<YAML::Node> chain = {doc};
+  YAML::Mark mark = doc.Mark();
+  for (const std::string& k : path) {
+    const YAML::Node& n = chain.back();
+    YAML::Node next;
+    if (n.IsSequence()) {
+      const std::size_t i = std::stoul(k);
+      if (i >= n.size()) break;
+      next = n[i];
+    } else if (n.IsMap() && n[k]) {
+      next = n[k];
+    } else {
+      break;
+    }
+    chain.push_back(next);
+    if (next.Mark().line >= 0) mark = next.Mark();
+  }
+  if (mark.line < 0) return source;
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
 bool divides(double rate_hz, int physics_hz) {
   const double ticks = physics_hz / rate_hz;
   return rate_hz > 0 && std::abs(ticks - std::round(ticks)) < 1e-9 && std::round(ticks) >= 1;
 }
 
+// "parking[2].bay_depth_m" of the road's merged features -> the scenario's own key (its lists
+// follow the road's own entries), positioned at the scenario's node
+std::string feature_error_message(const tracks::FeatureError& e, const YAML::Node& root, const std::string& source,
+                                  const tracks::Road& road, const Scenario& s) {
+  std::string key = e.key(), what = e.what();
+  const auto bracket = key.find('[');
+  if (bracket != std::string::npos) {
+    const std::string list = key.substr(0, bracket);
+    const std::size_t close = key.find(']', bracket);
+    const std::size_t i = std::stoul(key.substr(bracket + 1, close - bracket - 1));
+    const tracks::RoadFeatures& all = road.features();
+    const std::size_t total = list == "parking" ? all.parking.size()
+                              : list == "stop_lines" ? all.stop_lines.size()
+                              : list == "crosswalks" ? all.crosswalks.size()
+                                                     : all.highway.size();
+    const std::size_t mine = list == "parking" ? s.track.features.parking.size()
+                             : list == "stop_lines" ? s.track.features.stop_lines.size()
+                             : list == "crosswalks" ? s.track.features.crosswalks.size()
+                                                    : s.track.features.highway.size();
+    const std::size_t own = total - mine;
+    if (i >= own && own > 0) {
+      // rename every mention of the merged index in the message
+      const std::string from = list + "[" + std::to_string(i) + "]", to = list + "[" + std::to_string(i - own) + "]";
+      for (std::size_t p = what.find(from); p != std::string::npos; p = what.find(from, p + to.size()))
+        what.replace(p, from.size(), to);
+      key.replace(0, close + 1, to);
+    } else if (i < own) {
+      what = "(the road's own features) " + what;
+    }
+  }
+  std::string where = source;
+  if (root.IsMap() && root["track"] && root["track"]["features"]) {
+    const YAML::Node n = tracks::yaml_node_at(root["track"]["features"], key);
+    if (n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+  }
+  return where + ": track.features." + key + ": " + what;
+}
+
 }  // namespace
+
+std::string parking_sensor_message(const Scenario& s) {
+  const auto& p = s.stack.parking;
+  if (!p.enabled) return {};
+  const int n = static_cast<int>(s.sim.sensors.range.size());
+  const int side = p.side == stack::ParkingSide::Right ? p.right_sensor : p.left_sensor;
+  const std::pair<const char*, int> need[] = {
+      {p.side == stack::ParkingSide::Right ? "right_sensor" : "left_sensor", side},
+      {"front_sensor", p.front_sensor},
+      {"rear_sensor", p.rear_sensor}};
+  for (const auto& [key, idx] : need) {
+    if (idx < n) continue;
+    std::ostringstream m;
+    m << "stack.parking." << key << " = " << idx << ": sim.sensors.range has " << n
+      << " sensor(s); parking needs this one (the side sensor maps the roadside, front and rear guard the moves)";
+    return m.str();
+  }
+  return {};
+}
 
 void validate(const Scenario& s) {
   auto section = [&](const std::string& name, auto&& check) {
@@ -145,6 +230,7 @@ void validate(const Scenario& s) {
       << s.camera.mount_y_m << ")";
     throw ScenarioError(m.str());
   }
+  if (const std::string m = parking_sensor_message(s); !m.empty()) throw ScenarioError(s.name + ": " + m);
   std::vector<int> ids;
   for (std::size_t i = 0; i < s.props.size(); ++i) {
     for (int id : ids)
@@ -206,6 +292,20 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
   // a generated road keeps the lanes driven where the vehicle can turn, with a margin
   if (s.track.source == TrackSource::Generated && !has_key(root, {"track", "generator", "min_lane_radius_m"}))
     s.track.generator.min_lane_radius_m = s.track.turn_radius_margin * vehicle_min_turn_radius_m(s);
+  if (const std::string m = parking_sensor_message(s); !m.empty()) {
+    // at the range list when the file has one, else at stack.parking
+    std::string where = source;
+    YAML::Node at;
+    if (root.IsMap() && root["sim"] && root["sim"]["sensors"] && root["sim"]["sensors"]["range"])
+      at = root["sim"]["sensors"]["range"];
+    else if (root.IsMap() && root["stack"] && root["stack"]["parking"])
+      at = root["stack"]["parking"];
+    if (at) {
+      const YAML::Mark mark = at.Mark();
+      if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    }
+    throw ScenarioError(where + ": " + m);
+  }
   try {
     validate(s);
   } catch (const ScenarioError& e) {
@@ -223,6 +323,27 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
   } catch (const ScenarioError& e) {
     throw ScenarioError(source + ": track.file: " + e.what());
   }
+  // the scenario's features against the road (after the road's own, which its file checked)
+  if (!s.track.features.empty()) {
+    try {
+      tracks::validate_features(road.features(), road);
+    } catch (const tracks::FeatureError& e) {
+      throw ScenarioError(feature_error_message(e, root, source, road, s));
+    }
+  }
+  {
+    std::vector<int> ids;
+    for (const auto& p : tracks::feature_props(road)) ids.push_back(p.id);
+    for (std::size_t i = 0; i < s.props.size(); ++i)
+      if (std::find(ids.begin(), ids.end(), s.props[i].id) != ids.end()) {
+        std::string where = source;
+        const YAML::Node n = tracks::yaml_node_at(root, "props[" + std::to_string(i) + "].id");
+        if (n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+        throw ScenarioError(where + ": props[" + std::to_string(i) + "].id = " + std::to_string(s.props[i].id) +
+                            ": taken by a road feature's prop (ids from " +
+                            std::to_string(tracks::kFeaturePropIdBase) + " on)");
+      }
+  }
   if (const std::string m = infeasible_turn_message(s, road); !m.empty()) {
     // at the track map's position when the file has one
     std::string where = source;
@@ -232,6 +353,12 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     }
     if (!s.track.allow_infeasible_turns) throw ScenarioError(where + ": " + m);
     std::cerr << "warning: " << where << ": " << m << " (allowed: track.allow_infeasible_turns)\n";
+  }
+  // actors against the road: on the track, schedules that can be walked, unique ids
+  try {
+    validate(s.actors, road, s.props);
+  } catch (const ActorError& e) {
+    throw ScenarioError(where_in(root, e.path, source) + ": " + e.what());
   }
   // the stack's lane geometry is the road's, except what the scenario sets
   if (s.stack_lanes_from_road) {
@@ -259,7 +386,9 @@ std::string save_scenario(const Scenario& s) {
   return "# resolved AurigaSim scenario: every key, defaults filled in\n" + YamlWriter::write(s);
 }
 
-tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
+namespace {
+
+tracks::Road base_road(const Scenario& s, const fs::path& base_dir) {
   switch (s.track.source) {
     case TrackSource::Preset: return tracks::preset(s.track.preset);
     case TrackSource::Generated: return tracks::generate(s.track.generator, s.track.seed);
@@ -276,6 +405,24 @@ tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
   throw ScenarioError("track.source: unknown");
 }
 
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+}  // namespace
+
+tracks::Road build_road(const Scenario& s, const fs::path& base_dir) {
+  tracks::Road road = base_road(s, base_dir);
+  if (s.track.features.empty()) return road;
+  tracks::RoadFeatures f = road.features();
+  append(f.parking, s.track.features.parking);
+  append(f.stop_lines, s.track.features.stop_lines);
+  append(f.crosswalks, s.track.features.crosswalks);
+  append(f.highway, s.track.features.highway);
+  return road.with_features(std::move(f));
+}
+
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road) {
   std::vector<tracks::Prop> out = props;
   for (auto& p : out) {
@@ -288,6 +435,14 @@ std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, co
     p.yaw_rad = road.centerline().heading_at(s) + p.yaw_rad;
     p.station_m = -1.0;  // resolved
   }
+  const std::vector<tracks::Prop> features = tracks::feature_props(road);
+  out.insert(out.end(), features.begin(), features.end());
+  return out;
+}
+
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road) {
+  std::vector<tracks::Prop> out = place_props(s.props, road);
+  for (const auto& p : obstacle_props(s.actors, road)) out.push_back(p);
   return out;
 }
 

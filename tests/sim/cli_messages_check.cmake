@@ -45,3 +45,18 @@ file(SIZE ${OUT}/frame_labels_colour.png colour)
 if(NOT colour GREATER raw)
   message(FATAL_ERROR "the colour label image (${colour} bytes) should hold more than the raw ids (${raw} bytes)")
 endif()
+
+# bad actor input: a pedestrian schedule that does not increase, an obstacle off the track (exit 2,
+# file:line:column and the key)
+file(WRITE ${OUT}/bad_schedule.yaml "name: bad\nactors:\n  pedestrians:\n    - id: 5\n      station_m: 2\n      schedule_s: [1.0, 9.0, 8.0]\n")
+execute_process(COMMAND ${EXE} run ${OUT}/bad_schedule.yaml --out ${OUT}/bad_schedule
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "bad_schedule.yaml:6:30: actors.pedestrians\\[0\\].schedule_s\\[2\\]: departure times must increase")
+  message(FATAL_ERROR "a schedule that does not increase must be named (exit 2): ${rc} ${err}")
+endif()
+file(WRITE ${OUT}/off_track.yaml "name: bad\nactors:\n  obstacles:\n    - {id: 3, station_m: 40.0}\n")
+execute_process(COMMAND ${EXE} run ${OUT}/off_track.yaml --out ${OUT}/off_track
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "off_track.yaml:4:26: actors.obstacles\\[0\\].station_m: off the track")
+  message(FATAL_ERROR "an obstacle off the track must be named (exit 2): ${rc} ${err}")
+endif()

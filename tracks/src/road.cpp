@@ -239,12 +239,47 @@ struct Road::Index {
   double trust_m = 0.0;  // a local minimum closer than this is the global one (within the reach)
 };
 
-Road::Road(Centerline centerline, LaneLayout layout, std::string name)
-    : centerline_(std::move(centerline)), layout_(std::move(layout)), name_(std::move(name)) {
+Road::Road(Centerline centerline, LaneLayout layout, std::string name, RoadFeatures features)
+    : centerline_(std::move(centerline)), layout_(std::move(layout)), features_(std::move(features)),
+      name_(std::move(name)) {
   if (!centerline_.segments().empty()) index_ = build_index(centerline_);
   if (layout_.driving_lane >= 0 && layout_.driving_lane < layout_.lane_count) {
     lane_offset_m_ = layout_.lane_center_offset_m(layout_.driving_lane);
   }
+  highway_layout_ = LaneLayout::highway(layout_.lane_count);
+  highway_layout_.driving_lane = layout_.driving_lane;
+  if (layout_.driving_lane >= 0 && layout_.driving_lane < layout_.lane_count)
+    highway_lane_offset_m_ = highway_layout_.lane_center_offset_m(layout_.driving_lane);
+  for (const HighwaySection& h : features_.highway) highway_ranges_.emplace_back(h.station_m, h.station_m + h.length_m);
+}
+
+Road Road::with_features(RoadFeatures features) const {
+  Road r = *this;
+  r.features_ = std::move(features);
+  r.highway_ranges_.clear();
+  for (const HighwaySection& h : r.features_.highway) r.highway_ranges_.emplace_back(h.station_m, h.station_m + h.length_m);
+  return r;
+}
+
+namespace {
+// whether station s lies in [a, b) on the road (b may exceed the length on a loop)
+bool in_range(const Centerline& cl, double s, double a, double b) {
+  if (s >= a && s < b) return true;
+  return cl.closed() && s + cl.length_m() >= a && s + cl.length_m() < b;
+}
+}  // namespace
+
+const LaneLayout& Road::layout_at(double s) const {
+  if (highway_ranges_.empty()) return layout_;
+  const double st = centerline_.normalize_station(s);
+  for (const auto& [a, b] : highway_ranges_)
+    if (in_range(centerline_, st, a, b)) return highway_layout_;
+  return layout_;
+}
+
+double Road::lane_offset_at(double s) const {
+  if (highway_ranges_.empty()) return lane_offset_m_;
+  return &layout_at(s) == &highway_layout_ ? highway_lane_offset_m_ : lane_offset_m_;
 }
 
 std::shared_ptr<const Road::Index> Road::build_index(const Centerline& cl) {
@@ -405,7 +440,7 @@ Frenet Road::project(const Eigen::Vector2d& q, std::optional<double> hint_statio
   if (closed && station >= cl.length_m()) station -= cl.length_m();
   out.station_m = station;
   out.road_lateral_m = n.dot(q - p.position_m);
-  out.lateral_m = out.road_lateral_m - lane_offset_m_;
+  out.lateral_m = out.road_lateral_m - (highway_ranges_.empty() ? lane_offset_m_ : lane_offset_at(station));
   out.heading_rad = detail::wrap_angle(p.heading_rad);
   out.curvature_1pm = p.curvature_1pm;
   out.segment = best_i;
@@ -422,7 +457,7 @@ Eigen::Vector2d Road::point_at(double s, double road_lateral_m) const {
 
 Pose2 Road::lane_pose_at(double s) const {
   const Pose2 p = centerline_.pose_at(s);
-  const double d = lane_offset_m_;
+  const double d = lane_offset_at(s);
   return {p.position_m + d * Eigen::Vector2d(-std::sin(p.heading_rad), std::cos(p.heading_rad)), p.heading_rad};
 }
 
@@ -486,42 +521,65 @@ std::vector<double> Road::sample_stations(double s0, double s1, double max_chord
 std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
   std::vector<MarkingPiece> out;
   if (centerline_.segments().empty()) return out;
-  const std::vector<Marking> marks = layout_.resolved_markings();
   const double length = length_m();
   const bool closed = centerline_.closed();
+  // station spans of one layout each, in [0, length]: the whole road, or split at the highway
+  // sections' ends (a section across a loop's seam splits there too)
+  struct Span {
+    double a, b;
+    const LaneLayout* layout;
+  };
+  std::vector<Span> spans;
+  if (highway_ranges_.empty()) {
+    spans.push_back({0.0, length, &layout_});
+  } else {
+    std::vector<double> cuts = {0.0, length};
+    for (const auto& [a, b] : highway_ranges_)
+      for (double s : {a, b}) cuts.push_back(closed ? centerline_.normalize_station(s) : std::clamp(s, 0.0, length));
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+      if (cuts[i + 1] > cuts[i]) spans.push_back({cuts[i], cuts[i + 1], &layout_at(0.5 * (cuts[i] + cuts[i + 1]))});
+  }
   for (int m = 0; m <= layout_.lane_count; ++m) {
-    const Marking& mk = marks[static_cast<std::size_t>(m)];
-    if (mk.style == MarkingStyle::None) continue;
-    const double off = layout_.marking_offset_m(m);
-    const double hw = 0.5 * mk.width_m;
-    auto add = [&](double a, double b) {
-      MarkingPiece piece;
-      piece.marking = m;
-      piece.station_begin_m = a;
-      piece.station_end_m = b;
-      for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
-        piece.left_edge.push_back(point_at(s, off + hw));
-        piece.right_edge.push_back(point_at(s, off - hw));
+    for (const Span& span : spans) {
+      const Marking mk = span.layout->resolved_markings()[static_cast<std::size_t>(m)];
+      if (mk.style == MarkingStyle::None) continue;
+      const double off = span.layout->marking_offset_m(m);
+      const double hw = 0.5 * mk.width_m;
+      auto add = [&](double a, double b) {
+        MarkingPiece piece;
+        piece.marking = m;
+        piece.station_begin_m = a;
+        piece.station_end_m = b;
+        piece.offset_m = off;
+        piece.width_m = mk.width_m;
+        piece.style = mk.style;
+        for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
+          piece.left_edge.push_back(point_at(s, off + hw));
+          piece.right_edge.push_back(point_at(s, off - hw));
+        }
+        out.push_back(std::move(piece));
+      };
+      if (mk.style == MarkingStyle::Solid) {
+        add(span.a, span.b);
+        continue;
       }
-      out.push_back(std::move(piece));
-    };
-    if (mk.style == MarkingStyle::Solid) {
-      add(0.0, length);
-      continue;
-    }
-    // dashes start at k * period; on a loop a dash is kept only if it ends at least half a
-    // gap before the seam, so the seam never merges two dashes
-    const double period = mk.dash_on_m + mk.dash_off_m;
-    for (long k = 0;; ++k) {
-      const double a = static_cast<double>(k) * period;
-      if (a >= length) break;
-      double b = a + mk.dash_on_m;
-      if (closed) {
-        if (b > length - 0.5 * mk.dash_off_m) break;
-      } else {
-        b = std::min(b, length);
+      // dashes start at k * period; on a loop a dash is kept only if it ends at least half a
+      // gap before the seam, so the seam never merges two dashes; a span's ends cut its dashes
+      const double period = mk.dash_on_m + mk.dash_off_m;
+      for (long k = static_cast<long>(std::floor(span.a / period));; ++k) {
+        const double a = static_cast<double>(k) * period;
+        if (a >= span.b) break;
+        double b = a + mk.dash_on_m;
+        if (closed) {
+          if (b > length - 0.5 * mk.dash_off_m) break;
+        } else {
+          b = std::min(b, length);
+        }
+        const double a1 = std::max(a, span.a), b1 = std::min(b, span.b);
+        if (b1 - a1 > 1e-9) add(a1, b1);
       }
-      add(a, b);
     }
   }
   return out;

@@ -31,10 +31,40 @@ struct TickRecord {
   double cmd_steer_rad = 0.0;
   double cmd_speed_mps = 0.0;
   std::string state;               // the stack's behaviour state ("drive", "failsafe", "stopped")
+  std::string parking_phase;       // the stack's parking phase ("idle", "search", ..., "parked", ...)
   std::string sign_truth;          // nearest sign or light in view ahead: "class:distance_m" ("" none)
   std::string signs_seen;          // the stack's sign observations published since the last tick:
                                    // "class:distance_m" ('|'-separated; distance "-" when unknown)
   std::string events;              // ';'-separated events of this tick ("departure", "contact:3", ...)
+  // actors (their own file, actors.csv: the timeseries columns stay as they are)
+  bool pedestrian_on_crosswalk = false;  // some pedestrian's footprint overlaps the painted road
+  bool pedestrian_in_lane = false;       // some pedestrian's footprint overlaps the driving lane
+};
+
+/// One pedestrian at one control tick (actors.csv).
+struct ActorRecord {
+  double t_s = 0.0;
+  int id = 0;
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;  // world footprint centre and facing
+  double offset_m = 0.0;           // from the road centre, left positive
+  bool walking = false;
+  bool on_crosswalk = false;       // footprint overlaps the painted road
+  bool in_driving_lane = false;    // footprint overlaps the driving lane
+};
+
+/// Deterministic CSV text of the actor records (header t_s,id,x_m,y_m,yaw_rad,offset_m,walking,
+/// on_crosswalk,in_driving_lane).
+std::string actors_csv(const std::vector<ActorRecord>& rows);
+
+/// One contact of the run (metrics.json "contacts"), from sim::World's contact records.
+struct ContactSummary {
+  int id = 0;                      // the prop's or actor's id
+  bool actor = false;              // a pedestrian (kinematic actor), else a prop
+  double t_s = 0.0;                // when it began
+  double closing_speed_mps = 0.0;  // approach speed along the contact normal just before
+  double peak_impulse_ns = 0.0;    // N s: largest normal impulse of one physics step
+  double total_impulse_ns = 0.0;   // N s: summed over the contact
+  double duration_s = 0.0;         // until the bodies came apart (to the run's end if they did not)
 };
 
 /// Deterministic CSV text of the records (fixed column order, fixed precision).
@@ -62,7 +92,8 @@ struct Metrics {
   double rms_heading_rad = 0.0;
   int lane_departures = 0;         // transitions from in lane to out of lane
   double time_out_of_lane_s = 0.0;
-  int collisions = 0;              // distinct contact starts with props
+  int collisions = 0;              // distinct contact starts with props and actors
+  std::vector<ContactSummary> contacts;  // each of them (filled by the runner; "contacts" when any)
   double distance_m = 0.0;         // path length driven
   double mean_speed_mps = 0.0;
   double steering_total_variation_rad = 0.0;  // sum of |delta steer| over ticks
@@ -88,6 +119,25 @@ struct Metrics {
     double recall = 0.0, precision = 0.0;
     double first_error_median_rel = 0.0, first_error_p95_rel = 0.0;  // distance error at first detection
   } signs;
+  /// Parking (present when stack.parking is on), judged against the truth (sim/parking.hpp).
+  struct Parking {
+    bool enabled = false;
+    bool requested = false;        // the parking sign started the sequence
+    bool declined = false;         // no gap fitted: drove on
+    bool parked = false;           // |lateral offset| <= 3 cm, |heading| <= 5 deg, clear of both neighbours
+    bool reached_parked = false;   // the stack said "parked" (whatever the judgement)
+    double lateral_offset_m = 0.0; // body centre from the bay's centre line, left positive
+    double heading_deg = 0.0;      // from the road's direction
+    bool clear_of_neighbours = false;
+    double rear_clearance_m = -1.0;  // body to the car behind when parked (-1: none)
+    double front_clearance_m = -1.0; // body to the car ahead when parked (-1: none)
+    double gap_m = -1.0;           // true free length between those two cars (-1: not both)
+    double parking_time_s = 0.0;   // first reverse to parked
+    int direction_changes = 0;     // truth speed changing sign, from the request to the hand-over
+    double min_clearance_m = -1.0; // least body-to-car distance while manoeuvring (-1: no car)
+    bool exit_ok = false;          // left the bay and handed over to lane keeping, no contact
+    int collisions = 0;            // contacts from the request to the hand-over
+  } parking;
 };
 
 /// Metrics of a record. `dt_s` is the control period; `road_length_m` 0 for no laps.

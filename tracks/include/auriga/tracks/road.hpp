@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "auriga/tracks/features.hpp"
+
 namespace auriga::tracks {
 
 /// A planar pose on the ground.
@@ -151,18 +153,30 @@ struct MarkingPiece {
   int marking = 0;                          // marking index (0 = right edge)
   double station_begin_m = 0.0;             // along the centerline
   double station_end_m = 0.0;
+  double offset_m = 0.0;                    // centre's offset from the road centre (left +)
+  double width_m = 0.0;                     // painted width
+  MarkingStyle style = MarkingStyle::Solid; // of the marking where the piece lies
   std::vector<Eigen::Vector2d> left_edge;   // world points of the piece's left edge
   std::vector<Eigen::Vector2d> right_edge;  // same count, same stations
 };
 
-/// A road: centerline + lane layout + name.
+/// A road: centerline + lane layout + name + road features (features.hpp).
 class Road {
  public:
   Road() = default;
-  Road(Centerline centerline, LaneLayout layout, std::string name = "road");
+  /// The features are taken as given; `validate_features(road.features(), road)` checks them.
+  Road(Centerline centerline, LaneLayout layout, std::string name = "road", RoadFeatures features = {});
 
   const Centerline& centerline() const { return centerline_; }
+  /// The road's layout (outside highway sections).
   const LaneLayout& layout() const { return layout_; }
+  /// The layout at station s: the highway layout inside a highway section, else layout().
+  const LaneLayout& layout_at(double s) const;
+  /// Offset of the driving lane's centre from the road centre at station s (left +).
+  double lane_offset_at(double s) const;
+  const RoadFeatures& features() const { return features_; }
+  /// The same road with other features.
+  Road with_features(RoadFeatures features) const;
   const std::string& name() const { return name_; }
   double length_m() const { return centerline_.length_m(); }
 
@@ -185,17 +199,22 @@ class Road {
   /// segment boundary in between is included.
   std::vector<double> sample_stations(double s0, double s1, double max_chord_error_m,
                                       double max_abs_offset_m) const;
-  /// Every painted piece of every marking; dashes placed exactly by station (a dash
-  /// period starts at station 0).
+  /// Every painted piece of every marking (marking by marking, in station order); dashes
+  /// placed exactly by station (a dash period starts at station 0). Inside highway sections
+  /// the pieces follow the highway layout (offsets, widths, dashes), cut at the sections' ends.
   std::vector<MarkingPiece> marking_pieces(double max_chord_error_m = 0.0005) const;
 
   bool operator==(const Road& o) const {
-    return centerline_ == o.centerline_ && layout_ == o.layout_ && name_ == o.name_;
+    return centerline_ == o.centerline_ && layout_ == o.layout_ && name_ == o.name_ && features_ == o.features_;
   }
 
  private:
   Centerline centerline_;
   LaneLayout layout_;
+  RoadFeatures features_;
+  LaneLayout highway_layout_;             // the layout inside highway sections
+  double highway_lane_offset_m_ = 0.0;    // its driving lane's centre from the road centre
+  std::vector<std::pair<double, double>> highway_ranges_;  // [begin, end) stations, end may exceed length
   std::string name_ = "road";
   double lane_offset_m_ = 0.0;  // driving lane centre from the road centre (cached)
   struct Index;  // spatial index for hint-less projection
