@@ -31,6 +31,7 @@ add_library(auriga_stack
   src/debug_view.cpp
   src/control.cpp
   src/heading_fusion.cpp
+  src/behaviour.cpp
   src/pipeline.cpp
   src/signs/signs.cpp
   src/signs/classic.cpp

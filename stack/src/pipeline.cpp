@@ -20,6 +20,7 @@ void validate(const PipelineConfig& c) {
   validate(c.fusion);
   validate(c.failsafe);
   validate(c.signs);
+  validate(c.behaviour);
   if (!(c.cruise_speed_mps >= 0.0)) detail::fail("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
 }
 
@@ -34,7 +35,11 @@ const char* to_string(DriveState s) {
 }
 
 Pipeline::Pipeline(const PipelineConfig& config)
-    : config_(config), lanes_(config.lanes), fusion_(config.fusion), controller_(config.controller) {
+    : config_(config),
+      lanes_(config.lanes),
+      fusion_(config.fusion),
+      controller_(config.controller),
+      behaviour_(config.behaviour) {
   validate(config.signs);
   if (config.signs.enabled) {
     signs_ = make_sign_detector(config.signs);
@@ -60,6 +65,9 @@ void Pipeline::reset() {
   last_signs_stamp_ = -1e300;
   have_frame_ = false;
   lanes_.reset_identity();
+  behaviour_.reset();
+  odometry_m_ = 0.0;
+  odometry_stamp_ = 0.0;
 }
 
 void Pipeline::on_camera(Seconds capture_stamp_s, const cv::Mat& frame_bgr) {
@@ -94,6 +102,7 @@ bool Pipeline::on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     o.lateral_m = d.lateral_m;
     tm.signs.push_back(o);
   }
+  if (config_.behaviour.enabled) behaviour_.on_signs(tm.signs, odometry_at(capture_stamp_s));
   return true;
 }
 
@@ -139,17 +148,54 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   tm.frames_mixup = fusion_.stats().frames_mixup;
 }
 
+double Pipeline::odometry_at(Seconds stamp) const {
+  double d = 0.0, h = 0.0;
+  if (stamp < odometry_stamp_ && fusion_.odometry_between(stamp, odometry_stamp_, &d, &h)) return odometry_m_ - d;
+  return odometry_m_;
+}
+
+void Pipeline::on_stop_line(Seconds capture_stamp_s, double distance_from_camera_m) {
+  if (config_.behaviour.enabled) behaviour_.on_stop_line(capture_stamp_s, distance_from_camera_m, odometry_at(capture_stamp_s));
+}
+
 void Pipeline::on_imu(const ImuSample& s) { fusion_.on_imu(s); }
 
 void Pipeline::on_encoder(const EncoderSample& s) {
   fusion_.on_encoder(s);
   if (std::isfinite(s.speed_mps)) encoder_speed_ = s.speed_mps;
+  if (std::isfinite(s.distance_m) && s.stamp_s >= odometry_stamp_) {
+    odometry_m_ = s.distance_m;
+    odometry_stamp_ = s.stamp_s;
+  }
 }
 
 void Pipeline::on_range(const RangeSample& s) {
   if (s.sensor < 0 || s.sensor > 255) return;
   if (ranges_.size() <= static_cast<std::size_t>(s.sensor)) ranges_.resize(static_cast<std::size_t>(s.sensor) + 1);
   ranges_[static_cast<std::size_t>(s.sensor)] = s;
+}
+
+double Pipeline::behaviour_speed(Seconds t) {
+  Telemetry& tm = telemetry_;
+  BehaviourInput in;
+  in.t_s = t;
+  // the odometry now: the latest encoder reading carried forward at the measured speed
+  in.odometry_m = odometry_m_ + encoder_speed_ * std::clamp(t - odometry_stamp_, 0.0, 0.1);
+  in.speed_mps = encoder_speed_;
+  in.cruise_speed_mps = config_.cruise_speed_mps;
+  const auto fs = static_cast<std::size_t>(config_.behaviour.front_sensor);
+  if (fs < ranges_.size() && ranges_[fs].valid && t - ranges_[fs].stamp_s <= config_.behaviour.range_timeout_s) {
+    in.front_range_valid = true;
+    in.front_range_m = ranges_[fs].range_m;
+  }
+  in.parking_available = false;  // no parking sequence in the stack yet
+  in.parking_active = false;
+  const BehaviourOutput& out = behaviour_.step(in);
+  tm.behaviour = out.state;
+  tm.highway = out.highway;
+  tm.behaviour_events = out.events;
+  tm.odometry_m = in.odometry_m;
+  return out.speed_mps;
 }
 
 Command Pipeline::step(Seconds t) {
@@ -200,7 +246,7 @@ Command Pipeline::step(Seconds t) {
       cmd = {0.0, 0.0};
       break;
     case DriveState::Drive:
-      wanted_speed_ = config_.cruise_speed_mps;
+      wanted_speed_ = config_.behaviour.enabled ? behaviour_speed(t) : config_.cruise_speed_mps;
       cmd.steer_rad = controller_.step(step_dt, e, theta, encoder_speed_);
       cmd.speed_mps = wanted_speed_;
       break;
@@ -215,6 +261,7 @@ Command Pipeline::step(Seconds t) {
       cmd = {tm.command.steer_rad, 0.0};
       break;
   }
+  if (!config_.behaviour.enabled || tm.state != DriveState::Drive) tm.behaviour_events.clear();
   tm.terms = controller_.terms();
   tm.command = cmd;
   return cmd;

@@ -2,6 +2,8 @@
 auriga_add_test(stack_control_test SOURCES control_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_heading_fusion_test SOURCES heading_fusion_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_pipeline_test SOURCES pipeline_test.cpp LIBS auriga::stack LABELS stack)
+# behaviour layer (issue 15)
+auriga_add_test(stack_behaviour_test SOURCES behaviour_test.cpp LIBS auriga::stack LABELS stack)
 # lane perception (issue 5)
 auriga_add_test(stack_lane_pipeline_test SOURCES lane_pipeline_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_ribbon_tracker_test SOURCES ribbon_tracker_test.cpp LIBS auriga::stack LABELS stack)

@@ -25,6 +25,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "auriga/stack/behaviour.hpp"
 #include "auriga/stack/control.hpp"
 #include "auriga/stack/heading_fusion.hpp"
 #include "auriga/stack/lane.hpp"
@@ -58,6 +59,7 @@ struct PipelineConfig {
   HeadingFusionConfig fusion;         // multi-rate heading (and distance) fusion
   FailsafeConfig failsafe;
   SignsConfig signs;                  // traffic-sign detection (off by default)
+  BehaviourConfig behaviour;          // decisions over signs, lights, crosswalks, obstacles (off by default)
   FeedbackSource feedback = FeedbackSource::Fused;
   double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
   /// Vehicle-frame x (m) where the distance and angle errors are taken from the fitted path.
@@ -73,6 +75,7 @@ void fields(Ar& ar, PipelineConfig& c) {
   ar("fusion", c.fusion, "multi-rate heading fusion");
   ar("failsafe", c.failsafe, "lane-loss failsafe");
   ar("signs", c.signs, "traffic-sign detection (paper section 3.3)");
+  ar("behaviour", c.behaviour, "behaviour layer: stop signs, lights, crosswalks, obstacles, highway, parking");
   ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
             "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
   ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
@@ -113,6 +116,11 @@ struct Telemetry {
   std::uint64_t frames_relabelled = 0; // frames where it changed any
   bool vision_mixup = false;           // latest frame left out by the fusion as a lane mix-up
   std::uint64_t frames_mixup = 0;      // frames left out so
+  // behaviour (behaviour.enabled)
+  BehaviourState behaviour = BehaviourState::Cruise;
+  bool highway = false;                // between a highway entrance and exit sign
+  std::vector<BehaviourEvent> behaviour_events;  // decisions of the last step()
+  double odometry_m = 0.0;             // encoder distance at the last step()
 };
 
 /// The robot's stack behind one facade.
@@ -144,6 +152,11 @@ class Pipeline {
   const PipelineConfig& config() const { return config_; }
   /// The sign detector (null when signs are off).
   const SignDetector* sign_detector() const { return signs_.get(); }
+  /// The behaviour layer (its state is also in telemetry()).
+  const Behaviour& behaviour() const { return behaviour_; }
+  /// A stop line seen in the bird's-eye view of the frame captured at `capture_stamp_s`,
+  /// `distance_from_camera_m` ahead of the camera (for the behaviour's stop).
+  void on_stop_line(Seconds capture_stamp_s, double distance_from_camera_m);
   /// Latest reading of each range sensor (index = RangeSample::sensor).
   const std::vector<RangeSample>& ranges() const { return ranges_; }
 
@@ -155,6 +168,14 @@ class Pipeline {
   Telemetry telemetry_;
   std::vector<RangeSample> ranges_;
   std::unique_ptr<SignDetector> signs_;
+  Behaviour behaviour_;
+  double odometry_m_ = 0.0;            // latest encoder distance
+  Seconds odometry_stamp_ = 0.0;
+  /// Encoder distance at a past stamp (the latest, less what the fusion's history says was
+  /// travelled since).
+  double odometry_at(Seconds stamp) const;
+  /// The behaviour's wanted speed at a control tick in Drive.
+  double behaviour_speed(Seconds t);
   bool have_distance_ = false;
   SignDistanceModel distance_;
   std::vector<int> sign_class_of_model_;   // model class index -> SignClass id (-1: not in the table)

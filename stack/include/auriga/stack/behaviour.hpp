@@ -1,0 +1,204 @@
+// The behaviour layer: the robot's decisions over signs, traffic lights, crosswalks and
+// obstacles (what the AurigaBot's ROS decision node did). It decides the wanted speed only; the
+// steering stays the lane controller's. `stack::Pipeline` owns one and feeds it.
+//
+// Everything is placed along the path by odometry (the encoder distance, m): a sign seen at
+// forward distance z from the camera in a frame captured when the odometry read s stands at
+// s + z. Every later observation of it refines that place. "The front" is the car's front
+// bumper, `front_from_camera_m` ahead of the camera.
+//
+// States and transitions (one active at a time; `to_string` gives the timeseries.csv names):
+//
+//   cruise        lane keeping at the cruise speed (the city's, or highway_speed_mps between a
+//                 highway entrance and a highway exit sign)
+//     -> stop_approach   a confirmed stop sign: the line is at the sign (+ stop_line_from_sign_m),
+//                        refined by a stop line seen in the bird's-eye view
+//     -> light_stop      a confirmed red or yellow light ahead, far enough to stop before it
+//     -> crosswalk       the front comes within crosswalk_slow_before_m of a confirmed crosswalk sign
+//     -> obstacle        the front ToF reads less than obstacle_stop_m outside a crosswalk
+//     -> parking         a confirmed parking sign, with a parking sequence available
+//   stop_approach  speed min(cruise, sqrt(2 a d)) down to the point stop_gap_m before the line
+//     -> stop_hold       the front reached that point (d <= 0) and the car stands
+//   stop_hold      speed 0 for stop_hold_s from the moment the car stood
+//     -> cruise          held long enough ("go")
+//   light_stop     the same profile to light_stop_gap_m before the light, then standing
+//     -> cruise          the light is confirmed green (or no longer ahead)
+//   crosswalk      crosswalk_speed_mps through the zone (crosswalk_zone_m after the sign)
+//     -> crosswalk_yield the front ToF reads less than pedestrian_range_m (someone on it)
+//     -> cruise          the rear left the zone
+//   crosswalk_yield speed 0
+//     -> crosswalk       the ToF has been clear for clear_s
+//   obstacle       speed 0 (overtaking is out of scope)
+//     -> cruise          the ToF has been clear for clear_s
+//   parking        the parking sequence drives (Pipeline hands the command over)
+//     -> cruise          the parking sequence is no longer active
+//
+// From every state but parking, an obstacle closer than obstacle_stop_m stops the car
+// (crosswalk_yield inside a crosswalk zone, obstacle elsewhere); a stop the car was
+// approaching is resumed afterwards. Priority, roundabout, one-way and no-entry signs are
+// recorded (no intersections in the road model): an event, no change of speed.
+//
+// A sign acts once it has been seen `confirm_observations` times within match_m of one place
+// (one detector frame can be a false positive). Each decision is a BehaviourEvent with its
+// cause. No clock, no allocation in the steady state beyond the sign tracks, no exceptions.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "auriga/stack/signs.hpp"
+#include "auriga/stack/types.hpp"
+
+namespace auriga::stack {
+
+/// Keys of the behaviour layer (`stack.behaviour.*`).
+struct BehaviourConfig {
+  bool enabled = false;                  // off: the pipeline drives at the cruise speed (as before)
+  double front_from_camera_m = 0.13;     // m, front bumper ahead of the camera (AurigaBot: 0.33 - 0.20)
+  int confirm_observations = 2;          // observations of one sign before it acts
+  double match_m = 0.5;                  // m, observations of a class within this of a track are that sign
+  double forget_behind_m = 1.0;          // m, a sign this far behind the front is forgotten
+  double decel_mps2 = 0.8;               // m/s^2, the braking profile towards a stop point
+  double creep_speed_mps = 0.06;         // m/s, least speed of the profile before the stop point
+  double stand_speed_mps = 0.02;         // m/s, below this the car stands
+  // stop sign
+  double stop_line_from_sign_m = 0.0;    // m, the line's place beyond the sign (BFMC: at the sign)
+  double stop_gap_m = 0.15;              // m, the front stops this far before the line
+  double stop_hold_s = 3.5;              // s, standing time at a stop line (BFMC rule: >= 3 s)
+  double stop_line_max_m = 1.2;          // m, a bird's-eye stop line this far ahead of the front refines a stop
+  // traffic light
+  double light_stop_gap_m = 0.45;        // m, the front stops this far before the light (it stays in view)
+  // crosswalk
+  double crosswalk_speed_mps = 0.25;     // m/s, speed through a crosswalk zone
+  double crosswalk_slow_before_m = 0.6;  // m, slowing starts with the front this far before the sign
+  double crosswalk_zone_m = 1.2;         // m, the zone ends this far after the sign (sign, crosswalk, car length)
+  double pedestrian_range_m = 0.6;       // m, front ToF closer than this inside a zone: someone on the crosswalk
+  // obstacle
+  double obstacle_stop_m = 0.35;         // m, front ToF closer than this: stop
+  double obstacle_slow_m = 0.8;          // m, front ToF closer than this: speed scaled down towards the stop range
+  double clear_s = 1.0;                  // s, the ToF clear this long before driving on
+  int front_sensor = 0;                  // index of the front ToF (RangeSample::sensor)
+  double range_timeout_s = 0.2;          // s, an older front ToF reading counts as none
+  // highway
+  double highway_speed_mps = 0.7;        // m/s, cruise speed between a highway entrance and an exit sign
+  // parking
+  double parking_trigger_m = 0.6;        // m, hand over when the front is this close to the parking sign
+};
+void validate(const BehaviourConfig& c);
+template <class Ar>
+void fields(Ar& ar, BehaviourConfig& c) {
+  ar("enabled", c.enabled, "", 0, 1, "run the behaviour layer (off: cruise speed only)");
+  ar("front_from_camera_m", c.front_from_camera_m, "m", -2.0, 2.0, "front bumper ahead of the camera");
+  ar("confirm_observations", c.confirm_observations, "", 1, 100, "observations of one sign before it acts");
+  ar("match_m", c.match_m, "m", 0.01, 10.0, "observations of a class this close are one sign");
+  ar("forget_behind_m", c.forget_behind_m, "m", 0.0, 100.0, "a sign this far behind the front is forgotten");
+  ar("decel_mps2", c.decel_mps2, "m/s^2", 0.05, 20.0, "braking profile towards a stop point");
+  ar("creep_speed_mps", c.creep_speed_mps, "m/s", 0.0, 1.0, "least speed of the profile before the stop point");
+  ar("stand_speed_mps", c.stand_speed_mps, "m/s", 0.0, 1.0, "below this the car stands");
+  ar("stop_line_from_sign_m", c.stop_line_from_sign_m, "m", -2.0, 5.0, "stop line beyond the stop sign");
+  ar("stop_gap_m", c.stop_gap_m, "m", 0.0, 2.0, "the front stops this far before the stop line");
+  ar("stop_hold_s", c.stop_hold_s, "s", 0.0, 60.0, "standing time at a stop line");
+  ar("stop_line_max_m", c.stop_line_max_m, "m", 0.0, 10.0, "bird's-eye stop lines this close to the front refine a stop");
+  ar("light_stop_gap_m", c.light_stop_gap_m, "m", 0.0, 5.0, "the front stops this far before a red light");
+  ar("crosswalk_speed_mps", c.crosswalk_speed_mps, "m/s", 0.0, 10.0, "speed through a crosswalk zone");
+  ar("crosswalk_slow_before_m", c.crosswalk_slow_before_m, "m", 0.0, 10.0, "slowing starts this far before the sign");
+  ar("crosswalk_zone_m", c.crosswalk_zone_m, "m", 0.0, 20.0, "the zone ends this far after the sign");
+  ar("pedestrian_range_m", c.pedestrian_range_m, "m", 0.0, 10.0, "front ToF closer inside a zone: yield");
+  ar("obstacle_stop_m", c.obstacle_stop_m, "m", 0.0, 10.0, "front ToF closer than this: stop");
+  ar("obstacle_slow_m", c.obstacle_slow_m, "m", 0.0, 10.0, "front ToF closer than this: slow down");
+  ar("clear_s", c.clear_s, "s", 0.0, 60.0, "ToF clear this long before driving on");
+  ar("front_sensor", c.front_sensor, "", 0, 255, "index of the front ToF sensor");
+  ar("range_timeout_s", c.range_timeout_s, "s", 0.001, 10.0, "older front ToF readings count as none");
+  ar("highway_speed_mps", c.highway_speed_mps, "m/s", 0.0, 10.0, "cruise speed on a highway");
+  ar("parking_trigger_m", c.parking_trigger_m, "m", 0.0, 10.0, "hand over to parking this close to the sign");
+}
+
+/// The behaviour states (see the top of this file).
+enum class BehaviourState { Cruise, StopApproach, StopHold, LightStop, Crosswalk, CrosswalkYield, Obstacle, Parking };
+/// "cruise", "stop_approach", "stop_hold", "light_stop", "crosswalk", "crosswalk_yield", "obstacle", "parking".
+const char* to_string(BehaviourState s);
+
+/// One decision with its cause.
+struct BehaviourEvent {
+  Seconds stamp_s = 0.0;
+  std::string kind;    // "stop", "go", "slow", "yield", "highway_on", "highway_off", "record", "parking", ...
+  std::string cause;   // what made it: "stop sign at 1.23 m", "front ToF 0.31 m", ...
+};
+
+/// What the pipeline gives the behaviour each control tick.
+struct BehaviourInput {
+  Seconds t_s = 0.0;
+  double odometry_m = 0.0;          // m, encoder distance travelled now
+  double speed_mps = 0.0;           // m/s, measured (encoder)
+  double cruise_speed_mps = 0.5;    // m/s, the city cruise speed
+  bool front_range_valid = false;   // the front ToF has a target in range
+  double front_range_m = 0.0;       // m
+  bool parking_available = false;   // a parking sequence exists to hand over to
+  bool parking_active = false;      // it is driving now
+};
+
+/// What the behaviour decided this tick.
+struct BehaviourOutput {
+  BehaviourState state = BehaviourState::Cruise;
+  double speed_mps = 0.0;                    // wanted speed
+  bool highway = false;                      // between a highway entrance and exit
+  bool request_parking = false;              // this tick: start the parking sequence
+  double parking_sign_distance_m = 0.0;      // with request_parking: front to the parking sign, m
+  std::vector<BehaviourEvent> events;        // decisions of this tick
+};
+
+/// The state machine.
+class Behaviour {
+ public:
+  explicit Behaviour(const BehaviourConfig& config);
+  /// The observations of one detector run on a frame captured when the odometry read
+  /// `odometry_at_capture_m` (class ids of the SignClass table; without distance: ignored).
+  void on_signs(const std::vector<SignObservation>& observations, double odometry_at_capture_m);
+  /// A stop line seen in the bird's-eye view `distance_from_camera_m` ahead of the camera.
+  void on_stop_line(Seconds stamp_s, double distance_from_camera_m, double odometry_at_capture_m);
+  /// One control tick.
+  const BehaviourOutput& step(const BehaviourInput& in);
+  void reset();
+
+  BehaviourState state() const { return out_.state; }
+  const BehaviourConfig& config() const { return config_; }
+
+  /// A sign seen and placed along the path (odometry of its place, m).
+  struct Track {
+    int id = 0;                     // unique within the run
+    int class_id = 0;               // for a light: the last colour seen
+    double at_m = 0.0;              // odometry of the sign's place
+    int seen = 0;
+    double weight = 0.0;            // sum of the observations' weights (1 / z^2)
+    int colour_run = 0;             // lights: consecutive observations of the current colour
+    Seconds last_stamp_s = 0.0;
+    bool acted = false;
+  };
+  const std::vector<Track>& tracks() const { return tracks_; }
+
+ private:
+  void event(Seconds t, const char* kind, std::string cause);
+  void enter(BehaviourState s, Seconds t, const char* kind, std::string cause);
+  double profile_speed(double remaining_m, double cruise) const;
+  Track* find_track(int id);
+
+  BehaviourConfig config_;
+  BehaviourOutput out_;
+  std::vector<Track> tracks_;
+  double front_m_ = 0.0;                // odometry of the front now (the camera's odometry + offset)
+  bool highway_ = false;
+  // stop point of stop_approach / light_stop (odometry of the front's stopping point)
+  double stop_at_m_ = 0.0;
+  int stop_track_ = -1;                 // id of the sign track being obeyed (-1: none)
+  int next_id_ = 0;
+  std::optional<double> line_at_m_;     // a stop line seen ahead (odometry of the line)
+  Seconds stood_since_ = -1.0;          // stop_hold: when the car came to stand
+  // crosswalk zone (odometry of the front)
+  double zone_end_m_ = 0.0;
+  Seconds clear_since_ = -1.0;          // ToF clear since (yield, obstacle)
+  BehaviourState resume_ = BehaviourState::Cruise;  // after a stop: cruise, or a crosswalk zone the stop was in
+  BehaviourState after_obstacle_ = BehaviourState::Cruise;  // the state an obstacle interrupted
+};
+
+}  // namespace auriga::stack
