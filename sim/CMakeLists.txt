@@ -22,6 +22,7 @@ add_library(auriga_sim
   src/ground_truth.cpp
   src/vehicle_sim.cpp
   src/scenario.cpp
+  src/rules.cpp
   src/runner.cpp
   src/eval_lanes.cpp
   src/signs/yolo_dataset.cpp

@@ -12,7 +12,7 @@ const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = {
       "t_s", "x_m", "y_m", "yaw_rad", "speed_mps", "steer_rad", "station_m", "lateral_m",
       "heading_error_rad", "curvature_1pm", "in_lane", "est_distance_m", "est_heading_rad",
-      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "sign_truth", "signs_seen", "events"};
+      "est_vision_angle_rad", "lane_valid", "cmd_steer_rad", "cmd_speed_mps", "state", "behaviour", "sign_truth", "signs_seen", "events"};
   return cols;
 }
 
@@ -34,6 +34,8 @@ std::string timeseries_csv(const std::vector<TickRecord>& rows) {
     out.append(buf, static_cast<std::size_t>(n));
     out += r.state;
     out += ',';
+    out += r.behaviour;
+    out += ',';
     out += r.sign_truth;
     out += ',';
     out += r.signs_seen;
@@ -48,8 +50,8 @@ Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double
   Metrics m;
   if (rows.empty()) return m;
   double sum_lat2 = 0.0, sum_head2 = 0.0, sum_speed = 0.0;
-  double sum_est_d2 = 0.0, sum_est_h2 = 0.0;
-  int n_est = 0;
+  double sum_est_d2 = 0.0, sum_est_h2 = 0.0, sum_drive2 = 0.0;
+  int n_est = 0, n_drive = 0;
   std::vector<double> abs_lat;
   abs_lat.reserve(rows.size());
   bool was_in_lane = true;
@@ -59,6 +61,10 @@ Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double
     sum_head2 += r.heading_error_rad * r.heading_error_rad;
     sum_speed += r.speed_mps;
     abs_lat.push_back(std::abs(r.lateral_m));
+    if (std::abs(r.speed_mps) > 0.05 && r.behaviour != "parking") {
+      sum_drive2 += r.lateral_m * r.lateral_m;
+      ++n_drive;
+    }
     m.max_lateral_m = std::max(m.max_lateral_m, std::abs(r.lateral_m));
     if (!r.in_lane) m.time_out_of_lane_s += dt_s;
     if (was_in_lane && !r.in_lane) ++m.lane_departures;
@@ -88,6 +94,7 @@ Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double
   m.rms_lateral_m = std::sqrt(sum_lat2 / n);
   m.rms_heading_rad = std::sqrt(sum_head2 / n);
   m.mean_speed_mps = sum_speed / n;
+  if (n_drive > 0) m.rms_lateral_driving_m = std::sqrt(sum_drive2 / n_drive);
   m.duration_s = rows.back().t_s - rows.front().t_s + dt_s;
   if (n_est > 0) {
     m.rms_distance_estimate_error_m = std::sqrt(sum_est_d2 / n_est);
@@ -118,6 +125,15 @@ std::string metrics_json(const Metrics& m) {
   j["stopped_by_failsafe"] = m.stopped_by_failsafe;
   j["rms_distance_estimate_error_m"] = m.rms_distance_estimate_error_m;
   j["rms_heading_estimate_error_rad"] = m.rms_heading_estimate_error_rad;
+  j["rms_lateral_driving_m"] = m.rms_lateral_driving_m;
+  if (m.rules.enabled) {
+    for (const auto& r : m.rules.rules) j[r.metric] = r.judged == r.obeyed;
+    j["rules_broken"] = m.rules.rules_broken;
+    nlohmann::ordered_json rules = nlohmann::ordered_json::object();
+    for (const auto& r : m.rules.rules)
+      rules[r.name] = {{"judged", r.judged}, {"obeyed", r.obeyed}, {"broken", r.broken}};
+    j["rules"] = rules;
+  }
   j["real_time_factor"] = m.timing.real_time_factor;
   j["timing"] = {{"wall_s", m.timing.wall_s},           {"physics_s", m.timing.physics_s},
                  {"render_s", m.timing.render_s},       {"perception_s", m.timing.perception_s},

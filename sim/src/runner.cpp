@@ -209,6 +209,7 @@ void Runner::record() {
   r.cmd_steer_rad = tm.command.steer_rad;
   r.cmd_speed_mps = tm.command.speed_mps;
   r.state = stack::to_string(tm.state);
+  if (scenario_.stack.behaviour.enabled) r.behaviour = stack::to_string(tm.behaviour);
   if (pipeline_->sign_detector() || !props_.empty()) {
     SignTick st;
     st.t_s = r.t_s;
@@ -260,6 +261,31 @@ Metrics Runner::metrics() const {
   m.timing.recording_s = times_.recording_s;
   m.timing.signs_s = times_.signs_s;
   m.timing.sign_frames = static_cast<long long>(pipeline_->telemetry().sign_frames);
+  // the traffic rules, judged against the truth
+  {
+    JudgeGeometry g;
+    const VehicleConfig& v = scenario_.sim.vehicle;
+    g.front_from_truth_point_m = v.com_x_m + 0.5 * v.chassis_length_m - scenario_.sim.ground_truth.camera_x_m;
+    g.length_m = v.chassis_length_m;
+    g.road_length_m = road_.centerline().closed() ? road_.length_m() : 0.0;
+    const auto& layout = road_.layout();
+    g.lane_center_m = layout.lane_center_offset_m(layout.driving_lane);
+    g.lane_half_width_m = 0.5 * layout.lane_width_m;
+    const RuleResults rr = judge_rules(records_, props_on_road(scenario_.props, road_), g, scenario_.judge);
+    if (rr.any_judged) {
+      m.rules.enabled = true;
+      m.rules.rules_broken = rr.rules_broken;
+      auto add = [&](const char* name, const char* metric, const RuleTally& t) {
+        if (t.judged == 0) return;
+        m.rules.rules.push_back({.name = name, .metric = metric, .judged = t.judged, .obeyed = t.obeyed, .broken = t.broken});
+      };
+      add("stop", "stop_ok", rr.stop);
+      add("red_light", "red_light_ok", rr.red_light);
+      add("crosswalk", "crosswalk_ok", rr.crosswalk);
+      add("highway", "highway_speed_ok", rr.highway);
+      add("obstacle", "obstacle_ok", rr.obstacle);
+    }
+  }
   if (pipeline_->sign_detector()) {
     const SignEventMetrics e = sign_event_metrics(sign_ticks_);
     m.signs.enabled = true;

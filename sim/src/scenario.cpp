@@ -116,6 +116,7 @@ void validate(const Scenario& s) {
   });
   section("scene", [&] { render::validate(s.scene); });
   section("stack", [&] { stack::validate(s.stack); });
+  section("judge", [&] { validate(s.judge); });
   section("track", [&] {
     if (s.track.source == TrackSource::Generated) tracks::validate(s.track.generator);
     if (s.track.source == TrackSource::Preset) {

@@ -56,9 +56,9 @@ TEST(Timeseries, CsvIsFixedPrecisionWithHeader) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_s,x_m,y_m,yaw_rad,speed_mps,steer_rad,station_m,lateral_m,"
                                             "heading_error_rad,curvature_1pm,in_lane,est_distance_m,"
                                             "est_heading_rad,est_vision_angle_rad,lane_valid,cmd_steer_rad,"
-                                            "cmd_speed_mps,state,sign_truth,signs_seen,events");
+                                            "cmd_speed_mps,state,behaviour,sign_truth,signs_seen,events");
   EXPECT_NE(csv.find("\n0.0100,0.005000,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",drive,,,departure\n"), std::string::npos);
+  EXPECT_NE(csv.find(",drive,,,,departure\n"), std::string::npos);
   EXPECT_EQ(csv, timeseries_csv(rows));
 }
 

@@ -30,7 +30,8 @@ struct TickRecord {
   bool lane_valid = false;         // latest lane estimate valid
   double cmd_steer_rad = 0.0;
   double cmd_speed_mps = 0.0;
-  std::string state;               // the stack's behaviour state ("drive", "failsafe", "stopped")
+  std::string state;               // the stack's drive state ("waiting", "drive", "failsafe", "stopped")
+  std::string behaviour;           // the behaviour layer's state ("cruise", "stop_hold", ...; "" when off)
   std::string sign_truth;          // nearest sign or light in view ahead: "class:distance_m" ("" none)
   std::string signs_seen;          // the stack's sign observations published since the last tick:
                                    // "class:distance_m" ('|'-separated; distance "-" when unknown)
@@ -60,6 +61,20 @@ struct Metrics {
   // the stack's accuracy against truth
   double rms_distance_estimate_error_m = 0.0;  // est_distance - lateral over valid ticks
   double rms_heading_estimate_error_rad = 0.0; // est_heading - heading_error over valid ticks
+  /// Lane keeping outside the maneuvers: ticks moving (> 0.05 m/s) and not parking.
+  double rms_lateral_driving_m = 0.0;
+  /// The traffic rules (sim/rules.hpp), present when any was judged.
+  struct Rules {
+    bool enabled = false;
+    struct Rule {
+      const char* name = "";      // "stop", "red_light", ...
+      const char* metric = "";    // "stop_ok", ...
+      int judged = 0, obeyed = 0;
+      std::vector<std::string> broken;
+    };
+    std::vector<Rule> rules;      // the judged ones
+    int rules_broken = 0;
+  } rules;
   // measured, not deterministic
   struct Timing {
     double real_time_factor = 0.0;  // simulated seconds per wall second

@@ -22,6 +22,7 @@
 
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/archive.hpp"
+#include "auriga/sim/rules.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
 #include "auriga/tracks/generator.hpp"
@@ -121,6 +122,7 @@ struct Scenario {
                                       // the road's driving lane's, except keys the scenario sets
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
+  JudgeConfig judge;                 // how the traffic rules of the run are judged (sim/rules.hpp)
   OutputSpec outputs;
 };
 template <class Ar>
@@ -145,6 +147,7 @@ void fields(Ar& ar, Scenario& c) {
      "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
+  ar("judge", c.judge, "how the traffic rules are judged in metrics.json (stop lines and crosswalks placed from their signs)");
   ar("outputs", c.outputs, "optional outputs");
 }
 

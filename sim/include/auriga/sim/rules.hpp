@@ -1,0 +1,96 @@
+// The traffic rules of a run, judged from its record against the world's features (the judge
+// sees the truth, never the stack's beliefs).
+//
+//   stop         each stop sign's line (at the sign's station + judge.stop_line_from_sign_m):
+//                before the front crosses it, the car stood >= judge.stop_min_s with its front
+//                judge.stop_gap_min_m..stop_gap_max_m (5..25 cm) before the line
+//   red_light    the front never crosses a traffic light's station while it shows red
+//   crosswalk    while the car overlaps a crosswalk (judge.crosswalk_from_sign_m after its
+//                sign, judge.crosswalk_length_m long) it drives <= judge.crosswalk_max_speed_mps
+//                and touches nothing
+//   highway      between a highway entrance sign and the next exit sign (after
+//                judge.highway_settle_m) the mean speed is >= judge.highway_min_speed_mps
+//   obstacle     a box standing in the driving lane is not touched, and the car stood with its
+//                front 0..judge.obstacle_max_gap_m before it
+//
+// A rule is judged only where the run reached it (each pass of a closed loop is judged again).
+// Stop lines and crosswalks are placed from their signs until the road model carries them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "auriga/sim/recorder.hpp"
+#include "auriga/tracks/props.hpp"
+#include "auriga/tracks/road.hpp"
+
+namespace auriga::sim {
+
+/// How the rules are judged (`judge.*`).
+struct JudgeConfig {
+  double stand_speed_mps = 0.02;        // m/s, slower counts as standing
+  double stop_line_from_sign_m = 0.0;   // m, stop line beyond its stop sign (BFMC: at the sign)
+  double stop_min_s = 3.0;              // s, standing time at a stop line
+  double stop_gap_min_m = 0.05;         // m, front before the line while standing, at least
+  double stop_gap_max_m = 0.25;         // m, and at most
+  double crosswalk_from_sign_m = 0.3;   // m, crosswalk start beyond its sign
+  double crosswalk_length_m = 0.5;      // m, along the road
+  double crosswalk_max_speed_mps = 0.3; // m/s, on the crosswalk
+  double highway_min_speed_mps = 0.6;   // m/s, mean speed on the highway
+  double highway_settle_m = 0.5;        // m, after the entrance sign before the speed counts
+  double obstacle_max_gap_m = 0.5;      // m, front to the obstacle while standing, at most
+};
+void validate(const JudgeConfig& c);
+template <class Ar>
+void fields(Ar& ar, JudgeConfig& c) {
+  ar("stand_speed_mps", c.stand_speed_mps, "m/s", 0.0, 1.0, "slower counts as standing");
+  ar("stop_line_from_sign_m", c.stop_line_from_sign_m, "m", -2.0, 5.0, "stop line beyond its stop sign");
+  ar("stop_min_s", c.stop_min_s, "s", 0.0, 60.0, "standing time required at a stop line");
+  ar("stop_gap_min_m", c.stop_gap_min_m, "m", 0.0, 2.0, "front before the line while standing: at least");
+  ar("stop_gap_max_m", c.stop_gap_max_m, "m", 0.0, 2.0, "front before the line while standing: at most");
+  ar("crosswalk_from_sign_m", c.crosswalk_from_sign_m, "m", -2.0, 5.0, "crosswalk start beyond its sign");
+  ar("crosswalk_length_m", c.crosswalk_length_m, "m", 0.01, 5.0, "crosswalk length along the road");
+  ar("crosswalk_max_speed_mps", c.crosswalk_max_speed_mps, "m/s", 0.0, 10.0, "speed limit on a crosswalk");
+  ar("highway_min_speed_mps", c.highway_min_speed_mps, "m/s", 0.0, 10.0, "least mean speed on a highway");
+  ar("highway_settle_m", c.highway_settle_m, "m", 0.0, 10.0, "after the entrance sign before the speed counts");
+  ar("obstacle_max_gap_m", c.obstacle_max_gap_m, "m", 0.0, 5.0, "front to the obstacle while standing: at most");
+}
+
+/// One rule over a run: how often it was judged and obeyed, and why it was broken.
+struct RuleTally {
+  int judged = 0;
+  int obeyed = 0;
+  std::vector<std::string> broken;      // "t 12.30 s: stop sign 1: stood 1.20 s (needs 3.00 s)"
+  bool ok() const { return obeyed == judged; }
+};
+
+struct RuleResults {
+  RuleTally stop, red_light, crosswalk, highway, obstacle;
+  int rules_broken = 0;                 // judged rules with a breach
+  bool any_judged = false;
+};
+
+/// What the judge needs of the car and the road.
+struct JudgeGeometry {
+  double front_from_truth_point_m = 0.13;  // m, front bumper ahead of the record's station point
+  double length_m = 0.40;                  // m, front to rear bumper
+  double road_length_m = 0.0;              // m, the loop's length (0: open road, no laps)
+  double lane_center_m = -0.185;           // m, driving lane centre from the road centre
+  double lane_half_width_m = 0.185;        // m
+};
+
+/// A prop with its station along the road (m, in [0, road length)) and offset from the centre.
+struct PropOnRoad {
+  tracks::Prop prop;                       // sizes resolved
+  double station_m = 0.0;
+  double offset_m = 0.0;
+};
+/// The scenario's props on the road: placed by station, or projected when given in world
+/// coordinates.
+std::vector<PropOnRoad> props_on_road(const std::vector<tracks::Prop>& props, const tracks::Road& road);
+
+/// Judges the record.
+RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<PropOnRoad>& props,
+                        const JudgeGeometry& geometry, const JudgeConfig& config);
+
+}  // namespace auriga::sim

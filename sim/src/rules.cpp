@@ -1,0 +1,218 @@
+#include "auriga/sim/rules.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace auriga::sim {
+
+void validate(const JudgeConfig& c) {
+  if (c.stop_gap_max_m < c.stop_gap_min_m) {
+    std::ostringstream m;
+    m << "judge.stop_gap_max_m = " << c.stop_gap_max_m << ": must be >= judge.stop_gap_min_m = " << c.stop_gap_min_m;
+    throw std::invalid_argument(m.str());
+  }
+}
+
+std::vector<PropOnRoad> props_on_road(const std::vector<tracks::Prop>& props, const tracks::Road& road) {
+  std::vector<PropOnRoad> out;
+  for (const auto& p0 : props) {
+    PropOnRoad p;
+    p.prop = tracks::resolve_prop_sizes(p0);
+    if (p0.station_m >= 0.0) {
+      p.station_m = road.centerline().normalize_station(p0.station_m);
+      p.offset_m = p0.offset_m;
+    } else {
+      const tracks::Frenet f = road.project(Eigen::Vector2d(p0.x_m, p0.y_m));
+      p.station_m = f.station_m;
+      p.offset_m = f.road_lateral_m;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+bool has_contact(const std::string& events, int id) {
+  const std::string key = "contact:" + std::to_string(id);
+  std::size_t pos = 0;
+  while ((pos = events.find(key, pos)) != std::string::npos) {
+    const std::size_t end = pos + key.size();
+    if (end == events.size() || events[end] == ';') return true;
+    pos = end;
+  }
+  return false;
+}
+
+struct Run {
+  const std::vector<TickRecord>& rows;
+  std::vector<double> front;  // front station per row (unwrapped like station_m)
+  double dt = 0.01;
+  double lap = 0.0;
+
+  // the stations X = s + k lap the front reaches from behind during the run
+  std::vector<double> passes(double s, double before_m) const {
+    std::vector<double> out;
+    if (front.empty()) return out;
+    const double f0 = front.front(), f1 = *std::max_element(front.begin(), front.end());
+    if (lap <= 0.0) {
+      if (f0 < s - before_m && f1 >= s - before_m) out.push_back(s);
+      return out;
+    }
+    for (double k = std::floor((f0 - s) / lap) - 1; s + k * lap <= f1 + before_m + lap; k += 1.0) {
+      const double x = s + k * lap;
+      if (f0 < x - before_m && f1 >= x - before_m) out.push_back(x);
+    }
+    return out;
+  }
+  // first row whose front is at or beyond x (rows.size() if none)
+  std::size_t first_at(double x) const {
+    for (std::size_t i = 0; i < front.size(); ++i)
+      if (front[i] >= x) return i;
+    return front.size();
+  }
+};
+
+}  // namespace
+
+RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<PropOnRoad>& props,
+                        const JudgeGeometry& g, const JudgeConfig& c) {
+  RuleResults res;
+  if (rows.size() < 2) return res;
+  Run run{rows, {}, rows[1].t_s - rows[0].t_s, g.road_length_m};
+  for (const auto& r : rows) run.front.push_back(r.station_m + g.front_from_truth_point_m);
+
+  for (const auto& p : props) {
+    const tracks::Prop& pr = p.prop;
+    // stop signs: stand at the line
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Stop) {
+      for (double x : run.passes(p.station_m + c.stop_line_from_sign_m, c.stop_gap_max_m)) {
+        const std::size_t cross = run.first_at(x);
+        double best = 0.0, cur = 0.0;
+        bool standing_at_end = false;
+        for (std::size_t i = 0; i < cross; ++i) {
+          const double gap = x - run.front[i];
+          const bool stand = std::abs(rows[i].speed_mps) < c.stand_speed_mps && gap >= c.stop_gap_min_m && gap <= c.stop_gap_max_m;
+          cur = stand ? cur + run.dt : 0.0;
+          best = std::max(best, cur);
+          standing_at_end = stand && i + 1 == rows.size();
+        }
+        // a run ending while the car still stands there has not finished the rule
+        if (cross == rows.size() && standing_at_end && best < c.stop_min_s) continue;
+        ++res.stop.judged;
+        if (best >= c.stop_min_s - 0.5 * run.dt) {
+          ++res.stop.obeyed;
+        } else {
+          res.stop.broken.push_back("stop sign " + std::to_string(pr.id) +
+                                    fmt(": stood %.2f s within the gap window (needs %.2f s)", best, c.stop_min_s) +
+                                    (cross < rows.size() ? fmt(", crossed the line at t %.2f s", rows[cross].t_s) : ""));
+        }
+      }
+    }
+    // traffic lights: never cross on red
+    if (pr.kind == tracks::PropKind::TrafficLight) {
+      for (double x : run.passes(p.station_m, 0.0)) {
+        const std::size_t cross = run.first_at(x);
+        if (cross == rows.size()) continue;
+        ++res.red_light.judged;
+        const tracks::LightState st = tracks::light_state_at(pr, rows[cross].t_s);
+        if (st != tracks::LightState::Red)
+          ++res.red_light.obeyed;
+        else
+          res.red_light.broken.push_back("traffic light " + std::to_string(pr.id) +
+                                         fmt(": crossed on red at t %.2f s", rows[cross].t_s));
+      }
+    }
+    // crosswalks: slow and untouched while on it
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Crosswalk) {
+      for (double x : run.passes(p.station_m + c.crosswalk_from_sign_m, 0.0)) {
+        const double end = x + c.crosswalk_length_m;
+        double vmax = 0.0, t_at = 0.0;
+        bool touched = false;
+        int n = 0;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          if (run.front[i] < x || run.front[i] - g.length_m > end) continue;
+          ++n;
+          if (rows[i].speed_mps > vmax) {
+            vmax = rows[i].speed_mps;
+            t_at = rows[i].t_s;
+          }
+          if (rows[i].events.find("contact:") != std::string::npos) touched = true;
+        }
+        if (n == 0) continue;
+        ++res.crosswalk.judged;
+        if (vmax <= c.crosswalk_max_speed_mps && !touched)
+          ++res.crosswalk.obeyed;
+        else
+          res.crosswalk.broken.push_back("crosswalk of sign " + std::to_string(pr.id) +
+                                         (touched ? std::string(": a contact on it") :
+                                                    fmt(": %.2f m/s at t %.2f s (limit %.2f m/s)", vmax, t_at,
+                                                        c.crosswalk_max_speed_mps)));
+      }
+    }
+    // highway: from an entrance to the next exit
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::HighwayEntrance) {
+      double exit = std::numeric_limits<double>::infinity();
+      for (const auto& q : props) {
+        if (q.prop.kind != tracks::PropKind::Sign || q.prop.sign != tracks::SignType::HighwayExit) continue;
+        double d = q.station_m - p.station_m;
+        if (g.road_length_m > 0.0 && d <= 0.0) d += g.road_length_m;
+        if (d > 0.0) exit = std::min(exit, d);
+      }
+      if (!std::isfinite(exit)) continue;
+      for (double x : run.passes(p.station_m + c.highway_settle_m, 0.0)) {
+        const double end = x - c.highway_settle_m + exit;
+        double sum = 0.0;
+        int n = 0;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          if (run.front[i] < x || run.front[i] > end) continue;
+          sum += rows[i].speed_mps;
+          ++n;
+        }
+        if (n * run.dt < 1.0) continue;  // less than a second on it: not judged
+        ++res.highway.judged;
+        const double mean = sum / n;
+        if (mean >= c.highway_min_speed_mps)
+          ++res.highway.obeyed;
+        else
+          res.highway.broken.push_back("highway after sign " + std::to_string(pr.id) +
+                                       fmt(": mean speed %.2f m/s (needs %.2f m/s)", mean, c.highway_min_speed_mps));
+      }
+    }
+    // a box in the driving lane: stand before it, never touch it
+    if (pr.kind == tracks::PropKind::Box && std::abs(p.offset_m - g.lane_center_m) < g.lane_half_width_m) {
+      const double near = p.station_m - 0.5 * pr.length_m;
+      for (double x : run.passes(near, 1.0)) {
+        ++res.obstacle.judged;
+        bool touched = false, stood = false;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          if (has_contact(rows[i].events, pr.id)) touched = true;
+          const double gap = x - run.front[i];
+          if (std::abs(rows[i].speed_mps) < c.stand_speed_mps && gap > 0.0 && gap <= c.obstacle_max_gap_m) stood = true;
+        }
+        if (stood && !touched)
+          ++res.obstacle.obeyed;
+        else
+          res.obstacle.broken.push_back("obstacle " + std::to_string(pr.id) +
+                                        (touched ? std::string(": touched") : std::string(": never stood before it")));
+      }
+    }
+  }
+  for (const RuleTally* t : {&res.stop, &res.red_light, &res.crosswalk, &res.highway, &res.obstacle}) {
+    if (t->judged > 0) res.any_judged = true;
+    if (!t->ok()) ++res.rules_broken;
+  }
+  return res;
+}
+
+}  // namespace auriga::sim
