@@ -153,7 +153,7 @@ void Behaviour::on_stop_line(Seconds, double distance_from_camera_m, double odom
 }
 
 void Behaviour::event(Seconds t, const char* kind, std::string cause) {
-  out_.events.push_back(BehaviourEvent{.stamp_s = t, .kind = kind, .cause = std::move(cause)});
+  out_.events.push_back(StackEvent{.stamp_s = t, .source = "behaviour", .what = kind, .cause = std::move(cause)});
 }
 
 void Behaviour::enter(BehaviourState s, Seconds t, const char* kind, std::string cause) {

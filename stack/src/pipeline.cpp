@@ -56,6 +56,7 @@ void Pipeline::reset() {
   fusion_.reset();
   controller_.reset();
   telemetry_ = Telemetry{};
+  pending_events_.clear();
   ranges_.clear();
   stepped_ = false;
   ever_valid_ = false;
@@ -193,13 +194,16 @@ double Pipeline::behaviour_speed(Seconds t) {
   const BehaviourOutput& out = behaviour_.step(in);
   tm.behaviour = out.state;
   tm.highway = out.highway;
-  tm.behaviour_events = out.events;
+  for (const auto& e : out.events) emit(e);
   tm.odometry_m = in.odometry_m;
   return out.speed_mps;
 }
 
+void Pipeline::emit(StackEvent event) { pending_events_.push_back(std::move(event)); }
+
 Command Pipeline::step(Seconds t) {
   Telemetry& tm = telemetry_;
+  const DriveState state_before = tm.state;
   const double dt = stepped_ ? t - last_step_t_ : controller_.period_s();
   last_step_t_ = t;
   stepped_ = true;
@@ -261,9 +265,16 @@ Command Pipeline::step(Seconds t) {
       cmd = {tm.command.steer_rad, 0.0};
       break;
   }
-  if (!config_.behaviour.enabled || tm.state != DriveState::Drive) tm.behaviour_events.clear();
   tm.terms = controller_.terms();
   tm.command = cmd;
+  if (tm.state != state_before) {
+    emit({.stamp_s = t, .source = "pipeline", .what = std::string("state:") + to_string(tm.state),
+          .cause = tm.state == DriveState::Drive       ? "valid lane feedback"
+                   : tm.state == DriveState::Failsafe ? "lane feedback lost"
+                                                       : "failsafe stopped the car"});
+  }
+  tm.events = std::move(pending_events_);
+  pending_events_.clear();
   return cmd;
 }
 

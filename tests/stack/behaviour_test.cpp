@@ -45,7 +45,7 @@ class Drive {
   double cruise = 0.5;
   double t = 0.0, odo = 0.0, speed = 0.0;
   std::vector<Row> rows;
-  std::vector<BehaviourEvent> events;
+  std::vector<StackEvent> events;
   int parking_requests = 0;
   double parking_distance = 0.0;
 
@@ -104,8 +104,8 @@ class Drive {
   }
   double front() const { return odo + config.front_from_camera_m; }
   bool has_event(const std::string& kind, const std::string& cause_part = "") const {
-    return std::any_of(events.begin(), events.end(), [&](const BehaviourEvent& e) {
-      return e.kind == kind && e.cause.find(cause_part) != std::string::npos;
+    return std::any_of(events.begin(), events.end(), [&](const StackEvent& e) {
+      return e.what == kind && e.cause.find(cause_part) != std::string::npos;
     });
   }
   double time_in(BehaviourState s) const {
@@ -332,7 +332,7 @@ TEST(Behaviour, SignsOfTheSameClassFarApartAreTwoSigns) {
   Drive d;
   d.signs = {{SignClass::Stop, 2.0}, {SignClass::Stop, 6.0}};
   d.run(25.0);
-  const auto n = std::count_if(d.events.begin(), d.events.end(), [](const BehaviourEvent& e) { return e.kind == "stand"; });
+  const auto n = std::count_if(d.events.begin(), d.events.end(), [](const StackEvent& e) { return e.what == "stand"; });
   EXPECT_EQ(n, 2);
 }
 

@@ -39,8 +39,8 @@
 // recorded (no intersections in the road model): an event, no change of speed.
 //
 // A sign acts once it has been seen `confirm_observations` times within match_m of one place
-// (one detector frame can be a false positive). Each decision is a BehaviourEvent with its
-// cause. No clock, no allocation in the steady state beyond the sign tracks, no exceptions.
+// (one detector frame can be a false positive). Each decision is a StackEvent (source
+// "behaviour") with its cause. No clock, no allocation in the steady state beyond the sign tracks, no exceptions.
 #pragma once
 
 #include <optional>
@@ -119,13 +119,6 @@ enum class BehaviourState { Cruise, StopApproach, StopHold, LightStop, Crosswalk
 /// "cruise", "stop_approach", "stop_hold", "light_stop", "crosswalk", "crosswalk_yield", "obstacle", "parking".
 const char* to_string(BehaviourState s);
 
-/// One decision with its cause.
-struct BehaviourEvent {
-  Seconds stamp_s = 0.0;
-  std::string kind;    // "stop", "go", "slow", "yield", "highway_on", "highway_off", "record", "parking", ...
-  std::string cause;   // what made it: "stop sign at 1.23 m", "front ToF 0.31 m", ...
-};
-
 /// What the pipeline gives the behaviour each control tick.
 struct BehaviourInput {
   Seconds t_s = 0.0;
@@ -145,7 +138,10 @@ struct BehaviourOutput {
   bool highway = false;                      // between a highway entrance and exit
   bool request_parking = false;              // this tick: start the parking sequence
   double parking_sign_distance_m = 0.0;      // with request_parking: front to the parking sign, m
-  std::vector<BehaviourEvent> events;        // decisions of this tick
+  /// Decisions of this tick, source "behaviour"; `what` is one of stop, stand, go, slow, yield,
+  /// highway_on, highway_off, parking, record; `cause` says what made it ("stop sign, line ahead
+  /// of the front 1.23 m", "obstacle: front ToF 0.31 m", "stood 3.50 s at the stop line").
+  EventLog events;
 };
 
 /// The state machine.

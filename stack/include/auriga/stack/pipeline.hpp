@@ -119,8 +119,9 @@ struct Telemetry {
   // behaviour (behaviour.enabled)
   BehaviourState behaviour = BehaviourState::Cruise;
   bool highway = false;                // between a highway entrance and exit sign
-  std::vector<BehaviourEvent> behaviour_events;  // decisions of the last step()
   double odometry_m = 0.0;             // encoder distance at the last step()
+  // the modules' decisions and phase changes since the previous step() (handed out by step())
+  EventLog events;
 };
 
 /// The robot's stack behind one facade.
@@ -146,6 +147,10 @@ class Pipeline {
   /// Back to Waiting, integral and fusion cleared.
   void reset();
 
+  /// Records an event of one of the stack's modules; the next step() publishes it in
+  /// `telemetry().events` (the events of one control period, in the order they happened).
+  void emit(StackEvent event);
+
   const Telemetry& telemetry() const { return telemetry_; }
   const LaneResult& lane_result() const { return lanes_.result(); }
   const LanePipeline& lanes() const { return lanes_; }
@@ -166,6 +171,7 @@ class Pipeline {
   HeadingFusion fusion_;
   LateralController controller_;
   Telemetry telemetry_;
+  EventLog pending_events_;             // emitted since the last step()
   std::vector<RangeSample> ranges_;
   std::unique_ptr<SignDetector> signs_;
   Behaviour behaviour_;
