@@ -95,6 +95,22 @@ CompareResult compare_runs(const fs::path& baseline, const fs::path& candidate, 
         r.failures.push_back(std::string(name) + " rose from " + fmt(d->baseline) + " to " + fmt(d->candidate));
     }
   }
+  // the traffic rules: a rule broken in the candidate is a regression, whatever the baseline did
+  for (const auto& [k, cv] : c.items()) {
+    const bool rule = k.size() > 3 && (k.compare(k.size() - 3, 3, "_ok") == 0 || k == "parked");
+    if (!rule || !cv.is_boolean() || cv.get<bool>()) continue;
+    std::string why;
+    if (c.contains("rules") && c["rules"].is_object()) {
+      const std::string name = k == "highway_speed_ok" ? "highway" : k.substr(0, k.size() - 3);
+      if (c["rules"].contains(name) && c["rules"][name].contains("broken"))
+        for (const auto& b : c["rules"][name]["broken"]) why += (why.empty() ? ": " : "; ") + b.get<std::string>();
+    }
+    const bool was = b.contains(k) && b[k].is_boolean();
+    r.failures.push_back(k + " is false in the candidate (baseline: " +
+                         (was ? (b[k].get<bool>() ? "obeyed" : "broken too") : std::string("not judged")) + ")" + why);
+  }
+  if (const auto* d = find("rules_broken"); d && d->candidate > d->baseline)
+    r.failures.push_back("rules_broken rose from " + fmt(d->baseline) + " to " + fmt(d->candidate));
   r.passed = r.failures.empty();
 
   std::ostringstream t;

@@ -153,7 +153,7 @@ void write_timeline_figure(const std::vector<TickRecord>& rows, const std::vecto
   }
   s << "EOD\n";
   s << "set multiplot layout 2,1 title " << quoted(title) << " noenhanced\n";
-  s << "set xrange [" << t0 << ":" << t1 << "]\nset grid lc rgb '#dddddd'\n";
+  s << "set xrange [" << t0 << ":" << t1 << "]\nset grid lc rgb '#dddddd'\nset lmargin 16\nset rmargin 4\n";
   // events: a dashed line each, the decisions labelled at the top of the speed panel
   int obj = 1;
   for (const auto& e : events) {

@@ -13,6 +13,7 @@ void validate(const BehaviourConfig& c) {
   detail::check_range(p + "front_from_camera_m", c.front_from_camera_m, -2.0, 2.0);
   detail::check_int(p + "confirm_observations", c.confirm_observations, 1, 100);
   detail::check_range(p + "match_m", c.match_m, 0.01, 10.0);
+  detail::check_range(p + "max_sign_distance_m", c.max_sign_distance_m, 0.1, 100.0);
   detail::check_range(p + "forget_behind_m", c.forget_behind_m, 0.0, 100.0);
   detail::check_range(p + "decel_mps2", c.decel_mps2, 0.05, 20.0);
   detail::check_range(p + "creep_speed_mps", c.creep_speed_mps, 0.0, 1.0);
@@ -103,7 +104,9 @@ Behaviour::Track* Behaviour::find_track(int id) {
 
 void Behaviour::on_signs(const std::vector<SignObservation>& observations, double odometry_at_capture_m) {
   for (const auto& o : observations) {
-    if (!o.has_distance || !std::isfinite(o.distance_m) || o.class_id < 0 || o.class_id >= kSignClassCount) continue;
+    if (!o.has_distance || !std::isfinite(o.distance_m) || o.class_id < 0 || o.class_id >= kSignClassCount ||
+        o.distance_m > config_.max_sign_distance_m)
+      continue;
     // forward distance from the camera: the observation's distance is to the face centre
     const double z = std::sqrt(std::max(0.0, o.distance_m * o.distance_m - o.lateral_m * o.lateral_m));
     const double at = odometry_at_capture_m + z;

@@ -32,6 +32,29 @@ const MetricDiff* find(const CompareResult& r, const std::string& name) {
   return nullptr;
 }
 
+// why: the course's rules are the behaviour layer's regression gate; a broken rule must fail
+TEST(Compare, ARuleBrokenInTheCandidateIsARegression) {
+  const fs::path dir = test::temp_dir("compare_rules");
+  auto with_rules = [](bool stop_ok, int broken) {
+    return "{\"rms_lateral_m\": 0.01, \"lane_departures\": 0, \"collisions\": 0, \"stop_ok\": " +
+           std::string(stop_ok ? "true" : "false") + ", \"red_light_ok\": true, \"rules_broken\": " +
+           std::to_string(broken) + ", \"rules\": {\"stop\": {\"judged\": 1, \"obeyed\": " + (stop_ok ? "1" : "0") +
+           ", \"broken\": [" + (stop_ok ? "" : "\"stop sign 2: stood 1.20 s\"") + "]}}}";
+  };
+  test::write_file(dir / "b.json", with_rules(true, 0));
+  test::write_file(dir / "c.json", with_rules(false, 1));
+  const auto r = compare_runs(dir / "b.json", dir / "c.json", {});
+  EXPECT_FALSE(r.passed);
+  ASSERT_GE(r.failures.size(), 2u);
+  EXPECT_NE(r.failures[0].find("stop_ok is false in the candidate (baseline: obeyed): stop sign 2: stood 1.20 s"),
+            std::string::npos)
+      << r.failures[0];
+  EXPECT_NE(r.failures[1].find("rules_broken rose from 0 to 1"), std::string::npos) << r.failures[1];
+  EXPECT_TRUE(compare_runs(dir / "b.json", dir / "b.json", {}).passed);
+  // broken in both: still a failure of the candidate
+  EXPECT_FALSE(compare_runs(dir / "c.json", dir / "c.json", {}).passed);
+}
+
 TEST(Compare, DiffsEveryNumericMetricButTimings) {
   const fs::path dir = test::temp_dir("compare_diffs");
   test::write_file(dir / "b.json", metrics(0.020, 0, 0));

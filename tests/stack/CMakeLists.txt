@@ -19,6 +19,7 @@ auriga_add_test(stack_signs_test SOURCES signs_test.cpp LIBS auriga::stack LABEL
 auriga_add_test(stack_lane_identity_test SOURCES lane_identity_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_signs_yolo_onnx_test SOURCES signs/yolo_onnx_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_signs SOURCES bench_signs.cpp LIBS auriga::stack)
+auriga_add_benchmark(bench_behaviour SOURCES bench_behaviour.cpp LIBS auriga::stack)
 target_compile_definitions(bench_signs PRIVATE AURIGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # opt-in (label train, excluded by the presets): ctest --test-dir build -L train
 auriga_add_test(stack_signs_train_test SOURCES signs/train_signs_test.cpp LIBS auriga::stack LABELS train)

@@ -58,6 +58,7 @@ struct BehaviourConfig {
   double front_from_camera_m = 0.13;     // m, front bumper ahead of the camera (AurigaBot: 0.33 - 0.20)
   int confirm_observations = 2;          // observations of one sign before it acts
   double match_m = 0.5;                  // m, observations of a class within this of a track are that sign
+  double max_sign_distance_m = 2.0;      // m, farther observations are ignored (the detector's false ones are far)
   double forget_behind_m = 1.0;          // m, a sign this far behind the front is forgotten
   double decel_mps2 = 0.8;               // m/s^2, the braking profile towards a stop point
   double creep_speed_mps = 0.06;         // m/s, least speed of the profile before the stop point
@@ -76,7 +77,7 @@ struct BehaviourConfig {
   double pedestrian_range_m = 0.6;       // m, front ToF closer than this inside a zone: someone on the crosswalk
   // obstacle
   double obstacle_stop_m = 0.35;         // m, front ToF closer than this: stop
-  double obstacle_slow_m = 0.8;          // m, front ToF closer than this: speed scaled down towards the stop range
+  double obstacle_slow_m = 0.6;          // m, front ToF closer than this: speed scaled down towards the stop range
   double clear_s = 1.0;                  // s, the ToF clear this long before driving on
   int front_sensor = 0;                  // index of the front ToF (RangeSample::sensor)
   double range_timeout_s = 0.2;          // s, an older front ToF reading counts as none
@@ -92,6 +93,7 @@ void fields(Ar& ar, BehaviourConfig& c) {
   ar("front_from_camera_m", c.front_from_camera_m, "m", -2.0, 2.0, "front bumper ahead of the camera");
   ar("confirm_observations", c.confirm_observations, "", 1, 100, "observations of one sign before it acts");
   ar("match_m", c.match_m, "m", 0.01, 10.0, "observations of a class this close are one sign");
+  ar("max_sign_distance_m", c.max_sign_distance_m, "m", 0.1, 100.0, "farther sign observations are ignored");
   ar("forget_behind_m", c.forget_behind_m, "m", 0.0, 100.0, "a sign this far behind the front is forgotten");
   ar("decel_mps2", c.decel_mps2, "m/s^2", 0.05, 20.0, "braking profile towards a stop point");
   ar("creep_speed_mps", c.creep_speed_mps, "m/s", 0.0, 1.0, "least speed of the profile before the stop point");
