@@ -24,6 +24,7 @@ add_library(auriga_sim
   src/scenario.cpp
   src/rules.cpp
   src/runner.cpp
+  src/parking.cpp
   src/eval_lanes.cpp
   src/signs/yolo_dataset.cpp
   src/signs/sign_tools.cpp

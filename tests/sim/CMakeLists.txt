@@ -6,6 +6,7 @@ auriga_add_test(vehicle_test SOURCES vehicle_test.cpp LIBS auriga::sim LABELS si
 auriga_add_test(scenario_test SOURCES scenario_test.cpp LIBS auriga::sim LABELS sim)
 # traffic rules of a run (issue 15)
 auriga_add_test(rules_test SOURCES rules_test.cpp LIBS auriga::sim LABELS sim)
+auriga_add_test(behaviour_test SOURCES behaviour_test.cpp LIBS auriga::sim LABELS sim closed_loop signs)
 auriga_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(actuators_test SOURCES actuators_test.cpp LIBS auriga::sim LABELS sim)
 auriga_add_test(sensors_test SOURCES sensors_test.cpp LIBS auriga::sim LABELS sim)
@@ -89,6 +90,8 @@ add_test(NAME aurigasim_eval_signs_runs_and_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aurigasim> -DOUT=${CMAKE_BINARY_DIR}/test-eval-signs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_signs_check.cmake)
 set_tests_properties(aurigasim_eval_signs_runs_and_rejects_bad_input PROPERTIES LABELS "sim;signs" ENVIRONMENT CI=1 TIMEOUT 900)
+# parking in closed loop (issue 14)
+auriga_add_test(parking_test SOURCES parking_test.cpp LIBS auriga::sim LABELS sim closed_loop parking)
 # sensor faults (issue 16)
 auriga_add_test(faults_test SOURCES faults_test.cpp LIBS auriga::sim LABELS sim faults)
 auriga_add_test(faults_closed_loop_test SOURCES faults_closed_loop_test.cpp LIBS auriga::sim LABELS sim closed_loop faults)

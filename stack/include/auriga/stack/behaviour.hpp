@@ -73,7 +73,7 @@ struct BehaviourConfig {
   // crosswalk
   double crosswalk_speed_mps = 0.25;     // m/s, speed through a crosswalk zone
   double crosswalk_slow_before_m = 0.6;  // m, slowing starts with the front this far before the sign
-  double crosswalk_zone_m = 1.2;         // m, the zone ends this far after the sign (sign, crosswalk, car length)
+  double crosswalk_zone_m = 1.5;         // m, the zone ends this far after the sign (sign, crosswalk, car length)
   double pedestrian_range_m = 0.6;       // m, front ToF closer than this inside a zone: someone on the crosswalk
   // obstacle
   double obstacle_stop_m = 0.35;         // m, front ToF closer than this: stop
@@ -84,7 +84,7 @@ struct BehaviourConfig {
   // highway
   double highway_speed_mps = 0.7;        // m/s, cruise speed between a highway entrance and an exit sign
   // parking
-  double parking_trigger_m = 0.6;        // m, hand over when the front is this close to the parking sign
+  double parking_trigger_m = 1.05;       // m, hand over when the front is this close to the parking sign
 };
 void validate(const BehaviourConfig& c);
 template <class Ar>

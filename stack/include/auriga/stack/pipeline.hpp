@@ -29,6 +29,7 @@
 #include "auriga/stack/control.hpp"
 #include "auriga/stack/heading_fusion.hpp"
 #include "auriga/stack/lane.hpp"
+#include "auriga/stack/parking.hpp"
 #include "auriga/stack/signs.hpp"
 #include "auriga/stack/types.hpp"
 
@@ -60,6 +61,7 @@ struct PipelineConfig {
   FailsafeConfig failsafe;
   SignsConfig signs;                  // traffic-sign detection (off by default)
   BehaviourConfig behaviour;          // decisions over signs, lights, crosswalks, obstacles (off by default)
+  ParkingConfig parking;              // parking on the parking sign (off by default)
   FeedbackSource feedback = FeedbackSource::Fused;
   double cruise_speed_mps = 0.5;      // m/s, wanted speed while driving
   /// Vehicle-frame x (m) where the distance and angle errors are taken from the fitted path.
@@ -76,6 +78,7 @@ void fields(Ar& ar, PipelineConfig& c) {
   ar("failsafe", c.failsafe, "lane-loss failsafe");
   ar("signs", c.signs, "traffic-sign detection (paper section 3.3)");
   ar("behaviour", c.behaviour, "behaviour layer: stop signs, lights, crosswalks, obstacles, highway, parking");
+  ar("parking", c.parking, "parking sequence on the parking sign (paper section 3.3.2)");
   ar.choice("feedback", c.feedback, {{"fused", FeedbackSource::Fused}, {"vision", FeedbackSource::Vision}},
             "controller feedback: fused with IMU/encoder, or vision alone (held between frames)");
   ar("cruise_speed_mps", c.cruise_speed_mps, "m/s", 0.0, 10.0, "wanted speed while driving");
@@ -122,6 +125,10 @@ struct Telemetry {
   double odometry_m = 0.0;             // encoder distance at the last step()
   // the modules' decisions and phase changes since the previous step() (handed out by step())
   EventLog events;
+  // parking
+  ParkingPhase parking_phase = ParkingPhase::Idle;
+  bool parking_owns_command = false;   // the parking sequence's command replaced the lane controller's
+  std::vector<std::string> parking_events;  // this step's parking events ("parking:search", ...)
 };
 
 /// The robot's stack behind one facade.
@@ -140,6 +147,12 @@ class Pipeline {
   void on_imu(const ImuSample& s);
   void on_encoder(const EncoderSample& s);
   void on_range(const RangeSample& s);
+
+  /// Starts the parking sequence (the parking sign `sign_distance_m` ahead of the camera at
+  /// `stamp_s`); the pipeline calls it itself when the detector reports the parking sign within
+  /// parking.trigger_distance_m. Takes effect at the next step().
+  void request_parking(double sign_distance_m, Seconds stamp_s);
+  const ParkingSequence& parking() const { return parking_; }
 
   /// One control tick at time t: returns the command for the actuators.
   Command step(Seconds t);
@@ -182,6 +195,11 @@ class Pipeline {
   double odometry_at(Seconds stamp) const;
   /// The behaviour's wanted speed at a control tick in Drive.
   double behaviour_speed(Seconds t);
+  ParkingSequence parking_;
+  bool parking_request_ = false;
+  double parking_request_distance_m_ = 0.0;
+  Seconds parking_request_stamp_ = 0.0;
+  bool parking_owned_ = false;         // the sequence owned the command at the last step
   bool have_distance_ = false;
   SignDistanceModel distance_;
   std::vector<int> sign_class_of_model_;   // model class index -> SignClass id (-1: not in the table)
