@@ -260,7 +260,7 @@ Command Pipeline::step(Seconds t) {
   const bool parking_steers = parking && parking_.steers();
   tm.parking_phase = parking_.phase();
   tm.parking_owns_command = parking;
-  tm.parking_events = parking_.take_events();
+  for (auto& ev : parking_.take_events()) emit(std::move(ev));
   if (parking_owned_ && !parking) {
     // lane keeping takes over again: a fresh integral, and the lane gets its timeout anew
     controller_.reset();

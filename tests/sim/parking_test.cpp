@@ -45,7 +45,7 @@ TEST(ParkingClosedLoop, ParksInTheFirstFittingGapWaitsLeavesAndDrivesOn) {
   EXPECT_TRUE(p.exit_ok);
   EXPECT_EQ(p.collisions, 0);
   EXPECT_EQ(r.metrics.collisions, 0);
-  EXPECT_TRUE(has_event(r.records, "parking:parked"));
+  EXPECT_TRUE(has_event(r.records, "parking:phase:parked"));
   EXPECT_TRUE(has_event(r.records, "parking:done"));
   // reversing went through the servo and the speed loop: the truth speed went negative
   double min_speed = 0.0;

@@ -280,9 +280,11 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s) {
     if (k % 10 == 0) {
       const bool owns = seq.step(w.t, {.valid = true, .theta_rad = w.yaw, .offset_m = w.y});
       for (const auto& e : seq.take_events()) {
-        if (std::getenv("PARKING_TRACE")) std::printf("%.2f %s  x %.3f y %.3f yaw %.1f\n", w.t, e.c_str(), w.x, w.y, w.yaw * 57.3);
-        if (e == "parking:done") r.done = true;
-        if (e == "parking:declined") r.declined = true;
+        if (std::getenv("PARKING_TRACE"))
+          std::printf("%.2f %s (%s)  x %.3f y %.3f yaw %.1f\n", w.t, e.what.c_str(), e.cause.c_str(), w.x, w.y, w.yaw * 57.3);
+        EXPECT_EQ(e.source, "parking");
+        if (e.what == "done") r.done = true;
+        if (e.what == "phase:declined") r.declined = true;
       }
       if (seq.phase() == ParkingPhase::Parked && !r.parked_seen) {
         r.parked_seen = true;

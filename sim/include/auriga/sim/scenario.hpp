@@ -7,6 +7,7 @@
 //   camera, lighting, render        the rendered camera
 //   stack                           the robot's software (tracker, controller, gains, failsafe)
 //   props                           signs, boxes, traffic lights
+//   actors                          stopped cars in the lane, pedestrians on a schedule
 //   outputs                         what a run writes
 //
 // Loading goes through the field lists (archive.hpp): unknown keys, wrong types and values out
@@ -21,10 +22,12 @@
 #include <vector>
 
 #include "auriga/render/renderer.hpp"
+#include "auriga/sim/actors.hpp"
 #include "auriga/sim/archive.hpp"
 #include "auriga/sim/rules.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
+#include "auriga/tracks/features.hpp"
 #include "auriga/tracks/generator.hpp"
 #include "auriga/tracks/props.hpp"
 #include "auriga/tracks/road.hpp"
@@ -46,6 +49,9 @@ struct TrackSpec {
   /// false: a road whose driving lane bends tighter than the vehicle can turn is an error at
   /// load; true: a warning (studies of the limit)
   bool allow_infeasible_turns = false;
+  /// road features (parking zones, stop lines, crosswalks, highway sections), added to the
+  /// road's own (a road file's `features`); checked against the road at load
+  tracks::RoadFeatures features;
 };
 template <class Ar>
 void fields(Ar& ar, TrackSpec& c) {
@@ -60,6 +66,7 @@ void fields(Ar& ar, TrackSpec& c) {
      "generated roads keep the lanes driven at this times the vehicle's smallest turning radius");
   ar("allow_infeasible_turns", c.allow_infeasible_turns, "", 0, 1,
      "a driving lane tighter than the vehicle can turn is a warning, not an error");
+  ar("features", c.features, "road features placed by station (docs/tracks.md), added to the road's own");
 }
 
 /// Start pose on the road.
@@ -123,6 +130,7 @@ struct Scenario {
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
   JudgeConfig judge;                 // how the traffic rules of the run are judged (sim/rules.hpp)
+  ActorsSpec actors;
   OutputSpec outputs;
 };
 template <class Ar>
@@ -148,6 +156,7 @@ void fields(Ar& ar, Scenario& c) {
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
   ar("judge", c.judge, "how the traffic rules are judged in metrics.json (stop lines and crosswalks placed from their signs)");
+  ar("actors", c.actors, "stopped cars in the lane and pedestrians on a schedule");
   ar("outputs", c.outputs, "optional outputs");
 }
 
@@ -187,8 +196,11 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});
-/// Props with station placement resolved to world coordinates.
+/// Props with station placement resolved to world coordinates, followed by the props of the
+/// road's features (parked cars, feature signs; ids from tracks::kFeaturePropIdBase on).
 std::vector<tracks::Prop> place_props(const std::vector<tracks::Prop>& props, const tracks::Road& road);
+/// The run's props: place_props of the scenario's, then its obstacles (actors.obstacles) as boxes.
+std::vector<tracks::Prop> world_props(const Scenario& s, const tracks::Road& road);
 /// The renderer's settings from the scenario.
 render::RendererConfig renderer_config(const Scenario& s);
 /// The stack's settings with the camera model taken from the renderer when asked to.

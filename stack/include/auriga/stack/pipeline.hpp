@@ -128,7 +128,6 @@ struct Telemetry {
   // parking
   ParkingPhase parking_phase = ParkingPhase::Idle;
   bool parking_owns_command = false;   // the parking sequence's command replaced the lane controller's
-  std::vector<std::string> parking_events;  // this step's parking events ("parking:search", ...)
 };
 
 /// The robot's stack behind one facade.
