@@ -244,6 +244,7 @@ void Runner::record() {
   r.cmd_steer_rad = tm.command.steer_rad;
   r.cmd_speed_mps = tm.command.speed_mps;
   r.state = stack::to_string(tm.state);
+  if (scenario_.stack.behaviour.enabled) r.behaviour = stack::to_string(tm.behaviour);
   r.parking_phase = stack::to_string(tm.parking_phase);
   if (pipeline_->sign_detector() || !props_.empty()) {
     SignTick st;
@@ -318,6 +319,31 @@ Metrics Runner::metrics() const {
   m.timing.recording_s = times_.recording_s;
   m.timing.signs_s = times_.signs_s;
   m.timing.sign_frames = static_cast<long long>(pipeline_->telemetry().sign_frames);
+  // the traffic rules, judged against the truth
+  {
+    JudgeGeometry g;
+    const VehicleConfig& v = scenario_.sim.vehicle;
+    g.front_from_truth_point_m = v.com_x_m + 0.5 * v.chassis_length_m - scenario_.sim.ground_truth.camera_x_m;
+    g.length_m = v.chassis_length_m;
+    g.road_length_m = road_.centerline().closed() ? road_.length_m() : 0.0;
+    const auto& layout = road_.layout();
+    g.lane_center_m = layout.lane_center_offset_m(layout.driving_lane);
+    g.lane_half_width_m = 0.5 * layout.lane_width_m;
+    const RuleResults rr = judge_rules(records_, props_on_road(scenario_.props, road_), g, scenario_.judge);
+    if (rr.any_judged) {
+      m.rules.enabled = true;
+      m.rules.rules_broken = rr.rules_broken;
+      auto add = [&](const char* name, const char* metric, const RuleTally& t) {
+        if (t.judged == 0) return;
+        m.rules.rules.push_back({.name = name, .metric = metric, .judged = t.judged, .obeyed = t.obeyed, .broken = t.broken});
+      };
+      add("stop", "stop_ok", rr.stop);
+      add("red_light", "red_light_ok", rr.red_light);
+      add("crosswalk", "crosswalk_ok", rr.crosswalk);
+      add("highway", "highway_speed_ok", rr.highway);
+      add("obstacle", "obstacle_ok", rr.obstacle);
+    }
+  }
   for (const ContactRecord& c : sim_->world().contacts()) {
     ContactSummary cs;
     cs.id = c.start.prop_id;
@@ -330,6 +356,15 @@ Metrics Runner::metrics() const {
     m.contacts.push_back(cs);
   }
   if (parking_) m.parking = parking_->metrics();
+  // parked: a rule of the course once the stack was asked to park (the judge is ParkingJudge's)
+  if (m.parking.enabled && m.parking.requested) {
+    m.rules.enabled = true;
+    const bool ok = m.parking.parked;
+    m.rules.rules.push_back({.name = "parking", .metric = "parked", .judged = 1, .obeyed = ok ? 1 : 0,
+                             .broken = ok ? std::vector<std::string>{} : std::vector<std::string>{
+                                 m.parking.declined ? "parking: declined (no gap fitted)" : "parking: not parked within 3 cm / 5 deg"}});
+    if (!ok) ++m.rules.rules_broken;
+  }
   if (pipeline_->sign_detector()) {
     const SignEventMetrics e = sign_event_metrics(sign_ticks_);
     m.signs.enabled = true;
@@ -447,6 +482,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& opt) {
     write_midline_figure({{scenario.name, opt.out_dir / "timeseries.csv"}}, result.records,
                          opt.out_dir / "midline_error.png",
                          scenario.name + ": distance from the midline (camera ground point)");
+    write_timeline_figure(result.records, result.events, opt.out_dir / "timeline.png",
+                          scenario.name + ": speed, state and the stack's events");
   }
   if (scenario.outputs.track_png) {
     tracks::MapOptions map;

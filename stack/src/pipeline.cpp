@@ -20,6 +20,7 @@ void validate(const PipelineConfig& c) {
   validate(c.fusion);
   validate(c.failsafe);
   validate(c.signs);
+  validate(c.behaviour);
   validate(c.parking);
   if (!(c.cruise_speed_mps >= 0.0)) detail::fail("stack.cruise_speed_mps", c.cruise_speed_mps, "must be >= 0");
 }
@@ -39,6 +40,7 @@ Pipeline::Pipeline(const PipelineConfig& config)
       lanes_(config.lanes),
       fusion_(config.fusion),
       controller_(config.controller),
+      behaviour_(config.behaviour),
       parking_(config.parking) {
   validate(config.signs);
   if (config.signs.enabled) {
@@ -66,6 +68,9 @@ void Pipeline::reset() {
   last_signs_stamp_ = -1e300;
   have_frame_ = false;
   lanes_.reset_identity();
+  behaviour_.reset();
+  odometry_m_ = 0.0;
+  odometry_stamp_ = 0.0;
   parking_.reset();
   parking_request_ = false;
   parking_owned_ = false;
@@ -108,10 +113,11 @@ bool Pipeline::on_camera_signs(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     o.distance_m = d.distance_m;
     o.lateral_m = d.lateral_m;
     tm.signs.push_back(o);
-    if (config_.parking.enabled && cls == static_cast<int>(SignClass::Parking) && o.has_distance &&
+    if (config_.parking.enabled && !config_.behaviour.enabled && cls == static_cast<int>(SignClass::Parking) && o.has_distance &&
         o.distance_m <= config_.parking.trigger_distance_m && !parking_.active())
       request_parking(o.distance_m, capture_stamp_s);
   }
+  if (config_.behaviour.enabled) behaviour_.on_signs(tm.signs, odometry_at(capture_stamp_s));
   return true;
 }
 
@@ -157,6 +163,16 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   tm.frames_mixup = fusion_.stats().frames_mixup;
 }
 
+double Pipeline::odometry_at(Seconds stamp) const {
+  double d = 0.0, h = 0.0;
+  if (stamp < odometry_stamp_ && fusion_.odometry_between(stamp, odometry_stamp_, &d, &h)) return odometry_m_ - d;
+  return odometry_m_;
+}
+
+void Pipeline::on_stop_line(Seconds capture_stamp_s, double distance_from_camera_m) {
+  if (config_.behaviour.enabled) behaviour_.on_stop_line(capture_stamp_s, distance_from_camera_m, odometry_at(capture_stamp_s));
+}
+
 void Pipeline::on_imu(const ImuSample& s) {
   fusion_.on_imu(s);
   parking_.on_imu(s);
@@ -166,6 +182,10 @@ void Pipeline::on_encoder(const EncoderSample& s) {
   fusion_.on_encoder(s);
   parking_.on_encoder(s);
   if (std::isfinite(s.speed_mps)) encoder_speed_ = s.speed_mps;
+  if (std::isfinite(s.distance_m) && s.stamp_s >= odometry_stamp_) {
+    odometry_m_ = s.distance_m;
+    odometry_stamp_ = s.stamp_s;
+  }
 }
 
 void Pipeline::on_range(const RangeSample& s) {
@@ -173,6 +193,32 @@ void Pipeline::on_range(const RangeSample& s) {
   if (ranges_.size() <= static_cast<std::size_t>(s.sensor)) ranges_.resize(static_cast<std::size_t>(s.sensor) + 1);
   ranges_[static_cast<std::size_t>(s.sensor)] = s;
   parking_.on_range(s);
+}
+
+double Pipeline::behaviour_speed(Seconds t) {
+  Telemetry& tm = telemetry_;
+  BehaviourInput in;
+  in.t_s = t;
+  // the odometry now: the latest encoder reading carried forward at the measured speed
+  in.odometry_m = odometry_m_ + encoder_speed_ * std::clamp(t - odometry_stamp_, 0.0, 0.1);
+  in.speed_mps = encoder_speed_;
+  in.cruise_speed_mps = config_.cruise_speed_mps;
+  const auto fs = static_cast<std::size_t>(config_.behaviour.front_sensor);
+  if (fs < ranges_.size() && ranges_[fs].valid && t - ranges_[fs].stamp_s <= config_.behaviour.range_timeout_s) {
+    in.front_range_valid = true;
+    in.front_range_m = ranges_[fs].range_m;
+  }
+  in.parking_available = config_.parking.enabled;
+  in.parking_active = parking_.active() || parking_request_;
+  const BehaviourOutput& out = behaviour_.step(in);
+  // the hand-over: the sequence takes the sign's distance from the camera
+  if (out.request_parking && !parking_.active())
+    request_parking(out.parking_sign_distance_m + config_.behaviour.front_from_camera_m, t);
+  tm.behaviour = out.state;
+  tm.highway = out.highway;
+  for (const auto& e : out.events) emit(e);
+  tm.odometry_m = in.odometry_m;
+  return out.speed_mps;
 }
 
 void Pipeline::emit(StackEvent event) { pending_events_.push_back(std::move(event)); }
@@ -255,7 +301,7 @@ Command Pipeline::step(Seconds t) {
         wanted_speed_ = std::abs(cmd.speed_mps);
         break;
       }
-      wanted_speed_ = config_.cruise_speed_mps;
+      wanted_speed_ = config_.behaviour.enabled ? behaviour_speed(t) : config_.cruise_speed_mps;
       cmd.steer_rad = controller_.step(step_dt, e, theta, encoder_speed_);
       cmd.speed_mps = parking ? parking_.command().speed_mps : wanted_speed_;
       break;

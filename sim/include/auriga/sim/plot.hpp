@@ -60,4 +60,10 @@ inline constexpr const char* kStraightBand = "#b7e4b0";    // light green
 std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double threshold_1pm = 0.2,
                               double min_duration_s = 0.5);
 
+/// The run's timeline: speed (measured and commanded) above the state (the behaviour layer's
+/// when it ran, else the pipeline's drive state), the stack's events as labelled vertical
+/// lines through both. Writes `png` and its .gp script (the data inline).
+void write_timeline_figure(const std::vector<TickRecord>& rows, const std::vector<EventRecord>& events,
+                           const std::filesystem::path& png, const std::string& title);
+
 }  // namespace auriga::sim

@@ -1,0 +1,122 @@
+// The behaviour layer in closed loop, one rule per short run on the first straight of the
+// paper_fig8 course (8.33 m), with the shipped classic sign detector and distance calibration,
+// judged by metrics.json's rules (sim/rules.hpp); and the determinism of the full course.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "auriga/sim/runner.hpp"
+#include "auriga/sim/scenario.hpp"
+#include "test_support.hpp"
+
+namespace auriga::sim {
+namespace {
+
+// a scenario on the paper_fig8 straight with the full stack; `props` is the YAML list
+Scenario straight(double duration_s, const std::string& props, const std::string& extra = "") {
+  const std::string models = (test::source_dir() / "stack" / "models").string();
+  const std::string yaml = "name: behaviour\nduration_s: " + std::to_string(duration_s) +
+                           "\ntrack: {source: preset, preset: paper_fig8}\nstart: {station_m: 0.3}\n"
+                           "stack:\n  signs: {enabled: true, model: " + models + "/signs_classic.yml.gz, distance: {file: " +
+                           models + "/sign_distance.yml}}\n  behaviour: {enabled: true}\n" + extra + "props:\n" + props;
+  return load_scenario_text(yaml, "<behaviour test>");
+}
+
+const Metrics::Rules::Rule* rule(const Metrics& m, const std::string& name) {
+  for (const auto& r : m.rules.rules)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+std::string broken(const Metrics& m) {
+  std::string s;
+  for (const auto& r : m.rules.rules)
+    for (const auto& b : r.broken) s += b + "; ";
+  return s;
+}
+
+TEST(BehaviourClosedLoop, StopSignStandsThreeSecondsAtTheLine) {
+  Runner r(straight(10.0, "  - {kind: sign, id: 1, sign: stop, station_m: 2.6, offset_m: -0.42, yaw_rad: 3.14159}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* stop = rule(m, "stop");
+  ASSERT_NE(stop, nullptr);
+  EXPECT_EQ(stop->judged, 1);
+  EXPECT_EQ(stop->obeyed, 1) << broken(m);
+  EXPECT_EQ(m.rules.rules_broken, 0);
+  EXPECT_EQ(m.collisions, 0);
+}
+
+TEST(BehaviourClosedLoop, RedLightHoldsTheCarUntilGreen) {
+  // red for the first 7 s: the car arrives on red, waits, crosses on green
+  Runner r(straight(11.0, "  - {kind: traffic_light, id: 1, light: cycle, cycle_s: [7, 6, 1], station_m: 2.6, "
+                          "offset_m: -0.42, yaw_rad: 3.14159}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* light = rule(m, "red_light");
+  ASSERT_NE(light, nullptr) << "the car never crossed the light";
+  EXPECT_EQ(light->obeyed, 1) << broken(m);
+  bool waited = false;
+  for (const auto& rec : r.records()) waited |= rec.behaviour == "light_stop" && rec.speed_mps < 0.01;
+  EXPECT_TRUE(waited);
+}
+
+TEST(BehaviourClosedLoop, CrosswalkIsDrivenSlowly) {
+  Runner r(straight(10.0, "  - {kind: sign, id: 1, sign: crosswalk, station_m: 2.4, offset_m: -0.42, yaw_rad: 3.14159}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* cw = rule(m, "crosswalk");
+  ASSERT_NE(cw, nullptr);
+  EXPECT_EQ(cw->obeyed, 1) << broken(m);
+}
+
+TEST(BehaviourClosedLoop, HighwaySpeedBetweenEntranceAndExit) {
+  Runner r(straight(13.0, "  - {kind: sign, id: 1, sign: highway_entrance, station_m: 2.0, offset_m: -0.42, yaw_rad: 3.14159}\n"
+                          "  - {kind: sign, id: 2, sign: highway_exit, station_m: 7.0, offset_m: -0.42, yaw_rad: 3.14159}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* hw = rule(m, "highway");
+  ASSERT_NE(hw, nullptr);
+  EXPECT_EQ(hw->obeyed, 1) << broken(m);
+}
+
+TEST(BehaviourClosedLoop, StoppedCarInTheLaneIsWaitedBehindUntouched) {
+  Runner r(straight(9.0, "  - {kind: box, id: 7, station_m: 3.0, offset_m: -0.185}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* ob = rule(m, "obstacle");
+  ASSERT_NE(ob, nullptr);
+  EXPECT_EQ(ob->obeyed, 1) << broken(m);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(r.records().back().behaviour, "obstacle");
+}
+
+// the same judge without the behaviour layer: the rules are broken (the test can fail)
+TEST(BehaviourClosedLoop, WithoutTheBehaviourLayerTheStopAndTheObstacleAreBroken) {
+  Scenario s = straight(9.0, "  - {kind: sign, id: 1, sign: stop, station_m: 2.0, offset_m: -0.42, yaw_rad: 3.14159}\n"
+                             "  - {kind: box, id: 7, station_m: 4.5, offset_m: -0.185}\n");
+  s.stack.behaviour.enabled = false;
+  Runner r(s);
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  EXPECT_EQ(m.rules.rules_broken, 2) << broken(m);
+  EXPECT_GT(m.collisions, 0);
+}
+
+// why: a regression in any module must show in the course's numbers, not in noise
+TEST(BehaviourClosedLoop, CourseRunIsDeterministic) {
+  const auto file = test::source_dir() / "scenarios" / "bfmc_course.yaml";
+  auto run = [&] {
+    Scenario s = load_scenario(file, {"duration_s=25"});
+    Runner r(s, file.parent_path());
+    r.run_to_end();
+    return std::make_pair(timeseries_csv(r.records()), events_csv(r.events()));
+  };
+  const auto a = run(), b = run();
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_NE(a.second.find("behaviour,"), std::string::npos) << a.second;
+}
+
+}  // namespace
+}  // namespace auriga::sim
