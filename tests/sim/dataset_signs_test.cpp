@@ -246,7 +246,9 @@ TEST(DatasetSigns, LabelBoxesLandOnTheRenderedSigns) {
       ++checked;
     }
   }
-  EXPECT_GT(checked, 15);
+  // enough boxes for the check to mean something (15 in this set since lights seen from
+  // behind are no longer labelled)
+  EXPECT_GE(checked, 12);
   EXPECT_GT(lights, 0);
 }
 
