@@ -23,6 +23,7 @@ add_library(auriga_sim
   src/ground_truth.cpp
   src/vehicle_sim.cpp
   src/scenario.cpp
+  src/rules.cpp
   src/runner.cpp
   src/parking.cpp
   src/eval_lanes.cpp

@@ -1,6 +1,8 @@
 #include "auriga/sim/plot.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -114,6 +116,66 @@ std::vector<Band> curve_bands(const std::vector<TickRecord>& rows, double thresh
     start = i;
   }
   return bands;
+}
+
+void write_timeline_figure(const std::vector<TickRecord>& rows, const std::vector<EventRecord>& events,
+                           const std::filesystem::path& png, const std::string& title) {
+  namespace fs = std::filesystem;
+  const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
+  fs::create_directories(dir);
+  const fs::path gp = fs::path(png).replace_extension(".gp");
+  const bool behaviour = std::any_of(rows.begin(), rows.end(), [](const TickRecord& r) { return !r.behaviour.empty(); });
+  const std::vector<std::string> states =
+      behaviour ? std::vector<std::string>{"cruise", "crosswalk", "stop_approach", "stop_hold", "light_stop",
+                                           "crosswalk_yield", "obstacle", "parking"}
+                : std::vector<std::string>{"waiting", "drive", "failsafe", "stopped"};
+  auto state_index = [&](const TickRecord& r) {
+    const std::string& s = behaviour ? r.behaviour : r.state;
+    for (std::size_t i = 0; i < states.size(); ++i)
+      if (states[i] == s) return static_cast<int>(i);
+    return -1;
+  };
+  const double t0 = rows.empty() ? 0.0 : rows.front().t_s, t1 = rows.empty() ? 1.0 : rows.back().t_s;
+  std::ostringstream s;
+  s << "# " << title << "\n# regenerate: cd <this folder> && gnuplot " << gp.filename().string() << "\n";
+  s << "set terminal pngcairo size 1100,640 enhanced font 'Sans,10'\n";
+  s << "if (!exists(\"outfile\")) outfile = " << quoted(png.filename().string()) << "\n";
+  s << "set output outfile\n";
+  // the data inline: t, speed, commanded speed, state index (every 5th tick)
+  s << "$run << EOD\n";
+  char buf[128];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const bool change = i > 0 && state_index(rows[i]) != state_index(rows[i - 1]);
+    if (i % 5 != 0 && !change && i + 1 != rows.size()) continue;
+    std::snprintf(buf, sizeof buf, "%.3f %.4f %.4f %d\n", rows[i].t_s, rows[i].speed_mps, rows[i].cmd_speed_mps,
+                  state_index(rows[i]));
+    s << buf;
+  }
+  s << "EOD\n";
+  s << "set multiplot layout 2,1 title " << quoted(title) << " noenhanced\n";
+  s << "set xrange [" << t0 << ":" << t1 << "]\nset grid lc rgb '#dddddd'\nset lmargin 16\nset rmargin 4\n";
+  // events: a dashed line each, the decisions labelled at the top of the speed panel
+  int obj = 1;
+  for (const auto& e : events) {
+    const bool decision = e.source != "pipeline" || e.what.rfind("state:", 0) == 0;
+    if (!decision) continue;
+    s << "set arrow " << obj << " from " << e.t_s << ", graph 0 to " << e.t_s
+      << ", graph 1 nohead lc rgb '#999999' dt 3\n";
+    s << "set label " << obj << " " << quoted(e.what) << " at " << e.t_s << ", graph 1.01 rotate by 60 left font 'Sans,7' tc rgb '#444444' noenhanced\n";
+    ++obj;
+  }
+  s << "set tmargin 5\nset ylabel 'speed (m/s)'\nset format x ''\nset key inside top right\n";
+  s << "plot $run using 1:2 with lines lw 1.8 lc rgb '#1f77b4' title 'measured', \\\n"
+       "     $run using 1:3 with lines lw 1.2 dt 2 lc rgb '#d62728' title 'commanded'\n";
+  s << "unset label\nset tmargin 1\nset format x '%g'\nset xlabel 'time (s)'\nset ylabel "
+    << quoted(behaviour ? "behaviour state" : "drive state") << "\n";
+  s << "set yrange [-0.5:" << states.size() - 0.5 << "]\nset ytics (";
+  for (std::size_t i = 0; i < states.size(); ++i) s << (i ? ", " : "") << quoted(states[i]) << " " << i;
+  s << ") noenhanced\nunset key\n";
+  s << "plot $run using 1:4 with steps lw 2 lc rgb '#2ca02c'\n";
+  s << "unset multiplot\n";
+  tracks::write_file_atomic(gp, s.str());
+  run_gnuplot(gp, png);
 }
 
 }  // namespace auriga::sim

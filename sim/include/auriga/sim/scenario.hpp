@@ -24,6 +24,7 @@
 #include "auriga/render/renderer.hpp"
 #include "auriga/sim/actors.hpp"
 #include "auriga/sim/archive.hpp"
+#include "auriga/sim/rules.hpp"
 #include "auriga/sim/vehicle_sim.hpp"
 #include "auriga/stack/pipeline.hpp"
 #include "auriga/tracks/features.hpp"
@@ -128,6 +129,7 @@ struct Scenario {
                                       // the road's driving lane's, except keys the scenario sets
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
+  JudgeConfig judge;                 // how the traffic rules of the run are judged (sim/rules.hpp)
   ActorsSpec actors;
   OutputSpec outputs;
 };
@@ -153,6 +155,7 @@ void fields(Ar& ar, Scenario& c) {
      "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
+  ar("judge", c.judge, "how the traffic rules are judged in metrics.json (stop lines and crosswalks placed from their signs)");
   ar("actors", c.actors, "stopped cars in the lane and pedestrians on a schedule");
   ar("outputs", c.outputs, "optional outputs");
 }
