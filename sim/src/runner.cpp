@@ -178,6 +178,7 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
   const double ex = truth.vehicle.x_m + c * cam.mount_x_m - s * cam.mount_y_m;
   const double ey = truth.vehicle.y_m + s * cam.mount_x_m + c * cam.mount_y_m;
   const double cam_yaw = truth.vehicle.yaw_rad + cam.yaw_deg * M_PI / 180.0;
+  const double max_distance_m = SignEventConfig{}.attribution_max_m;  // what the event metric attributes
   for (const auto& p : props_) {
     if (p.kind == tracks::PropKind::Box) continue;
     const double dx = p.x_m - ex, dy = p.y_m - ey;
@@ -186,7 +187,7 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
     const double d = std::hypot(dx, dy);
     // ahead within the field of view, its face turned to the camera
     const bool facing = std::cos(p.yaw_rad) * -dx + std::sin(p.yaw_rad) * -dy > 0.0;
-    if (!facing || d > SignEventConfig{}.attribution_max_m || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
+    if (!facing || d > max_distance_m || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
     SignTickTruth st;
     st.id = p.id;
     st.class_id = p.kind == tracks::PropKind::Sign

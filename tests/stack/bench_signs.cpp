@@ -37,40 +37,18 @@ cv::Mat frame() {
   return f;
 }
 
-void BM_YoloOnnxDetect640x480(benchmark::State& st) {
-  cv::setNumThreads(static_cast<int>(st.range(0)));
-  SignsConfig c;
-  c.enabled = true;
-  c.backend = SignBackend::YoloOnnx;
-  c.model = model_file();
-  if (!std::filesystem::exists(c.model)) {
-    st.SkipWithError(("no model " + c.model).c_str());
-    return;
-  }
-  auto det = make_sign_detector(c);
-  const cv::Mat f = frame();
-  det->detect(f, 0.0);
-  std::size_t n = 0;
-  for (auto _ : st) {
-    auto d = det->detect(f, 0.0);
-    n += d.size();
-    benchmark::DoNotOptimize(d);
-  }
-  st.counters["detections"] = static_cast<double>(n) / static_cast<double>(st.iterations());
-}
-BENCHMARK(BM_YoloOnnxDetect640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-
 std::string classic_model_file() {
   if (const char* m = std::getenv("AURIGA_SIGNS_CLASSIC_MODEL")) return m;
   return std::string(AURIGA_SOURCE_DIR) + "/stack/models/signs_classic.yml.gz";
 }
 
-void BM_ClassicDetect640x480(benchmark::State& st) {
+// one detector on the road-like frame, OpenCV on st.range(0) threads
+void bench_detector(benchmark::State& st, SignBackend backend, const std::string& model) {
   cv::setNumThreads(static_cast<int>(st.range(0)));
   SignsConfig c;
   c.enabled = true;
-  c.backend = SignBackend::Classic;
-  c.model = classic_model_file();
+  c.backend = backend;
+  c.model = model;
   if (!std::filesystem::exists(c.model)) {
     st.SkipWithError(("no model " + c.model).c_str());
     return;
@@ -86,6 +64,11 @@ void BM_ClassicDetect640x480(benchmark::State& st) {
   }
   st.counters["detections"] = static_cast<double>(n) / static_cast<double>(st.iterations());
 }
+
+void BM_YoloOnnxDetect640x480(benchmark::State& st) { bench_detector(st, SignBackend::YoloOnnx, model_file()); }
+BENCHMARK(BM_YoloOnnxDetect640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ClassicDetect640x480(benchmark::State& st) { bench_detector(st, SignBackend::Classic, classic_model_file()); }
 BENCHMARK(BM_ClassicDetect640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ClassicProposals640x480(benchmark::State& st) {
