@@ -69,6 +69,34 @@ TEST(TrainSigns, OneEpochOnTwentyImagesExportsAModelTheBackendLoads) {
   }
 }
 
+// A long run split in two (--checkpoint, --stop-after, then --resume) gives the same model, to
+// the byte, as the unbroken run; a checkpoint from other settings is refused, naming them.
+TEST(TrainSigns, ResumedRunGivesTheSameModelAsAnUnbrokenOne) {
+  if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
+  const fs::path dir = auriga::test::temp_dir("train_signs_resume");
+  const fs::path src = auriga::test::source_dir();
+  const fs::path ds = dir / "ds";
+  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
+                " --images 12 --seed 5"),
+            0);
+  const std::string train = "/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
+                            " --epochs 2 --batch 8 --imgsz 128 --width 4 --crop 0";
+  const std::string log = (dir / "train.log").string();
+  ASSERT_EQ(run(train + " --out " + (dir / "a" / "m.onnx").string() + " > " + log + " 2>&1"), 0)
+      << auriga::test::read_file(log);
+  const std::string ck = (dir / "b" / "ck.pt").string();
+  const std::string b = train + " --out " + (dir / "b" / "m.onnx").string() + " --checkpoint " + ck;
+  ASSERT_EQ(run(b + " --stop-after 1 > " + log + " 2>&1"), 0) << auriga::test::read_file(log);
+  EXPECT_FALSE(fs::exists(dir / "b" / "m.onnx"));  // stopped before the end: no model yet
+  ASSERT_EQ(run(b + " --resume > " + log + " 2>&1"), 0) << auriga::test::read_file(log);
+  EXPECT_NE(auriga::test::read_file(log).find("resumed from"), std::string::npos);
+  EXPECT_EQ(auriga::test::read_file(dir / "a" / "m.onnx"), auriga::test::read_file(dir / "b" / "m.onnx"));
+  EXPECT_NE(auriga::test::read_file(dir / "b" / "m.train.yaml").find("resumed: 1\n"), std::string::npos);
+
+  EXPECT_NE(run(b + " --resume --lr 0.01 > " + log + " 2>&1"), 0);
+  EXPECT_NE(auriga::test::read_file(log).find("lr differ"), std::string::npos) << auriga::test::read_file(log);
+}
+
 // A graph with the export path of a stock YOLOv8 detection export (in-graph DFL and anchor
 // decode): OpenCV 4.6 refuses it with a clear error; cut at its head maps by
 // scripts/cut-yolo-heads it loads and runs through the heads layout (16 DFL bins).
