@@ -18,9 +18,9 @@
 #include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "auriga/tracks/fields_yaml.hpp"
 #include "auriga/tracks/yaml_duplicate_keys.hpp"
 #include "auriga/tracks/yaml_key_path.hpp"
-#include "field_yaml.hpp"
 #include "geometry.hpp"
 
 namespace auriga::tracks {
@@ -117,8 +117,10 @@ std::string road_to_yaml(const Road& road) {
     YAML::Emitter out;
     out.SetIndent(2);
     out << YAML::BeginMap << YAML::Key << "features" << YAML::Value;
-    detail::FieldWriter w(out);
-    w.write_struct(road.features());
+    out << YAML::BeginMap;
+    YamlWriter w(out);
+    fields(w, const_cast<RoadFeatures&>(road.features()));
+    out << YAML::EndMap;
     out << YAML::EndMap;
     os << out.c_str() << "\n";
   }
@@ -127,9 +129,9 @@ std::string road_to_yaml(const Road& road) {
 
 namespace {
 
-class YamlReader {
+class RoadReader {
  public:
-  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+  explicit RoadReader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& what) const {
     const YAML::Mark m = at.Mark();
@@ -200,7 +202,7 @@ class YamlReader {
 }  // namespace
 
 Road road_from_yaml(const std::string& text, const std::string& source) {
-  YamlReader r(source);
+  RoadReader r(source);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -314,7 +316,7 @@ Road road_from_yaml(const std::string& text, const std::string& source) {
   Road road(std::move(line), std::move(layout), std::move(name));
   if (const YAML::Node fn = root["features"]) {
     RoadFeatures features;
-    detail::FieldReader<RoadFileError>::read_struct(fn, source, "features", features);
+    YamlReader<RoadFileError>::read_at(fn, source, "features", features);
     road = road.with_features(features);
     try {
       validate_features(road.features(), road);
