@@ -2,7 +2,7 @@
 add_library(auriga_sim_archive src/archive.cpp)
 add_library(auriga::sim_archive ALIAS auriga_sim_archive)
 target_include_directories(auriga_sim_archive PUBLIC include)
-target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp PRIVATE auriga::options auriga::yaml_duplicate_keys)
+target_link_libraries(auriga_sim_archive PUBLIC yaml-cpp auriga::fields_yaml PRIVATE auriga::options auriga::yaml_duplicate_keys)
 
 # The run's record, metrics and gnuplot figures.
 add_library(auriga_sim_report src/recorder.cpp src/plot.cpp src/sweep.cpp src/compare.cpp)

@@ -19,3 +19,10 @@ add_library(auriga_yaml_duplicate_keys INTERFACE)
 add_library(auriga::yaml_duplicate_keys ALIAS auriga_yaml_duplicate_keys)
 target_include_directories(auriga_yaml_duplicate_keys INTERFACE include)
 target_link_libraries(auriga_yaml_duplicate_keys INTERFACE yaml-cpp)
+
+# fields_yaml.hpp alone (header-only, yaml-cpp): the fields() archives of road files, which
+# sim_archive uses for scenarios
+add_library(auriga_fields_yaml INTERFACE)
+add_library(auriga::fields_yaml ALIAS auriga_fields_yaml)
+target_include_directories(auriga_fields_yaml INTERFACE include)
+target_link_libraries(auriga_fields_yaml INTERFACE yaml-cpp)
