@@ -121,7 +121,8 @@ void ParkingJudge::update(const TickRecord& r, stack::ParkingPhase phase) {
     request_heading_ = road_.project(Eigen::Vector2d(r.x_m, r.y_m)).heading_rad;
   }
   if (phase == P::Declined) m_.declined = true;
-  const bool maneuvering = active && phase != P::Search && phase != P::Approach && phase != P::Declined;
+  const bool maneuvering =
+      active && phase != P::Search && phase != P::Plan && phase != P::Approach && phase != P::Declined;
   if (active) {
     if (r.events.find("contact:") != std::string::npos) {
       std::size_t pos = 0;
@@ -140,7 +141,8 @@ void ParkingJudge::update(const TickRecord& r, stack::ParkingPhase phase) {
       }
       last_sign_ = sign;
     }
-    path_.push_back({r.x_m, r.y_m, r.yaw_rad, r.speed_mps < -0.01, active && phase != P::Search && phase != P::Approach});
+    path_.push_back({r.x_m, r.y_m, r.yaw_rad, r.speed_mps < -0.01,
+                     active && phase != P::Search && phase != P::Plan && phase != P::Approach});
   }
   if (maneuvering) {
     const Footprint b = body(r);

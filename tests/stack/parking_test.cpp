@@ -7,7 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <array>
+#include <functional>
 #include <random>
+#include <string>
 
 #include "auriga/stack/parking.hpp"
 
@@ -137,6 +140,35 @@ TEST(GapFinder, IgnoresWhatLiesBeforeTheSignAndReportsNoSpace) {
   EXPECT_EQ(g.stretches.size(), 3u);  // the three short ones
 }
 
+TEST(GapFinder, FindsNoPhantomGapInAFullZoneUnderToFSpikesAndDropouts) {
+  // issue 16: a full zone (0.40 m cars, 0.385 m between them: nothing fits) read every 5 mm by
+  // a faulty sensor, as the simulator's faults do it: a sample lost with probability p, a spike
+  // (valid, uniform over 0.04-4 m: on a car mostly "free") with probability p. Over 200 seeded
+  // passes at p = 10 % no free stretch of car + 2 margins is ever found
+  const ParkingConfig c = config();
+  int found = 0, spikes = 0, samples = 0;
+  for (int seed = 0; seed < 200; ++seed) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::uniform_real_distribution<double> u(0.0, 1.0), spike(0.04, 4.0);
+    RoadsideMapper m(c);
+    for (double s = 0.0; s < 4.0; s += 0.005) {
+      const bool car = std::fmod(s, 0.785) < 0.40;
+      if (u(rng) < 0.10) continue;  // dropout: no sample
+      ++samples;
+      if (u(rng) < 0.10) {
+        ++spikes;
+        const double r = spike(rng);
+        m.add(s, r, true);
+      } else {
+        m.add(s, car ? 0.18 : 8.191, car);
+      }
+    }
+    found += find_gap(m.profile(), c, {.from_m = 0.0, .min_length_m = 0.56, .open_end_extra_m = 0.3}).found;
+  }
+  EXPECT_GT(spikes, samples / 20);
+  EXPECT_EQ(found, 0);
+}
+
 SlotMap slot_of(double gap_m) {
   SlotMap m;
   m.rear_x_m = 0.0;
@@ -163,11 +195,47 @@ TEST(ParkingPlanner, PlansA1p4CarLengthGapWithMovesAndNoneBelowTheWorkableSize) 
 TEST(ParkingRoom, SeesTheCarsSideSwungOverANeighboursCorner) {
   const ParkingConfig c = config();
   const SlotMap m = slot_of(0.6);
-  EXPECT_GT(room(c, m, {0.3, 0.0, 0.0}).rear_m, 1e8);  // in the lane: clear of the neighbours' depth
+  // in the lane beyond the car behind: the clearance is its corner's distance to the outline's
+  // rear-right corner
+  EXPECT_NEAR(room(c, m, {0.3, 0.0, 0.0}).rear_m, std::hypot(0.3 - c.rear_overhang_m, 0.27 - 0.095), 1e-9);
+  EXPECT_GT(SlotMap{}.rear_x_m, -1e10);
+  EXPECT_GT(room(c, SlotMap{}, {0.3, 0.0, 0.0}).rear_m, 1e8);  // no neighbour at all
   const Room in = room(c, m, {0.1, -0.37, 0.0});
   EXPECT_NEAR(in.rear_m, 0.1 - c.rear_overhang_m, 1e-9);
   EXPECT_NEAR(in.front_m, 0.6 - 0.1 - c.front_overhang_m, 1e-9);
   EXPECT_LT(room(c, m, {-0.05, -0.37, 0.0}).rear_m, 0.0);
+}
+
+TEST(ParkingRoom, MeasuresTheEuclideanClearanceToEachNeighboursOwnCorner) {
+  // last session's sweep failure: the outline's front-right corner swinging down past the car
+  // ahead's rear-left corner at 27 deg; here 1 cm beyond its end and 1 cm above its face: the
+  // clearance is the corner's distance to the car's right side, 1 cm (cos h - sin h)
+  const ParkingConfig c = config();
+  SlotMap m = slot_of(0.6);
+  const double h = 0.47, ch = std::cos(h), sh = std::sin(h);
+  const double fx = c.front_overhang_m, fy = -0.5 * c.width_m;
+  const RoadPose p{0.61 - (ch * fx - sh * fy), m.face_y_m + 0.01 - (sh * fx + ch * fy), h};
+  EXPECT_NEAR(room(c, m, p).front_m, 0.01 * (ch - sh), 1e-9);
+  // the car ahead 3 cm nearer the lane than the car behind (its own mapped face): inside it,
+  // while the car behind's clearance is unchanged
+  const double rear = room(c, m, p).rear_m;
+  m.front_face_y_m = m.face_y_m + 0.03;
+  EXPECT_LT(room(c, m, p).front_m, 0.0);
+  EXPECT_DOUBLE_EQ(room(c, m, p).rear_m, rear);
+}
+
+TEST(ParkingRoom, TurnsAYawedNeighboursCornerWithItsFace) {
+  // the car's right side 4 mm above the car ahead's corner height, its nose 0.1 m past that
+  // corner: clear by 4 mm over a flat face; inside a face rising 6 cm per metre ahead (a car
+  // yawed nose towards the lane); still 4 mm at the corner over a face falling away
+  const ParkingConfig c = config();
+  SlotMap m = slot_of(0.6);
+  const RoadPose p{0.7 - c.front_overhang_m, m.face_y_m + 0.004 + 0.5 * c.width_m, 0.0};
+  EXPECT_NEAR(room(c, m, p).front_m, 0.004, 1e-9);
+  m.front_slope = 0.06;
+  EXPECT_LT(room(c, m, p).front_m, 0.0);
+  m.front_slope = -0.06;
+  EXPECT_NEAR(room(c, m, p).front_m, 0.004, 2e-4);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,6 +309,33 @@ struct KinematicWorld {
     }
     return false;
   }
+  // the least distance between the car's outline and a parked car (0 when they touch)
+  double clearance() const {
+    if (collides()) return 0.0;
+    auto outline = [](double x, double y, double yaw, double u0, double u1, double hw) {
+      std::array<std::array<double, 2>, 4> p;
+      const double us[4] = {u0, u1, u1, u0}, vs[4] = {-hw, -hw, hw, hw};
+      for (int i = 0; i < 4; ++i)
+        p[i] = {x + std::cos(yaw) * us[i] - std::sin(yaw) * vs[i], y + std::sin(yaw) * us[i] + std::cos(yaw) * vs[i]};
+      return p;
+    };
+    auto seg = [](const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double t = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      return std::hypot(q[0] - a[0] - t * dx, q[1] - a[1] - t * dy);
+    };
+    const auto me = outline(x, y, yaw, -c.rear_overhang_m, c.front_overhang_m, 0.095);
+    double d = 1e9;
+    for (const Box& b : cars) {
+      const auto o = outline(b.x, b.y, b.yaw, -0.5 * b.l, 0.5 * b.l, 0.5 * b.w);
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+          d = std::min(d, seg(me[i], o[j], o[(j + 1) % 4]));
+          d = std::min(d, seg(o[i], me[j], me[(j + 1) % 4]));
+        }
+    }
+    return d;
+  }
   void physics(const Command& cmd, double dt) {
     steer += std::clamp(cmd.steer_rad - steer, -10.0 * dt, 10.0 * dt);
     v += (cmd.speed_mps - v) * (1.0 - std::exp(-dt / 0.08));
@@ -254,6 +349,11 @@ struct KinematicWorld {
 };
 
 struct SequenceRun {
+  std::vector<std::string> events;
+  ParkingPhase final_phase = ParkingPhase::Idle;
+  double min_clearance = 1e9;         // while the sequence steers
+  double max_speed_planning = 0.0;    // |speed| while it plans after the car has stopped
+  bool planning_stood = false;
   bool parked_seen = false;
   double parked_x = 0, parked_y = 0, parked_yaw = 0;
   bool collided = false;
@@ -263,7 +363,8 @@ struct SequenceRun {
 };
 
 // lane keeping of the test: a proportional steer back to y = 0 while the sequence does not steer
-SequenceRun run_sequence(KinematicWorld& w, double duration_s) {
+SequenceRun run_sequence(KinematicWorld& w, double duration_s,
+                         const std::function<void(KinematicWorld&, ParkingPhase)>& hook = {}) {
   ParkingSequence seq(w.c);
   SequenceRun r;
   const double dt = 0.002;
@@ -283,6 +384,7 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s) {
         if (std::getenv("PARKING_TRACE"))
           std::printf("%.2f %s (%s)  x %.3f y %.3f yaw %.1f\n", w.t, e.what.c_str(), e.cause.c_str(), w.x, w.y, w.yaw * 57.3);
         EXPECT_EQ(e.source, "parking");
+        r.events.push_back(e.what);
         if (e.what == "done") r.done = true;
         if (e.what == "phase:declined") r.declined = true;
       }
@@ -292,6 +394,10 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s) {
         r.parked_y = w.y;
         r.parked_yaw = w.yaw;
       }
+      if (hook) hook(w, seq.phase());
+      if (seq.phase() == ParkingPhase::Plan && seq.command().speed_mps == 0.0 && std::abs(w.v) < 0.004)
+        r.planning_stood = true;
+      if (seq.phase() == ParkingPhase::Plan && r.planning_stood) r.max_speed_planning = std::max(r.max_speed_planning, std::abs(w.v));
       if (owns) {
         cmd.speed_mps = seq.command().speed_mps;
         if (seq.steers()) cmd.steer_rad = seq.command().steer_rad;
@@ -300,7 +406,9 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s) {
     }
     w.physics(w.last, dt);
     r.collided = r.collided || w.collides();
+    if (k % 10 == 0 && seq.steers()) r.min_clearance = std::min(r.min_clearance, w.clearance());
   }
+  r.final_phase = seq.phase();
   r.direction_changes = seq.direction_changes();
   return r;
 }
@@ -344,6 +452,101 @@ TEST(ParkingSequence, DeclinesWhenNoGapFitsAndDrivesOn) {
   EXPECT_TRUE(r.declined);
   EXPECT_FALSE(r.collided);
   EXPECT_GT(w.x, 4.5);
+}
+
+bool has(const SequenceRun& r, const std::string& what) {
+  return std::find(r.events.begin(), r.events.end(), what) != r.events.end();
+}
+
+TEST(ParkingSequence, ClearsACarAheadNearerTheLaneAndYawedWithItsMappedCorner) {
+  // last session's sweep: 6 runs touched the car ahead while reversing in, a car 1.5-3 cm nearer
+  // the lane than the one behind, yawed: the plan's single face (the median depth) and its
+  // x-only room missed its corner. Here the car ahead sits 3 cm nearer the lane, yawed 3.4 deg
+  // nose towards the curb (its rear-left corner nearer still), 0.60 m behind it
+  KinematicWorld w;
+  w.cars = row({0.6, 1.6, 2.3});
+  w.cars[1].y += 0.03;
+  w.cars[1].yaw = -3.4 * M_PI / 180.0;
+  const SequenceRun r = run_sequence(w, 45.0);
+  ASSERT_TRUE(r.parked_seen);
+  EXPECT_NEAR(r.parked_y, -0.37, 0.03);
+  EXPECT_FALSE(r.collided);
+  EXPECT_GT(r.min_clearance, 0.01);
+  EXPECT_TRUE(r.done);
+  EXPECT_TRUE(has(r, "plan"));
+}
+
+TEST(ParkingSequence, PlansStandingStillOverSeveralTicks) {
+  // the 637-candidate entry search at plan_budget candidates a tick, the car at rest
+  KinematicWorld w;
+  w.c.plan_budget = 40;
+  w.cars = row({0.6, 1.6, 2.3});
+  const SequenceRun r = run_sequence(w, 40.0);
+  ASSERT_TRUE(r.planning_stood);
+  EXPECT_LT(r.max_speed_planning, 0.004);
+  EXPECT_TRUE(has(r, "phase:plan"));
+  EXPECT_TRUE(r.parked_seen);
+  EXPECT_TRUE(r.done);
+}
+
+TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicks) {
+  const ParkingConfig c = config();
+  const SlotMap m = slot_of(0.6);
+  const ParkPlan once = plan_parking(c, m, 0.0, 0.2);
+  ParkPlanner p;
+  p.begin(c, m, 0.0, 0.2);
+  int ticks = 0;
+  while (!p.step(50)) ++ticks;
+  EXPECT_EQ(ticks + 1, (ParkPlanner::kCandidates + 49) / 50);
+  ASSERT_TRUE(once.ok);
+  EXPECT_EQ(p.result().start_x_m, once.start_x_m);
+  EXPECT_EQ(p.result().first_arc_bias_m, once.first_arc_bias_m);
+  EXPECT_EQ(p.result().moves, once.moves);
+  EXPECT_GE(once.start_x_m, 0.2);  // never behind where the car stands
+  EXPECT_GE(once.min_clearance_m, c.plan_margin_m - 0.005);
+}
+
+TEST(ParkingSequence, LeavesWithMoreMovesWhenTheCarAheadHasMovedUp) {
+  // last session's exit livelock: the direct exit planned with half the margin the tracker stops
+  // at, so each try ended at once and was tried again. Here the car ahead moves up to 4 cm from
+  // the parked car's bumper while it waits: no direct exit; back and forth at full lock, out
+  KinematicWorld w;
+  w.cars = row({0.6, 1.6, 2.3});
+  bool moved = false;
+  const SequenceRun r = run_sequence(w, 60.0, [&](KinematicWorld& world, ParkingPhase ph) {
+    if (ph == ParkingPhase::Parked && !moved) {
+      moved = true;
+      const double bumper = world.x + world.c.front_overhang_m * std::cos(world.yaw);
+      world.cars[1].x = bumper + 0.04 + 0.20;
+    }
+  });
+  ASSERT_TRUE(moved);
+  EXPECT_FALSE(r.collided);
+  EXPECT_TRUE(has(r, "phase:shuffle_out"));
+  EXPECT_FALSE(has(r, "exit_failed"));
+  EXPECT_TRUE(r.done);
+  EXPECT_NEAR(w.y, 0.0, 0.06);  // back in the lane
+}
+
+TEST(ParkingSequence, GivesUpWithAnEventWhenBoxedInInsteadOfLooping) {
+  // both neighbours moved up to 3 cm of the bumpers while it waits: no way out; within
+  // max_moves it stops trying, says so and stands (no contact, no endless retry)
+  KinematicWorld w;
+  w.cars = row({0.6, 1.6, 2.3});
+  bool moved = false;
+  const SequenceRun r = run_sequence(w, 60.0, [&](KinematicWorld& world, ParkingPhase ph) {
+    if (ph == ParkingPhase::Parked && !moved) {
+      moved = true;
+      const double front = world.x + world.c.front_overhang_m, rear = world.x - world.c.rear_overhang_m;
+      world.cars[1].x = front + 0.03 + 0.20;
+      world.cars[0].x = rear - 0.03 - 0.20;
+    }
+  });
+  ASSERT_TRUE(moved);
+  EXPECT_FALSE(r.collided);
+  EXPECT_TRUE(has(r, "exit_failed"));
+  EXPECT_EQ(r.final_phase, ParkingPhase::Failed);
+  EXPECT_FALSE(r.done);
 }
 
 }  // namespace

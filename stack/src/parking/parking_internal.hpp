@@ -62,6 +62,8 @@ namespace auriga::stack::detail {
 /// full lock (alternating from `last_direction`) towards heading 0.
 Move entry_move(const ParkingConfig& c, int index, int last_direction, double heading, double bias);
 /// Whether, from `from`, a forward full-lock arc out (capped at exit_heading_rad) and a straight
-/// reach the lane's merge point clear of the car ahead.
+/// reach the lane's merge point keeping plan_margin_m + exit_slack_m from the mapped cars.
 bool exit_feasible(const ParkingConfig& c, const SlotMap& m, const RoadPose& from, double lane_y);
+/// The least clearance of that direct exit (-1 when the model's room stops it short).
+double exit_clearance(const ParkingConfig& c, const SlotMap& m, const RoadPose& from, double lane_y);
 }  // namespace auriga::stack::detail

@@ -23,6 +23,7 @@ void validate(const ParkingConfig& c) {
   pos("maneuver_speed_mps", c.maneuver_speed_mps);
   pos("search_length_m", c.search_length_m);
   pos("max_depth_m", c.max_depth_m);
+  if (c.plan_budget < 1) detail::fail("stack.parking.plan_budget", c.plan_budget, "must be >= 1");
   if (c.front_overhang_m + c.rear_overhang_m <= 0.0)
     detail::fail("stack.parking.front_overhang_m", c.front_overhang_m, "the car must have a length (front + rear overhang > 0)");
   if (!(c.free_depth_m < c.max_depth_m))
@@ -39,6 +40,7 @@ const char* to_string(ParkingPhase p) {
   switch (p) {
     case ParkingPhase::Idle: return "idle";
     case ParkingPhase::Search: return "search";
+    case ParkingPhase::Plan: return "plan";
     case ParkingPhase::Approach: return "approach";
     case ParkingPhase::ReverseIn: return "reverse_in";
     case ParkingPhase::ShuffleIn: return "shuffle_in";
@@ -110,6 +112,7 @@ bool ParkingSequence::steers() const {
   switch (phase_) {
     case ParkingPhase::Idle:
     case ParkingPhase::Search:
+    case ParkingPhase::Plan:
     case ParkingPhase::Approach:
     case ParkingPhase::Declined: return false;
     default: return true;
@@ -177,13 +180,17 @@ void ParkingSequence::on_range(const RangeSample& s) {
   const double age = std::max(0.0, enc_stamp_ - s.stamp_s);
   const double x = p.x_m + c_.side_sensor_x_m * std::cos(p.heading_rad) - enc_speed_ * age;
   if (mapper_.size() > 0 && x < mapper_.last_s_m()) return;  // reversing or standing: keep s increasing
-  mapper_.add(x, s.range_m, s.valid);
+  // the sensor's lateral place (right-side convention: the mapped side is at negative y)
+  const double y = p.y_m - c_.side_sensor_y_m * std::cos(p.heading_rad) + c_.side_sensor_x_m * std::sin(p.heading_rad);
+  mapper_.add(x, s.range_m, s.valid, y);
 }
 
 void ParkingSequence::start_move(const Move& m, Seconds t) {
   move_ = m;
   moving_ = false;
   stopping_ = false;
+  tof_stopped_ = false;
+  ended_by_rule_ = false;
   settle_t0_ = t;
   move_start_ = pose();
   ++moves_;
@@ -196,14 +203,20 @@ double ParkingSequence::move_target_y() const {
   return exit ? lane_y0_ : slot_.target_y_m;
 }
 
-bool ParkingSequence::move_done(const RoadPose& p) const {
+bool ParkingSequence::move_done(const RoadPose& p) {
   // the end is judged where the car will be once stopped
   const double lead = std::abs(enc_speed_) * c_.stop_lead_s;
   const RoadPose ahead = detail::advance(p, move_.direction * lead, move_.steer_rad, c_.wheelbase_m);
-  if (detail::end_reached(c_, move_, move_start_, ahead, move_target_y())) return true;
+  if (detail::end_reached(c_, move_, move_start_, ahead, move_target_y())) {
+    ended_by_rule_ = true;
+    return true;
+  }
   if (detail::out_of_room(room(c_, slot_, ahead), move_.direction, c_.plan_margin_m)) return true;
-  if (move_.direction > 0 && front_valid_ && front_range_ < c_.tof_stop_m + lead) return true;
-  if (move_.direction < 0 && rear_valid_ && rear_range_ < c_.tof_stop_m + lead) return true;
+  if ((move_.direction > 0 && front_valid_ && front_range_ < c_.tof_stop_m + lead) ||
+      (move_.direction < 0 && rear_valid_ && rear_range_ < c_.tof_stop_m + lead)) {
+    tof_stopped_ = true;
+    return true;
+  }
   return false;
 }
 
@@ -215,20 +228,43 @@ void ParkingSequence::finish_search(Seconds t) {
   slot_.face_y_m = g.neighbour_depth_m > 0.0 ? sensor_y - g.neighbour_depth_m : slot_.target_y_m + 0.5 * c_.width_m;
   slot_.rear_x_m = g.start_m;
   slot_.front_x_m = g.end_m;
+  // each neighbour's own mapped face and its corner (a car nearer the lane or yawed)
+  slot_.rear_face_y_m = g.has_rear_face ? g.rear_face_y_m : std::numeric_limits<double>::quiet_NaN();
+  slot_.rear_slope = g.has_rear_face ? g.rear_face_slope : 0.0;
+  slot_.front_face_y_m = g.has_front_face ? g.front_face_y_m : std::numeric_limits<double>::quiet_NaN();
+  slot_.front_slope = g.has_front_face ? g.front_face_slope : 0.0;
+  if (g.has_rear_face || g.has_front_face)
+    slot_.face_y_m = std::max(g.has_rear_face ? g.rear_face_y_m : -1e9, g.has_front_face ? g.front_face_y_m : -1e9);
   // centred between the neighbours (an open end: as near the car behind as the margin allows)
   const double centre = g.open_end ? g.start_m + c_.margin_m + 0.5 * car_length() : 0.5 * (g.start_m + g.end_m);
   slot_.target_x_m = centre - 0.5 * (c_.front_overhang_m - c_.rear_overhang_m);
-  plan_ = plan_parking(c_, slot_, lane_y0_);
-  event(t, "gap", fmt("free stretch from %.3f m to %.3f m", g.start_m, g.end_m));
+  event(t, "gap", fmt("free stretch from %.3f m to %.3f m", g.start_m, g.end_m) +
+                      fmt(", corners at y %.3f / %.3f m", slot_.rear_x_m > -1e8 ? room_face(true) : 0.0,
+                          slot_.front_x_m < 1e8 ? room_face(false) : 0.0));
+  // stop, then plan standing (spread over ticks, plan_budget candidates each)
+  planning_ = false;
+  set_phase(ParkingPhase::Plan, t);
+}
+
+double ParkingSequence::room_face(bool rear) const {
+  const double y = rear ? slot_.rear_face_y_m : slot_.front_face_y_m;
+  return std::isnan(y) ? slot_.face_y_m : y;
+}
+
+void ParkingSequence::finish_plan(Seconds t) {
+  const Gap& g = gap_.gap;
+  plan_ = planner_.result();
   if (!plan_.ok) {
     event(t, "no_plan", fmt("no collision-free entry found for the %.3f m stretch: searching on", g.length_m()));
     // look on beyond this stretch
     search_from_m_ = g.end_m + 0.01;
     gap_ = GapResult{};
+    set_phase(ParkingPhase::Search, t);
     return;
   }
   event(t, "plan", fmt("reverse from x %.3f m (first arc bias %.3f m)", plan_.start_x_m, plan_.first_arc_bias_m) +
-                       fmt(", %.0f moves, least clearance %.3f m", plan_.moves, plan_.min_clearance_m));
+                       fmt(", %.0f moves, least clearance %.3f m", plan_.moves, plan_.min_clearance_m) +
+                       fmt(", %.0f candidates over %.0f ticks", planner_.tried(), plan_ticks_));
   set_phase(ParkingPhase::Approach, t);
 }
 
@@ -272,18 +308,29 @@ void ParkingSequence::next_centre_move(Seconds t) {
 
 void ParkingSequence::next_out_move(Seconds t) {
   const RoadPose p = pose();
-  if (detail::exit_feasible(c_, slot_, p, lane_y0_)) {
+  if (out_moves_ > 0) {
+    const double moved = std::hypot(p.x_m - move_start_.x_m, p.y_m - move_start_.y_m);
+    idle_out_moves_ = moved < 0.005 ? idle_out_moves_ + 1 : 0;
+  }
+  // the direct exit, unless the last try of it from here was cut short (the room or a ToF
+  // reading ended it): then at least one more shuffle first
+  const bool retry = !exit_blocked_;
+  exit_blocked_ = false;
+  if (out_moves_ >= c_.max_moves || idle_out_moves_ >= 3) {
+    event(t, "exit_failed", fmt("no way out after %.0f moves (%.0f in a row without moving): standing", out_moves_,
+                                idle_out_moves_));
+    set_phase(ParkingPhase::Failed, t);
+    cmd_ = {0.0, 0.0};
+    return;
+  }
+  ++out_moves_;
+  if (retry && detail::exit_feasible(c_, slot_, p, lane_y0_)) {
     set_phase(ParkingPhase::ExitOut, t);
     start_move({1, c_.max_steer_rad, MoveEnd::PredictedExit, std::max(c_.exit_heading_rad, p.heading_rad)}, t);
     return;
   }
-  if (out_moves_ >= c_.max_moves) {
-    event(t, "exit_failed", "no way out within max_moves: standing");
-    set_phase(ParkingPhase::Failed, t);
-    return;
-  }
+  // more moves when there is not room: back and forth at full lock, each turning the nose out
   set_phase(ParkingPhase::ShuffleOut, t);
-  ++out_moves_;
   const Room rm = room(c_, slot_, p);
   if (out_moves_ == 1 && rm.rear_m > c_.plan_margin_m + 0.01) {
     start_move({-1, 0.0, MoveEnd::Room, 0.0}, t);  // all the room behind first
@@ -301,14 +348,18 @@ void ParkingSequence::move_finished(Seconds t) {
     case ParkingPhase::Centre: next_centre_move(t); break;
     case ParkingPhase::ShuffleOut: next_out_move(t); break;
     case ParkingPhase::ExitOut: {
+      if (!ended_by_rule_) {
+        // the room or a ToF reading cut the exit short: more moves
+        event(t, "exit_blocked", tof_stopped_ ? std::string("the front ToF ended the exit move")
+                                              : std::string("the mapped room ended the exit move"));
+        exit_blocked_ = true;
+        next_out_move(t);
+        break;
+      }
       const RoadPose p = pose();
       const Move straight{1, 0.0, MoveEnd::PredictedExitStraight, 0.0};
       if (move_.end == MoveEnd::PredictedExit && !detail::end_reached(c_, straight, p, p, lane_y0_)) {
-        if (detail::out_of_room(room(c_, slot_, p), 1, c_.plan_margin_m)) {
-          next_out_move(t);  // the nose is too near the car ahead after all: more moves
-        } else {
-          start_move(straight, t);
-        }
+        start_move(straight, t);
       } else {
         set_phase(ParkingPhase::Merge, t);
         start_move({1, -c_.max_steer_rad, MoveEnd::HeadingBelow, 0.0}, t);
@@ -366,12 +417,29 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
                        .open_end_extra_m = 0.3};
       gap_ = find_gap(mapper_.profile(), c_, q);
       if (gap_.found) {
+        // the car ahead's side mapped along face_map_m before the gap is taken: its corner's
+        // depth and slope come from those readings (at the first one only its end is seen)
+        if (!gap_.gap.open_end && mapper_.last_s_m() < gap_.gap.end_m + c_.face_map_m) return true;
         fix_road_frame();
         finish_search(t);
       } else if (mapper_.last_s_m() > sign_x_ + c_.sign_ahead_m + c_.search_length_m) {
         event(t, "no_space", fmt("no free stretch fits up to %.3f m beyond the sign", mapper_.last_s_m() - sign_x_));
         set_phase(ParkingPhase::Declined, t);
       }
+      return true;
+    }
+    case ParkingPhase::Plan: {
+      // standing still while the entry is searched, plan_budget candidates a tick; only
+      // starts ahead of where the car stands are tried (it drives forward to its start)
+      cmd_ = {0.0, 0.0};
+      if (!planning_) {
+        if (std::abs(enc_speed_) >= 0.005) return true;
+        planning_ = true;
+        plan_ticks_ = 0;
+        planner_.begin(c_, slot_, lane_y0_, p.x_m + 0.02);
+      }
+      ++plan_ticks_;
+      if (planner_.step(c_.plan_budget)) finish_plan(t);
       return true;
     }
     case ParkingPhase::Approach: {
@@ -403,6 +471,8 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
         event(t, "room", fmt("front %.3f m, rear %.3f m (-1: out of range)", front_valid_ ? front_range_ : -1.0,
                              rear_valid_ ? rear_range_ : -1.0));
         last_direction_ = 0;
+        exit_blocked_ = false;
+        idle_out_moves_ = 0;
         next_out_move(t);
       }
       return true;

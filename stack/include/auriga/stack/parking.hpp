@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,10 @@ struct ParkingConfig {
   double glitch_length_m = 0.03;        // m, shorter runs between two equal runs are noise (interpolated)
   // gap
   double margin_m = 0.08;               // m, free length wanted at each end of the car
-  double plan_margin_m = 0.035;         // m, least clearance the planned path keeps to the mapped cars
+  double face_map_m = 0.25;             // m, the car ahead's side mapped this far before the gap is planned
+  double plan_margin_m = 0.035;         // m, least clearance the planned path keeps to the mapped cars (2-D, corners included)
+  double exit_slack_m = 0.01;           // m, a direct exit is taken when it clears the mapped cars by plan_margin_m + this
+  int plan_budget = 64;                 // entry candidates simulated per control tick while planning (standing)
   // manoeuvre
   double approach_speed_mps = 0.25;     // m/s, to the start pose
   double maneuver_speed_mps = 0.12;     // m/s, every move inside the zone
@@ -101,7 +105,10 @@ void fields(Ar& ar, ParkingConfig& c) {
   ar("free_depth_m", c.free_depth_m, "m", 0.05, 10.0, "a depth at least this is free roadside");
   ar("glitch_length_m", c.glitch_length_m, "m", 0.0, 1.0, "shorter runs are noise, interpolated");
   ar("margin_m", c.margin_m, "m", 0.0, 1.0, "free length wanted at each end of the car");
-  ar("plan_margin_m", c.plan_margin_m, "m", 0.0, 0.5, "least clearance of the planned path to the mapped cars");
+  ar("face_map_m", c.face_map_m, "m", 0.0, 2.0, "the car ahead's side mapped this far before planning");
+  ar("plan_margin_m", c.plan_margin_m, "m", 0.0, 0.5, "least clearance of the planned path to the mapped cars (corners included)");
+  ar("exit_slack_m", c.exit_slack_m, "m", 0.0, 0.5, "a direct exit must clear the mapped cars by plan_margin_m + this");
+  ar("plan_budget", c.plan_budget, "", 1, 100000, "entry candidates simulated per control tick while planning");
   ar("approach_speed_mps", c.approach_speed_mps, "m/s", 0.02, 2.0, "speed to the start pose");
   ar("maneuver_speed_mps", c.maneuver_speed_mps, "m/s", 0.02, 1.0, "speed of every move in the zone");
   ar("settle_s", c.settle_s, "s", 0.0, 5.0, "standing still after each steering change");
@@ -121,6 +128,7 @@ void fields(Ar& ar, ParkingConfig& c) {
 /// One point of the roadside depth profile.
 struct DepthPoint {
   double s_m = 0.0;          // road-frame x of the side sensor when it read (m)
+  double y_m = 0.0;          // road-frame y of the side sensor when it read (m; right-side convention)
   double raw_m = 0.0;        // the reading; max_depth_m when out of range or invalid
   double depth_m = 0.0;      // after interpolation of noise and dropouts
   bool raw_valid = false;    // the sensor reported a return within max_depth_m
@@ -136,8 +144,8 @@ class RoadsideMapper {
  public:
   explicit RoadsideMapper(const ParkingConfig& c) : c_(c) {}
   void clear() { points_.clear(); }
-  /// One side reading taken with the sensor at road-frame x `s_m` (non-decreasing).
-  void add(double s_m, double range_m, bool valid);
+  /// One side reading taken with the sensor at road-frame x `s_m` (non-decreasing) and y `y_m`.
+  void add(double s_m, double range_m, bool valid, double y_m = 0.0);
   /// The cleaned profile (recomputed on each call; O(n)).
   std::vector<DepthPoint> profile() const;
   std::size_t size() const { return points_.size(); }
@@ -155,6 +163,12 @@ struct Gap {
   bool open_start = false;     // nothing was mapped behind: the stretch starts at the first reading
   bool open_end = false;       // the stretch runs to the end of what was mapped
   double neighbour_depth_m = 0.0;  // depth of the nearer neighbour's side (median of its readings; 0: none seen)
+  // each neighbour's mapped side towards the lane (the sensor's y less the depth; right-side
+  // convention): its y where it meets the gap (the corner) and its slope dy/dx, fitted to the
+  // readings along it; has_*: that neighbour was seen
+  bool has_rear_face = false, has_front_face = false;
+  double rear_face_y_m = 0.0, rear_face_slope = 0.0;
+  double front_face_y_m = 0.0, front_face_slope = 0.0;
   double length_m() const { return end_m - start_m; }
 };
 
@@ -183,12 +197,18 @@ struct RoadPose {
 };
 
 /// The obstacles the manoeuvre keeps clear of, in the road frame, right-side convention
-/// (bays at negative y): the car behind occupies x <= rear_x_m, the car ahead x >= front_x_m,
-/// both for y below face_y_m (their sides towards the lane).
+/// (bays at negative y). Each neighbour is the quarter-plane behind (or ahead of) its corner
+/// on the gap's side and below (curb side of) its face towards the lane, turned by its face's
+/// slope (a yawed car): the car behind is {u <= 0, v <= 0} around (rear_x_m, rear_face_y_m),
+/// the car ahead {u >= 0, v <= 0} around (front_x_m, front_face_y_m), u along the face.
 struct SlotMap {
   double rear_x_m = -1e9;      // front of the car behind (-1e9: none)
   double front_x_m = 1e9;      // rear of the car ahead (+1e9: none)
-  double face_y_m = 0.0;       // the neighbours' sides towards the lane
+  double face_y_m = 0.0;       // the neighbours' sides towards the lane (when no face of its own is given)
+  double rear_face_y_m = std::numeric_limits<double>::quiet_NaN();   // the car behind's corner y (NaN: face_y_m)
+  double front_face_y_m = std::numeric_limits<double>::quiet_NaN();  // the car ahead's corner y (NaN: face_y_m)
+  double rear_slope = 0.0;     // dy/dx of the car behind's face
+  double front_slope = 0.0;    // dy/dx of the car ahead's face
   double target_y_m = 0.0;     // the bay's centre line (rear-axle y when parked)
   double target_x_m = 0.0;     // rear-axle x when parked centred
 };
@@ -210,8 +230,9 @@ struct Move {
   double value = 0.0;
 };
 
-/// Clearance of the car's outline at `p` to the slot's neighbours: behind and ahead (m;
-/// large when the outline is clear of the neighbours' depth). Exposed for tests and the planner.
+/// Clearance of the car's outline at `p` to the slot's neighbours, behind and ahead: the 2-D
+/// distance from the outline to each neighbour's quarter-plane (corners included; negative
+/// when they overlap; 1e9 without that neighbour). Exposed for tests and the planner.
 struct Room {
   double rear_m = 1e9;
   double front_m = 1e9;
@@ -228,8 +249,31 @@ struct ParkPlan {
   double min_clearance_m = 0.0;    // predicted least clearance to the neighbours
 };
 /// Searches start positions and first-arc depths on the car's kinematic model (full-lock arcs,
-/// the same end rules the tracker uses) for a collision-free entry ending within tolerance.
-ParkPlan plan_parking(const ParkingConfig& c, const SlotMap& m, double lane_y_m);
+/// the same end rules the tracker uses) for an entry that keeps plan_margin_m from the mapped
+/// cars and ends within tolerance. Start positions behind `min_start_x_m` are not tried (the
+/// car only drives forward to its start).
+ParkPlan plan_parking(const ParkingConfig& c, const SlotMap& m, double lane_y_m, double min_start_x_m = -1e9);
+
+/// The same search spread over control ticks: begin(), then step(budget) each tick until it
+/// returns true; result() is then plan_parking's answer (the same candidates, the same order).
+class ParkPlanner {
+ public:
+  void begin(const ParkingConfig& c, const SlotMap& m, double lane_y_m, double min_start_x_m);
+  /// Simulates up to `budget` more candidates; true once every candidate was tried.
+  bool step(int budget);
+  bool done() const { return next_ >= kCandidates; }
+  const ParkPlan& result() const { return best_; }
+  int tried() const { return next_; }
+  static constexpr int kStarts = 49, kBiases = 13, kCandidates = kStarts * kBiases;
+
+ private:
+  ParkingConfig c_;
+  SlotMap m_;
+  double lane_y_ = 0.0, min_start_x_ = -1e9;
+  int next_ = kCandidates;
+  ParkPlan best_;
+  double best_cost_ = 1e18;
+};
 
 // ---------------------------------------------------------------------------------------------
 // The sequence
@@ -238,6 +282,7 @@ ParkPlan plan_parking(const ParkingConfig& c, const SlotMap& m, double lane_y_m)
 enum class ParkingPhase {
   Idle,          // not parking: lane keeping
   Search,        // mapping the roadside beyond the sign (lane keeping steers)
+  Plan,          // a gap found: stopping, then planning the entry over ticks, standing
   Approach,      // to the start pose (lane keeping steers), then stop
   ReverseIn,     // reversing into the bay, full lock one way then the other
   ShuffleIn,     // forward and back, full lock, until parallel
@@ -248,7 +293,7 @@ enum class ParkingPhase {
   ExitOut,       // forward, full lock out of the bay
   Merge,         // forward, full lock the other way, back parallel to the lane
   Declined,      // no gap: finishes at once, lane keeping goes on
-  Failed         // no way out found within max_moves: standing
+  Failed         // no way in or out found within max_moves: standing
 };
 const char* to_string(ParkingPhase p);
 
@@ -300,7 +345,9 @@ class ParkingSequence {
   void set_phase(ParkingPhase p, Seconds t);
   void event(Seconds t, const std::string& what, const std::string& cause);
   void start_move(const Move& m, Seconds t);
-  bool move_done(const RoadPose& p) const;
+  bool move_done(const RoadPose& p);
+  double room_face(bool rear) const;
+  void finish_plan(Seconds t);
   double move_target_y() const;
   void move_finished(Seconds t);
   void finish_search(Seconds t);
@@ -347,6 +394,13 @@ class ParkingSequence {
   GapResult gap_;
   SlotMap slot_;
   ParkPlan plan_;
+  ParkPlanner planner_;
+  bool planning_ = false;                // Plan: the car has stopped and the search runs
+  int plan_ticks_ = 0;
+  bool exit_blocked_ = false;            // the last exit move ended short (room or ToF): shuffle before trying again
+  int idle_out_moves_ = 0;               // exit moves in a row that did not move the car
+  bool tof_stopped_ = false;             // the current move was ended by the front / rear ToF
+  bool ended_by_rule_ = false;           // the current move was ended by its end rule (not room or ToF)
   // the current move
   Move move_;
   bool moving_ = false;                  // false: settling before the move
