@@ -61,6 +61,14 @@ std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
   std::vector<PaintStrip> out;
   const bool one_layout = road.features().highway.empty();
   for (int m = 0; m <= road.layout().lane_count; ++m) {
+    // one style all along (not a solid edge dashed in front of a parking zone's bays)
+    bool uniform = true;
+    const tracks::MarkingPiece* first_of_m = nullptr;
+    for (const auto& p : pieces) {
+      if (p.marking != m) continue;
+      if (!first_of_m) first_of_m = &p;
+      uniform = uniform && p.style == first_of_m->style;
+    }
     std::vector<std::vector<const tracks::MarkingPiece*>> runs;
     for (const auto& p : pieces) {
       if (p.marking != m) continue;
@@ -75,7 +83,7 @@ std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
                 (run.size() < 2 || std::abs((p.station_begin_m - last.station_begin_m) -
                                             (run[1]->station_begin_m - run[0]->station_begin_m)) < 1e-9);
         // on one layout every piece of a marking is one strip, as it always was
-        joins = joins || one_layout;
+        joins = joins || (one_layout && uniform);
       }
       if (joins) runs.back().push_back(&p);
       else runs.push_back({&p});
@@ -89,7 +97,7 @@ std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
       strip.begin_m = first.station_begin_m;
       strip.end_m = mine.back()->station_end_m;
       strip.dash_on_m = strip.dash_period_m = strip.end_m - strip.begin_m;
-      strip.loop = one_layout && first.style == tracks::MarkingStyle::Solid && road.centerline().closed();
+      strip.loop = one_layout && uniform && first.style == tracks::MarkingStyle::Solid && road.centerline().closed();
       if (first.style == tracks::MarkingStyle::Dashed) {
         strip.dash_on_m = first.station_end_m - first.station_begin_m;
         strip.dash_period_m = mine.size() > 1 ? mine[1]->station_begin_m - mine[0]->station_begin_m

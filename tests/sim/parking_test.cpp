@@ -74,6 +74,28 @@ TEST(ParkingClosedLoop, DeclinesWhenNoStretchFitsAndDrivesOnByteIdentically) {
   EXPECT_EQ(test::read_file(a / "timeseries.csv"), test::read_file(b / "timeseries.csv"));
 }
 
+TEST(ParkingClosedLoop, ToFSpikesDropoutsAndAStuckSensorMakeNoPhantomGapInAFullZone) {
+  // issue 16: scenarios/parking_tof_faults.yaml, a full zone mapped with 10 % spikes, 10 %
+  // dropouts and 0.5 s of stuck readings on every ToF: the faults happen (their events), no
+  // free stretch is taken for a gap, the car declines and drives on without a contact
+  const RunResult r = run_shipped("parking_tof_faults.yaml", {"duration_s=24", "outputs.plot=false"}, {});
+  const auto& p = r.metrics.parking;
+  int spikes = 0;
+  for (const auto& row : r.records)
+    for (std::size_t pos = 0; (pos = row.events.find("fault:tof_spike:s3", pos)) != std::string::npos; pos += 8) ++spikes;
+  EXPECT_GT(spikes, 50);
+  EXPECT_TRUE(has_event(r.records, "fault:tof_dropout:s3"));
+  EXPECT_TRUE(has_event(r.records, "fault:tof_stuck_start:s3"));
+  EXPECT_TRUE(p.requested);
+  EXPECT_TRUE(p.declined);
+  EXPECT_FALSE(has_event(r.records, "parking:gap"));
+  EXPECT_FALSE(has_event(r.records, "parking:phase:plan"));
+  EXPECT_FALSE(p.reached_parked);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_EQ(r.records.back().parking_phase, "idle");
+  EXPECT_GT(r.records.back().station_m, 6.0);  // past the zone, lane keeping
+}
+
 TEST(ParkingScenario, ParkingWithoutASideSensorIsAnErrorAtTheRangeList) {
   const std::string yaml = R"(name: no_side
 sim:

@@ -547,6 +547,7 @@ std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
       if (mk.style == MarkingStyle::None) continue;
       const double off = span.layout->marking_offset_m(m);
       const double hw = 0.5 * mk.width_m;
+      MarkingStyle piece_style = mk.style;
       auto add = [&](double a, double b) {
         MarkingPiece piece;
         piece.marking = m;
@@ -554,7 +555,7 @@ std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
         piece.station_end_m = b;
         piece.offset_m = off;
         piece.width_m = mk.width_m;
-        piece.style = mk.style;
+        piece.style = piece_style;
         for (double s : auriga::tracks::sample_stations(centerline_, a, b, max_chord_error_m, std::abs(off) + hw)) {
           piece.left_edge.push_back(point_at(s, off + hw));
           piece.right_edge.push_back(point_at(s, off - hw));
@@ -562,7 +563,31 @@ std::vector<MarkingPiece> Road::marking_pieces(double max_chord_error_m) const {
         out.push_back(std::move(piece));
       };
       if (mk.style == MarkingStyle::Solid) {
-        add(span.a, span.b);
+        // the BFMC rulebook: the lane's line in front of a parking zone's bays is dashed (the
+        // layout's dash pattern, the first dash at the zone's first end line); solid elsewhere
+        std::vector<std::pair<double, double>> zones;
+        for (const ParkingZone& z : features_.parking) {
+          if ((z.side == RoadSide::Right ? 0 : span.layout->lane_count) != m) continue;
+          const double a = z.station_m, b = z.station_m + z.length_m();
+          if (a < span.b && b > span.a) zones.push_back({std::max(a, span.a), std::min(b, span.b)});
+        }
+        std::sort(zones.begin(), zones.end());
+        Marking dash = mk;
+        for (const Marking& o : span.layout->resolved_markings())
+          if (o.style == MarkingStyle::Dashed) {
+            dash.dash_on_m = o.dash_on_m;
+            dash.dash_off_m = o.dash_off_m;
+            break;
+          }
+        double at = span.a;
+        for (const auto& [za, zb] : zones) {
+          if (za > at + 1e-9) add(at, za);
+          piece_style = MarkingStyle::Dashed;
+          for (double a = za; a < zb - 1e-9; a += dash.dash_on_m + dash.dash_off_m) add(a, std::min(a + dash.dash_on_m, zb));
+          piece_style = MarkingStyle::Solid;
+          at = std::max(at, zb);
+        }
+        if (span.b > at + 1e-9) add(at, span.b);
         continue;
       }
       // dashes start at k * period; on a loop a dash is kept only if it ends at least half a
