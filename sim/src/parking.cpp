@@ -184,7 +184,23 @@ void ParkingJudge::update(const TickRecord& r, stack::ParkingPhase phase) {
       m_.gap_m = footprint_distance(cars_[static_cast<std::size_t>(rear)], cars_[static_cast<std::size_t>(front)]);
     m_.parked = std::abs(m_.lateral_offset_m) <= 0.03 && std::abs(m_.heading_deg) <= 5.0 && m_.clear_of_neighbours;
   }
-  if (parked_seen_ && r.events.find("parking:done") != std::string::npos) m_.exit_ok = !exit_contact_;
+  if (parked_seen_ && r.events.find("parking:done") != std::string::npos) {
+    m_.exit_ok = !exit_contact_;
+    leaving_ = true;
+  }
+  // lane keeping took over: a contact before the car is 5 cm clear of every parked car still
+  // belongs to the exit (last session's r0040 was handed over inside the bay and touched the car
+  // ahead pulling out, uncounted)
+  if (leaving_ && !active) {
+    const Footprint b = body(r);
+    double d = 1e9;
+    for (const auto& car : cars_) d = std::min(d, footprint_distance(b, car));
+    for (std::size_t pos = 0; (pos = r.events.find("contact:", pos)) != std::string::npos; pos += 8) {
+      ++m_.collisions;
+      m_.exit_ok = false;
+    }
+    if (d > 0.05) leaving_ = false;
+  }
   last_phase_ = name;
 }
 

@@ -69,6 +69,7 @@ class ParkingJudge {
   int last_sign_ = 0;
   bool parked_seen_ = false;
   bool exit_contact_ = false;
+  bool leaving_ = false;            // "done" seen, the car not yet clear of the parked cars
   struct PathPoint {
     double x, y, yaw;
     bool reverse;
