@@ -335,7 +335,8 @@ void ParkingSequence::next_out_move(Seconds t) {
   if (out_moves_ == 1 && rm.rear_m > c_.plan_margin_m + 0.01) {
     start_move({-1, 0.0, MoveEnd::Room, 0.0}, t);  // all the room behind first
   } else if (last_direction_ < 0) {
-    start_move({1, c_.max_steer_rad, MoveEnd::HeadingAbove, kMaxShuffleHeading}, t);
+    // forward, nose out: until a merge arc from here lands on the lane (then the exit is direct)
+    start_move({1, c_.max_steer_rad, MoveEnd::PredictedExit, kMaxShuffleHeading}, t);
   } else {
     start_move({-1, -c_.max_steer_rad, MoveEnd::HeadingAbove, kMaxShuffleHeading}, t);
   }
