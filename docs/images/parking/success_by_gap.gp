@@ -1,7 +1,7 @@
 set terminal pngcairo size 900,460 font 'Sans,11'
 if (!exists("outfile")) outfile = 'success_by_gap.png'
 set output outfile
-set title 'Parking sweep: 75 runs, success (parked, exited, no contact) and declined by gap'
+set title 'Parking sweep: 100 runs, success (parked, exited, no contact) and declined by gap'
 set datafile separator ','
 set style data histogram
 set style histogram clustered gap 1
