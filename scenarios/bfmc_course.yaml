@@ -7,8 +7,9 @@
 # scope). The full stack: lanes, controller and fusion, the classic sign detector with its
 # distance calibration, behaviour, parking.
 # metrics.json judges the rules (stop_ok, red_light_ok, crosswalk_ok, highway_speed_ok,
-# obstacle_ok, parked, rules_broken); stop lines and crosswalks are placed from their signs
-# (judge.*) until the road model carries them.
+# obstacle_ok, parked, rules_broken) against the truth: the painted stop line and crosswalk are
+# road features (track.features, with their signs 0.30 m before them), a pedestrian crosses on
+# the crosswalk while the car comes (the car yields until it is off the road).
 name: bfmc_course
 seed: 1
 duration_s: 130
@@ -16,6 +17,12 @@ track:
   source: generated
   seed: 4
   generator: {min_straight_m: 3.5, max_straight_m: 6.0, min_radius_m: 1.0, min_length_m: 40, max_length_m: 55}
+  features:
+    # straight 4.2-9.3: a stop line (its sign at 6.2), a crosswalk (its sign at 8.6)
+    stop_lines:
+      - {station_m: 6.5}
+    crosswalks:
+      - {station_m: 8.9}
 start:
   station_m: 38.8
 sim:
@@ -36,6 +43,7 @@ stack:
       file: ../stack/models/sign_distance.yml
   behaviour:
     enabled: true
+    stop_line_from_sign_m: 0.30   # the stop line's sign stands 0.30 m before it (track.features)
   parking:
     enabled: true
 props:
@@ -47,9 +55,6 @@ props:
      color_rgb: [0.25, 0.35, 0.25]}
   - {kind: box, id: 13, station_m: 42.8775, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12,
      color_rgb: [0.45, 0.45, 0.45]}
-  # straight 4.2-9.3: stop, crosswalk
-  - {kind: sign, id: 2, sign: stop, station_m: 6.2, offset_m: -0.42, yaw_rad: 3.14159}
-  - {kind: sign, id: 3, sign: crosswalk, station_m: 8.6, offset_m: -0.42, yaw_rad: 3.14159}
   # straight 15.5-20.7: traffic light, priority
   - {kind: traffic_light, id: 4, light: cycle, cycle_s: [6, 6, 1], station_m: 17.6, offset_m: -0.42,
      yaw_rad: 3.14159}
@@ -62,3 +67,15 @@ props:
   - {kind: sign, id: 9, sign: one_way, station_m: 36.0, offset_m: -0.42, yaw_rad: 3.14159}
   - {kind: sign, id: 10, sign: no_entry, station_m: 36.7, offset_m: -0.42, yaw_rad: 3.14159}
   - {kind: box, id: 30, station_m: 37.5, offset_m: -0.185, color_rgb: [0.7, 0.1, 0.1]}
+actors:
+  pedestrians:
+    # BFMC's doll on the crosswalk (its centre line, station 9.075): it steps from the right
+    # kerb into the middle of the driving lane at 55 s, stands there while the car comes (the car
+    # reaches the crosswalk at about 58 s) and walks back to the kerb at 61 s. The stack senses it
+    # with the front ToF only, so the doll stands in the driving lane: a pedestrian in the other
+    # lane is out of the ToF's view (no camera detector of people).
+    - id: 40
+      station_m: 9.075
+      from_offset_m: -0.55
+      to_offset_m: -0.185
+      schedule_s: [55.0, 61.0]

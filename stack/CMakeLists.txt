@@ -32,6 +32,7 @@ add_library(auriga_stack
   src/control.cpp
   src/heading_fusion.cpp
   src/behaviour.cpp
+  src/road_marks.cpp
   src/pipeline.cpp
   src/signs/signs.cpp
   src/signs/classic.cpp

@@ -54,6 +54,16 @@ bool has_contact(const std::string& events, int id) {
   return false;
 }
 
+// distance from station a forward to station b (wrapping on a loop; open road: b - a, may be < 0)
+double forward(double a, double b, double lap) {
+  double d = b - a;
+  if (lap > 0.0) {
+    d = std::fmod(d, lap);
+    if (d < 0.0) d += lap;
+  }
+  return d;
+}
+
 struct Run {
   const std::vector<TickRecord>& rows;
   std::vector<double> front;  // front station per row (unwrapped like station_m)
@@ -85,40 +95,123 @@ struct Run {
 
 }  // namespace
 
+JudgeMarks judge_marks(const tracks::Road& road, const std::vector<JudgeMarks::Pedestrian>& pedestrians,
+                       std::vector<ActorRecord> actors) {
+  JudgeMarks m;
+  const tracks::RoadFeatures& f = road.features();
+  for (std::size_t i = 0; i < f.stop_lines.size(); ++i)
+    m.stop_lines.push_back({.index = static_cast<int>(i), .station_m = road.centerline().normalize_station(f.stop_lines[i].station_m)});
+  for (std::size_t i = 0; i < f.crosswalks.size(); ++i)
+    m.crosswalks.push_back({.index = static_cast<int>(i),
+                            .station_m = road.centerline().normalize_station(f.crosswalks[i].station_m),
+                            .length_m = f.crosswalks[i].length_m});
+  m.pedestrians = pedestrians;
+  for (auto& p : m.pedestrians) p.station_m = road.centerline().normalize_station(p.station_m);
+  m.actors = std::move(actors);
+  return m;
+}
+
 RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<PropOnRoad>& props,
-                        const JudgeGeometry& g, const JudgeConfig& c) {
+                        const JudgeGeometry& g, const JudgeConfig& c, const JudgeMarks& marks) {
   RuleResults res;
   if (rows.size() < 2) return res;
   Run run{rows, {}, rows[1].t_s - rows[0].t_s, g.road_length_m};
   for (const auto& r : rows) run.front.push_back(r.station_m + g.front_from_truth_point_m);
 
-  for (const auto& p : props) {
-    const tracks::Prop& pr = p.prop;
-    // stop signs: stand at the line
-    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Stop) {
-      for (double x : run.passes(p.station_m + c.stop_line_from_sign_m, c.stop_gap_max_m)) {
-        const std::size_t cross = run.first_at(x);
-        double best = 0.0, cur = 0.0;
-        bool standing_at_end = false;
-        for (std::size_t i = 0; i < cross; ++i) {
-          const double gap = x - run.front[i];
-          const bool stand = std::abs(rows[i].speed_mps) < c.stand_speed_mps && gap >= c.stop_gap_min_m && gap <= c.stop_gap_max_m;
-          cur = stand ? cur + run.dt : 0.0;
-          best = std::max(best, cur);
-          standing_at_end = stand && i + 1 == rows.size();
-        }
-        // a run ending while the car still stands there has not finished the rule
-        if (cross == rows.size() && standing_at_end && best < c.stop_min_s) continue;
-        ++res.stop.judged;
-        if (best >= c.stop_min_s - 0.5 * run.dt) {
-          ++res.stop.obeyed;
-        } else {
-          res.stop.broken.push_back("stop sign " + std::to_string(pr.id) +
-                                    fmt(": stood %.2f s within the gap window (needs %.2f s)", best, c.stop_min_s) +
-                                    (cross < rows.size() ? fmt(", crossed the line at t %.2f s", rows[cross].t_s) : ""));
-        }
+  // a relevant pedestrian on the road at each row: one walking on crosswalk k's stripes
+  const auto on_crosswalk = [&](double begin, double end) {
+    std::vector<char> on(rows.size(), 0);
+    std::vector<int> ids;
+    for (const auto& pd : marks.pedestrians)
+      if (forward(begin - 0.05, pd.station_m, g.road_length_m) <= end - begin + 0.1) ids.push_back(pd.id);
+    if (ids.empty()) return on;
+    std::size_t i = 0;
+    for (const ActorRecord& a : marks.actors) {
+      if (!a.on_crosswalk || std::find(ids.begin(), ids.end(), a.id) == ids.end()) continue;
+      while (i < rows.size() && rows[i].t_s < a.t_s - 1e-9) ++i;
+      if (i < rows.size() && std::abs(rows[i].t_s - a.t_s) < 1e-9) on[i] = 1;
+    }
+    return on;
+  };
+  const auto judge_stop = [&](double line, const std::string& name) {
+    for (double x : run.passes(line, c.stop_gap_max_m)) {
+      const std::size_t cross = run.first_at(x);
+      double best = 0.0, cur = 0.0;
+      bool standing_at_end = false;
+      for (std::size_t i = 0; i < cross; ++i) {
+        const double gap = x - run.front[i];
+        const bool stand = std::abs(rows[i].speed_mps) < c.stand_speed_mps && gap >= c.stop_gap_min_m && gap <= c.stop_gap_max_m;
+        cur = stand ? cur + run.dt : 0.0;
+        best = std::max(best, cur);
+        standing_at_end = stand && i + 1 == rows.size();
+      }
+      // a run ending while the car still stands there has not finished the rule
+      if (cross == rows.size() && standing_at_end && best < c.stop_min_s) continue;
+      ++res.stop.judged;
+      if (best >= c.stop_min_s - 0.5 * run.dt) {
+        ++res.stop.obeyed;
+      } else {
+        res.stop.broken.push_back(name + fmt(": stood %.2f s within the gap window (needs %.2f s)", best, c.stop_min_s) +
+                                  (cross < rows.size() ? fmt(", crossed the line at t %.2f s", rows[cross].t_s) : ""));
       }
     }
+  };
+  const auto judge_crosswalk = [&](double begin, double length, const std::string& name) {
+    const std::vector<char> walker = on_crosswalk(begin, begin + length);
+    std::vector<int> ped_ids;
+    for (const auto& pd : marks.pedestrians)
+      if (forward(begin - 0.05, pd.station_m, g.road_length_m) <= length + 0.1) ped_ids.push_back(pd.id);
+    for (double x : run.passes(begin, 0.0)) {
+      const double end = x + length;
+      double vmax = 0.0, t_at = 0.0;
+      bool touched = false;
+      double entered_on_walker = -1.0;
+      int n = 0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        for (int id : ped_ids)
+          if (has_contact(rows[i].events, id)) touched = true;
+        if (run.front[i] < x || run.front[i] - g.length_m > end) continue;
+        ++n;
+        if (rows[i].speed_mps > vmax) {
+          vmax = rows[i].speed_mps;
+          t_at = rows[i].t_s;
+        }
+        if (rows[i].events.find("contact:") != std::string::npos) touched = true;
+        // the front's first tick on the stripes
+        if (walker[i] && entered_on_walker < 0.0 && (i == 0 || run.front[i - 1] < x)) entered_on_walker = rows[i].t_s;
+      }
+      if (n == 0) continue;
+      ++res.crosswalk.judged;
+      if (vmax <= c.crosswalk_max_speed_mps && !touched && entered_on_walker < 0.0)
+        ++res.crosswalk.obeyed;
+      else
+        res.crosswalk.broken.push_back(
+            name + (touched                   ? std::string(": a contact on it")
+                    : entered_on_walker >= 0.0 ? fmt(": entered at t %.2f s while a pedestrian was on it", entered_on_walker)
+                                               : fmt(": %.2f m/s at t %.2f s (limit %.2f m/s)", vmax, t_at,
+                                                     c.crosswalk_max_speed_mps)));
+    }
+  };
+  // a sign prop announces a painted feature of its kind when one starts within reach after it
+  const auto painted_after = [&](double sign_station, bool stop) {
+    if (stop) {
+      for (const auto& l : marks.stop_lines)
+        if (forward(sign_station, l.station_m, g.road_length_m) <= c.sign_feature_reach_m) return true;
+    } else {
+      for (const auto& w : marks.crosswalks)
+        if (forward(sign_station, w.station_m, g.road_length_m) <= c.sign_feature_reach_m) return true;
+    }
+    return false;
+  };
+
+  for (const auto& l : marks.stop_lines) judge_stop(l.station_m, "stop line " + std::to_string(l.index));
+  for (const auto& w : marks.crosswalks) judge_crosswalk(w.station_m, w.length_m, "crosswalk " + std::to_string(w.index));
+
+  for (const auto& p : props) {
+    const tracks::Prop& pr = p.prop;
+    // stop signs without a painted line: the line at the sign
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Stop && !painted_after(p.station_m, true))
+      judge_stop(p.station_m + c.stop_line_from_sign_m, "stop sign " + std::to_string(pr.id));
     // traffic lights: never cross on red
     if (pr.kind == tracks::PropKind::TrafficLight) {
       for (double x : run.passes(p.station_m, 0.0)) {
@@ -133,33 +226,9 @@ RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<P
                                          fmt(": crossed on red at t %.2f s", rows[cross].t_s));
       }
     }
-    // crosswalks: slow and untouched while on it
-    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Crosswalk) {
-      for (double x : run.passes(p.station_m + c.crosswalk_from_sign_m, 0.0)) {
-        const double end = x + c.crosswalk_length_m;
-        double vmax = 0.0, t_at = 0.0;
-        bool touched = false;
-        int n = 0;
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          if (run.front[i] < x || run.front[i] - g.length_m > end) continue;
-          ++n;
-          if (rows[i].speed_mps > vmax) {
-            vmax = rows[i].speed_mps;
-            t_at = rows[i].t_s;
-          }
-          if (rows[i].events.find("contact:") != std::string::npos) touched = true;
-        }
-        if (n == 0) continue;
-        ++res.crosswalk.judged;
-        if (vmax <= c.crosswalk_max_speed_mps && !touched)
-          ++res.crosswalk.obeyed;
-        else
-          res.crosswalk.broken.push_back("crosswalk of sign " + std::to_string(pr.id) +
-                                         (touched ? std::string(": a contact on it") :
-                                                    fmt(": %.2f m/s at t %.2f s (limit %.2f m/s)", vmax, t_at,
-                                                        c.crosswalk_max_speed_mps)));
-      }
-    }
+    // crosswalk signs without painted stripes: the crosswalk placed from the sign
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Crosswalk && !painted_after(p.station_m, false))
+      judge_crosswalk(p.station_m + c.crosswalk_from_sign_m, c.crosswalk_length_m, "crosswalk of sign " + std::to_string(pr.id));
     // highway: from an entrance to the next exit
     if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::HighwayEntrance) {
       double exit = std::numeric_limits<double>::infinity();

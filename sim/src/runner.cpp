@@ -330,7 +330,10 @@ Metrics Runner::metrics() const {
     const auto& layout = road_.layout();
     g.lane_center_m = layout.lane_center_offset_m(layout.driving_lane);
     g.lane_half_width_m = 0.5 * layout.lane_width_m;
-    const RuleResults rr = judge_rules(records_, props_on_road(scenario_.props, road_), g, scenario_.judge);
+    std::vector<JudgeMarks::Pedestrian> walkers;
+    for (const auto& p : scenario_.actors.pedestrians) walkers.push_back({.id = p.id, .station_m = p.station_m});
+    const RuleResults rr = judge_rules(records_, props_on_road(scenario_.props, road_), g, scenario_.judge,
+                                       judge_marks(road_, walkers, actor_records_));
     if (rr.any_judged) {
       m.rules.enabled = true;
       m.rules.rules_broken = rr.rules_broken;

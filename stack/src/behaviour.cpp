@@ -22,11 +22,14 @@ void validate(const BehaviourConfig& c) {
   detail::check_range(p + "stop_gap_m", c.stop_gap_m, 0.0, 2.0);
   detail::check_range(p + "stop_hold_s", c.stop_hold_s, 0.0, 60.0);
   detail::check_range(p + "stop_line_max_m", c.stop_line_max_m, 0.0, 10.0);
+  detail::check_range(p + "stop_line_match_m", c.stop_line_match_m, 0.005, 1.0);
+  detail::check_range(p + "marks_zone_m", c.marks_zone_m, 0.0, 20.0);
   detail::check_range(p + "light_stop_gap_m", c.light_stop_gap_m, 0.0, 5.0);
   detail::check_range(p + "crosswalk_speed_mps", c.crosswalk_speed_mps, 0.0, 10.0);
   detail::check_range(p + "crosswalk_slow_before_m", c.crosswalk_slow_before_m, 0.0, 10.0);
   detail::check_range(p + "crosswalk_zone_m", c.crosswalk_zone_m, 0.0, 20.0);
   detail::check_range(p + "pedestrian_range_m", c.pedestrian_range_m, 0.0, 10.0);
+  detail::check_range(p + "crosswalk_clear_s", c.crosswalk_clear_s, 0.0, 60.0);
   detail::check_range(p + "obstacle_stop_m", c.obstacle_stop_m, 0.0, 10.0);
   detail::check_range(p + "obstacle_slow_m", c.obstacle_slow_m, 0.0, 10.0);
   detail::check_range(p + "clear_s", c.clear_s, 0.0, 60.0);
@@ -34,6 +37,7 @@ void validate(const BehaviourConfig& c) {
   detail::check_range(p + "range_timeout_s", c.range_timeout_s, 0.001, 10.0);
   detail::check_range(p + "highway_speed_mps", c.highway_speed_mps, 0.0, 10.0);
   detail::check_range(p + "parking_trigger_m", c.parking_trigger_m, 0.0, 10.0);
+  validate(c.marks);
   if (c.obstacle_slow_m < c.obstacle_stop_m)
     detail::fail(p + "obstacle_slow_m", c.obstacle_slow_m,
                  "must be >= stack.behaviour.obstacle_stop_m = " + std::to_string(c.obstacle_stop_m));
@@ -89,6 +93,12 @@ void Behaviour::reset() {
   stop_track_ = -1;
   next_id_ = 0;
   line_at_m_.reset();
+  line_cand_m_ = 0.0;
+  line_cand_seen_ = 0;
+  marks_at_m_ = 0.0;
+  marks_seen_ = 0;
+  marks_acted_ = false;
+  line_event_.clear();
   stood_since_ = -1.0;
   zone_end_m_ = 0.0;
   clear_since_ = -1.0;
@@ -152,7 +162,31 @@ void Behaviour::on_stop_line(Seconds, double distance_from_camera_m, double odom
   const double at = odometry_at_capture_m + distance_from_camera_m;
   const double ahead = at - front_m_;
   if (ahead < -0.05 || ahead > config_.stop_line_max_m) return;
+  // sightings that agree confirm the line; a lone one (a false band) does not move the stop
+  if (line_cand_seen_ > 0 && std::abs(at - line_cand_m_) <= config_.stop_line_match_m) {
+    line_cand_m_ = (line_cand_m_ * line_cand_seen_ + at) / (line_cand_seen_ + 1);
+    ++line_cand_seen_;
+  } else {
+    line_cand_m_ = at;
+    line_cand_seen_ = 1;
+  }
+  if (line_cand_seen_ < config_.confirm_observations) return;
+  if (!line_at_m_) line_event_ = metres("stop line in the bird's-eye view, ahead of the front", line_cand_m_ - front_m_);
+  // the latest sighting is the nearest, so the best placed
   line_at_m_ = at;
+}
+
+void Behaviour::on_crosswalk_marks(Seconds, double distance_from_camera_m, double odometry_at_capture_m) {
+  const double at = odometry_at_capture_m + distance_from_camera_m;
+  if (marks_seen_ > 0 && std::abs(at - marks_at_m_) <= config_.match_m) {
+    // once the near edge has left the view the first zebra row is farther: the nearest sighting
+    marks_at_m_ = std::min(marks_at_m_, at);
+    ++marks_seen_;
+  } else if (marks_seen_ == 0 || at - marks_at_m_ > config_.match_m) {
+    marks_at_m_ = at;
+    marks_seen_ = 1;
+    marks_acted_ = false;
+  }
 }
 
 void Behaviour::event(Seconds t, const char* kind, std::string cause) {
@@ -173,6 +207,10 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
   const BehaviourConfig& c = config_;
   const Seconds t = in.t_s;
   out_.events.clear();
+  if (!line_event_.empty()) {
+    event(t, "record", std::move(line_event_));
+    line_event_.clear();
+  }
   out_.request_parking = false;
   front_m_ = in.odometry_m + c.front_from_camera_m;
   const double cruise = highway_ ? c.highway_speed_mps : in.cruise_speed_mps;
@@ -201,6 +239,7 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
         stop_at_m_ = stop_at;
         stop_track_ = tr.id;
         line_at_m_.reset();
+        line_cand_seen_ = 0;
         resume_ = out_.state;
         enter(BehaviourState::StopApproach, t, "stop", metres("stop sign, line ahead of the front", stop_at + c.stop_gap_m - front_m_));
         break;
@@ -267,6 +306,23 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
     }
   }
 
+  // confirmed zebra markings: a crosswalk zone as a crosswalk sign gives (also without the sign)
+  if (marks_seen_ >= c.confirm_observations && !marks_acted_) {
+    const double ahead = marks_at_m_ - front_m_;
+    if (ahead < -c.marks_zone_m) {
+      marks_seen_ = 0;  // behind: forgotten
+    } else if (ahead <= c.crosswalk_slow_before_m) {
+      if (out_.state == BehaviourState::Cruise) {
+        marks_acted_ = true;
+        zone_end_m_ = marks_at_m_ + c.marks_zone_m;
+        enter(BehaviourState::Crosswalk, t, "slow", metres("crosswalk markings ahead of the front", ahead));
+      } else if (out_.state == BehaviourState::Crosswalk) {
+        marks_acted_ = true;
+        zone_end_m_ = std::max(zone_end_m_, marks_at_m_ + c.marks_zone_m);
+      }
+    }
+  }
+
   // an obstacle in front stops the car from any moving state
   const BehaviourState s = out_.state;
   const bool moving_state = s == BehaviourState::Cruise || s == BehaviourState::Crosswalk ||
@@ -307,6 +363,7 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
         std::snprintf(buf, sizeof buf, "stood %.2f s at the stop line", t - stood_since_);
         stop_track_ = -1;
         line_at_m_.reset();
+        line_cand_seen_ = 0;
         enter(resume_ == BehaviourState::Crosswalk ? BehaviourState::Crosswalk : BehaviourState::Cruise, t, "go", buf);
         v = out_.state == BehaviourState::Crosswalk ? std::min(cruise, c.crosswalk_speed_mps) : cruise;
       }
@@ -336,12 +393,14 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
     case BehaviourState::CrosswalkYield:
     case BehaviourState::Obstacle: {
       v = 0.0;
-      const double limit = out_.state == BehaviourState::CrosswalkYield ? c.pedestrian_range_m : c.obstacle_stop_m;
+      const bool yield = out_.state == BehaviourState::CrosswalkYield;
+      const double limit = yield ? c.pedestrian_range_m : c.obstacle_stop_m;
+      const double wait = yield ? c.crosswalk_clear_s : c.clear_s;
       if (range < limit) {
         clear_since_ = -1.0;
       } else if (clear_since_ < 0.0) {
         clear_since_ = t;
-      } else if (t - clear_since_ >= c.clear_s - 1e-9) {
+      } else if (t - clear_since_ >= wait - 1e-9) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "front ToF clear for %.2f s", t - clear_since_);
         enter(out_.state == BehaviourState::CrosswalkYield ? BehaviourState::Crosswalk : after_obstacle_, t, "go", buf);

@@ -41,6 +41,7 @@ Pipeline::Pipeline(const PipelineConfig& config)
       fusion_(config.fusion),
       controller_(config.controller),
       behaviour_(config.behaviour),
+      marks_(config.behaviour.marks),
       parking_(config.parking) {
   validate(config.signs);
   if (config.signs.enabled) {
@@ -161,6 +162,15 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   // a frame the fusion holds out as a mix-up does not teach the lanes' memory
   if (tm.vision_mixup) lanes_.reject_last_frame();
   tm.frames_mixup = fusion_.stats().frames_mixup;
+  // the bird's-eye cues of the behaviour: stop lines and zebras in the lane ahead
+  if (config_.behaviour.enabled && config_.behaviour.marks.enabled) {
+    tm.marks = marks_.detect(lanes_.result().binary, lanes_.preprocessor().birds_eye());
+    // the bird's-eye x is the vehicle frame's: the camera sits mount.x_m ahead of its origin
+    const double cam_x = config_.lanes.preprocess.camera.mount.x_m;
+    const double odo = odometry_at(capture_stamp_s);
+    if (tm.marks.stop_line) behaviour_.on_stop_line(capture_stamp_s, tm.marks.stop_line_x_m - cam_x, odo);
+    if (tm.marks.crosswalk) behaviour_.on_crosswalk_marks(capture_stamp_s, tm.marks.crosswalk_x_m - cam_x, odo);
+  }
 }
 
 double Pipeline::odometry_at(Seconds stamp) const {

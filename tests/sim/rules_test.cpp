@@ -146,6 +146,60 @@ TEST(Rules, EachLapOfALoopIsJudgedAgain) {
   EXPECT_EQ(r.stop.obeyed, 0);
 }
 
+// why: the judge must see the painted line where the road model put it, not where a sign suggests
+TEST(Rules, StopIsJudgedAtThePaintedLineAndItsSignPropIsNotJudgedTwice) {
+  JudgeMarks marks;
+  marks.stop_lines.push_back({.index = 0, .station_m = 2.3});
+  const std::vector<PropOnRoad> props = {sign(tracks::SignType::Stop, 2.0, 1)};
+  // stopping 15 cm before the sign (2.0) is 45 cm before the painted line: outside the window
+  const RuleResults before_sign = judge_rules(drive(12.0, stop_at(2.0, 0.15, 3.2)), props, {}, {}, marks);
+  EXPECT_EQ(before_sign.stop.judged, 1);
+  EXPECT_EQ(before_sign.stop.obeyed, 0);
+  ASSERT_EQ(before_sign.stop.broken.size(), 1u);
+  EXPECT_NE(before_sign.stop.broken[0].find("stop line 0"), std::string::npos) << before_sign.stop.broken[0];
+  const RuleResults at_line = judge_rules(drive(12.0, stop_at(2.3, 0.15, 3.2)), props, {}, {}, marks);
+  EXPECT_EQ(at_line.stop.judged, 1);
+  EXPECT_EQ(at_line.stop.obeyed, 1);
+}
+
+// a pedestrian walking on the crosswalk's line, on the road from t_on to t_off (control-tick records)
+JudgeMarks crosswalk_with_walker(const std::vector<TickRecord>& rows, double t_on, double t_off) {
+  JudgeMarks m;
+  m.crosswalks.push_back({.index = 0, .station_m = 3.0, .length_m = 0.35});
+  m.pedestrians.push_back({.id = 40, .station_m = 3.175});
+  for (const auto& r : rows) m.actors.push_back({.t_s = r.t_s, .id = 40, .on_crosswalk = r.t_s >= t_on && r.t_s < t_off});
+  return m;
+}
+
+TEST(Rules, CrosswalkIsBrokenWhenTheCarEntersWhileAPedestrianIsOnIt) {
+  // 0.25 m/s throughout: the front reaches the stripes (3.0 m) at 12 s
+  const auto slow = drive(20.0, [](double, double) { return 0.25; });
+  {
+    const RuleResults r = judge_rules(slow, {}, {}, {}, crosswalk_with_walker(slow, 10.0, 13.0));
+    EXPECT_EQ(r.crosswalk.judged, 1);
+    EXPECT_EQ(r.crosswalk.obeyed, 0);
+    ASSERT_EQ(r.crosswalk.broken.size(), 1u);
+    EXPECT_NE(r.crosswalk.broken[0].find("entered at t 12.0"), std::string::npos)  // 12.00 or 12.01: float steps
+        << r.crosswalk.broken[0];
+  }
+  // the pedestrian was off the road before the car came, or stepped on after it entered
+  EXPECT_EQ(judge_rules(slow, {}, {}, {}, crosswalk_with_walker(slow, 8.0, 11.5)).crosswalk.obeyed, 1);
+  EXPECT_EQ(judge_rules(slow, {}, {}, {}, crosswalk_with_walker(slow, 12.5, 14.0)).crosswalk.obeyed, 1);
+  // a pedestrian of another crosswalk does not count
+  JudgeMarks other = crosswalk_with_walker(slow, 10.0, 13.0);
+  other.pedestrians[0].station_m = 6.0;
+  EXPECT_EQ(judge_rules(slow, {}, {}, {}, other).crosswalk.obeyed, 1);
+}
+
+TEST(Rules, CrosswalkIsBrokenByAContactWithItsPedestrian) {
+  const auto rows = drive(20.0, [](double, double) { return 0.25; }, 0.0,
+                          [](double t, double) { return t > 13.0 && t < 13.05 ? std::string("contact:40") : std::string(); });
+  const RuleResults r = judge_rules(rows, {}, {}, {}, crosswalk_with_walker(rows, 15.0, 16.0));
+  EXPECT_EQ(r.crosswalk.obeyed, 0);
+  ASSERT_EQ(r.crosswalk.broken.size(), 1u);
+  EXPECT_NE(r.crosswalk.broken[0].find("a contact"), std::string::npos);
+}
+
 TEST(Rules, JudgeConfigRejectsAnEmptyGapWindow) {
   JudgeConfig c;
   c.stop_gap_max_m = 0.01;

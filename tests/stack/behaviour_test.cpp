@@ -229,7 +229,10 @@ TEST(Behaviour, CrosswalkSlowsDownYieldsToThePedestrianAndGoesWhenClear) {
   d.run(6.0);
   EXPECT_EQ(d.b.state(), BehaviourState::CrosswalkYield);
   EXPECT_GT(2.3 - d.front(), 0.0);  // stopped short of the pedestrian
-  d.run(3.0);
+  // out of the ToF's view at 7 s it still crosses the other lane: the car waits crosswalk_clear_s
+  d.run(2.5);
+  EXPECT_EQ(d.b.state(), BehaviourState::CrosswalkYield);
+  d.run(0.6);
   EXPECT_EQ(d.b.state(), BehaviourState::Crosswalk);
   EXPECT_TRUE(d.has_event("slow", "crosswalk sign"));
   EXPECT_TRUE(d.has_event("yield", "front ToF"));

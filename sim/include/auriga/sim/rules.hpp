@@ -1,20 +1,25 @@
 // The traffic rules of a run, judged from its record against the world's features (the judge
 // sees the truth, never the stack's beliefs).
 //
-//   stop         each stop sign's line (at the sign's station + judge.stop_line_from_sign_m):
-//                before the front crosses it, the car stood >= judge.stop_min_s with its front
-//                judge.stop_gap_min_m..stop_gap_max_m (5..25 cm) before the line
+//   stop         each stop line of the road (its near edge): before the front crosses it, the
+//                car stood >= judge.stop_min_s with its front judge.stop_gap_min_m..
+//                stop_gap_max_m (5..25 cm) before the line
 //   red_light    the front never crosses a traffic light's station while it shows red
-//   crosswalk    while the car overlaps a crosswalk (judge.crosswalk_from_sign_m after its
-//                sign, judge.crosswalk_length_m long) it drives <= judge.crosswalk_max_speed_mps
-//                and touches nothing
+//   crosswalk    each crosswalk of the road: while the car overlaps its stripes it drives <=
+//                judge.crosswalk_max_speed_mps and touches nothing; its front does not enter
+//                the stripes while a pedestrian walking on that crosswalk is on the road; the
+//                car never touches that pedestrian
 //   highway      between a highway entrance sign and the next exit sign (after
 //                judge.highway_settle_m) the mean speed is >= judge.highway_min_speed_mps
 //   obstacle     a box standing in the driving lane is not touched, and the car stood with its
 //                front 0..judge.obstacle_max_gap_m before it
 //
 // A rule is judged only where the run reached it (each pass of a closed loop is judged again).
-// Stop lines and crosswalks are placed from their signs until the road model carries them.
+// Stop lines and crosswalks are the road's features (their true, painted places). A stop or
+// crosswalk sign of the scenario's props with no painted feature of its kind within
+// judge.sign_feature_reach_m after it still has a rule: its line at the sign's station +
+// judge.stop_line_from_sign_m, its crosswalk judge.crosswalk_from_sign_m after it,
+// judge.crosswalk_length_m long (roads without painted features).
 #pragma once
 
 #include <string>
@@ -39,6 +44,7 @@ struct JudgeConfig {
   double highway_min_speed_mps = 0.6;   // m/s, mean speed on the highway
   double highway_settle_m = 0.5;        // m, after the entrance sign before the speed counts
   double obstacle_max_gap_m = 0.5;      // m, front to the obstacle while standing, at most
+  double sign_feature_reach_m = 1.5;    // m, a sign prop with a painted feature this near after it is that feature's
 };
 void validate(const JudgeConfig& c);
 template <class Ar>
@@ -54,6 +60,8 @@ void fields(Ar& ar, JudgeConfig& c) {
   ar("highway_min_speed_mps", c.highway_min_speed_mps, "m/s", 0.0, 10.0, "least mean speed on a highway");
   ar("highway_settle_m", c.highway_settle_m, "m", 0.0, 10.0, "after the entrance sign before the speed counts");
   ar("obstacle_max_gap_m", c.obstacle_max_gap_m, "m", 0.0, 5.0, "front to the obstacle while standing: at most");
+  ar("sign_feature_reach_m", c.sign_feature_reach_m, "m", 0.0, 10.0,
+     "a stop / crosswalk sign prop with a painted stop line / crosswalk this near after it announces that one");
 }
 
 /// One rule over a run: how often it was judged and obeyed, and why it was broken.
@@ -89,8 +97,32 @@ struct PropOnRoad {
 /// coordinates.
 std::vector<PropOnRoad> props_on_road(const std::vector<tracks::Prop>& props, const tracks::Road& road);
 
+/// The painted features and the pedestrians the judge sees (stations in [0, road length)).
+struct JudgeMarks {
+  struct StopLine {
+    int index = 0;                         // in the road's stop_lines
+    double station_m = 0.0;                // near edge
+  };
+  struct Crosswalk {
+    int index = 0;                         // in the road's crosswalks
+    double station_m = 0.0;                // near edge of the stripes
+    double length_m = 0.35;                // along the road
+  };
+  struct Pedestrian {
+    int id = 0;
+    double station_m = 0.0;                // the line it walks on
+  };
+  std::vector<StopLine> stop_lines;
+  std::vector<Crosswalk> crosswalks;
+  std::vector<Pedestrian> pedestrians;
+  std::vector<ActorRecord> actors;         // the pedestrians' truth, per control tick (same t_s as the rows)
+};
+/// The road's stop lines and crosswalks, with the scenario's pedestrians and their records.
+JudgeMarks judge_marks(const tracks::Road& road, const std::vector<JudgeMarks::Pedestrian>& pedestrians,
+                       std::vector<ActorRecord> actors);
+
 /// Judges the record.
 RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<PropOnRoad>& props,
-                        const JudgeGeometry& geometry, const JudgeConfig& config);
+                        const JudgeGeometry& geometry, const JudgeConfig& config, const JudgeMarks& marks = {});
 
 }  // namespace auriga::sim

@@ -12,9 +12,10 @@
 //   cruise        lane keeping at the cruise speed (the city's, or highway_speed_mps between a
 //                 highway entrance and a highway exit sign)
 //     -> stop_approach   a confirmed stop sign: the line is at the sign (+ stop_line_from_sign_m),
-//                        refined by a stop line seen in the bird's-eye view
+//                        replaced by a confirmed stop line seen in the bird's-eye view
 //     -> light_stop      a confirmed red or yellow light ahead, far enough to stop before it
 //     -> crosswalk       the front comes within crosswalk_slow_before_m of a confirmed crosswalk sign
+//                        or of confirmed zebra markings in the bird's-eye view
 //     -> obstacle        the front ToF reads less than obstacle_stop_m outside a crosswalk
 //     -> parking         a confirmed parking sign, with a parking sequence available
 //   stop_approach  speed min(cruise, sqrt(2 a d)) down to the point stop_gap_m before the line
@@ -27,7 +28,8 @@
 //     -> crosswalk_yield the front ToF reads less than pedestrian_range_m (someone on it)
 //     -> cruise          the rear left the zone
 //   crosswalk_yield speed 0
-//     -> crosswalk       the ToF has been clear for clear_s
+//     -> crosswalk       the ToF has been clear for crosswalk_clear_s (the pedestrian, out of
+//                        the ToF's view, walks on across the other lane)
 //   obstacle       speed 0 (overtaking is out of scope)
 //     -> cruise          the ToF has been clear for clear_s
 //   parking        the parking sequence drives (Pipeline hands the command over)
@@ -47,6 +49,7 @@
 #include <string>
 #include <vector>
 
+#include "auriga/stack/road_marks.hpp"
 #include "auriga/stack/signs.hpp"
 #include "auriga/stack/types.hpp"
 
@@ -68,13 +71,17 @@ struct BehaviourConfig {
   double stop_gap_m = 0.15;              // m, the front stops this far before the line
   double stop_hold_s = 3.5;              // s, standing time at a stop line (BFMC rule: >= 3 s)
   double stop_line_max_m = 1.2;          // m, a bird's-eye stop line this far ahead of the front refines a stop
+  double stop_line_match_m = 0.1;        // m, bird's-eye sightings this close to each other are one line
   // traffic light
   double light_stop_gap_m = 0.45;        // m, the front stops this far before the light (it stays in view)
   // crosswalk
   double crosswalk_speed_mps = 0.25;     // m/s, speed through a crosswalk zone
   double crosswalk_slow_before_m = 0.6;  // m, slowing starts with the front this far before the sign
   double crosswalk_zone_m = 1.5;         // m, the zone ends this far after the sign (sign, crosswalk, car length)
+  double marks_zone_m = 1.2;             // m, a zone entered on the markings ends this far after their near edge
   double pedestrian_range_m = 0.6;       // m, front ToF closer than this inside a zone: someone on the crosswalk
+  double crosswalk_clear_s = 2.0;        // s, after a yield the ToF clear this long: the pedestrian, out of the
+                                         // ToF's view, still crosses the other lane (0.37 m at 0.25 m/s ~ 1.5 s)
   // obstacle
   double obstacle_stop_m = 0.35;         // m, front ToF closer than this: stop
   double obstacle_slow_m = 0.6;          // m, front ToF closer than this: speed scaled down towards the stop range
@@ -85,6 +92,8 @@ struct BehaviourConfig {
   double highway_speed_mps = 0.7;        // m/s, cruise speed between a highway entrance and an exit sign
   // parking
   double parking_trigger_m = 1.05;       // m, hand over when the front is this close to the parking sign
+  // the bird's-eye cues (Pipeline runs the detector on each frame's binary bird's-eye image)
+  RoadMarksConfig marks;
 };
 void validate(const BehaviourConfig& c);
 template <class Ar>
@@ -102,11 +111,15 @@ void fields(Ar& ar, BehaviourConfig& c) {
   ar("stop_gap_m", c.stop_gap_m, "m", 0.0, 2.0, "the front stops this far before the stop line");
   ar("stop_hold_s", c.stop_hold_s, "s", 0.0, 60.0, "standing time at a stop line");
   ar("stop_line_max_m", c.stop_line_max_m, "m", 0.0, 10.0, "bird's-eye stop lines this close to the front refine a stop");
+  ar("stop_line_match_m", c.stop_line_match_m, "m", 0.005, 1.0, "bird's-eye stop-line sightings this close are one line");
   ar("light_stop_gap_m", c.light_stop_gap_m, "m", 0.0, 5.0, "the front stops this far before a red light");
   ar("crosswalk_speed_mps", c.crosswalk_speed_mps, "m/s", 0.0, 10.0, "speed through a crosswalk zone");
   ar("crosswalk_slow_before_m", c.crosswalk_slow_before_m, "m", 0.0, 10.0, "slowing starts this far before the sign");
   ar("crosswalk_zone_m", c.crosswalk_zone_m, "m", 0.0, 20.0, "the zone ends this far after the sign");
+  ar("marks_zone_m", c.marks_zone_m, "m", 0.0, 20.0, "a zone entered on crosswalk markings ends this far after them");
   ar("pedestrian_range_m", c.pedestrian_range_m, "m", 0.0, 10.0, "front ToF closer inside a zone: yield");
+  ar("crosswalk_clear_s", c.crosswalk_clear_s, "s", 0.0, 60.0,
+     "after a crosswalk yield, the front ToF clear this long before driving on (the other lane's crossing)");
   ar("obstacle_stop_m", c.obstacle_stop_m, "m", 0.0, 10.0, "front ToF closer than this: stop");
   ar("obstacle_slow_m", c.obstacle_slow_m, "m", 0.0, 10.0, "front ToF closer than this: slow down");
   ar("clear_s", c.clear_s, "s", 0.0, 60.0, "ToF clear this long before driving on");
@@ -114,6 +127,7 @@ void fields(Ar& ar, BehaviourConfig& c) {
   ar("range_timeout_s", c.range_timeout_s, "s", 0.001, 10.0, "older front ToF readings count as none");
   ar("highway_speed_mps", c.highway_speed_mps, "m/s", 0.0, 10.0, "cruise speed on a highway");
   ar("parking_trigger_m", c.parking_trigger_m, "m", 0.0, 10.0, "hand over to parking this close to the sign");
+  ar("marks", c.marks, "stop lines and zebra crosswalks in the bird's-eye view (road_marks.hpp)");
 }
 
 /// The behaviour states (see the top of this file).
@@ -153,8 +167,14 @@ class Behaviour {
   /// The observations of one detector run on a frame captured when the odometry read
   /// `odometry_at_capture_m` (class ids of the SignClass table; without distance: ignored).
   void on_signs(const std::vector<SignObservation>& observations, double odometry_at_capture_m);
-  /// A stop line seen in the bird's-eye view `distance_from_camera_m` ahead of the camera.
+  /// A stop line seen in the bird's-eye view `distance_from_camera_m` ahead of the camera (its
+  /// near edge). Used in stop_approach once confirm_observations sightings agree within
+  /// stop_line_match_m: the car then stops stop_gap_m before it instead of before the sign's line.
   void on_stop_line(Seconds stamp_s, double distance_from_camera_m, double odometry_at_capture_m);
+  /// Zebra markings seen in the bird's-eye view, their near edge `distance_from_camera_m` ahead
+  /// of the camera: once confirmed like a sign, a crosswalk zone like a crosswalk sign's (from
+  /// crosswalk_slow_before_m before the markings to marks_zone_m after them), also without the sign.
+  void on_crosswalk_marks(Seconds stamp_s, double distance_from_camera_m, double odometry_at_capture_m);
   /// One control tick.
   const BehaviourOutput& step(const BehaviourInput& in);
   void reset();
@@ -190,7 +210,13 @@ class Behaviour {
   double stop_at_m_ = 0.0;
   int stop_track_ = -1;                 // id of the sign track being obeyed (-1: none)
   int next_id_ = 0;
-  std::optional<double> line_at_m_;     // a stop line seen ahead (odometry of the line)
+  std::optional<double> line_at_m_;     // a confirmed stop line ahead (odometry of the line)
+  double line_cand_m_ = 0.0;            // the latest bird's-eye stop-line sightings (odometry) ...
+  int line_cand_seen_ = 0;              // ... and how many agreed
+  double marks_at_m_ = 0.0;             // zebra markings: odometry of their near edge
+  int marks_seen_ = 0;                  // sightings that agreed
+  bool marks_acted_ = false;
+  std::string line_event_;              // the stop line's event, published by the next step
   Seconds stood_since_ = -1.0;          // stop_hold: when the car came to stand
   // crosswalk zone (odometry of the front)
   double zone_end_m_ = 0.0;

@@ -123,6 +123,7 @@ struct Telemetry {
   BehaviourState behaviour = BehaviourState::Cruise;
   bool highway = false;                // between a highway entrance and exit sign
   double odometry_m = 0.0;             // encoder distance at the last step()
+  RoadMarks marks;                     // the latest frame's stop line / zebra (behaviour.marks.enabled)
   // the modules' decisions and phase changes since the previous step() (handed out by step())
   EventLog events;
   // parking
@@ -172,7 +173,10 @@ class Pipeline {
   /// The behaviour layer (its state is also in telemetry()).
   const Behaviour& behaviour() const { return behaviour_; }
   /// A stop line seen in the bird's-eye view of the frame captured at `capture_stamp_s`,
-  /// `distance_from_camera_m` ahead of the camera (for the behaviour's stop).
+  /// `distance_from_camera_m` ahead of the camera (for the behaviour's stop). With
+  /// behaviour.enabled and behaviour.marks.enabled, on_camera_lanes() finds the stop lines and
+  /// zebra crosswalks itself (RoadMarksDetector on the lane pipeline's binary bird's-eye image)
+  /// and calls this and the behaviour's on_crosswalk_marks.
   void on_stop_line(Seconds capture_stamp_s, double distance_from_camera_m);
   /// Latest reading of each range sensor (index = RangeSample::sensor).
   const std::vector<RangeSample>& ranges() const { return ranges_; }
@@ -187,6 +191,7 @@ class Pipeline {
   std::vector<RangeSample> ranges_;
   std::unique_ptr<SignDetector> signs_;
   Behaviour behaviour_;
+  RoadMarksDetector marks_;
   double odometry_m_ = 0.0;            // latest encoder distance
   Seconds odometry_stamp_ = 0.0;
   /// Encoder distance at a past stamp (the latest, less what the fusion's history says was
