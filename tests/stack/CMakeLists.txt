@@ -4,6 +4,7 @@ auriga_add_test(stack_heading_fusion_test SOURCES heading_fusion_test.cpp LIBS a
 auriga_add_test(stack_pipeline_test SOURCES pipeline_test.cpp LIBS auriga::stack LABELS stack)
 # behaviour layer (issue 15)
 auriga_add_test(stack_behaviour_test SOURCES behaviour_test.cpp LIBS auriga::stack LABELS stack)
+auriga_add_test(stack_road_marks_test SOURCES road_marks_test.cpp LIBS auriga::stack auriga::sim auriga::render auriga::tracks LABELS stack)
 # parking (issue 14)
 auriga_add_test(stack_parking_test SOURCES parking_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_parking SOURCES bench_parking.cpp LIBS auriga::stack)

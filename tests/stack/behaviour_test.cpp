@@ -174,6 +174,43 @@ TEST(Behaviour, StopLineInTheBirdsEyeViewCorrectsTheSignDistance) {
   EXPECT_NEAR(2.0 - d.front(), d.config.stop_gap_m, 0.02);
 }
 
+// why: one false band in one frame must not stop the car short of the real line
+TEST(Behaviour, ALoneStopLineSightingDoesNotMoveTheStop) {
+  Drive d;
+  d.signs = {{SignClass::Stop, 2.0}};
+  // a single frame shows a "line" 0.6 m before the real one (a shadow edge, say)
+  bool shown = false;
+  d.stop_line = [&](double odo) -> std::optional<double> {
+    const double z = 1.4 - odo;
+    if (shown || z > 1.2 || z < 0.3) return std::nullopt;
+    shown = true;
+    return z;
+  };
+  d.run_until(BehaviourState::StopHold, 10.0);
+  EXPECT_TRUE(shown);
+  EXPECT_NEAR(2.0 - d.front(), d.config.stop_gap_m, 0.03);
+  EXPECT_FALSE(d.has_event("record", "stop line in the bird's-eye view"));
+}
+
+// why: the coloured-lighting run missed the crosswalk sign; the zebra itself is the second cue
+TEST(Behaviour, ZebraMarkingsAloneMakeACrosswalkZone) {
+  Drive d;  // no sign at all
+  const double near_edge = 2.5;
+  std::vector<double> wanted_on_stripes;
+  for (int i = 0; i < 1400; ++i) {
+    // the zebra is seen 0.30..1.30 m ahead of the camera at the camera rate of the harness (10 Hz)
+    const double z = near_edge - d.odo;
+    if (std::lround(d.t * 100) % 10 == 9 && z > 0.3 && z < 1.3) d.b.on_crosswalk_marks(d.t, z, d.odo);
+    d.run(0.01);
+    if (d.front() >= near_edge && d.front() - 0.4 <= near_edge + 0.35) wanted_on_stripes.push_back(d.rows.back().wanted);
+  }
+  EXPECT_TRUE(d.has_event("slow", "crosswalk markings"));
+  ASSERT_FALSE(wanted_on_stripes.empty());
+  for (double v : wanted_on_stripes) EXPECT_LE(v, d.config.crosswalk_speed_mps + 1e-12);
+  EXPECT_EQ(d.b.state(), BehaviourState::Cruise);  // the zone ended behind the stripes
+  EXPECT_TRUE(d.has_event("go", "crosswalk zone left"));
+}
+
 TEST(Behaviour, RedLightStopsAndGreenLetsGo) {
   Drive d;
   // red until 6 s, then green
