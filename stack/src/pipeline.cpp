@@ -129,8 +129,30 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     motion.valid = fusion_.odometry_between(last_frame_stamp_, capture_stamp_s, &motion.distance_m, &motion.heading_rad);
   last_frame_stamp_ = capture_stamp_s;
   have_frame_ = true;
-  const LaneEstimate& est = lanes_.process(frame_bgr, motion).estimate;
   Telemetry& tm = telemetry_;
+  const bool marks_on = config_.behaviour.enabled && config_.behaviour.marks.enabled;
+  tm.marks = RoadMarks{};
+  LaneEstimate est;
+  if (marks_on && frame_bgr.size() == lanes_.preprocessor().image_size() && frame_bgr.dims == 2 &&
+      frame_bgr.depth() == CV_8U && (frame_bgr.channels() == 1 || frame_bgr.channels() == 3)) {
+    // the lane pipeline's two stages with the road marks between them: a zebra's stripes are
+    // cleared before the trackers look for the markings
+    try {
+      lanes_.run_preprocess(frame_bgr);
+      cv::Mat binary = lanes_.result().binary;  // a header on the pipeline's own image
+      const BirdsEye& g = lanes_.preprocessor().birds_eye();
+      tm.marks = marks_.detect(binary, g);
+      if (config_.behaviour.marks.mask_zebra) marks_.mask_zebra(binary, g, tm.marks);
+      lanes_.run_tracking(motion);
+      est = lanes_.result().estimate;
+    } catch (...) {
+      est = LaneEstimate{};
+      est.quality = LaneQuality::BadInput;
+    }
+  } else {
+    est = lanes_.process(frame_bgr, motion).estimate;
+    if (marks_on) tm.marks = marks_.detect(lanes_.result().binary, lanes_.preprocessor().birds_eye());
+  }
   ++tm.frames;
   tm.vision_stamp_s = capture_stamp_s;
   tm.lane_quality = est.quality;
@@ -163,8 +185,7 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
   if (tm.vision_mixup) lanes_.reject_last_frame();
   tm.frames_mixup = fusion_.stats().frames_mixup;
   // the bird's-eye cues of the behaviour: stop lines and zebras in the lane ahead
-  if (config_.behaviour.enabled && config_.behaviour.marks.enabled) {
-    tm.marks = marks_.detect(lanes_.result().binary, lanes_.preprocessor().birds_eye());
+  if (marks_on) {
     // the bird's-eye x is the vehicle frame's: the camera sits mount.x_m ahead of its origin
     const double cam_x = config_.lanes.preprocess.camera.mount.x_m;
     const double odo = odometry_at(capture_stamp_s);

@@ -20,6 +20,7 @@ void validate(const RoadMarksConfig& c) {
   detail::check_range(p + "zebra_stripe_min_m", c.zebra_stripe_min_m, 0.001, 0.5);
   detail::check_range(p + "zebra_stripe_max_m", c.zebra_stripe_max_m, 0.001, 0.5);
   detail::check_range(p + "zebra_min_length_m", c.zebra_min_length_m, 0.01, 2.0);
+  detail::check_range(p + "mask_margin_m", c.mask_margin_m, 0.0, 0.2);
   if (c.zebra_stripe_max_m < c.zebra_stripe_min_m)
     detail::fail(p + "zebra_stripe_max_m", c.zebra_stripe_max_m,
                  "must be >= stack.behaviour.marks.zebra_stripe_min_m = " + std::to_string(c.zebra_stripe_min_m));
@@ -123,8 +124,41 @@ RoadMarks RoadMarksDetector::detect(const cv::Mat& binary, const BirdsEye& g) {
     out.crosswalk = true;
     out.crosswalk_x_m = g.x_of_row(first) - 0.5 * px;
     out.crosswalk_length_m = (first - last + 1) * px;
+    out.crosswalk_row_near = first;
+    out.crosswalk_row_far = last;
   }
   return out;
+}
+
+int RoadMarksDetector::mask_zebra(cv::Mat& binary, const BirdsEye& g, const RoadMarks& m) const {
+  if (!m.crosswalk || binary.empty() || binary.type() != CV_8UC1 || binary.size() != g.size()) return 0;
+  const int margin = static_cast<int>(std::lround(config_.mask_margin_m / g.m_per_px()));
+  const int near = std::min(binary.rows - 1, m.crosswalk_row_near + margin);
+  const int far = std::max(0, m.crosswalk_row_far - margin);
+  if (far > near) return 0;
+  // columns where a marking runs on beyond the zebra's ends
+  const int reach = 6, widen = 2;
+  std::vector<char> keep(static_cast<std::size_t>(binary.cols), 0);
+  const auto mark_from = [&](int r0, int r1) {
+    for (int r = std::max(0, r0); r <= std::min(binary.rows - 1, r1); ++r) {
+      const uchar* p = binary.ptr<uchar>(r);
+      for (int k = 0; k < binary.cols; ++k)
+        if (p[k])
+          for (int j = std::max(0, k - widen); j <= std::min(binary.cols - 1, k + widen); ++j) keep[static_cast<std::size_t>(j)] = 1;
+    }
+  };
+  mark_from(near + 1, near + reach);
+  mark_from(far - reach, far - 1);
+  int cleared = 0;
+  for (int r = far; r <= near; ++r) {
+    uchar* p = binary.ptr<uchar>(r);
+    for (int k = 0; k < binary.cols; ++k)
+      if (p[k] && !keep[static_cast<std::size_t>(k)]) {
+        p[k] = 0;
+        ++cleared;
+      }
+  }
+  return cleared;
 }
 
 }  // namespace auriga::stack

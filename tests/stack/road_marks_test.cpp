@@ -86,6 +86,27 @@ TEST(RoadMarks, SyntheticZebraIsACrosswalkAndNoStopLine) {
   EXPECT_NEAR(m.crosswalk_length_m, 0.35, 0.03);
 }
 
+// why: the zebra's stripes pulled the lane tracker one lane over in the course (nominal, seed 2)
+TEST(RoadMarks, MaskClearsTheZebraStripesButKeepsTheMarkingsCrossingIt) {
+  const BirdsEye g = test_geometry();
+  cv::Mat b = lane_markings(g);
+  for (int k = -2; k <= 2; ++k) paint(b, g, 0.9, 1.25, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  RoadMarksDetector d({});
+  const RoadMarks m = d.detect(b, g);
+  ASSERT_TRUE(m.crosswalk);
+  EXPECT_GT(d.mask_zebra(b, g, m), 0);
+  const cv::Mat markings = lane_markings(g);
+  // the markings are whole; of the stripes only what lies within 2 px of a marking is left
+  EXPECT_EQ(cv::countNonZero(markings > b), 0);
+  const cv::Mat left = b > markings;
+  for (int r = 0; r < left.rows; ++r)
+    for (int c = 0; c < left.cols; ++c)
+      if (left.at<uchar>(r, c)) {
+        EXPECT_LT(std::min(std::abs(g.y_of_col(c) - 0.175), std::abs(g.y_of_col(c) + 0.175)), 0.01 + 0.021) << r << " " << c;
+      }
+  EXPECT_FALSE(d.detect(b, g).crosswalk);
+}
+
 TEST(RoadMarks, ConfigRejectsAClearFillAboveTheLineFill) {
   RoadMarksConfig c;
   c.clear_fill_max = 0.8;

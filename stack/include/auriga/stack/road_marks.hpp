@@ -47,6 +47,8 @@ struct RoadMarksConfig {
   double zebra_stripe_min_m = 0.015;   // m, narrowest run counted as a stripe
   double zebra_stripe_max_m = 0.05;    // m, widest
   double zebra_min_length_m = 0.12;    // m, zebra rows (not necessarily consecutive by 1 row) over this length
+  bool mask_zebra = true;              // clear a zebra's stripes from the image the lane trackers see
+  double mask_margin_m = 0.02;         // m, rows beyond the zebra's ends cleared too (blurred stripe ends)
 };
 void validate(const RoadMarksConfig& c);
 template <class Ar>
@@ -63,6 +65,8 @@ void fields(Ar& ar, RoadMarksConfig& c) {
   ar("zebra_stripe_min_m", c.zebra_stripe_min_m, "m", 0.001, 0.5, "narrowest run counted as a zebra stripe");
   ar("zebra_stripe_max_m", c.zebra_stripe_max_m, "m", 0.001, 0.5, "widest run counted as a zebra stripe");
   ar("zebra_min_length_m", c.zebra_min_length_m, "m", 0.01, 2.0, "zebra rows must span this length");
+  ar("mask_zebra", c.mask_zebra, "", 0, 1, "clear a zebra's stripes (not the markings crossing it) before lane tracking");
+  ar("mask_margin_m", c.mask_margin_m, "m", 0.0, 0.2, "rows beyond the zebra's ends cleared too");
 }
 
 /// What one bird's-eye image shows.
@@ -73,6 +77,8 @@ struct RoadMarks {
   bool crosswalk = false;
   double crosswalk_x_m = 0.0;          // m, vehicle-frame x of the zebra's first row from the bottom
   double crosswalk_length_m = 0.0;     // m, zebra rows seen (their span)
+  int crosswalk_row_near = -1;         // bird's-eye rows of the zebra: nearest (bottom) ...
+  int crosswalk_row_far = -1;          // ... and farthest (top)
 };
 
 /// Finds stop lines and zebras in `binary` (CV_8UC1, size of `geometry`).
@@ -80,6 +86,12 @@ class RoadMarksDetector {
  public:
   explicit RoadMarksDetector(const RoadMarksConfig& config);
   RoadMarks detect(const cv::Mat& binary, const BirdsEye& geometry);
+  /// Clears a zebra found by detect() from `binary` for the lane trackers (its stripes look like
+  /// markings and pull the base points and ribbons off the lane): in the zebra's rows (and
+  /// `mask_margin_m` around them) every white pixel goes, except in the columns where a marking
+  /// runs on below or above the zebra (white within the 6 rows beyond its ends, +-2 columns):
+  /// the lane markings cross a crosswalk, its stripes end at it. Returns the pixels cleared.
+  int mask_zebra(cv::Mat& binary, const BirdsEye& geometry, const RoadMarks& marks) const;
   const RoadMarksConfig& config() const { return config_; }
 
  private:
