@@ -22,6 +22,23 @@ Scenario straight(double duration_s, const std::string& props, const std::string
   return load_scenario_text(yaml, "<behaviour test>");
 }
 
+// the same straight with painted road features (`features`: YAML under track.features) and no props
+Scenario straight_features(double duration_s, const std::string& features, const std::string& extra = "") {
+  const std::string models = (test::source_dir() / "stack" / "models").string();
+  const std::string yaml = "name: behaviour\nduration_s: " + std::to_string(duration_s) +
+                           "\ntrack:\n  source: preset\n  preset: paper_fig8\n  features:\n" + features +
+                           "start: {station_m: 0.3}\n"
+                           "stack:\n  signs: {enabled: true, model: " + models + "/signs_classic.yml.gz, distance: {file: " +
+                           models + "/sign_distance.yml}}\n" + extra;
+  return load_scenario_text(yaml, "<behaviour test>");
+}
+
+bool has_event(const Runner& r, const std::string& what, const std::string& cause_part) {
+  for (const auto& e : r.events())
+    if (e.what == what && e.cause.find(cause_part) != std::string::npos) return true;
+  return false;
+}
+
 const Metrics::Rules::Rule* rule(const Metrics& m, const std::string& name) {
   for (const auto& r : m.rules.rules)
     if (r.name == name) return &r;
@@ -68,6 +85,59 @@ TEST(BehaviourClosedLoop, CrosswalkIsDrivenSlowly) {
   const auto* cw = rule(m, "crosswalk");
   ASSERT_NE(cw, nullptr);
   EXPECT_EQ(cw->obeyed, 1) << broken(m);
+}
+
+// why: the stop sign's distance puts the stop 0.30 m early here (its line is 0.30 m beyond it and
+// the layer is told it is at the sign); the painted line seen in the bird's-eye view puts it right
+TEST(BehaviourClosedLoop, PaintedStopLineSeenInTheBirdsEyeViewPlacesTheStop) {
+  const std::string line = "    stop_lines: [{station_m: 3.0}]\n";
+  Runner r(straight_features(11.0, line, "  behaviour: {enabled: true, stop_line_from_sign_m: 0.0}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* stop = rule(m, "stop");
+  ASSERT_NE(stop, nullptr);
+  EXPECT_EQ(stop->obeyed, 1) << broken(m);
+  EXPECT_TRUE(has_event(r, "record", "stop line in the bird's-eye view"));
+  // without the bird's-eye cue the car stands 0.45 m before the line: outside the 5-25 cm window
+  Runner blind(straight_features(11.0, line, "  behaviour: {enabled: true, stop_line_from_sign_m: 0.0, marks: {enabled: false}}\n"));
+  blind.run_to_end();
+  const auto* stop_blind = rule(blind.metrics(), "stop");
+  ASSERT_NE(stop_blind, nullptr);
+  EXPECT_EQ(stop_blind->obeyed, 0);
+}
+
+// why: a crosswalk sign the detector misses (the coloured preset once did) leaves the zebra itself
+TEST(BehaviourClosedLoop, ZebraWithoutItsSignIsDrivenSlowly) {
+  const std::string zebra = "    crosswalks: [{station_m: 3.0, sign: {enabled: false}}]\n";
+  Runner r(straight_features(10.0, zebra, "  behaviour: {enabled: true}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* cw = rule(m, "crosswalk");
+  ASSERT_NE(cw, nullptr);
+  EXPECT_EQ(cw->obeyed, 1) << broken(m);
+  EXPECT_TRUE(has_event(r, "slow", "crosswalk markings"));
+  Runner blind(straight_features(10.0, zebra, "  behaviour: {enabled: true, marks: {enabled: false}}\n"));
+  blind.run_to_end();
+  const auto* cw_blind = rule(blind.metrics(), "crosswalk");
+  ASSERT_NE(cw_blind, nullptr);
+  EXPECT_EQ(cw_blind->obeyed, 0);
+}
+
+TEST(BehaviourClosedLoop, PedestrianOnTheCrosswalkIsYieldedToUntilItIsOff) {
+  // the doll steps into the driving lane at 2 s, stands there, walks back to the kerb at 9 s
+  const std::string zebra = "    crosswalks: [{station_m: 3.0}]\n";
+  const std::string actors =
+      "  behaviour: {enabled: true}\nactors:\n  pedestrians:\n"
+      "    - {id: 40, station_m: 3.175, from_offset_m: -0.55, to_offset_m: -0.185, schedule_s: [2.0, 9.0]}\n";
+  Runner r(straight_features(16.0, zebra, actors));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* cw = rule(m, "crosswalk");
+  ASSERT_NE(cw, nullptr);
+  EXPECT_EQ(cw->judged, 1);
+  EXPECT_EQ(cw->obeyed, 1) << broken(m);
+  EXPECT_TRUE(has_event(r, "yield", "front ToF"));
+  EXPECT_EQ(m.collisions, 0);
 }
 
 TEST(BehaviourClosedLoop, HighwaySpeedBetweenEntranceAndExit) {
