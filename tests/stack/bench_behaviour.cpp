@@ -1,11 +1,13 @@
 // The behaviour layer's cost per control tick (issue 15: <= 50 us): Behaviour::step with a
 // realistic load (a dozen sign tracks, a front ToF reading, sign observations every 10th tick
-// as at a 10 Hz detector under a 100 Hz control loop).
+// as at a 10 Hz detector under a 100 Hz control loop); and the bird's-eye road marks it reads
+// once per camera frame (RoadMarksDetector::detect + mask_zebra).
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
 #include "auriga/stack/behaviour.hpp"
+#include "auriga/stack/road_marks.hpp"
 
 namespace {
 
@@ -40,5 +42,34 @@ void BM_BehaviourStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BehaviourStep);
+
+// the bird's-eye road marks on one frame (the closed loop's 120 x 100 px view at 1 cm/px) with a
+// stop line, a zebra and two lane markings in it: detect + mask, once per camera frame
+void BM_RoadMarksPerFrame(benchmark::State& state) {
+  BirdsEyeConfig bc;
+  bc.x_min_m = 0.5;
+  bc.x_max_m = 1.7;
+  const BirdsEye g(bc, cv::Matx33d::eye());
+  cv::Mat frame = cv::Mat::zeros(g.size(), CV_8UC1);
+  const auto box = [&](double x0, double x1, double y0, double y1) {
+    for (int r = 0; r < frame.rows; ++r)
+      for (int c = 0; c < frame.cols; ++c) {
+        const double x = g.x_of_row(r), y = g.y_of_col(c);
+        if (x >= x0 && x < x1 && y >= y0 && y < y1) frame.at<uchar>(r, c) = 255;
+      }
+  };
+  box(0.5, 1.7, 0.165, 0.185);
+  box(0.5, 1.7, -0.185, -0.165);
+  box(0.7, 0.72, -0.185, 0.185);
+  for (int k = -2; k <= 2; ++k) box(1.1, 1.45, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  RoadMarksDetector d(RoadMarksConfig{});
+  cv::Mat work;
+  for (auto _ : state) {
+    frame.copyTo(work);
+    const RoadMarks m = d.detect(work, g);
+    benchmark::DoNotOptimize(d.mask_zebra(work, g, m));
+  }
+}
+BENCHMARK(BM_RoadMarksPerFrame);
 
 }  // namespace
