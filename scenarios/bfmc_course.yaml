@@ -1,15 +1,16 @@
 # One generated BFMC-style lap with every decision of the behaviour layer (docs/stack.md,
 # "Behaviour"), each on a straight of the loop: a parking sign with parked cars in BFMC bays
-# (the stack parks in the 0.78 m gap, waits and leaves), a stop sign (stand >= 3 s at its line),
-# a crosswalk sign (slow through the zone), a cycling traffic light, priority / roundabout /
+# (the stack parks in the 0.78 m gap, waits and leaves), a painted stop line with its stop sign
+# (stand >= 3 s at the line, seen in the bird's-eye view), a zebra crosswalk with its sign and a
+# pedestrian doll on it (slow through the zone, yield to the doll), a cycling traffic light, priority / roundabout /
 # one-way / no-entry signs (recorded), a highway stretch between an entrance and an exit sign
 # (cruise 0.7 m/s) and a stopped car in the lane at the end (stop and wait: overtaking is out of
 # scope). The full stack: lanes, controller and fusion, the classic sign detector with its
 # distance calibration, behaviour, parking.
 # metrics.json judges the rules (stop_ok, red_light_ok, crosswalk_ok, highway_speed_ok,
 # obstacle_ok, parked, rules_broken) against the truth: the painted stop line and crosswalk are
-# road features (track.features, with their signs 0.30 m before them), a pedestrian crosses on
-# the crosswalk while the car comes (the car yields until it is off the road).
+# road features (track.features, with their signs 0.30 m before them); crosswalk_ok also needs
+# that the car does not enter the stripes while the doll is on the road and never touches it.
 name: bfmc_course
 seed: 1
 duration_s: 130
