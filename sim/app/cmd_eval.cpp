@@ -32,6 +32,7 @@ struct EvalOptions {
   std::vector<std::string> lightings, trackers, turns, positions, layouts;
   bool quick = false;
   bool quiet = false;
+  std::vector<std::uint64_t> frames;
   std::string out;
 };
 
@@ -56,6 +57,7 @@ void run_eval_lanes(const EvalOptions& o) {
   if (!o.radii.empty()) c.radii_m = o.radii;
   if (!o.lightings.empty()) c.lightings = o.lightings;
   if (!o.layouts.empty()) c.layouts = o.layouts;
+  c.picture_frames = o.frames;
   if (!o.laterals_cm.empty()) {
     c.laterals_m.clear();
     for (double v : o.laterals_cm) c.laterals_m.push_back(v / 100.0);
@@ -243,6 +245,7 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--laterals-cm", o->laterals_cm, "lateral offsets in cm, left positive (default -10 -5 0 5 10)");
   lanes->add_option("--headings-deg", o->headings_deg, "headings relative to the road in deg (default -15 -7.5 0 7.5 15)");
   lanes->add_option("--trackers", o->trackers, "ribbon, sliding_window, dbscan (default all)");
+  lanes->add_option("--frames", o->frames, "frame numbers (lanes.csv) whose camera overlay and bird's-eye view are written to frames/");
   lanes->add_flag("--quick", o->quick, "a small grid: radii 0.6 1 and straight, nominal and dim light, offsets -10 0 10 cm, headings -15 0 15 deg");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
   lanes->add_option("--out", o->out, "output folder")->required();

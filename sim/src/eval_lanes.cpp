@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/renderer.hpp"
@@ -79,8 +80,9 @@ struct MarkingTruth {
   std::vector<Eigen::Vector2d> points;  // (x, y), every point_step_m of forward distance
 };
 
-MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, const std::vector<double>& lookaheads,
-                          const LaneEvalConfig& cfg) {
+// `seen`: the bird's-eye pixels the camera sees (a truth point outside them cannot be found)
+MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, const cv::Mat& seen,
+                          const std::vector<double>& lookaheads, const LaneEvalConfig& cfg) {
   MarkingTruth t;
   t.lookahead_x = lookaheads;
   for (double x : lookaheads) {
@@ -90,7 +92,10 @@ MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, cons
   const double x0 = be.x_bottom_m(), x1 = be.x_of_row(0);
   for (double x = x0; x <= x1 + 1e-9; x += cfg.point_step_m) {
     double y = 0;
-    if (truth.at(x, &y) && std::abs(y) <= be.y_half_width_m()) t.points.emplace_back(x, y);
+    if (!truth.at(x, &y) || std::abs(y) > be.y_half_width_m()) continue;
+    const int r = static_cast<int>(std::lround(be.row_of_x(x))), c = static_cast<int>(std::lround(be.col_of_y(y)));
+    const bool in_view = seen.empty() || (r >= 0 && c >= 0 && r < seen.rows && c < seen.cols && seen.at<uchar>(r, c));
+    if (in_view) t.points.emplace_back(x, y);
   }
   return t;
 }
@@ -118,6 +123,37 @@ LaneEvalLane score_lane(const stack::LanePolynomial& fit, const MarkingTruth& tr
     lane.correct = covered[covered.size() / 2] < cfg.correct_tolerance_m;
   }
   return lane;
+}
+
+// median |fit - truth| over the truth points the fit covers; NaN when it covers none
+double median_error(const stack::LanePolynomial& fit, const MarkingTruth& truth, const LaneEvalConfig& cfg) {
+  std::vector<double> covered;
+  for (const Eigen::Vector2d& q : truth.points) {
+    if (q.x() < fit.x_min_m - cfg.point_step_m || q.x() > fit.x_max_m + cfg.point_step_m) continue;
+    covered.push_back(std::abs(fit.y(q.x()) - q.y()));
+  }
+  if (covered.empty()) return kNaN;
+  std::nth_element(covered.begin(), covered.begin() + covered.size() / 2, covered.end());
+  return covered[covered.size() / 2];
+}
+
+// which painted marking a found fit follows, its lane shift undone (LaneEvalLane::marking);
+// markings[i] is the road's marking i, `right` the driving lane's right marking's index
+int followed_marking(const stack::LanePolynomial& fit, double stack_lane_width_m, const std::vector<MarkingTruth>& markings,
+                     int right, const LaneEvalConfig& cfg) {
+  if (!fit.valid) return LaneEvalLane::kNotFound;
+  stack::LanePolynomial raw = fit;
+  raw.c[0] -= raw.lanes_shifted * stack_lane_width_m;
+  int best = LaneEvalLane::kNoMarking;
+  double best_err = cfg.correct_tolerance_m;
+  for (std::size_t i = 0; i < markings.size(); ++i) {
+    const double e = median_error(raw, markings[i], cfg);
+    if (!std::isnan(e) && e < best_err) {
+      best_err = e;
+      best = static_cast<int>(i) - right;
+    }
+  }
+  return best;
 }
 
 // where the car stands for a condition: before or in the turn (on a straight: where it would start)
@@ -290,6 +326,8 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
       lc.base_points.lane_width_m = lc.fit.lane_width_m = sg.lane_width_m;
       lc.base_points.marking_width_m = sg.marking_width_m;
       lc.fit.dashed_marking = sg.dashed;
+      lc.fit.road_markings = sg.road_markings;
+      lc.fit.driving_lane = sg.driving_lane;
     }
     pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
   }
@@ -320,6 +358,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
             const Polyline tl = marking_in_vehicle(road, left_off, s, pose);
             const Polyline tr = marking_in_vehicle(road, right_off, s, pose);
             MarkingTruth left_truth, right_truth;  // sampled once per frame (first tracker)
+            std::vector<MarkingTruth> all_truth;   // every marking of the road, right to left
             const Polyline tc = marking_in_vehicle(road, centre_off, s, pose);
             for (std::size_t k = 0; k < pipelines.size(); ++k) {
               stack::LanePipeline& lp_k = *pipelines[k];
@@ -343,11 +382,18 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               const stack::LaneEstimate& est = res.estimate;
               row.quality = est.quality;
               if (k == 0) {
-                left_truth = sample_truth(tl, be, result.lookaheads_m, cfg);
-                right_truth = sample_truth(tr, be, result.lookaheads_m, cfg);
+                const cv::Mat& seen = lp_k.preprocessor().valid_mask();
+                left_truth = sample_truth(tl, be, seen, result.lookaheads_m, cfg);
+                right_truth = sample_truth(tr, be, seen, result.lookaheads_m, cfg);
+                for (int i = 0; i <= road.layout().lane_count; ++i)
+                  all_truth.push_back(sample_truth(marking_in_vehicle(road, road.layout().marking_offset_m(i), s, pose), be,
+                                                   seen, result.lookaheads_m, cfg));
               }
               row.left = score_lane(est.left, left_truth, cfg);
               row.right = score_lane(est.right, right_truth, cfg);
+              const double stack_width = lp_k.config().fit.lane_width_m;
+              row.left.marking = followed_marking(est.left, stack_width, all_truth, lane, cfg);
+              row.right.marking = followed_marking(est.right, stack_width, all_truth, lane, cfg);
               // distance and angle where the pipeline reads them
               row.measure_x_m = pc.measure_at_x_m >= 0 ? pc.measure_at_x_m : be.x_bottom_m();
               double yc = 0;
@@ -362,6 +408,18 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               if (est.valid) {
                 row.distance_est_m = -est.path.y(row.measure_x_m);
                 row.angle_est_rad = -std::atan(est.path.slope(row.measure_x_m));
+              }
+              if (std::find(cfg.picture_frames.begin(), cfg.picture_frames.end(), frame) != cfg.picture_frames.end()) {
+                // the camera with the overlay above the bird's-eye view, one picture per tracker
+                const cv::Mat overlay = stack::draw_camera_overlay(image, lp_k);
+                cv::Mat be_view = stack::draw_birds_eye_debug(lp_k);
+                const double k_scale = double(overlay.cols) / be_view.cols;
+                cv::resize(be_view, be_view, {}, std::min(k_scale, 2.0), std::min(k_scale, 2.0), cv::INTER_NEAREST);
+                cv::Mat pic(overlay.rows + be_view.rows, std::max(overlay.cols, be_view.cols), CV_8UC3, cv::Scalar(255, 255, 255));
+                overlay.copyTo(pic(cv::Rect(0, 0, overlay.cols, overlay.rows)));
+                be_view.copyTo(pic(cv::Rect(0, overlay.rows, be_view.cols, be_view.rows)));
+                result.pictures.emplace_back("frame_" + std::to_string(frame) + "_" + tracker_name(cfg.trackers[k]) + ".png",
+                                             pic);
               }
               result.rows.push_back(std::move(row));
             }
@@ -433,6 +491,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     os << "," << side << "_visible," << side << "_found," << side << "_correct";
     for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
     os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
+    os << "," << side << "_marking";
   }
   os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout\n";
   for (const LaneEvalRow& w : r.rows) {
@@ -444,6 +503,9 @@ std::string lanes_csv(const LaneEvalResult& r) {
       for (double e : l->error_m) os << "," << num(e);
       os << "," << l->points << "," << l->hits << "," << (l->found ? num(l->continuity, 3) : "") << ","
          << (l->found ? std::to_string(l->lanes_shifted) : "");
+      os << "," << (l->marking == LaneEvalLane::kNotFound ? std::string()
+                    : l->marking == LaneEvalLane::kNoMarking ? std::string("none")
+                                                             : std::to_string(l->marking));
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
@@ -677,6 +739,13 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
     md = head + "\n" + md;
   }
   put("summary.md", md);
+  if (!result.pictures.empty()) std::filesystem::create_directories(dir / "frames");
+  for (const auto& [name, image] : result.pictures) {
+    std::vector<uchar> bytes;
+    cv::imencode(".png", image, bytes);
+    tracks::write_file_atomic(dir / "frames" / name, std::string(bytes.begin(), bytes.end()));
+    files.push_back(dir / "frames" / name);
+  }
 
   // the chart: hit rate and near lateral RMS by radius, hit rate by lighting and by heading
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};

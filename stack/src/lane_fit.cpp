@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -69,7 +70,198 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.dashed_continuity", c.dashed_continuity, 0.05, 1.0);
   detail::check_range("fit.dashed_min_span_m", c.dashed_min_span_m, 0.0, 5.0);
   detail::check_range("fit.rotate_above_rad", c.rotate_above_rad, 0.0, 1.5);
+  if (!c.road_markings.empty()) {
+    if (c.road_markings.size() < 2 || c.road_markings.size() > 7 ||
+        c.road_markings.find_first_not_of("sdn") != std::string::npos)
+      detail::fail("fit.road_markings", "'" + c.road_markings + "'",
+                   "must be 2 to 7 letters s (solid), d (dashed) or n (none), the road's markings right to left");
+    if (c.driving_lane < 0 || c.driving_lane + 2 > static_cast<int>(c.road_markings.size()))
+      detail::fail("fit.driving_lane", c.driving_lane,
+                   "must be a lane of fit.road_markings (0 to " + std::to_string(c.road_markings.size() - 2) + ")");
+  }
+  detail::check_int("fit.driving_lane", c.driving_lane, 0, 5);
+  detail::check_range("fit.neighbour_min_span_m", c.neighbour_min_span_m, 0.01, 5.0);
+  detail::check_range("fit.complete_band_ratio", c.complete_band_ratio, 0.0, 0.5);
+  detail::check_range("fit.complete_reach_m", c.complete_reach_m, 0.0, 5.0);
 }
+
+PaintSeen parallel_paint(const LanePolynomial& f, double offset_m, const cv::Mat& binary, const cv::Mat& seen,
+                         const BirdsEye& g, int half_width_px, double min_span_m, double solid_fraction) {
+  if (!f.valid || binary.empty() || binary.type() != CV_8UC1 || g.m_per_px() <= 0.0) return PaintSeen::Unknown;
+  const bool have_seen = !seen.empty() && seen.size() == binary.size() && seen.type() == CV_8UC1;
+  const double res = g.m_per_px();
+  const double x0 = std::max(f.x_min_m, g.x_bottom_m()), x1 = std::min(f.x_max_m, g.x_of_row(0));
+  int in_view = 0, painted = 0;
+  double arc_in = 0.0;
+  for (double x = x0; x <= x1; x += res) {
+    const double y = f.y(x), k = f.slope(x), n = std::sqrt(1.0 + k * k);
+    const double nx = -k / n, ny = 1.0 / n;  // left normal
+    const double px = x + offset_m * nx, py = y + offset_m * ny;
+    const int r = static_cast<int>(std::lround(g.row_of_x(px))), c = static_cast<int>(std::lround(g.col_of_y(py)));
+    if (r < 0 || c < 0 || r >= binary.rows || c >= binary.cols) continue;
+    if (have_seen && !seen.at<uchar>(r, c)) continue;
+    ++in_view;
+    arc_in += res * n;
+    bool hit = false;
+    for (int j = -half_width_px; j <= half_width_px && !hit; ++j) {
+      const int rr = static_cast<int>(std::lround(g.row_of_x(px + j * res * nx)));
+      const int cc = static_cast<int>(std::lround(g.col_of_y(py + j * res * ny)));
+      hit = rr >= 0 && cc >= 0 && rr < binary.rows && cc < binary.cols && binary.at<uchar>(rr, cc);
+    }
+    painted += hit;
+  }
+  if (in_view == 0 || arc_in < min_span_m) return PaintSeen::Unknown;
+  const double fraction = static_cast<double>(painted) / in_view;
+  if (fraction < 0.1) return PaintSeen::Absent;
+  return fraction < solid_fraction ? PaintSeen::Dashed : PaintSeen::Solid;
+}
+
+LanePolynomial offset_lane(const LanePolynomial& f, double d) {
+  if (!f.valid || d == 0.0) return f;
+  LanePolynomial out = f;
+  // points of the parallel, in the fit's frame
+  const double fc = std::cos(f.frame_rad), fs = std::sin(f.frame_rad);
+  constexpr int kSamples = 16;
+  double s[5] = {0, 0, 0, 0, 0}, sv[3] = {0, 0, 0}, xmin = std::numeric_limits<double>::max(), xmax = -xmin;
+  double us[kSamples], vs[kSamples], usum = 0.0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double x = f.x_min_m + (f.x_max_m - f.x_min_m) * i / (kSamples - 1);
+    const double y = f.y(x), k = f.slope(x), n = std::sqrt(1.0 + k * k);
+    const double px = x - d * k / n, py = y + d / n;
+    xmin = std::min(xmin, px);
+    xmax = std::max(xmax, px);
+    us[i] = px * fc + py * fs;
+    vs[i] = -px * fs + py * fc;
+    usum += us[i];
+  }
+  const double u0 = usum / kSamples;
+  for (int i = 0; i < kSamples; ++i) {
+    const double t = us[i] - u0, t2 = t * t;
+    s[0] += 1.0;
+    s[1] += t;
+    s[2] += t2;
+    s[3] += t2 * t;
+    s[4] += t2 * t2;
+    sv[0] += vs[i];
+    sv[1] += vs[i] * t;
+    sv[2] += vs[i] * t2;
+  }
+  const int m = f.c[2] == 0.0 ? 2 : 3;
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (int i = 0; i < m; ++i) {
+    b(i) = sv[i];
+    for (int j = 0; j < m; ++j) a(i, j) = s[i + j];
+  }
+  const Eigen::VectorXd sol = a.topLeftCorner(m, m).ldlt().solve(b.head(m));
+  if (!sol.allFinite() || f.x_max_m <= f.x_min_m) {
+    out.c[0] += d;  // a degenerate extent: the plain shift
+    return out;
+  }
+  const double k0 = sol(0), k1 = sol(1), k2 = m > 2 ? sol(2) : 0.0;
+  out.c = {k0 - k1 * u0 + k2 * u0 * u0, k1 - 2.0 * k2 * u0, k2};
+  out.x_min_m = xmin;
+  out.x_max_m = xmax;
+  return out;
+}
+
+namespace {
+
+// expected paint of road marking i (off the road: nothing)
+PaintSeen expected_paint(const std::string& markings, int i) {
+  if (i < 0 || i >= static_cast<int>(markings.size())) return PaintSeen::Absent;
+  const char k = markings[static_cast<size_t>(i)];
+  return k == 'd' ? PaintSeen::Dashed : (k == 'n' ? PaintSeen::Absent : PaintSeen::Solid);
+}
+
+// agreement of what is seen with what a road marking would show there
+double paint_score(PaintSeen seen, PaintSeen expected) {
+  if (seen == PaintSeen::Unknown) return 0.0;
+  const bool paint = seen != PaintSeen::Absent, want = expected != PaintSeen::Absent;
+  if (paint && want) return seen == expected ? 1.0 : -0.5;  // dashes can binarize solid-ish and back
+  if (paint) return -1.5;                                   // paint where the road has none
+  return want ? -0.5 : 0.5;                                 // nothing seen: a weaker cue (missed paint)
+}
+
+}  // namespace
+
+void identify_markings(LaneEstimate& e, const LaneTracks& tracks, const BirdsEye& g, const FitConfig& config,
+                       const MarkingEvidence& ev) {
+  (void)tracks;
+  const std::string& road = config.road_markings;
+  if (road.empty() || !ev.binary || ev.binary->empty()) return;
+  const int n = static_cast<int>(road.size()), dl = config.driving_lane;
+  const double w = config.lane_width_m, xe = g.x_bottom_m();
+  // paint within 2 cm across a parallel counts: a marking's half width plus the fit's error
+  const int half_px = std::max(1, static_cast<int>(std::lround(0.02 / g.m_per_px())));
+  const cv::Mat empty;
+  const cv::Mat& seen = ev.seen ? *ev.seen : empty;
+  struct Candidate {
+    LanePolynomial fit;
+    bool from_left = false;
+    int index = -1;       // road marking
+    double score = 0.0;
+  };
+  Candidate cand[2];
+  int count = 0;
+  for (int side = 0; side < 2; ++side) {
+    LanePolynomial& f = side == 0 ? e.right : e.left;
+    if (!f.valid) continue;
+    PaintSeen around[5];  // k = -2..2 lane widths; k = 0 the marking itself
+    for (int k = -2; k <= 2; ++k)
+      around[k + 2] = k == 0 ? PaintSeen::Unknown
+                             : parallel_paint(f, k * w, *ev.binary, seen, g, half_px, config.neighbour_min_span_m,
+                                              config.dashed_continuity);
+    if (f.x_max_m - f.x_min_m >= config.dashed_min_span_m)
+      around[2] = f.continuity < config.dashed_continuity ? PaintSeen::Dashed : PaintSeen::Solid;
+    const int tracker_index = dl + side;
+    int best = tracker_index;
+    double best_score = -1e9;
+    for (int i = 0; i < n; ++i) {
+      double sc = i == tracker_index ? 0.25 : 0.0;  // ties keep the tracker's label
+      for (int k = -2; k <= 2; ++k) sc += paint_score(around[k + 2], expected_paint(road, i + k));
+      // the lane this marking implies must be near the car at the bottom row
+      const double centre = f.y(xe) - (i - dl - 0.5) * w;
+      if (std::abs(centre) > w) sc -= 2.0;
+      if (sc > best_score) {
+        best_score = sc;
+        best = i;
+      }
+    }
+    Candidate c;
+    c.fit = f;
+    c.from_left = side == 1;
+    c.index = best;
+    c.score = best_score;
+    f = LanePolynomial{};
+    if (best < dl - 1 || best > dl + 2) {
+      ++e.dropped;
+      continue;
+    }
+    if (best == dl - 1 || best == dl + 2) {
+      // one lane beyond the driving lane's marking: read one lane inward
+      c.fit.lanes_shifted = best == dl - 1 ? 1 : -1;
+      c.fit = offset_lane(c.fit, c.fit.lanes_shifted * w);
+      c.fit.lanes_shifted = best == dl - 1 ? 1 : -1;
+    }
+    cand[count++] = c;
+  }
+  auto slot = [&](const Candidate& c) { return c.index >= dl + 1 ? 1 : 0; };
+  if (count == 2 && slot(cand[0]) == slot(cand[1])) {
+    // two for one slot: the better supported one stays
+    const bool first = cand[0].score > cand[1].score ||
+                       (cand[0].score == cand[1].score && cand[0].fit.pixels >= cand[1].fit.pixels);
+    cand[0] = first ? cand[0] : cand[1];
+    count = 1;
+    ++e.dropped;
+  }
+  for (int i = 0; i < count; ++i) {
+    const Candidate& c = cand[i];
+    (slot(c) == 1 ? e.left : e.right) = c.fit;
+    if ((slot(c) == 1) != c.from_left || c.fit.lanes_shifted != 0) ++e.relabelled;
+  }
+}
+
 
 namespace {
 
@@ -250,8 +442,56 @@ void resolve_identity(LaneEstimate& e, const MarkingPrediction& p, const LaneIde
 
 }  // namespace
 
+namespace {
+
+// the driving lane's other marking, searched along the found one's parallel one lane width
+// over: the white pixels within a band around it, fitted as a track of their own
+LanePolynomial complete_marking(const LanePolynomial& found, double offset_m, const BirdsEye& g, const FitConfig& config,
+                                const MarkingEvidence& ev) {
+  const cv::Mat& bin = *ev.binary;
+  const LanePolynomial guide = offset_lane(found, offset_m);
+  LaneTrack track;
+  track.found = true;
+  const double band = config.complete_band_ratio * config.lane_width_m;
+  const int band_px = std::max(1, static_cast<int>(std::lround(band / g.m_per_px())));
+  // over the whole view: the parallel's curve is followed beyond the found marking's extent
+  // by at most `complete_reach_m`, where its extrapolation still holds
+  const double x_lo = std::max(g.x_bottom_m(), guide.x_min_m - config.complete_reach_m);
+  const double x_hi = std::min(g.x_of_row(0), guide.x_max_m + config.complete_reach_m);
+  for (int r = 0; r < bin.rows; ++r) {
+    const double x = g.x_of_row(r);
+    if (x < x_lo || x > x_hi) continue;
+    const double k = guide.slope(x);
+    // the band is taken across the parallel: wider in columns where it runs slanted
+    const int half = static_cast<int>(std::lround(band_px * std::sqrt(1.0 + k * k)));
+    const int c0 = static_cast<int>(std::lround(g.col_of_y(guide.y(x))));
+    const uchar* p = bin.ptr<uchar>(r);
+    for (int c = std::max(0, c0 - half); c <= std::min(bin.cols - 1, c0 + half); ++c)
+      if (p[c]) track.pixels.emplace_back(c, r);
+  }
+  LanePolynomial fit = fit_one(track, g, config, found.frame_rad);
+  if (!fit.valid) return fit;
+  // it must run along the parallel, not across it (the band of a steep parallel reaches the
+  // found marking's own paint): its normal distance from the guide small over its extent, and
+  // a lane width from the found marking
+  std::vector<double> off_guide;
+  for (int i = 0; i < 9; ++i) {
+    const double x = fit.x_min_m + (fit.x_max_m - fit.x_min_m) * i / 8.0;
+    const double k = guide.slope(x), n = std::sqrt(1.0 + k * k);
+    off_guide.push_back(std::abs(fit.y(x) - guide.y(x)) / n);
+    const double kf = found.slope(x);
+    if (std::abs(fit.y(x) - found.y(x)) / std::sqrt(1.0 + kf * kf) < 0.5 * config.lane_width_m) fit.valid = false;
+  }
+  std::nth_element(off_guide.begin(), off_guide.begin() + 4, off_guide.end());
+  if (off_guide[4] > 0.5 * band || fit.rms_m > 0.5 * band) fit.valid = false;
+  return fit;
+}
+
+}  // namespace
+
 LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitConfig& config,
-                       const MarkingPrediction* prediction, const LaneIdentityConfig* identity) {
+                       const MarkingPrediction* prediction, const LaneIdentityConfig* identity,
+                       const MarkingEvidence* evidence) {
   LaneEstimate e;
   e.x_eval_m = g.x_bottom_m();
   e.lane_width_m = config.lane_width_m;
@@ -261,7 +501,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
   const double xe = e.x_eval_m;
   const LaneTrack* left_track = &tracks.left;   // the tracks behind e.left and e.right
   const LaneTrack* right_track = &tracks.right;
-  if (config.dashed_marking != DashedSide::None) {
+  const bool by_pattern = !config.road_markings.empty() && evidence && evidence->binary;
+  if (config.dashed_marking != DashedSide::None && !by_pattern) {
     // a dashed marking is the driving lane's dashed one: found on the wrong side, the pair is
     // the neighbouring lane (its far marking is dropped), or a lone marking is the other one
     auto dashed = [&](const LanePolynomial& p) {
@@ -296,7 +537,8 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
       e.right.continuity = cr;
     }
   }
-  if (config.edge_on_dashed_side && config.dashed_marking != DashedSide::None) {
+  if (by_pattern) identify_markings(e, tracks, g, config, *evidence);
+  if (config.edge_on_dashed_side && config.dashed_marking != DashedSide::None && !by_pattern) {
     // a solid marking where the lane's dashed one belongs, more than 3/4 of a lane width out
     // (the centre line sits at 1/2, the road's edge at 3/2), is the road's edge a lane further
     // out (a solid one nearer is the lane's other marking, seen on the wrong side by a car
@@ -319,6 +561,21 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
       else e.left.valid = false;
     } else {
       e.lane_width_m = width;
+    }
+  }
+  if (by_pattern && config.complete_band_ratio > 0.0 && e.left.valid != e.right.valid) {
+    // one marking found: the other one of the driving lane along its parallel, if the road has it
+    const bool want_left = e.right.valid;
+    const char style = config.road_markings[static_cast<size_t>(config.driving_lane + (want_left ? 1 : 0))];
+    if (style != 'n') {
+      const LanePolynomial& found = want_left ? e.right : e.left;
+      // the found marking itself (a marking one lane over was read inward: go from where it is)
+      LanePolynomial other = complete_marking(found, want_left ? config.lane_width_m : -config.lane_width_m, g, config,
+                                              *evidence);
+      if (other.valid) {
+        (want_left ? e.left : e.right) = other;
+        ++e.completed;
+      }
     }
   }
   const double half = 0.5 * config.lane_width_m;

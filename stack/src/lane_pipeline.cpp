@@ -173,14 +173,15 @@ void LanePipeline::run_tracking(const LaneMotion& motion) {
     case TrackerKind::SlidingWindow: sliding_.track(result_.binary, result_.base, result_.tracks); break;
     case TrackerKind::Dbscan: dbscan_.track(result_.binary, result_.base, result_.tracks); break;
   }
+  const MarkingEvidence evidence{&result_.binary, &preprocessor_.binary_mask()};
   if (!config_.identity.enabled) {
-    result_.estimate = fit_lanes(result_.tracks, g, config_.fit);
+    result_.estimate = fit_lanes(result_.tracks, g, config_.fit, nullptr, nullptr, &evidence);
     return;
   }
   // the remembered markings carried to this frame decide which marking is which
   propagate(prediction_, motion, config_.identity);
   carried_ = prediction_;
-  result_.estimate = fit_lanes(result_.tracks, g, config_.fit, &prediction_, &config_.identity);
+  result_.estimate = fit_lanes(result_.tracks, g, config_.fit, &prediction_, &config_.identity, &evidence);
   remember(prediction_, result_.estimate, config_.identity);
 }
 

@@ -36,15 +36,24 @@ INSTANTIATE_TEST_SUITE_P(Shipped, Layout,
 
 // The failing case: a single-lane loop whose left turn of 0.65 m (seed 5) showed the lone
 // marking to the tracker as the other one; each frame on its own the distance estimate jumps
-// by 25 cm, the car leaves the road and the failsafe stops it. With the lane identity it stays.
-TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentity) {
+// by 25 cm, the car leaves the road and the failsafe stops it. The lane identity across frames
+// keeps it on the road, and so does, frame by frame, the road's marking pattern (the paint, or
+// the nothing, one lane width beside the lone marking); with neither it leaves.
+TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentityOrTheMarkingPattern) {
   const std::vector<std::string> road = {"track.seed=5", "track.generator.min_lane_radius_m=0"};
-  const Metrics with = run_layout("single_lane", 20.0, road);
+  std::vector<std::string> identity_only = road;
+  identity_only.push_back("stack.lanes.fit.road_markings=''");
+  const Metrics with = run_layout("single_lane", 20.0, identity_only);
   EXPECT_EQ(with.lane_departures, 0);
   EXPECT_LT(with.rms_lateral_m, 0.02);
-  std::vector<std::string> without = road;
-  without.push_back("stack.lanes.identity.enabled=false");
-  without.push_back("stack.fusion.mixup_max_s=0");
+  std::vector<std::string> pattern_only = road;
+  pattern_only.push_back("stack.lanes.identity.enabled=false");
+  pattern_only.push_back("stack.fusion.mixup_max_s=0");
+  const Metrics pattern = run_layout("single_lane", 20.0, pattern_only);
+  EXPECT_EQ(pattern.lane_departures, 0);
+  EXPECT_LT(pattern.rms_lateral_m, 0.02);
+  std::vector<std::string> without = pattern_only;
+  without.push_back("stack.lanes.fit.road_markings=''");
   SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / "single_lane.yaml"), without);
   f.run_for(20.0);
   EXPECT_GE(f.metrics().lane_departures, 1);

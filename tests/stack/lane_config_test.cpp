@@ -111,6 +111,17 @@ struct OutOfRangeArchive {
   void operator()(const std::string& n, int& v, const char*, double lo, double hi, const char*) { probe(n, v, lo, hi); }
   void operator()(const std::string&, bool&, const char*, double, double, const char*) {}
   void operator()(const std::string&, std::vector<double>&, const char*, double, double, const char*) {}
+  // a text field (fit.road_markings): letters it does not know are rejected
+  void operator()(const std::string& n, std::string& v, const char*) {
+    const std::string saved = v;
+    v = "sxs";
+    try {
+      validate(*root);
+      accepted.push_back(path + n + " = " + v);
+    } catch (const std::invalid_argument&) {
+    }
+    v = saved;
+  }
   template <class S>
   void operator()(const std::string& name, S& nested, const char*) {
     const std::string saved = path;

@@ -6,8 +6,8 @@
 // Per frame and tracker: whether each lane of the driving lane was found and is the right
 // marking; the lateral error of each fitted lane at three look-ahead distances; the error of the
 // distance and angle the controller would get; a TuSimple-style point hit rate (truth points
-// every 2 cm of forward distance across the bird's-eye view, a hit when the fit covers that
-// distance and lies within `hit_threshold_m` of the truth).
+// every 2 cm of forward distance across the bird's-eye view, on the ground the camera sees, a
+// hit when the fit covers that distance and lies within `hit_threshold_m` of the truth).
 #pragma once
 
 #include <array>
@@ -71,6 +71,9 @@ struct LaneEvalConfig {
   double hit_threshold_m = 0.025;     // TuSimple-style: a truth point is hit within this
   double correct_tolerance_m = 0.05;  // a found lane is the right marking: median error below this
   double point_step_m = 0.02;         // forward spacing of the truth points
+  /// Frames (their `frame` numbers in lanes.csv) whose camera view with the lane overlay and
+  /// bird's-eye debug view, per tracker, are kept in the result (to look at a failure).
+  std::vector<std::uint64_t> picture_frames;
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -78,7 +81,7 @@ void validate(const LaneEvalConfig& c);
 
 /// One lane of one frame against its truth.
 struct LaneEvalLane {
-  bool visible = false;    // its truth has >= 5 points inside the bird's-eye view
+  bool visible = false;    // its truth has >= 5 points on the ground the camera sees inside the bird's-eye view
   bool found = false;      // the tracker fitted it
   bool correct = false;    // found, and its median error over its covered truth points is small
   std::vector<double> error_m;   // fit - truth at each look-ahead (NaN: no truth there or no fit)
@@ -86,6 +89,14 @@ struct LaneEvalLane {
   int hits = 0;            // points hit
   double continuity = 0.0; // the fit's painted fraction of rows (stack::LanePolynomial)
   int lanes_shifted = 0;   // the fit is a road edge read a lane over (stack::LanePolynomial)
+  /// Which painted marking the found fit follows (its lane shift undone): the road's marking
+  /// index relative to the driving lane's right marking (0 right, 1 left, -1 the right
+  /// neighbour's right marking, 2 the left neighbour's left one, ...), the one with the smallest
+  /// median error within `correct_tolerance_m`; kNoMarking when the fit follows none of them
+  /// (paint that is not a lane marking, or a fit across two markings), kNotFound when not found.
+  int marking = kNotFound;
+  static constexpr int kNotFound = -100;
+  static constexpr int kNoMarking = -99;
 };
 
 /// One frame and one tracker.
@@ -109,6 +120,8 @@ struct LaneEvalRow {
 
 struct LaneEvalResult {
   std::vector<std::string> notes;     // conditions left out and why (in summary.md)
+  /// The pictures of `picture_frames`: file name (frame_<N>_<tracker>.png) and image.
+  std::vector<std::pair<std::string, cv::Mat>> pictures;
   std::vector<double> lookaheads_m;   // the look-ahead distances used
   std::vector<LaneEvalRow> rows;
 };
@@ -144,8 +157,8 @@ std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vec
 /// Markdown table of `rows` (for docs/results.md).
 std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
 
-/// Writes lanes.csv, summary.csv, summary.md, by_<factor>.csv, lanes.png (+ lanes.gp) into
-/// `dir`; returns the files written.
+/// Writes lanes.csv, summary.csv, summary.md, by_<factor>.csv, lanes.png (+ lanes.gp) and the
+/// pictures (frames/) into `dir`; returns the files written.
 std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result, const std::filesystem::path& dir);
 
 /// The paper's Fig. 7 as an image: for one condition (nominal lighting, on the lane centre,

@@ -191,6 +191,8 @@ struct StackLaneGeometry {
   double lane_width_m = 0.37;
   double marking_width_m = 0.02;
   stack::DashedSide dashed = stack::DashedSide::Left;
+  std::string road_markings = "sds";  // stack::FitConfig::road_markings
+  int driving_lane = 0;
 };
 StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 

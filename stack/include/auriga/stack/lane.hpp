@@ -282,6 +282,23 @@ struct FitConfig {
   /// Fit in a frame turned to the lanes' mean direction (see LanePolynomial) when it is more than
   /// this off the car's axis; <= 0 or >= 1.5: always the vehicle frame (the paper).
   double rotate_above_rad = 0.0;
+  /// The road's markings, right to left, one letter each: 's' solid, 'd' dashed, 'n' none (the BFMC
+  /// two-lane road: "sds"; a single lane "ss"; three lanes "sdds"); empty: off. With it, each
+  /// fitted marking is identified by the paint one and two lane widths to either side of it
+  /// (sampled along the fit's parallels in the binary image: solid, dashed, nothing, or not in
+  /// view) and its own style, matched against the road's pattern (see `identify_markings`);
+  /// this replaces the `dashed_marking` and `edge_on_dashed_side` rules. A lone marking whose
+  /// neighbours are out of view keeps the tracker's label.
+  std::string road_markings;
+  int driving_lane = 0;             // the lane the car drives in, 0 = the rightmost of road_markings
+  double neighbour_min_span_m = 0.15;  // m, a parallel needs this much in view to count as seen
+  /// With road_markings: when only one marking of the driving lane is fitted, the other is
+  /// looked for along its parallel one lane width over (the tracker's base points miss a
+  /// marking whose lower part has left the view, or a dashed one with few dashes low down):
+  /// the white pixels within this fraction of a lane width across the parallel are fitted;
+  /// 0: off.
+  double complete_band_ratio = 0.25;
+  double complete_reach_m = 0.3;    // m, the parallel is followed this far beyond the found marking's extent
 };
 
 /// A lane curve in vehicle-frame metres (y left, x forward): v = c[0] + c[1] u + c[2] u^2 in a
@@ -331,6 +348,7 @@ struct LaneEstimate {
   /// and markings it left out (two taking one identity, or a marking of no lane of the road).
   int relabelled = 0;
   int dropped = 0;
+  int completed = 0;                  // markings found along the other one's parallel (FitConfig::complete_band_ratio)
   bool predicted = false;             // a prediction of the markings was available
   bool left_matched = false, right_matched = false;  // the fit lies where the prediction puts it
 };
@@ -388,10 +406,43 @@ struct MarkingPrediction {
   bool any() const { return left.valid || right.valid; }
 };
 
-/// Fits the tracks and derives the errors. With a prediction (lane identity, see above) each
-/// marking's label is checked against it before the path is formed. Never throws.
+/// What the binary bird's-eye image shows beside the fits (FitConfig::road_markings): the
+/// binary image (0/255) and the mask of the ground the camera sees (255 = seen).
+struct MarkingEvidence {
+  const cv::Mat* binary = nullptr;
+  const cv::Mat* seen = nullptr;
+};
+
+/// Paint along a parallel of a fit (`parallel_paint`).
+enum class PaintSeen { Unknown, Absent, Solid, Dashed };
+
+/// The paint along the parallel of `fit` at normal distance `offset_m` (left +) over the fit's
+/// forward extent: Unknown when less than `min_span_m` of it is in view, Absent below 10 %
+/// painted, Dashed below `solid_fraction`, else Solid. `half_width_px` is how far across the
+/// parallel a painted pixel may lie. Never throws.
+PaintSeen parallel_paint(const LanePolynomial& fit, double offset_m, const cv::Mat& binary, const cv::Mat& seen,
+                         const BirdsEye& geometry, int half_width_px, double min_span_m, double solid_fraction);
+
+/// The same curve moved `offset_m` along its normal (left +): sampled over its extent, moved,
+/// refitted in its frame (a circle's parallel has another curvature: a shift of c0 alone is
+/// off by x^2 d / (2 R^2)). Never throws.
+LanePolynomial offset_lane(const LanePolynomial& fit, double offset_m);
+
+/// Identifies the estimate's markings by the road's pattern (FitConfig::road_markings): for each
+/// fitted marking, the road marking whose neighbours and style agree best with the paint seen
+/// beside it; relabels it, reads a marking one lane beyond the driving lane's one lane inward
+/// (lanes_shifted, offset_lane), or leaves out a marking further away. Counts into
+/// `relabelled` / `dropped`. Does nothing when road_markings is empty. Never throws.
+void identify_markings(LaneEstimate& estimate, const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config,
+                       const MarkingEvidence& evidence);
+
+/// Fits the tracks and derives the errors. With `evidence` and FitConfig::road_markings the
+/// markings are identified by the road's pattern (identify_markings); with a prediction (lane
+/// identity, see above) each marking's label is then checked against it before the path is
+/// formed. Never throws.
 LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config,
-                       const MarkingPrediction* prediction = nullptr, const LaneIdentityConfig* identity = nullptr);
+                       const MarkingPrediction* prediction = nullptr, const LaneIdentityConfig* identity = nullptr,
+                       const MarkingEvidence* evidence = nullptr);
 
 /// Carries the remembered markings through `motion` (rigid motion of the vehicle frame along an
 /// arc); unknown motion or a marking past its limits clears it. Never throws.
@@ -564,6 +615,13 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
      "a solid marking on the dashed side is the road's edge: moved one lane inward");
   ar("rotate_above_rad", c.rotate_above_rad, "rad", 0.0, 1.5,
      "fit in a frame along the lanes when their direction is this far off the car's axis (0: never)");
+  ar("road_markings", c.road_markings,
+     "the road's markings right to left, s solid / d dashed / n none (BFMC: sds); markings are identified by the paint beside them (empty: off)");
+  ar("driving_lane", c.driving_lane, "", 0, 5, "the lane driven in, 0 = the rightmost of road_markings");
+  ar("neighbour_min_span_m", c.neighbour_min_span_m, "m", 0.01, 5.0, "extent of a parallel in view for its paint to count");
+  ar("complete_band_ratio", c.complete_band_ratio, "", 0.0, 0.5,
+     "one marking found: the other is fitted from pixels within this x lane width of its parallel (0 = off)");
+  ar("complete_reach_m", c.complete_reach_m, "m", 0.0, 5.0, "the parallel is followed this far beyond the found marking");
 }
 
 template <class Ar> void fields(Ar& ar, LaneIdentityConfig& c) {

@@ -165,6 +165,8 @@ class Preprocessor {
   const BirdsEye& birds_eye() const { return birds_eye_; }
   /// 255 where the bird's-eye pixel sees the ground inside the camera image, else 0.
   const cv::Mat& valid_mask() const { return valid_mask_; }
+  /// The valid mask eroded past the view border: where the binary image can hold paint.
+  const cv::Mat& binary_mask() const { return binary_mask_; }
   /// Image size the remap tables are built for.
   cv::Size image_size() const { return {config_.camera.width, config_.camera.height}; }
   /// True if `frame` can be processed: 8-bit, 1 or 3 channels, the configured size.
