@@ -29,7 +29,7 @@ struct EvalOptions {
   std::string scenario;
   std::vector<std::string> set;
   std::vector<double> radii, laterals_cm, headings_deg;
-  std::vector<std::string> lightings, trackers, turns, positions, layouts;
+  std::vector<std::string> lightings, trackers, turns, positions, layouts, features;
   bool quick = false;
   bool quiet = false;
   std::vector<std::uint64_t> frames;
@@ -57,6 +57,7 @@ void run_eval_lanes(const EvalOptions& o) {
   if (!o.radii.empty()) c.radii_m = o.radii;
   if (!o.lightings.empty()) c.lightings = o.lightings;
   if (!o.layouts.empty()) c.layouts = o.layouts;
+  if (!o.features.empty()) c.features = o.features;
   c.picture_frames = o.frames;
   if (!o.laterals_cm.empty()) {
     c.laterals_m.clear();
@@ -245,6 +246,8 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--laterals-cm", o->laterals_cm, "lateral offsets in cm, left positive (default -10 -5 0 5 10)");
   lanes->add_option("--headings-deg", o->headings_deg, "headings relative to the road in deg (default -15 -7.5 0 7.5 15)");
   lanes->add_option("--trackers", o->trackers, "ribbon, sliding_window, dbscan (default all)");
+  lanes->add_option("--features", o->features,
+                    "paint that is not a lane marking, on the straight: none stop_line crosswalk parking highway_start (default none)");
   lanes->add_option("--frames", o->frames, "frame numbers (lanes.csv) whose camera overlay and bird's-eye view are written to frames/");
   lanes->add_flag("--quick", o->quick, "a small grid: radii 0.6 1 and straight, nominal and dim light, offsets -10 0 10 cm, headings -15 0 15 deg");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");

@@ -62,11 +62,23 @@ struct Polyline {
   }
 };
 
-Polyline marking_in_vehicle(const tracks::Road& road, double offset_m, double station_m, const render::VehiclePose& p) {
+// marking `index` of the road (right to left), or with index < 0 the driving lane's centre,
+// where the road's layout puts it at each station (a highway section moves them)
+Polyline marking_in_vehicle(const tracks::Road& road, int index, double station_m, const render::VehiclePose& p) {
   Polyline line;
   const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
-  for (const Eigen::Vector2d& w : road.sample_offset(offset_m, std::max(0.0, station_m - 0.5),
-                                                     std::min(road.length_m(), station_m + 3.5), 0.0005)) {
+  auto offset_at = [&](double st) {
+    const tracks::LaneLayout& l = road.layout_at(st);
+    return index < 0 ? l.lane_center_offset_m(l.driving_lane) : l.marking_offset_m(index);
+  };
+  const double s0 = std::max(0.0, station_m - 0.5), s1 = std::min(road.length_m(), station_m + 3.5);
+  const bool uniform = road.features().highway.empty();
+  const std::vector<Eigen::Vector2d> pts =
+      uniform ? road.sample_offset(offset_at(station_m), s0, s1, 0.0005) : std::vector<Eigen::Vector2d>{};
+  const std::size_t n = uniform ? pts.size() : static_cast<std::size_t>((s1 - s0) / 0.0005) + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double st = std::min(s1, s0 + 0.0005 * static_cast<double>(i));
+    const Eigen::Vector2d w = uniform ? pts[i] : road.point_at(st, offset_at(st));
     const Eigen::Vector2d d = w - Eigen::Vector2d(p.x_m, p.y_m);
     line.pts.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   }
@@ -142,8 +154,7 @@ double median_error(const stack::LanePolynomial& fit, const MarkingTruth& truth,
 int followed_marking(const stack::LanePolynomial& fit, double stack_lane_width_m, const std::vector<MarkingTruth>& markings,
                      int right, const LaneEvalConfig& cfg) {
   if (!fit.valid) return LaneEvalLane::kNotFound;
-  stack::LanePolynomial raw = fit;
-  raw.c[0] -= raw.lanes_shifted * stack_lane_width_m;
+  const stack::LanePolynomial raw = stack::offset_lane(fit, -fit.lanes_shifted * stack_lane_width_m);
   int best = LaneEvalLane::kNoMarking;
   double best_err = cfg.correct_tolerance_m;
   for (std::size_t i = 0; i < markings.size(); ++i) {
@@ -180,6 +191,15 @@ void validate(const LaneEvalConfig& c) {
     throw std::invalid_argument("eval.turn_angle_deg: must be within [10, 270]");
   check_list("layouts", c.layouts.empty());
   for (const auto& l : c.layouts) (void)eval_layout(l);  // throws on an unknown name
+  check_list("features", c.features.empty());
+  for (const auto& f : c.features) {
+    const auto names = eval_feature_names();
+    if (std::find(names.begin(), names.end(), f) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("eval.features: '" + f + "': known: " + known);
+    }
+  }
   check_list("positions", c.positions.empty());
   check_list("lightings", c.lightings.empty());
   for (const auto& l : c.lightings) (void)render::lighting_preset(l);  // throws on an unknown name
@@ -227,6 +247,30 @@ EvalLayout eval_layout(const std::string& name) {
     throw std::invalid_argument("eval.layouts: '" + name + "': known: " + names);
   }
   return e;
+}
+
+std::vector<std::string> eval_feature_names() { return {"none", "stop_line", "crosswalk", "parking", "highway_start"}; }
+
+tracks::Road with_eval_feature(const tracks::Road& road, const std::string& feature, double s) {
+  tracks::RoadFeatures f;
+  if (feature == "none") return road;
+  if (feature == "stop_line") {
+    f.stop_lines.push_back({.station_m = s + 0.9});
+  } else if (feature == "crosswalk") {
+    f.crosswalks.push_back({.station_m = s + 0.7});
+  } else if (feature == "parking") {
+    tracks::ParkingZone z;
+    z.station_m = s + 0.3;
+    z.bay_count = 2;
+    f.parking.push_back(z);
+  } else if (feature == "highway_start") {
+    f.highway.push_back({.station_m = s + 1.0, .length_m = 2.0});
+  } else {
+    throw std::invalid_argument("eval.features: '" + feature + "': unknown");
+  }
+  tracks::Road out = road.with_features(f);
+  tracks::validate_features(out.features(), out);
+  return out;
 }
 
 bool eval_road_exists(double radius_m, int turn, const tracks::LaneLayout& layout) {
@@ -307,7 +351,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   std::size_t total = 0;
   for (const std::string& name : cfg.layouts)
     for (const Geometry& g : geometries(eval_layout(name).layout))
-      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
+      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : cfg.features.size()) * cfg.laterals_m.size() *
                cfg.headings_deg.size();
   if (total == 0)
     throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
@@ -325,7 +369,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
       const StackLaneGeometry sg = stack_lane_geometry(el.layout);
       lc.base_points.lane_width_m = lc.fit.lane_width_m = sg.lane_width_m;
       lc.base_points.marking_width_m = sg.marking_width_m;
-      lc.fit.dashed_marking = sg.dashed;
+      lc.fit.dashed_marking = sg.dashed_marking;
       lc.fit.road_markings = sg.road_markings;
       lc.fit.driving_lane = sg.driving_lane;
     }
@@ -333,11 +377,11 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   }
   for (const Geometry& g : geometries(el.layout)) {
     double curve_start = 0;
-    const tracks::Road road = eval_road(g.radius, g.turn, cfg, &curve_start, el.layout);
-    const int lane = road.layout().driving_lane;
-    const double right_off = road.layout().marking_offset_m(lane);
-    const double left_off = road.layout().marking_offset_m(lane + 1);
-    const double centre_off = road.layout().lane_center_offset_m(lane);
+    const tracks::Road plain_road = eval_road(g.radius, g.turn, cfg, &curve_start, el.layout);
+    const int lane = el.layout.driving_lane;
+    const std::vector<std::string> features = g.radius > 0 ? std::vector<std::string>{"none"} : cfg.features;
+    for (const std::string& feature : features) {
+    const tracks::Road road = with_eval_feature(plain_road, feature, camera_station(g.radius, CurvePosition::Inside, curve_start, cfg));
     for (const std::string& lighting : cfg.lightings) {
       render::RendererConfig rc = renderer_config(base);
       rc.lighting = render::lighting_preset(lighting);
@@ -355,11 +399,11 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
             const Eigen::Vector2d p = lp.position_m + lat * left_dir;
             const render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(), .yaw_rad = lp.heading_rad + hdg * kDeg};
             const cv::Mat image = renderer.render(pose, frame);
-            const Polyline tl = marking_in_vehicle(road, left_off, s, pose);
-            const Polyline tr = marking_in_vehicle(road, right_off, s, pose);
+            const Polyline tl = marking_in_vehicle(road, lane + 1, s, pose);
+            const Polyline tr = marking_in_vehicle(road, lane, s, pose);
             MarkingTruth left_truth, right_truth;  // sampled once per frame (first tracker)
             std::vector<MarkingTruth> all_truth;   // every marking of the road, right to left
-            const Polyline tc = marking_in_vehicle(road, centre_off, s, pose);
+            const Polyline tc = marking_in_vehicle(road, -1, s, pose);
             for (std::size_t k = 0; k < pipelines.size(); ++k) {
               stack::LanePipeline& lp_k = *pipelines[k];
               const stack::LaneResult& res = lp_k.process(image);
@@ -372,6 +416,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               LaneEvalRow row;
               row.frame = frame;
               row.layout = layout_name;
+              row.feature = feature;
               row.tracker = cfg.trackers[k];
               row.radius_m = g.radius;
               row.turn = g.turn;
@@ -386,7 +431,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
                 left_truth = sample_truth(tl, be, seen, result.lookaheads_m, cfg);
                 right_truth = sample_truth(tr, be, seen, result.lookaheads_m, cfg);
                 for (int i = 0; i <= road.layout().lane_count; ++i)
-                  all_truth.push_back(sample_truth(marking_in_vehicle(road, road.layout().marking_offset_m(i), s, pose), be,
+                  all_truth.push_back(sample_truth(marking_in_vehicle(road, i, s, pose), be,
                                                    seen, result.lookaheads_m, cfg));
               }
               row.left = score_lane(est.left, left_truth, cfg);
@@ -428,6 +473,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
           }
         }
       }
+    }
     }
   }
   }
@@ -493,7 +539,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
     os << "," << side << "_marking";
   }
-  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout\n";
+  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout,feature\n";
   for (const LaneEvalRow& w : r.rows) {
     os << w.frame << "," << tracker_name(w.tracker) << "," << num(w.radius_m) << "," << turn_name(w.turn) << ","
        << to_string(w.position) << "," << w.lighting << "," << num(w.lateral_m) << "," << num(w.heading_deg) << ","
@@ -509,7 +555,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
-       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "\n";
+       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "," << w.feature << "\n";
   }
   return os.str();
 }
@@ -519,6 +565,7 @@ namespace {
 std::string level_of(const LaneEvalRow& w, const std::string& factor) {
   if (factor == "all") return "all";
   if (factor == "layout") return w.layout;
+  if (factor == "feature") return w.feature;
   if (factor == "radius") return w.radius_m > 0 ? std::string(w.turn > 0 ? "L " : "R ") + num(w.radius_m) : "straight";
   if (factor == "lighting") return w.lighting;
   if (factor == "lateral") return num(w.lateral_m);
@@ -719,7 +766,7 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
   };
   put("lanes.csv", lanes_csv(result));
   std::string all_csv, md;
-  const char* factors[] = {"all", "layout", "radius", "turn", "position", "lighting", "lateral", "heading"};
+  const char* factors[] = {"all", "layout", "feature", "radius", "turn", "position", "lighting", "lateral", "heading"};
   std::vector<std::string> trackers;
   for (const char* f : factors) {
     const auto rows = summarize(result, f);

@@ -85,6 +85,12 @@ Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
   resolve(pc.signs.distance.file);
   resolve(pc.signs.yolo.names);
   pipeline_ = std::make_unique<stack::Pipeline>(pc);
+  // a road with highway sections changes its lanes along it: the stack's lane geometry follows
+  // the road where the car looks, when it is the road's own (stack_lanes_from_road, nothing
+  // set to other values by the scenario)
+  lane_geometry_ = pipeline_->lanes().lane_geometry();
+  follow_layout_ = scenario_.stack_lanes_from_road && !road_.features().highway.empty() &&
+                   lane_geometry_ == stack_lane_geometry(road_.layout());
   if (pc.parking.enabled) {
     const auto& v = scenario_.sim.vehicle;
     parking_ = std::make_unique<ParkingJudge>(
@@ -143,6 +149,20 @@ void Runner::tick() {
     ++frame_index_;
     times_.render_s += seconds_since(t0);
     t0 = Clock::now();
+    if (follow_layout_) {
+      // the layout at the near edge of the bird's-eye view, where the errors are read from
+      const Eigen::Vector2d ahead = cap.base_pose.translation().head<2>() +
+                                    scenario_.stack.lanes.preprocess.birds_eye.x_min_m * cap.base_pose.linear().col(0).head<2>();
+      const tracks::Frenet f = road_.project(ahead, layout_station_);
+      layout_station_ = f.station_m;
+      const tracks::LaneLayout& here = road_.layout_at(f.station_m);
+      const stack::LaneGeometry g = stack_lane_geometry(here);
+      if (!(g == lane_geometry_)) {
+        pipeline_->set_lane_geometry(g);
+        lane_geometry_ = g;
+        add_event(here == road_.layout() ? "lane_geometry:road" : "lane_geometry:highway");
+      }
+    }
     pipeline_->on_camera_lanes(cap.stamp_s, frame);
     const auto t1 = Clock::now();
     if (pipeline_->on_camera_signs(cap.stamp_s, frame)) {

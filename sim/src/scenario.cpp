@@ -269,7 +269,7 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout) {
   g.lane_width_m = layout.marking_offset_m(j + 1) - layout.marking_offset_m(j);
   g.marking_width_m = 0.5 * (left.width_m + right.width_m);
   const bool ld = left.style == tracks::MarkingStyle::Dashed, rd = right.style == tracks::MarkingStyle::Dashed;
-  g.dashed = ld && !rd ? stack::DashedSide::Left : (rd && !ld ? stack::DashedSide::Right : stack::DashedSide::None);
+  g.dashed_marking = ld && !rd ? stack::DashedSide::Left : (rd && !ld ? stack::DashedSide::Right : stack::DashedSide::None);
   g.road_markings.clear();
   for (const tracks::Marking& k : m)
     g.road_markings += k.style == tracks::MarkingStyle::Dashed ? 'd' : (k.style == tracks::MarkingStyle::None ? 'n' : 's');
@@ -373,7 +373,7 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     if (!has_key(root, {"stack", "lanes", "fit", "lane_width_m"})) lanes.fit.lane_width_m = g.lane_width_m;
     if (!has_key(root, {"stack", "lanes", "base_points", "marking_width_m"}))
       lanes.base_points.marking_width_m = g.marking_width_m;
-    if (!has_key(root, {"stack", "lanes", "fit", "dashed_marking"})) lanes.fit.dashed_marking = g.dashed;
+    if (!has_key(root, {"stack", "lanes", "fit", "dashed_marking"})) lanes.fit.dashed_marking = g.dashed_marking;
     if (!has_key(root, {"stack", "lanes", "fit", "road_markings"})) lanes.fit.road_markings = g.road_markings;
     if (!has_key(root, {"stack", "lanes", "fit", "driving_lane"})) lanes.fit.driving_lane = g.driving_lane;
     try {

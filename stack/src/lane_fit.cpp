@@ -167,6 +167,11 @@ LanePolynomial offset_lane(const LanePolynomial& f, double d) {
 
 namespace {
 
+// painted fraction from which a parallel is solid: far dashes blur into each other in the
+// bird's-eye view (a BFMC dash and its gap are 4.5 cm each), and a slanted one crosses the
+// parallel's samples longer than it is
+constexpr double kSolidFraction = 0.9;
+
 // expected paint of road marking i (off the road: nothing)
 PaintSeen expected_paint(const std::string& markings, int i) {
   if (i < 0 || i >= static_cast<int>(markings.size())) return PaintSeen::Absent;
@@ -178,8 +183,8 @@ PaintSeen expected_paint(const std::string& markings, int i) {
 double paint_score(PaintSeen seen, PaintSeen expected) {
   if (seen == PaintSeen::Unknown) return 0.0;
   const bool paint = seen != PaintSeen::Absent, want = expected != PaintSeen::Absent;
-  if (paint && want) return seen == expected ? 1.0 : -0.5;  // dashes can binarize solid-ish and back
-  if (paint) return -1.5;                                   // paint where the road has none
+  if (paint && want) return seen == expected ? 1.0 : -0.5;  // dashes can blur solid-ish and back
+  if (paint) return -0.75;                                  // paint beside the road: parking lines, kerbs
   return want ? -0.5 : 0.5;                                 // nothing seen: a weaker cue (missed paint)
 }
 
@@ -211,15 +216,21 @@ void identify_markings(LaneEstimate& e, const LaneTracks& tracks, const BirdsEye
     for (int k = -2; k <= 2; ++k)
       around[k + 2] = k == 0 ? PaintSeen::Unknown
                              : parallel_paint(f, k * w, *ev.binary, seen, g, half_px, config.neighbour_min_span_m,
-                                              config.dashed_continuity);
+                                              kSolidFraction);
     if (f.x_max_m - f.x_min_m >= config.dashed_min_span_m)
       around[2] = f.continuity < config.dashed_continuity ? PaintSeen::Dashed : PaintSeen::Solid;
     const int tracker_index = dl + side;
     int best = tracker_index;
     double best_score = -1e9;
-    for (int i = 0; i < n; ++i) {
+    // candidates: the road's markings, and paint just beside the road (parking bay lines, a
+    // kerb), which is no marking and scores nothing for its own style
+    for (int i = -1; i <= n; ++i) {
       double sc = i == tracker_index ? 0.25 : 0.0;  // ties keep the tracker's label
-      for (int k = -2; k <= 2; ++k) sc += paint_score(around[k + 2], expected_paint(road, i + k));
+      for (int k = -2; k <= 2; ++k)
+        if (k != 0) sc += paint_score(around[k + 2], expected_paint(road, i + k));
+      // the marking's own style, from its own pixels, is the surest cue
+      const PaintSeen own = around[2];
+      if (i >= 0 && i < n && own != PaintSeen::Unknown) sc += own == expected_paint(road, i) ? 1.0 : -1.5;
       // the lane this marking implies must be near the car at the bottom row
       const double centre = f.y(xe) - (i - dl - 0.5) * w;
       if (std::abs(centre) > w) sc -= 2.0;
@@ -234,7 +245,7 @@ void identify_markings(LaneEstimate& e, const LaneTracks& tracks, const BirdsEye
     c.index = best;
     c.score = best_score;
     f = LanePolynomial{};
-    if (best < dl - 1 || best > dl + 2) {
+    if (best < 0 || best >= n || best < dl - 1 || best > dl + 2) {
       ++e.dropped;
       continue;
     }

@@ -155,6 +155,26 @@ bool LanePipeline::adapt_to(const cv::Size& size) {
   return true;
 }
 
+LaneGeometry LanePipeline::lane_geometry() const {
+  return {.lane_width_m = config_.fit.lane_width_m,
+          .marking_width_m = config_.base_points.marking_width_m,
+          .dashed_marking = config_.fit.dashed_marking,
+          .road_markings = config_.fit.road_markings,
+          .driving_lane = config_.fit.driving_lane};
+}
+
+void LanePipeline::set_lane_geometry(const LaneGeometry& g) {
+  LanePipelineConfig c = config_;
+  c.base_points.lane_width_m = c.fit.lane_width_m = g.lane_width_m;
+  c.base_points.marking_width_m = g.marking_width_m;
+  c.fit.dashed_marking = g.dashed_marking;
+  c.fit.road_markings = g.road_markings;
+  c.fit.driving_lane = g.driving_lane;
+  validate(c);
+  config_ = c;
+  prediction_.lane_width_m = carried_.lane_width_m = g.lane_width_m;
+}
+
 void LanePipeline::run_preprocess(const cv::Mat& frame) { preprocessor_.run(frame, result_.binary); }
 
 void LanePipeline::run_tracking(const LaneMotion& motion) {

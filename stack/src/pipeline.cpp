@@ -54,6 +54,12 @@ Pipeline::Pipeline(const PipelineConfig& config)
   fusion_.set_lane_width(config_.lanes.fit.lane_width_m);
 }
 
+void Pipeline::set_lane_geometry(const LaneGeometry& geometry) {
+  lanes_.set_lane_geometry(geometry);
+  config_.lanes = lanes_.config();
+  fusion_.set_lane_width(geometry.lane_width_m);
+}
+
 void Pipeline::reset() {
   fusion_.reset();
   controller_.reset();

@@ -191,3 +191,81 @@ TEST(EvalLanes, BadConfigsAreRejectedByName) {
 
 }  // namespace
 }  // namespace auriga::sim
+
+namespace auriga::sim {
+namespace {
+
+// one frame of one layout and condition, ribbon only; `paper`: the stack's per-frame rules
+// without the road's marking pattern (stack_lanes_from_road off: FitConfig::road_markings empty)
+LaneEvalRow one_frame(const std::string& layout, double radius, int turn, CurvePosition pos, double lateral,
+                      double heading_deg, bool paper = false) {
+  LaneEvalConfig c;
+  c.layouts = {layout};
+  c.radii_m = {radius};
+  c.left_turns = turn > 0;
+  c.right_turns = turn <= 0;
+  c.positions = {pos};
+  c.lightings = {"nominal"};
+  c.laterals_m = {lateral};
+  c.headings_deg = {heading_deg};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  const Scenario base = paper ? load_scenario_text("name: e\nstack_lanes_from_road: false\n", "e.yaml") : default_scenario();
+  const LaneEvalResult r = evaluate_lanes(base, c);
+  EXPECT_EQ(r.rows.size(), 1u);
+  return r.rows.empty() ? LaneEvalRow{} : r.rows.front();
+}
+
+// why: the harness's largest cause of false lanes (57 % of them on the quick grid): a lone solid
+// marking curving away on a right turn, carried down to the car along its near slope, lands
+// left of it and is taken for the left marking. The dashed centre line one lane width to its
+// left, and nothing to its right, say it is the right one.
+TEST(EvalLanes, ALoneSolidMarkingOnARightTurnIsToldByTheDashedLineBesideIt) {
+  const LaneEvalRow paper = one_frame("bfmc", 1.0, -1, CurvePosition::Entry, -0.10, 0.0, true);
+  ASSERT_TRUE(paper.left.found);
+  EXPECT_FALSE(paper.left.correct);
+  EXPECT_EQ(paper.left.marking, 0) << "the paper's rules label the right marking left";
+  const LaneEvalRow w = one_frame("bfmc", 1.0, -1, CurvePosition::Entry, -0.10, 0.0);
+  EXPECT_TRUE(w.right.found && w.right.correct);
+  EXPECT_EQ(w.right.marking, 0);
+  EXPECT_TRUE(!w.left.found || w.left.correct);
+}
+
+// why: the middle of three lanes has a dashed marking on both sides, so the dashed-side rule
+// cannot tell its markings from the neighbours' (44 % false lanes); the solid road edge a lane
+// width beside one of them can
+TEST(EvalLanes, TheMiddleOfThreeLanesIsToldByTheSolidEdgeBesideIt) {
+  const LaneEvalRow paper = one_frame("three_lanes", 0.0, 0, CurvePosition::Inside, 0.0, -15.0, true);
+  EXPECT_TRUE((paper.left.found && !paper.left.correct) || (paper.right.found && !paper.right.correct));
+  const LaneEvalRow w = one_frame("three_lanes", 0.0, 0, CurvePosition::Inside, 0.0, -15.0);
+  EXPECT_TRUE(w.right.found && w.right.correct);
+  EXPECT_TRUE(!w.left.found || w.left.correct);
+}
+
+// why: on a tight right turn the left view holds the road's outer edge; read one lane inward by
+// a shift of c0 alone it keeps the edge's curvature and misses the centre line by more than the
+// 5 cm of "correct" over the view; its refitted parallel (stack::offset_lane) follows it
+TEST(EvalLanes, AnEdgeReadOneLaneInwardFollowsTheCentreLinesCurve) {
+  const LaneEvalRow paper = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 0.0, true);
+  ASSERT_TRUE(paper.left.found);
+  EXPECT_EQ(paper.left.lanes_shifted, -1);
+  EXPECT_FALSE(paper.left.correct);
+  const LaneEvalRow w = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 0.0);
+  ASSERT_TRUE(w.left.found);
+  EXPECT_EQ(w.left.lanes_shifted, -1);
+  EXPECT_TRUE(w.left.correct);
+  EXPECT_GE(w.left.hits, 0.7 * w.left.points);
+}
+
+// why: a truth point on ground the camera does not see (the bird's-eye view's lower corners)
+// cannot be found; counting it made a straight with a 15 deg heading miss a third of its
+// dashed marking by the harness's own criteria
+TEST(EvalLanes, TruthTheCameraCannotSeeIsNotCounted) {
+  const LaneEvalRow w = one_frame("bfmc", 0.0, 0, CurvePosition::Inside, 0.10, -15.0);
+  ASSERT_TRUE(w.left.found && w.left.correct && w.right.correct);
+  EXPECT_LT(w.left.points, 52) << "52 points of the view's rectangle; the lower left corner is not seen";
+  EXPECT_GE(w.left.points, 40);
+  EXPECT_GE(w.right.hits, 0.9 * w.right.points);
+}
+
+}  // namespace
+}  // namespace auriga::sim

@@ -174,6 +174,23 @@ void BM_PipelineRibbonIdentity(benchmark::State& st) {
   st.counters["valid"] = p.result().estimate.valid;
   st.counters["predicted"] = p.result().estimate.predicted;
 }
+// the simulator's whole lane configuration: as BM_PipelineRibbonIdentity, and each fit
+// identified by the BFMC road's marking pattern (the paint one and two lane widths beside it);
+// to be read as a ratio against BM_PipelineRibbon in one run (issue 17: within 1.2x)
+void BM_PipelineRibbonPattern(benchmark::State& st) {
+  Setup s(static_cast<int>(st.range(0)), PreprocessOrder::Fused);
+  s.config.identity.enabled = true;
+  s.config.structures.max_run_m = 0.25;
+  s.config.fit.road_markings = "sds";
+  LanePipeline p(s.config);
+  const LaneMotion motion{.valid = true, .distance_m = 0.0167, .heading_rad = 0.0167};
+  for (auto _ : st) {
+    const LaneResult& r = p.process(s.frame, motion);
+    benchmark::DoNotOptimize(r.estimate.distance_error_m);
+  }
+  st.counters["valid"] = p.result().estimate.valid;
+  st.counters["both"] = p.result().estimate.quality == LaneQuality::BothLanes;
+}
 void BM_PipelineRibbonPaperOrder(benchmark::State& st) { pipeline(st, TrackerKind::Ribbon, PreprocessOrder::Paper); }
 void BM_PipelineSlidingWindow(benchmark::State& st) { pipeline(st, TrackerKind::SlidingWindow, PreprocessOrder::Fused); }
 void BM_PipelineDbscan(benchmark::State& st) { pipeline(st, TrackerKind::Dbscan, PreprocessOrder::Fused); }
@@ -192,6 +209,7 @@ BENCHMARK(BM_DbscanTracker) SIZES;
 BENCHMARK(BM_Fit) SIZES;
 BENCHMARK(BM_PipelineRibbon) SIZES;
 BENCHMARK(BM_PipelineRibbonIdentity) SIZES;
+BENCHMARK(BM_PipelineRibbonPattern) SIZES;
 BENCHMARK(BM_PipelineRibbonPaperOrder) SIZES;
 BENCHMARK(BM_PipelineSlidingWindow) SIZES;
 BENCHMARK(BM_PipelineDbscan) SIZES;

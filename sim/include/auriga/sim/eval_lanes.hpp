@@ -48,6 +48,13 @@ struct LaneEvalConfig {
   /// Lane layouts (eval_layout names); the stack's lane geometry follows each (as a scenario's
   /// stack_lanes_from_road) unless the base scenario turns that off.
   std::vector<std::string> layouts = {"bfmc"};
+  /// Paint on the road that is not a lane marking, in view on the straight (BFMC puts it on
+  /// straights; curves are evaluated with "none" only): "none", "stop_line" (across the driving
+  /// lane 0.9 m ahead), "crosswalk" (zebra stripes from 0.7 m ahead), "parking" (a row of two
+  /// bays beside the right edge from 0.3 m ahead: end lines across, an outer line one bay depth
+  /// out), "highway_start" (a highway section from 1.0 m ahead: 0.37 m lanes, 4 cm lines, 9/9 cm
+  /// dashes beyond it). Throws in validate() naming the known ones.
+  std::vector<std::string> features = {"none"};
   /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
   /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
   /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
@@ -103,6 +110,7 @@ struct LaneEvalLane {
 struct LaneEvalRow {
   std::uint64_t frame = 0;
   std::string layout = "bfmc";
+  std::string feature = "none";   // LaneEvalConfig::features
   stack::TrackerKind tracker = stack::TrackerKind::Ribbon;
   double radius_m = 0.0;   // 0 = straight
   int turn = 0;            // +1 left, -1 right, 0 straight
@@ -150,7 +158,7 @@ struct LaneEvalSummary {
   double hit_rate = 0;                              // hits / truth points, both lanes
 };
 
-/// Summaries by tracker for `factor` in {"all", "layout", "radius", "lighting", "lateral",
+/// Summaries by tracker for `factor` in {"all", "layout", "feature", "radius", "lighting", "lateral",
 /// "heading", "position", "turn"}, levels in the order of the configuration.
 std::vector<LaneEvalSummary> summarize(const LaneEvalResult& result, const std::string& factor);
 std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
@@ -177,5 +185,10 @@ bool eval_turn_feasible(const Scenario& base, double radius_m);
 /// station where the turn starts. Throws std::invalid_argument for a turn the road cannot make.
 tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m,
                        const tracks::LaneLayout& layout = tracks::LaneLayout::bfmc());
+/// The names LaneEvalConfig::features knows.
+std::vector<std::string> eval_feature_names();
+/// `road` with the paint of `feature` (LaneEvalConfig::features) placed for a camera at
+/// station `camera_station_m`. Throws std::invalid_argument for an unknown name.
+tracks::Road with_eval_feature(const tracks::Road& road, const std::string& feature, double camera_station_m);
 
 }  // namespace auriga::sim

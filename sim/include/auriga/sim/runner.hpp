@@ -109,6 +109,10 @@ class Runner {
   std::vector<ActorRecord> actor_records_;
   std::vector<char> on_crosswalk_;                 // per pedestrian, at the last control tick
   double half_fov_rad_ = 0.0;           // the camera's horizontal half field of view (signs in view)
+  // the stack's lane geometry follows the road's layout where the car looks (highway sections)
+  bool follow_layout_ = false;
+  std::optional<double> layout_station_;
+  stack::LaneGeometry lane_geometry_;
   double station_unwrapped_ = 0.0;
   double last_station_ = 0.0;
   bool have_station_ = false;

@@ -125,8 +125,10 @@ struct Scenario {
   render::ContextBackend gl_backend = render::ContextBackend::Default;  // off-screen GL of the renderer
   bool stack_camera_from_render = true;  // the stack's camera model = the rendered camera (ideal
                                          // calibration); false = use stack.lanes.preprocess.camera
-  bool stack_lanes_from_road = true;  // the stack's lane width, marking width and dashed side are
-                                      // the road's driving lane's, except keys the scenario sets
+  bool stack_lanes_from_road = true;  // the stack's lane width, marking width, dashed side and
+                                      // marking pattern are the road's driving lane's, except keys
+                                      // the scenario sets; inside a highway section the highway's
+                                      // (when the scenario set none to other values)
   stack::PipelineConfig stack;
   std::vector<tracks::Prop> props;
   JudgeConfig judge;                 // how the traffic rules of the run are judged (sim/rules.hpp)
@@ -152,7 +154,7 @@ void fields(Ar& ar, Scenario& c) {
   ar("stack_camera_from_render", c.stack_camera_from_render, "", 0, 1,
      "calibrate the stack to the rendered camera (false: stack.lanes.preprocess.camera as given)");
   ar("stack_lanes_from_road", c.stack_lanes_from_road, "", 0, 1,
-     "the stack's lane width, marking width and dashed side from the road (keys the scenario sets are kept)");
+     "the stack's lane width, marking width, dashed side and marking pattern from the road, the highway's inside its sections (keys the scenario sets are kept)");
   ar("stack", c.stack, "the robot's software");
   ar("props", c.props, "static props (signs, boxes, traffic lights)");
   ar("judge", c.judge, "how the traffic rules are judged in metrics.json (stop lines and crosswalks placed from their signs)");
@@ -186,14 +188,9 @@ double vehicle_min_turn_radius_m(const Scenario& s);
 std::string infeasible_turn_message(const Scenario& s, const tracks::Road& road);
 /// The stack's lane geometry of the road's driving lane: base_points/fit.lane_width_m (centre
 /// to centre of its markings), base_points.marking_width_m (their mean width), fit.dashed_marking
-/// (the one of its markings that is dashed, none when both or neither are).
-struct StackLaneGeometry {
-  double lane_width_m = 0.37;
-  double marking_width_m = 0.02;
-  stack::DashedSide dashed = stack::DashedSide::Left;
-  std::string road_markings = "sds";  // stack::FitConfig::road_markings
-  int driving_lane = 0;
-};
+/// (the one of its markings that is dashed, none when both or neither are), fit.road_markings
+/// and fit.driving_lane (every marking's style, right to left, and the lane driven in).
+using StackLaneGeometry = stack::LaneGeometry;
 StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.

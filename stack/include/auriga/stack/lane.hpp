@@ -429,8 +429,8 @@ PaintSeen parallel_paint(const LanePolynomial& fit, double offset_m, const cv::M
 LanePolynomial offset_lane(const LanePolynomial& fit, double offset_m);
 
 /// Identifies the estimate's markings by the road's pattern (FitConfig::road_markings): for each
-/// fitted marking, the road marking whose neighbours and style agree best with the paint seen
-/// beside it; relabels it, reads a marking one lane beyond the driving lane's one lane inward
+/// fitted marking, the road marking (or paint just beside the road: a parking bay's outer line)
+/// whose neighbours and style agree best with the paint seen beside it; relabels it, reads a marking one lane beyond the driving lane's one lane inward
 /// (lanes_shifted, offset_lane), or leaves out a marking further away. Counts into
 /// `relabelled` / `dropped`. Does nothing when road_markings is empty. Never throws.
 void identify_markings(LaneEstimate& estimate, const LaneTracks& tracks, const BirdsEye& geometry, const FitConfig& config,
@@ -482,6 +482,18 @@ struct StructureConfig {
 /// returns the pixels cleared. Never throws.
 int clear_wide_runs(cv::Mat& binary, int max_run_px, int band_rows = 0, int gap_px = 0);
 
+/// The road's lane geometry as the lane pipeline reads it (the fields of BasePointConfig and
+/// FitConfig that describe the road, not the method), for a road whose layout changes along
+/// it (a highway section: wider lanes, wider lines, longer dashes).
+struct LaneGeometry {
+  double lane_width_m = 0.37;                    // m, centre to centre of the driving lane's markings
+  double marking_width_m = 0.02;                 // m, width of one marking
+  DashedSide dashed_marking = DashedSide::Left;  // FitConfig::dashed_marking
+  std::string road_markings = "sds";             // FitConfig::road_markings
+  int driving_lane = 0;                          // FitConfig::driving_lane
+  bool operator==(const LaneGeometry&) const = default;
+};
+
 struct LanePipelineConfig {
   PreprocessConfig preprocess;
   BasePointConfig base_points;
@@ -521,6 +533,12 @@ class LanePipeline {
   void reject_last_frame() {
     if (config_.identity.enabled) prediction_ = carried_;
   }
+  /// The road's lane geometry now read (from the config, or the last set_lane_geometry).
+  LaneGeometry lane_geometry() const;
+  /// Reads another lane geometry from the next frame on (the car entered a highway section);
+  /// the remembered markings stay (their positions do not depend on it). Throws
+  /// std::invalid_argument on a geometry the config would reject.
+  void set_lane_geometry(const LaneGeometry& geometry);
   /// Forgets the remembered markings.
   void reset_identity() {
     prediction_.left.clear();

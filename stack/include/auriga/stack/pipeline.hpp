@@ -166,6 +166,10 @@ class Pipeline {
   const Telemetry& telemetry() const { return telemetry_; }
   const LaneResult& lane_result() const { return lanes_.result(); }
   const LanePipeline& lanes() const { return lanes_; }
+  /// The road's lane geometry changed where the car is (a highway section): the lane pipeline
+  /// and the fusion's mix-up width follow it from the next frame on. Throws
+  /// std::invalid_argument on a geometry the lane config would reject.
+  void set_lane_geometry(const LaneGeometry& geometry);
   const PipelineConfig& config() const { return config_; }
   /// The sign detector (null when signs are off).
   const SignDetector* sign_detector() const { return signs_.get(); }
