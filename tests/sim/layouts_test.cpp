@@ -60,5 +60,33 @@ TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentityOrTheMarkingPattern) {
   EXPECT_GT(f.metrics().rms_lateral_m, 0.05);
 }
 
+// why: a highway section has wider lanes and lines (0.41 m centre to centre, 4 cm); a stack
+// still reading the city's 0.37 m there places the lane from one marking 2 cm off and takes
+// the wrong template; the simulator hands the stack the road's geometry where it looks
+TEST(Layouts, TheStacksLaneGeometryFollowsAHighwaySection) {
+  SimFixture f(R"(name: highway_section
+track:
+  preset: paper_fig8
+  features:
+    highway:
+      - {station_m: 1.5, length_m: 1.0}
+start:
+  station_m: 0.5
+)");
+  auto width = [&] { return f.runner().stack().lanes().lane_geometry().lane_width_m; };
+  f.run_for(0.5);
+  EXPECT_NEAR(width(), 0.37, 1e-9);
+  f.run_for(2.0);  // the view's near edge (0.5 m ahead of the rear axle) inside the section
+  EXPECT_NEAR(width(), 0.41, 1e-9);
+  EXPECT_NEAR(f.runner().stack().lanes().lane_geometry().marking_width_m, 0.04, 1e-9);
+  f.run_for(3.0);  // past it
+  EXPECT_NEAR(width(), 0.37, 1e-9);
+  std::string events;
+  for (const auto& r : f.records()) events += r.events + ";";
+  EXPECT_NE(events.find("lane_geometry:highway"), std::string::npos);
+  EXPECT_NE(events.find("lane_geometry:road"), std::string::npos);
+  EXPECT_EQ(f.metrics().lane_departures, 0);
+}
+
 }  // namespace
 }  // namespace auriga::sim
