@@ -583,6 +583,10 @@ LaneEstimate fit_lanes(const LaneTracks& tracks, const BirdsEye& g, const FitCon
       // the found marking itself (a marking one lane over was read inward: go from where it is)
       LanePolynomial other = complete_marking(found, want_left ? config.lane_width_m : -config.lane_width_m, g, config,
                                               *evidence);
+      // only a marking seen well enough to be told by its style, and of the style the road has
+      if (other.valid && (other.x_max_m - other.x_min_m < 2.0 * config.dashed_min_span_m ||
+                          (other.continuity < config.dashed_continuity) != (style == 'd')))
+        other.valid = false;
       if (other.valid) {
         (want_left ? e.left : e.right) = other;
         ++e.completed;

@@ -3,6 +3,7 @@
 #include <numbers>
 #include <set>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "auriga/stack/lane.hpp"
@@ -253,6 +254,48 @@ TEST(LaneFit, ShortOrSparseTracksAreNotFitted) {
   ASSERT_TRUE(f.left.valid);
   EXPECT_EQ(f.left.c[2], 0.0);
   EXPECT_NEAR(f.left.c[1], 0.1, 0.05);
+}
+
+// why: a marking one lane beyond the driving lane's is read one lane inward; on a curve its
+// parallel is a circle of another radius, which a shift of c0 alone does not give (the centre
+// line of a 0.6 m right turn, read from its outer edge 0.37 m further out)
+TEST(LaneFit, OffsetLaneOfACircleIsItsConcentricCircle) {
+  const double r_edge = 0.6 + 0.185 + 0.37, d = -0.37;  // a right turn: the centre to the right
+  auto circle_y = [](double r, double x) { return -(r - std::sqrt(r * r - x * x)); };
+  LanePolynomial edge;
+  edge.valid = true;
+  // a least-squares parabola of the edge's circle over x in [0.5, 0.9] m
+  double s[5] = {0, 0, 0, 0, 0}, sy[3] = {0, 0, 0};
+  for (int i = 0; i <= 40; ++i) {
+    const double x = 0.5 + 0.01 * i, y = circle_y(r_edge, x);
+    double p = 1.0;
+    for (int k = 0; k < 5; ++k, p *= x) s[k] += p;
+    sy[0] += y;
+    sy[1] += y * x;
+    sy[2] += y * x * x;
+  }
+  Eigen::Matrix3d a;
+  a << s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4];
+  const Eigen::Vector3d c = a.ldlt().solve(Eigen::Vector3d(sy[0], sy[1], sy[2]));
+  edge.c = {c(0), c(1), c(2)};
+  edge.x_min_m = 0.5;
+  edge.x_max_m = 0.9;
+  const LanePolynomial inner = offset_lane(edge, d);
+  LanePolynomial shifted = edge;
+  shifted.c[0] += d;
+  double worst = 0.0, worst_shift = 0.0;
+  // over the parallel's own extent (a turn's inner parallel ends nearer: its points move back)
+  ASSERT_LT(inner.x_min_m, inner.x_max_m);
+  EXPECT_LT(inner.x_max_m, edge.x_max_m);
+  for (double x = inner.x_min_m; x <= inner.x_max_m; x += 0.02) {
+    // the concentric circle (centre at y = -r_edge), at equal forward distance
+    const double truth = -r_edge + std::sqrt((r_edge + d) * (r_edge + d) - x * x);
+    worst = std::max(worst, std::abs(inner.y(x) - truth));
+    worst_shift = std::max(worst_shift, std::abs(shifted.y(x) - truth));
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_GT(worst_shift, 2.0 * worst) << "the plain shift keeps the outer circle's curvature";
+  EXPECT_EQ(offset_lane(edge, 0.0).c, edge.c);
 }
 
 }  // namespace
