@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "auriga/render/renderer.hpp"
@@ -61,11 +62,23 @@ struct Polyline {
   }
 };
 
-Polyline marking_in_vehicle(const tracks::Road& road, double offset_m, double station_m, const render::VehiclePose& p) {
+// marking `index` of the road (right to left), or with index < 0 the driving lane's centre,
+// where the road's layout puts it at each station (a highway section moves them)
+Polyline marking_in_vehicle(const tracks::Road& road, int index, double station_m, const render::VehiclePose& p) {
   Polyline line;
   const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
-  for (const Eigen::Vector2d& w : road.sample_offset(offset_m, std::max(0.0, station_m - 0.5),
-                                                     std::min(road.length_m(), station_m + 3.5), 0.0005)) {
+  auto offset_at = [&](double st) {
+    const tracks::LaneLayout& l = road.layout_at(st);
+    return index < 0 ? l.lane_center_offset_m(l.driving_lane) : l.marking_offset_m(index);
+  };
+  const double s0 = std::max(0.0, station_m - 0.5), s1 = std::min(road.length_m(), station_m + 3.5);
+  const bool uniform = road.features().highway.empty();
+  const std::vector<Eigen::Vector2d> pts =
+      uniform ? road.sample_offset(offset_at(station_m), s0, s1, 0.0005) : std::vector<Eigen::Vector2d>{};
+  const std::size_t n = uniform ? pts.size() : static_cast<std::size_t>((s1 - s0) / 0.0005) + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double st = std::min(s1, s0 + 0.0005 * static_cast<double>(i));
+    const Eigen::Vector2d w = uniform ? pts[i] : road.point_at(st, offset_at(st));
     const Eigen::Vector2d d = w - Eigen::Vector2d(p.x_m, p.y_m);
     line.pts.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   }
@@ -79,8 +92,9 @@ struct MarkingTruth {
   std::vector<Eigen::Vector2d> points;  // (x, y), every point_step_m of forward distance
 };
 
-MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, const std::vector<double>& lookaheads,
-                          const LaneEvalConfig& cfg) {
+// `seen`: the bird's-eye pixels the camera sees (a truth point outside them cannot be found)
+MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, const cv::Mat& seen,
+                          const std::vector<double>& lookaheads, const LaneEvalConfig& cfg) {
   MarkingTruth t;
   t.lookahead_x = lookaheads;
   for (double x : lookaheads) {
@@ -90,7 +104,10 @@ MarkingTruth sample_truth(const Polyline& truth, const stack::BirdsEye& be, cons
   const double x0 = be.x_bottom_m(), x1 = be.x_of_row(0);
   for (double x = x0; x <= x1 + 1e-9; x += cfg.point_step_m) {
     double y = 0;
-    if (truth.at(x, &y) && std::abs(y) <= be.y_half_width_m()) t.points.emplace_back(x, y);
+    if (!truth.at(x, &y) || std::abs(y) > be.y_half_width_m()) continue;
+    const int r = static_cast<int>(std::lround(be.row_of_x(x))), c = static_cast<int>(std::lround(be.col_of_y(y)));
+    const bool in_view = seen.empty() || (r >= 0 && c >= 0 && r < seen.rows && c < seen.cols && seen.at<uchar>(r, c));
+    if (in_view) t.points.emplace_back(x, y);
   }
   return t;
 }
@@ -120,6 +137,36 @@ LaneEvalLane score_lane(const stack::LanePolynomial& fit, const MarkingTruth& tr
   return lane;
 }
 
+// median |fit - truth| over the truth points the fit covers; NaN when it covers none
+double median_error(const stack::LanePolynomial& fit, const MarkingTruth& truth, const LaneEvalConfig& cfg) {
+  std::vector<double> covered;
+  for (const Eigen::Vector2d& q : truth.points) {
+    if (q.x() < fit.x_min_m - cfg.point_step_m || q.x() > fit.x_max_m + cfg.point_step_m) continue;
+    covered.push_back(std::abs(fit.y(q.x()) - q.y()));
+  }
+  if (covered.empty()) return kNaN;
+  std::nth_element(covered.begin(), covered.begin() + covered.size() / 2, covered.end());
+  return covered[covered.size() / 2];
+}
+
+// which painted marking a found fit follows, its lane shift undone (LaneEvalLane::marking);
+// markings[i] is the road's marking i, `right` the driving lane's right marking's index
+int followed_marking(const stack::LanePolynomial& fit, double stack_lane_width_m, const std::vector<MarkingTruth>& markings,
+                     int right, const LaneEvalConfig& cfg) {
+  if (!fit.valid) return LaneEvalLane::kNotFound;
+  const stack::LanePolynomial raw = stack::offset_lane(fit, -fit.lanes_shifted * stack_lane_width_m);
+  int best = LaneEvalLane::kNoMarking;
+  double best_err = cfg.correct_tolerance_m;
+  for (std::size_t i = 0; i < markings.size(); ++i) {
+    const double e = median_error(raw, markings[i], cfg);
+    if (!std::isnan(e) && e < best_err) {
+      best_err = e;
+      best = static_cast<int>(i) - right;
+    }
+  }
+  return best;
+}
+
 // where the car stands for a condition: before or in the turn (on a straight: where it would start)
 double camera_station(double radius_m, CurvePosition p, double curve_start_m, const LaneEvalConfig& cfg) {
   if (radius_m <= 0) return curve_start_m;
@@ -144,6 +191,15 @@ void validate(const LaneEvalConfig& c) {
     throw std::invalid_argument("eval.turn_angle_deg: must be within [10, 270]");
   check_list("layouts", c.layouts.empty());
   for (const auto& l : c.layouts) (void)eval_layout(l);  // throws on an unknown name
+  check_list("features", c.features.empty());
+  for (const auto& f : c.features) {
+    const auto names = eval_feature_names();
+    if (std::find(names.begin(), names.end(), f) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("eval.features: '" + f + "': known: " + known);
+    }
+  }
   check_list("positions", c.positions.empty());
   check_list("lightings", c.lightings.empty());
   for (const auto& l : c.lightings) (void)render::lighting_preset(l);  // throws on an unknown name
@@ -191,6 +247,30 @@ EvalLayout eval_layout(const std::string& name) {
     throw std::invalid_argument("eval.layouts: '" + name + "': known: " + names);
   }
   return e;
+}
+
+std::vector<std::string> eval_feature_names() { return {"none", "stop_line", "crosswalk", "parking", "highway_start"}; }
+
+tracks::Road with_eval_feature(const tracks::Road& road, const std::string& feature, double s) {
+  tracks::RoadFeatures f;
+  if (feature == "none") return road;
+  if (feature == "stop_line") {
+    f.stop_lines.push_back({.station_m = s + 0.9});
+  } else if (feature == "crosswalk") {
+    f.crosswalks.push_back({.station_m = s + 0.7});
+  } else if (feature == "parking") {
+    tracks::ParkingZone z;
+    z.station_m = s + 0.3;
+    z.bay_count = 2;
+    f.parking.push_back(z);
+  } else if (feature == "highway_start") {
+    f.highway.push_back({.station_m = s + 1.0, .length_m = 2.0});
+  } else {
+    throw std::invalid_argument("eval.features: '" + feature + "': unknown");
+  }
+  tracks::Road out = road.with_features(f);
+  tracks::validate_features(out.features(), out);
+  return out;
 }
 
 bool eval_road_exists(double radius_m, int turn, const tracks::LaneLayout& layout) {
@@ -271,7 +351,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   std::size_t total = 0;
   for (const std::string& name : cfg.layouts)
     for (const Geometry& g : geometries(eval_layout(name).layout))
-      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : 1) * cfg.laterals_m.size() *
+      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : cfg.features.size()) * cfg.laterals_m.size() *
                cfg.headings_deg.size();
   if (total == 0)
     throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
@@ -289,17 +369,19 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
       const StackLaneGeometry sg = stack_lane_geometry(el.layout);
       lc.base_points.lane_width_m = lc.fit.lane_width_m = sg.lane_width_m;
       lc.base_points.marking_width_m = sg.marking_width_m;
-      lc.fit.dashed_marking = sg.dashed;
+      lc.fit.dashed_marking = sg.dashed_marking;
+      lc.fit.road_markings = sg.road_markings;
+      lc.fit.driving_lane = sg.driving_lane;
     }
     pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
   }
   for (const Geometry& g : geometries(el.layout)) {
     double curve_start = 0;
-    const tracks::Road road = eval_road(g.radius, g.turn, cfg, &curve_start, el.layout);
-    const int lane = road.layout().driving_lane;
-    const double right_off = road.layout().marking_offset_m(lane);
-    const double left_off = road.layout().marking_offset_m(lane + 1);
-    const double centre_off = road.layout().lane_center_offset_m(lane);
+    const tracks::Road plain_road = eval_road(g.radius, g.turn, cfg, &curve_start, el.layout);
+    const int lane = el.layout.driving_lane;
+    const std::vector<std::string> features = g.radius > 0 ? std::vector<std::string>{"none"} : cfg.features;
+    for (const std::string& feature : features) {
+    const tracks::Road road = with_eval_feature(plain_road, feature, camera_station(g.radius, CurvePosition::Inside, curve_start, cfg));
     for (const std::string& lighting : cfg.lightings) {
       render::RendererConfig rc = renderer_config(base);
       rc.lighting = render::lighting_preset(lighting);
@@ -317,10 +399,11 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
             const Eigen::Vector2d p = lp.position_m + lat * left_dir;
             const render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(), .yaw_rad = lp.heading_rad + hdg * kDeg};
             const cv::Mat image = renderer.render(pose, frame);
-            const Polyline tl = marking_in_vehicle(road, left_off, s, pose);
-            const Polyline tr = marking_in_vehicle(road, right_off, s, pose);
+            const Polyline tl = marking_in_vehicle(road, lane + 1, s, pose);
+            const Polyline tr = marking_in_vehicle(road, lane, s, pose);
             MarkingTruth left_truth, right_truth;  // sampled once per frame (first tracker)
-            const Polyline tc = marking_in_vehicle(road, centre_off, s, pose);
+            std::vector<MarkingTruth> all_truth;   // every marking of the road, right to left
+            const Polyline tc = marking_in_vehicle(road, -1, s, pose);
             for (std::size_t k = 0; k < pipelines.size(); ++k) {
               stack::LanePipeline& lp_k = *pipelines[k];
               const stack::LaneResult& res = lp_k.process(image);
@@ -333,6 +416,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               LaneEvalRow row;
               row.frame = frame;
               row.layout = layout_name;
+              row.feature = feature;
               row.tracker = cfg.trackers[k];
               row.radius_m = g.radius;
               row.turn = g.turn;
@@ -343,11 +427,18 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               const stack::LaneEstimate& est = res.estimate;
               row.quality = est.quality;
               if (k == 0) {
-                left_truth = sample_truth(tl, be, result.lookaheads_m, cfg);
-                right_truth = sample_truth(tr, be, result.lookaheads_m, cfg);
+                const cv::Mat& seen = lp_k.preprocessor().valid_mask();
+                left_truth = sample_truth(tl, be, seen, result.lookaheads_m, cfg);
+                right_truth = sample_truth(tr, be, seen, result.lookaheads_m, cfg);
+                for (int i = 0; i <= road.layout().lane_count; ++i)
+                  all_truth.push_back(sample_truth(marking_in_vehicle(road, i, s, pose), be,
+                                                   seen, result.lookaheads_m, cfg));
               }
               row.left = score_lane(est.left, left_truth, cfg);
               row.right = score_lane(est.right, right_truth, cfg);
+              const double stack_width = lp_k.config().fit.lane_width_m;
+              row.left.marking = followed_marking(est.left, stack_width, all_truth, lane, cfg);
+              row.right.marking = followed_marking(est.right, stack_width, all_truth, lane, cfg);
               // distance and angle where the pipeline reads them
               row.measure_x_m = pc.measure_at_x_m >= 0 ? pc.measure_at_x_m : be.x_bottom_m();
               double yc = 0;
@@ -363,6 +454,18 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
                 row.distance_est_m = -est.path.y(row.measure_x_m);
                 row.angle_est_rad = -std::atan(est.path.slope(row.measure_x_m));
               }
+              if (std::find(cfg.picture_frames.begin(), cfg.picture_frames.end(), frame) != cfg.picture_frames.end()) {
+                // the camera with the overlay above the bird's-eye view, one picture per tracker
+                const cv::Mat overlay = stack::draw_camera_overlay(image, lp_k);
+                cv::Mat be_view = stack::draw_birds_eye_debug(lp_k);
+                const double k_scale = double(overlay.cols) / be_view.cols;
+                cv::resize(be_view, be_view, {}, std::min(k_scale, 2.0), std::min(k_scale, 2.0), cv::INTER_NEAREST);
+                cv::Mat pic(overlay.rows + be_view.rows, std::max(overlay.cols, be_view.cols), CV_8UC3, cv::Scalar(255, 255, 255));
+                overlay.copyTo(pic(cv::Rect(0, 0, overlay.cols, overlay.rows)));
+                be_view.copyTo(pic(cv::Rect(0, overlay.rows, be_view.cols, be_view.rows)));
+                result.pictures.emplace_back("frame_" + std::to_string(frame) + "_" + tracker_name(cfg.trackers[k]) + ".png",
+                                             pic);
+              }
               result.rows.push_back(std::move(row));
             }
             ++frame;
@@ -370,6 +473,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
           }
         }
       }
+    }
     }
   }
   }
@@ -433,8 +537,9 @@ std::string lanes_csv(const LaneEvalResult& r) {
     os << "," << side << "_visible," << side << "_found," << side << "_correct";
     for (double x : r.lookaheads_m) os << "," << side << "_err_at_" << num(x, 3) << "m";
     os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
+    os << "," << side << "_marking";
   }
-  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout\n";
+  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout,feature\n";
   for (const LaneEvalRow& w : r.rows) {
     os << w.frame << "," << tracker_name(w.tracker) << "," << num(w.radius_m) << "," << turn_name(w.turn) << ","
        << to_string(w.position) << "," << w.lighting << "," << num(w.lateral_m) << "," << num(w.heading_deg) << ","
@@ -444,10 +549,13 @@ std::string lanes_csv(const LaneEvalResult& r) {
       for (double e : l->error_m) os << "," << num(e);
       os << "," << l->points << "," << l->hits << "," << (l->found ? num(l->continuity, 3) : "") << ","
          << (l->found ? std::to_string(l->lanes_shifted) : "");
+      os << "," << (l->marking == LaneEvalLane::kNotFound ? std::string()
+                    : l->marking == LaneEvalLane::kNoMarking ? std::string("none")
+                                                             : std::to_string(l->marking));
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
-       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "\n";
+       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "," << w.feature << "\n";
   }
   return os.str();
 }
@@ -457,6 +565,7 @@ namespace {
 std::string level_of(const LaneEvalRow& w, const std::string& factor) {
   if (factor == "all") return "all";
   if (factor == "layout") return w.layout;
+  if (factor == "feature") return w.feature;
   if (factor == "radius") return w.radius_m > 0 ? std::string(w.turn > 0 ? "L " : "R ") + num(w.radius_m) : "straight";
   if (factor == "lighting") return w.lighting;
   if (factor == "lateral") return num(w.lateral_m);
@@ -657,7 +766,7 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
   };
   put("lanes.csv", lanes_csv(result));
   std::string all_csv, md;
-  const char* factors[] = {"all", "layout", "radius", "turn", "position", "lighting", "lateral", "heading"};
+  const char* factors[] = {"all", "layout", "feature", "radius", "turn", "position", "lighting", "lateral", "heading"};
   std::vector<std::string> trackers;
   for (const char* f : factors) {
     const auto rows = summarize(result, f);
@@ -677,6 +786,13 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
     md = head + "\n" + md;
   }
   put("summary.md", md);
+  if (!result.pictures.empty()) std::filesystem::create_directories(dir / "frames");
+  for (const auto& [name, image] : result.pictures) {
+    std::vector<uchar> bytes;
+    cv::imencode(".png", image, bytes);
+    tracks::write_file_atomic(dir / "frames" / name, std::string(bytes.begin(), bytes.end()));
+    files.push_back(dir / "frames" / name);
+  }
 
   // the chart: hit rate and near lateral RMS by radius, hit rate by lighting and by heading
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};

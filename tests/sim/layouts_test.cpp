@@ -36,19 +36,56 @@ INSTANTIATE_TEST_SUITE_P(Shipped, Layout,
 
 // The issue's failing case: a single-lane loop whose left turn of 0.65 m (seed 5) showed the lone
 // marking to the tracker as the other one; each frame on its own the distance estimate jumps
-// by 25 cm, the car leaves the road and the failsafe stops it. With the lane identity it stays.
-TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentity) {
+// by 25 cm, the car leaves the road and the failsafe stops it. The lane identity across frames
+// keeps it on the road, and so does, frame by frame, the road's marking pattern (the paint, or
+// the nothing, one lane width beside the lone marking); with neither it leaves.
+TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentityOrTheMarkingPattern) {
   const std::vector<std::string> road = {"track.seed=5", "track.generator.min_lane_radius_m=0"};
-  const Metrics with = run_layout("single_lane", 20.0, road);
+  std::vector<std::string> identity_only = road;
+  identity_only.push_back("stack.lanes.fit.road_markings=''");
+  const Metrics with = run_layout("single_lane", 20.0, identity_only);
   EXPECT_EQ(with.lane_departures, 0);
   EXPECT_LT(with.rms_lateral_m, 0.02);
-  std::vector<std::string> without = road;
-  without.push_back("stack.lanes.identity.enabled=false");
-  without.push_back("stack.fusion.mixup_max_s=0");
+  std::vector<std::string> pattern_only = road;
+  pattern_only.push_back("stack.lanes.identity.enabled=false");
+  pattern_only.push_back("stack.fusion.mixup_max_s=0");
+  const Metrics pattern = run_layout("single_lane", 20.0, pattern_only);
+  EXPECT_EQ(pattern.lane_departures, 0);
+  EXPECT_LT(pattern.rms_lateral_m, 0.02);
+  std::vector<std::string> without = pattern_only;
+  without.push_back("stack.lanes.fit.road_markings=''");
   SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / "single_lane.yaml"), without);
   f.run_for(20.0);
   EXPECT_GE(f.metrics().lane_departures, 1);
   EXPECT_GT(f.metrics().rms_lateral_m, 0.05);
+}
+
+// why: a highway section has wider lanes and lines (0.41 m centre to centre, 4 cm); a stack
+// still reading the city's 0.37 m there places the lane from one marking 2 cm off and takes
+// the wrong template; the simulator hands the stack the road's geometry where it looks
+TEST(Layouts, TheStacksLaneGeometryFollowsAHighwaySection) {
+  SimFixture f(R"(name: highway_section
+track:
+  preset: paper_fig8
+  features:
+    highway:
+      - {station_m: 1.5, length_m: 1.0}
+start:
+  station_m: 0.5
+)");
+  auto width = [&] { return f.runner().stack().lanes().lane_geometry().lane_width_m; };
+  f.run_for(0.5);
+  EXPECT_NEAR(width(), 0.37, 1e-9);
+  f.run_for(2.0);  // the view's near edge (0.5 m ahead of the rear axle) inside the section
+  EXPECT_NEAR(width(), 0.41, 1e-9);
+  EXPECT_NEAR(f.runner().stack().lanes().lane_geometry().marking_width_m, 0.04, 1e-9);
+  f.run_for(3.0);  // past it
+  EXPECT_NEAR(width(), 0.37, 1e-9);
+  std::string events;
+  for (const auto& r : f.records()) events += r.events + ";";
+  EXPECT_NE(events.find("lane_geometry:highway"), std::string::npos);
+  EXPECT_NE(events.find("lane_geometry:road"), std::string::npos);
+  EXPECT_EQ(f.metrics().lane_departures, 0);
 }
 
 }  // namespace
