@@ -369,6 +369,23 @@ Metrics Runner::metrics() const {
                                  m.parking.declined ? "parking: declined (no gap fitted)" : "parking: not parked within 3 cm / 5 deg"}});
     if (!ok) ++m.rules.rules_broken;
   }
+  // a run the failsafe stopped leaves the rules after that point unjudged: the lap itself is a
+  // rule wherever rules are judged, so that a cut-short course cannot read 0 rules broken
+  if (m.rules.enabled) {
+    std::string why;
+    if (m.stopped_by_failsafe) {
+      for (const auto& rec : records_)
+        if (rec.state == "stopped") {
+          char buf[96];
+          std::snprintf(buf, sizeof buf, "lap: the failsafe stopped the car at t %.2f s (lane lost)", rec.t_s);
+          why = buf;
+          break;
+        }
+    }
+    m.rules.rules.push_back({.name = "lap", .metric = "lap_ok", .judged = 1, .obeyed = why.empty() ? 1 : 0,
+                             .broken = why.empty() ? std::vector<std::string>{} : std::vector<std::string>{why}});
+    if (!why.empty()) ++m.rules.rules_broken;
+  }
   if (pipeline_->sign_detector()) {
     const SignEventMetrics e = sign_event_metrics(sign_ticks_);
     m.signs.enabled = true;

@@ -169,7 +169,12 @@ TEST(BehaviourClosedLoop, WithoutTheBehaviourLayerTheStopAndTheObstacleAreBroken
   Runner r(s);
   r.run_to_end();
   const Metrics m = r.metrics();
-  EXPECT_EQ(m.rules.rules_broken, 2) << broken(m);
+  ASSERT_NE(rule(m, "stop"), nullptr);
+  ASSERT_NE(rule(m, "obstacle"), nullptr);
+  EXPECT_EQ(rule(m, "stop")->obeyed, 0);
+  EXPECT_EQ(rule(m, "obstacle")->obeyed, 0);
+  // pushed against the box the camera loses the lane and the failsafe stops the car: lap broken too
+  EXPECT_GE(m.rules.rules_broken, 2) << broken(m);
   EXPECT_GT(m.collisions, 0);
 }
 

@@ -14,7 +14,9 @@
 //   obstacle     a box standing in the driving lane is not touched, and the car stood with its
 //                front 0..judge.obstacle_max_gap_m before it
 //
-// A rule is judged only where the run reached it (each pass of a closed loop is judged again).
+// A rule is judged only where the run reached it (each pass of a closed loop is judged again);
+// so the runner adds the rule `lap` (metrics.json lap_ok) wherever rules are judged: broken when
+// the lane-loss failsafe stopped the car, which leaves the rules beyond that point unjudged.
 // Stop lines and crosswalks are the road's features (their true, painted places). A stop or
 // crosswalk sign of the scenario's props with no painted feature of its kind within
 // judge.sign_feature_reach_m after it still has a rule: its line at the sign's station +
