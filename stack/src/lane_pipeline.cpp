@@ -155,6 +155,26 @@ bool LanePipeline::adapt_to(const cv::Size& size) {
   return true;
 }
 
+LaneGeometry LanePipeline::lane_geometry() const {
+  return {.lane_width_m = config_.fit.lane_width_m,
+          .marking_width_m = config_.base_points.marking_width_m,
+          .dashed_marking = config_.fit.dashed_marking,
+          .road_markings = config_.fit.road_markings,
+          .driving_lane = config_.fit.driving_lane};
+}
+
+void LanePipeline::set_lane_geometry(const LaneGeometry& g) {
+  LanePipelineConfig c = config_;
+  c.base_points.lane_width_m = c.fit.lane_width_m = g.lane_width_m;
+  c.base_points.marking_width_m = g.marking_width_m;
+  c.fit.dashed_marking = g.dashed_marking;
+  c.fit.road_markings = g.road_markings;
+  c.fit.driving_lane = g.driving_lane;
+  validate(c);
+  config_ = c;
+  prediction_.lane_width_m = carried_.lane_width_m = g.lane_width_m;
+}
+
 void LanePipeline::run_preprocess(const cv::Mat& frame) { preprocessor_.run(frame, result_.binary); }
 
 void LanePipeline::run_tracking(const LaneMotion& motion) {
@@ -173,14 +193,15 @@ void LanePipeline::run_tracking(const LaneMotion& motion) {
     case TrackerKind::SlidingWindow: sliding_.track(result_.binary, result_.base, result_.tracks); break;
     case TrackerKind::Dbscan: dbscan_.track(result_.binary, result_.base, result_.tracks); break;
   }
+  const MarkingEvidence evidence{&result_.binary, &preprocessor_.binary_mask()};
   if (!config_.identity.enabled) {
-    result_.estimate = fit_lanes(result_.tracks, g, config_.fit);
+    result_.estimate = fit_lanes(result_.tracks, g, config_.fit, nullptr, nullptr, &evidence);
     return;
   }
   // the remembered markings carried to this frame decide which marking is which
   propagate(prediction_, motion, config_.identity);
   carried_ = prediction_;
-  result_.estimate = fit_lanes(result_.tracks, g, config_.fit, &prediction_, &config_.identity);
+  result_.estimate = fit_lanes(result_.tracks, g, config_.fit, &prediction_, &config_.identity, &evidence);
   remember(prediction_, result_.estimate, config_.identity);
 }
 

@@ -6,8 +6,8 @@
 // Per frame and tracker: whether each lane of the driving lane was found and is the right
 // marking; the lateral error of each fitted lane at three look-ahead distances; the error of the
 // distance and angle the controller would get; a TuSimple-style point hit rate (truth points
-// every 2 cm of forward distance across the bird's-eye view, a hit when the fit covers that
-// distance and lies within `hit_threshold_m` of the truth).
+// every 2 cm of forward distance across the bird's-eye view, on the ground the camera sees, a
+// hit when the fit covers that distance and lies within `hit_threshold_m` of the truth).
 #pragma once
 
 #include <array>
@@ -48,6 +48,13 @@ struct LaneEvalConfig {
   /// Lane layouts (eval_layout names); the stack's lane geometry follows each (as a scenario's
   /// stack_lanes_from_road) unless the base scenario turns that off.
   std::vector<std::string> layouts = {"bfmc"};
+  /// Paint on the road that is not a lane marking, in view on the straight (BFMC puts it on
+  /// straights; curves are evaluated with "none" only): "none", "stop_line" (across the driving
+  /// lane 0.9 m ahead), "crosswalk" (zebra stripes from 0.7 m ahead), "parking" (a row of two
+  /// bays beside the right edge from 0.3 m ahead: end lines across, an outer line one bay depth
+  /// out), "highway_start" (a highway section from 1.0 m ahead: 0.37 m lanes, 4 cm lines, 9/9 cm
+  /// dashes beyond it). Throws in validate() naming the known ones.
+  std::vector<std::string> features = {"none"};
   /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
   /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
   /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
@@ -71,6 +78,9 @@ struct LaneEvalConfig {
   double hit_threshold_m = 0.025;     // TuSimple-style: a truth point is hit within this
   double correct_tolerance_m = 0.05;  // a found lane is the right marking: median error below this
   double point_step_m = 0.02;         // forward spacing of the truth points
+  /// Frames (their `frame` numbers in lanes.csv) whose camera view with the lane overlay and
+  /// bird's-eye debug view, per tracker, are kept in the result (to look at a failure).
+  std::vector<std::uint64_t> picture_frames;
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -78,7 +88,7 @@ void validate(const LaneEvalConfig& c);
 
 /// One lane of one frame against its truth.
 struct LaneEvalLane {
-  bool visible = false;    // its truth has >= 5 points inside the bird's-eye view
+  bool visible = false;    // its truth has >= 5 points on the ground the camera sees inside the bird's-eye view
   bool found = false;      // the tracker fitted it
   bool correct = false;    // found, and its median error over its covered truth points is small
   std::vector<double> error_m;   // fit - truth at each look-ahead (NaN: no truth there or no fit)
@@ -86,12 +96,21 @@ struct LaneEvalLane {
   int hits = 0;            // points hit
   double continuity = 0.0; // the fit's painted fraction of rows (stack::LanePolynomial)
   int lanes_shifted = 0;   // the fit is a road edge read a lane over (stack::LanePolynomial)
+  /// Which painted marking the found fit follows (its lane shift undone): the road's marking
+  /// index relative to the driving lane's right marking (0 right, 1 left, -1 the right
+  /// neighbour's right marking, 2 the left neighbour's left one, ...), the one with the smallest
+  /// median error within `correct_tolerance_m`; kNoMarking when the fit follows none of them
+  /// (paint that is not a lane marking, or a fit across two markings), kNotFound when not found.
+  int marking = kNotFound;
+  static constexpr int kNotFound = -100;
+  static constexpr int kNoMarking = -99;
 };
 
 /// One frame and one tracker.
 struct LaneEvalRow {
   std::uint64_t frame = 0;
   std::string layout = "bfmc";
+  std::string feature = "none";   // LaneEvalConfig::features
   stack::TrackerKind tracker = stack::TrackerKind::Ribbon;
   double radius_m = 0.0;   // 0 = straight
   int turn = 0;            // +1 left, -1 right, 0 straight
@@ -109,6 +128,8 @@ struct LaneEvalRow {
 
 struct LaneEvalResult {
   std::vector<std::string> notes;     // conditions left out and why (in summary.md)
+  /// The pictures of `picture_frames`: file name (frame_<N>_<tracker>.png) and image.
+  std::vector<std::pair<std::string, cv::Mat>> pictures;
   std::vector<double> lookaheads_m;   // the look-ahead distances used
   std::vector<LaneEvalRow> rows;
 };
@@ -137,15 +158,15 @@ struct LaneEvalSummary {
   double hit_rate = 0;                              // hits / truth points, both lanes
 };
 
-/// Summaries by tracker for `factor` in {"all", "layout", "radius", "lighting", "lateral",
+/// Summaries by tracker for `factor` in {"all", "layout", "feature", "radius", "lighting", "lateral",
 /// "heading", "position", "turn"}, levels in the order of the configuration.
 std::vector<LaneEvalSummary> summarize(const LaneEvalResult& result, const std::string& factor);
 std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
 /// Markdown table of `rows` (for docs/results.md).
 std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
 
-/// Writes lanes.csv, summary.csv, summary.md, by_<factor>.csv, lanes.png (+ lanes.gp) into
-/// `dir`; returns the files written.
+/// Writes lanes.csv, summary.csv, summary.md, by_<factor>.csv, lanes.png (+ lanes.gp) and the
+/// pictures (frames/) into `dir`; returns the files written.
 std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result, const std::filesystem::path& dir);
 
 /// The paper's Fig. 7 as an image: for one condition (nominal lighting, on the lane centre,
@@ -164,5 +185,10 @@ bool eval_turn_feasible(const Scenario& base, double radius_m);
 /// station where the turn starts. Throws std::invalid_argument for a turn the road cannot make.
 tracks::Road eval_road(double radius_m, int turn, const LaneEvalConfig& config, double* curve_start_m,
                        const tracks::LaneLayout& layout = tracks::LaneLayout::bfmc());
+/// The names LaneEvalConfig::features knows.
+std::vector<std::string> eval_feature_names();
+/// `road` with the paint of `feature` (LaneEvalConfig::features) placed for a camera at
+/// station `camera_station_m`. Throws std::invalid_argument for an unknown name.
+tracks::Road with_eval_feature(const tracks::Road& road, const std::string& feature, double camera_station_m);
 
 }  // namespace auriga::sim
