@@ -93,20 +93,23 @@ PaintSeen parallel_paint(const LanePolynomial& f, double offset_m, const cv::Mat
   const double x0 = std::max(f.x_min_m, g.x_bottom_m()), x1 = std::min(f.x_max_m, g.x_of_row(0));
   int in_view = 0, painted = 0;
   double arc_in = 0.0;
-  for (double x = x0; x <= x1; x += res) {
+  // every second pixel along: a BFMC dash and its gap are 4.5 px each at 1 cm per pixel
+  const double step = 2.0 * res;
+  for (double x = x0; x <= x1; x += step) {
     const double y = f.y(x), k = f.slope(x), n = std::sqrt(1.0 + k * k);
     const double nx = -k / n, ny = 1.0 / n;  // left normal
     const double px = x + offset_m * nx, py = y + offset_m * ny;
-    const int r = static_cast<int>(std::lround(g.row_of_x(px))), c = static_cast<int>(std::lround(g.col_of_y(py)));
+    const double rf = g.row_of_x(px), cf = g.col_of_y(py);
+    const int r = static_cast<int>(std::lround(rf)), c = static_cast<int>(std::lround(cf));
     if (r < 0 || c < 0 || r >= binary.rows || c >= binary.cols) continue;
     if (have_seen && !seen.at<uchar>(r, c)) continue;
     ++in_view;
-    arc_in += res * n;
+    arc_in += step * n;
+    // across the parallel, one pixel a step (rows grow against x, columns against y)
     bool hit = false;
     for (int j = -half_width_px; j <= half_width_px && !hit; ++j) {
-      const int rr = static_cast<int>(std::lround(g.row_of_x(px + j * res * nx)));
-      const int cc = static_cast<int>(std::lround(g.col_of_y(py + j * res * ny)));
-      hit = rr >= 0 && cc >= 0 && rr < binary.rows && cc < binary.cols && binary.at<uchar>(rr, cc);
+      const int rr = static_cast<int>(std::lround(rf - j * nx)), cc = static_cast<int>(std::lround(cf - j * ny));
+      hit = rr >= 0 && cc >= 0 && rr < binary.rows && cc < binary.cols && binary.ptr<uchar>(rr)[cc];
     }
     painted += hit;
   }

@@ -174,18 +174,15 @@ void BM_PipelineRibbonIdentity(benchmark::State& st) {
   st.counters["valid"] = p.result().estimate.valid;
   st.counters["predicted"] = p.result().estimate.predicted;
 }
-// the simulator's whole lane configuration: as BM_PipelineRibbonIdentity, and each fit
-// identified by the BFMC road's marking pattern (the paint one and two lane widths beside it);
-// to be read as a ratio against BM_PipelineRibbon in one run (issue 17: within 1.2x)
+// BM_PipelineRibbon with each fit identified by the BFMC road's marking pattern (the paint one
+// and two lane widths beside it, FitConfig::road_markings); to be read as a ratio against
+// BM_PipelineRibbon in one run (issue 17: within 1.2x)
 void BM_PipelineRibbonPattern(benchmark::State& st) {
   Setup s(static_cast<int>(st.range(0)), PreprocessOrder::Fused);
-  s.config.identity.enabled = true;
-  s.config.structures.max_run_m = 0.25;
   s.config.fit.road_markings = "sds";
   LanePipeline p(s.config);
-  const LaneMotion motion{.valid = true, .distance_m = 0.0167, .heading_rad = 0.0167};
   for (auto _ : st) {
-    const LaneResult& r = p.process(s.frame, motion);
+    const LaneResult& r = p.process(s.frame);
     benchmark::DoNotOptimize(r.estimate.distance_error_m);
   }
   st.counters["valid"] = p.result().estimate.valid;
