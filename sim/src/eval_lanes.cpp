@@ -794,15 +794,15 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
     files.push_back(dir / "frames" / name);
   }
 
-  // the chart: hit rate and near lateral RMS by radius, hit rate by lighting and by heading
+  // the chart: hit rate and near lateral RMS by radius, hit rate by lighting, heading, layout and feature
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
   std::ostringstream gp;
   gp << "# lane-tracker accuracy (aurigasim eval lanes); regenerate: gnuplot lanes.gp (in this folder)\n"
-     << "set terminal pngcairo size 1400,900 enhanced font 'Sans,11'\n"
+     << "set terminal pngcairo size 1400,1300 enhanced font 'Sans,11'\n"
      << "if (!exists(\"outfile\")) outfile = 'lanes.png'\nset output outfile\n"
      << "set datafile separator ','\nset datafile missing ''\nset key top right noenhanced\nset grid ytics\nset xtics noenhanced\n"
      << "set style data linespoints\nset offsets 0.3, 0.3, 0, 0\n"
-     << "set multiplot layout 2,2 title 'Lane trackers against rendered ground truth' font ',14'\n";
+     << "set multiplot layout 3,2 title 'Lane trackers against rendered ground truth' font ',14'\n";
   auto panel = [&](const char* file, const char* xlabel, const char* ylabel, int column_offset, const char* title,
                    const char* yrange) {
     gp << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset yrange " << yrange
@@ -818,6 +818,9 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
         "Error of the fitted lanes that are the right markings", "[0:*]");
   panel("by_lighting.csv", "lighting", "truth points hit (%)", 0, "Hit rate by lighting", "[0:105]");
   panel("by_heading.csv", "heading relative to the road (deg)", "truth points hit (%)", 0, "Hit rate by heading", "[0:105]");
+  panel("by_layout.csv", "lane layout", "truth points hit (%)", 0, "Hit rate by lane layout", "[0:105]");
+  panel("by_feature.csv", "paint that is not a lane marking (on the straight)", "truth points hit (%)", 0,
+        "Hit rate by road feature", "[0:105]");
   gp << "unset multiplot\n";
   put("lanes.gp", gp.str());
   run_gnuplot(dir / "lanes.gp", dir / "lanes.png");
