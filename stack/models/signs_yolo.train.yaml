@@ -1,15 +1,16 @@
 # how signs_yolo.onnx was made (scripts/train-signs)
 model: signs_yolo.onnx
-command: scripts/train-signs --data out/sign-models/yolo_dataset --out out/yolo_long/signs_yolo.onnx
+command: scripts/train-signs --data /work/lead/yolo/yolo_dataset --out /work/lead/yolo/run40/signs_yolo.onnx
   --imgsz 480x192 --roi 0.033333,0.566667 --crop 160x96 --width 12 --batch 16 --lr
-  0.004 --epochs 12 --val-every 4 --seed 1 --threads 1
-dataset: /work/wt/yolo/out/sign-models/yolo_dataset
+  0.004 --epochs 40 --val-every 5 --seed 1 --threads 1 --checkpoint /work/lead/yolo/run40/ck.pt
+  --resume
+dataset: /work/lead/yolo/yolo_dataset
 dataset_command: aurigasim dataset signs --images 4000 --seed 2027 --augment paper
   --imgsz 640
-dataset_sha256: 32a639ceebfc78a8d3f9adf8af391d62a761794903267f43ecdfeea1a3b58679
+dataset_sha256: ef94b53d519831df71732a7250aad3866d57dd934754d410df4bdc6a2a42dff6
 train_images: 3200
 val_images: 400
-epochs: 12
+epochs: 40
 imgsz:
 - 480
 - 192
@@ -28,21 +29,22 @@ roi:
 ema: 0.995
 colour: 0.3
 parameters: 158572
-wall_time_s: 2729.5
-val_map50: 0.5843
-val_map50_95: 0.3972
+wall_time_s: 7397.5
+resumed: 0
+val_map50: 0.8334
+val_map50_95: 0.6224
 val_ap50_per_class:
-  stop: 0.4989
-  parking: 0.4346
-  priority: 0.7811
-  crosswalk: 0.754
-  highway_entrance: 0.525
-  highway_exit: 0.4826
-  roundabout: 0.6316
-  one_way: 0.1038
-  no_entry: 0.359
-  traffic_light_red: 0.7233
-  traffic_light_yellow: 0.8458
-  traffic_light_green: 0.8715
+  stop: 0.8089
+  parking: 0.7111
+  priority: 0.7917
+  crosswalk: 0.8366
+  highway_entrance: 0.8585
+  highway_exit: 0.9225
+  roundabout: 0.879
+  one_way: 0.688
+  no_entry: 0.7143
+  traffic_light_red: 0.9123
+  traffic_light_yellow: 0.9369
+  traffic_light_green: 0.9415
 torch: 1.13.0a0
 layout: 'heads: [1, 4*bins + nc, H, W] per stride (8, 16), DFL bins then class logits'
