@@ -21,9 +21,7 @@ class ScenarioError : public std::runtime_error {
 };
 
 namespace detail {
-using tracks::detail::format_double;
-using tracks::detail::join_path;
-using tracks::detail::range_text;
+using tracks::detail::format_double;  // sweep and dataset tables write numbers the same way
 }  // namespace detail
 
 using tracks::DocWriter;

@@ -43,9 +43,6 @@ struct is_std_array : std::false_type {};
 template <class T, std::size_t N>
 struct is_std_array<std::array<T, N>> : std::true_type {};
 
-template <class T>
-constexpr bool is_number_v = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
-
 /// Shortest text that parses back to exactly the same double.
 inline std::string format_double(double v) {
   if (std::isnan(v)) return ".nan";
