@@ -64,6 +64,7 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.min_span_m", c.min_span_m, 0.0, 5.0);
   detail::check_range("fit.quadratic_span_m", c.quadratic_span_m, 0.0, 10.0);
   detail::check_range("fit.max_heading_rad", c.max_heading_rad, 0.1, 3.2);
+  detail::check_int("fit.heading_skip_steps", c.heading_skip_steps, 0, 100);
   detail::check_range("fit.min_width_ratio", c.min_width_ratio, 0.0, 1.0);
   detail::check_range("fit.max_width_ratio", c.max_width_ratio, 1.0, 10.0);
   detail::check_range("fit.near_weight_m", c.near_weight_m, 0.0, 100.0);
@@ -279,18 +280,39 @@ void identify_markings(LaneEstimate& e, const LaneTracks& tracks, const BirdsEye
 
 namespace {
 
-// least squares y(x) of degree 0..2 on the lane's pixels, in metres
-// pixels collected before the track first turned past the heading limit
-size_t usable_pixels(const LaneTrack& track, const FitConfig& config) {
+// the pixels a fit uses: those of the steps before the track turned past the heading limit for
+// good. A run of at most `heading_skip_steps` steps past it, after which the track heads within
+// it again, is a wobble (a square pulled aside by glare or a blob beside the marking, then
+// re-centred): only that run's pixels are left out. Returns the count of a prefix of
+// track.pixels when nothing inside is left out, else fills `kept` and returns its size.
+size_t usable_pixels(const LaneTrack& track, const FitConfig& config, std::vector<cv::Point>& kept, bool* copied) {
+  *copied = false;
   size_t total = 0;
   for (const TrackStep& s : track.steps) total += static_cast<size_t>(std::max(0, s.captured));
   if (total != track.pixels.size()) return track.pixels.size();
-  size_t used = 0;
+  size_t used = 0, begin = 0;
+  int run = 0;
   for (const TrackStep& s : track.steps) {
-    if (std::abs(s.heading_rad) > config.max_heading_rad) break;
-    used += static_cast<size_t>(s.captured);
+    const size_t n = static_cast<size_t>(s.captured);
+    if (std::abs(s.heading_rad) > config.max_heading_rad) {
+      if (++run > config.heading_skip_steps) break;
+    } else {
+      if (run > 0) {
+        // the wobble's pixels are left out: from here on the kept ones are copied
+        if (!*copied) {
+          kept.assign(track.pixels.begin(), track.pixels.begin() + static_cast<std::ptrdiff_t>(used));
+          *copied = true;
+        }
+        run = 0;
+      }
+      if (*copied)
+        kept.insert(kept.end(), track.pixels.begin() + static_cast<std::ptrdiff_t>(begin),
+                    track.pixels.begin() + static_cast<std::ptrdiff_t>(begin + n));
+      used += n;
+    }
+    begin += n;
   }
-  return used;
+  return *copied ? kept.size() : used;
 }
 
 LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfig& config, double frame_rad = 0.0) {
@@ -303,7 +325,10 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
     *u = x * fc + y * fs;
     *v = -x * fs + y * fc;
   };
-  const std::span<const cv::Point> pixels(track.pixels.data(), usable_pixels(track, config));
+  std::vector<cv::Point> kept;
+  bool copied = false;
+  const size_t usable = usable_pixels(track, config, kept, &copied);
+  const std::span<const cv::Point> pixels(copied ? kept.data() : track.pixels.data(), usable);
   const int n = static_cast<int>(pixels.size());
   p.pixels = n;
   if (n < config.min_pixels) return p;

@@ -1,12 +1,18 @@
 // Polynomial fitting, the ideal path and the sign conventions of the errors.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <set>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "auriga/render/renderer.hpp"
+#include "auriga/sim/scenario.hpp"
 #include "auriga/stack/lane.hpp"
+#include "test_support.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -296,6 +302,132 @@ TEST(LaneFit, OffsetLaneOfACircleIsItsConcentricCircle) {
   EXPECT_LT(worst, 0.01);
   EXPECT_GT(worst_shift, 2.0 * worst) << "the plain shift keeps the outer circle's curvature";
   EXPECT_EQ(offset_lane(edge, 0.0).c, edge.c);
+}
+
+// a track of steps along y = a + b x from the bottom row up, `per_step` rows a step, with the
+// step headings given (the tracker's, see TrackStep); each step captures its rows' pixels
+LaneTrack stepped_track(const BirdsEye& g, double a, double b, const std::vector<double>& headings, int per_step = 5) {
+  LaneTrack t;
+  t.found = true;
+  int r = g.rows() - 1;
+  for (double h : headings) {
+    TrackStep st;
+    st.heading_rad = static_cast<float>(h);
+    for (int k = 0; k < per_step && r >= 0; ++k, --r) {
+      const double x = g.x_of_row(r);
+      const int c = static_cast<int>(std::lround(g.col_of_y(a + b * x)));
+      t.pixels.emplace_back(std::clamp(c, 0, g.cols() - 1), r);
+      ++st.captured;
+    }
+    st.centre = cv::Point2f(static_cast<float>(t.pixels.back().x), static_cast<float>(r));
+    t.steps.push_back(st);
+  }
+  return t;
+}
+
+// why (issue 15, the course's only failure): under low sun the ribbon's second square at the
+// bottom of the view was pulled off the marking and re-centred with one steep move (heading
+// 1.13 rad); the fit then ended there and kept only the first 5 cm of a marking tracked for a
+// metre, with the wrong direction, and the lane identity learnt that direction
+TEST(LaneFit, AOneStepWobbleLeavesOnlyItsOwnPixelsOut) {
+  const BirdsEye g = geometry();
+  std::vector<double> headings = {0.0, -0.14, 1.13, 0.9};
+  headings.resize(30, 0.4);
+  LaneTracks t;
+  t.right = stepped_track(g, -0.25, 0.42, headings);
+  FitConfig old_rule;
+  old_rule.heading_skip_steps = 0;
+  const LaneEstimate cut = fit_lanes(t, g, old_rule);
+  ASSERT_TRUE(cut.right.valid);
+  EXPECT_LT(cut.right.x_max_m - cut.right.x_min_m, 0.1) << "the old rule ends the fit at the wobble";
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  ASSERT_TRUE(e.right.valid);
+  EXPECT_GT(e.right.x_max_m - e.right.x_min_m, 1.0);
+  EXPECT_EQ(e.right.pixels, static_cast<int>(t.right.pixels.size()) - t.right.steps[2].captured);
+  EXPECT_NEAR(e.right.slope(0.8), 0.42, 0.02);
+  EXPECT_NEAR(e.right.y(0.8), -0.25 + 0.42 * 0.8, 0.01);
+}
+
+// why: the heading limit exists for hairpins, whose track turns sideways and stays so (or comes
+// back down): there the fit must still end at the turn
+TEST(LaneFit, ATrackThatStaysTurnedPastTheLimitStillEndsTheFit) {
+  const BirdsEye g = geometry();
+  std::vector<double> headings(12, 0.2);
+  for (double h : {1.2, 1.4, 1.6, 2.2}) headings.push_back(h);
+  headings.resize(30, 0.3);  // whatever follows the turn is not fitted
+  LaneTracks t;
+  t.left = stepped_track(g, 0.18, 0.0, headings);
+  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  ASSERT_TRUE(e.left.valid);
+  EXPECT_EQ(e.left.pixels, 12 * 5);  // the 12 steps before the turn, 5 rows each
+  EXPECT_LT(e.left.x_max_m, g.x_bottom_m() + 0.6);
+  FitConfig c;
+  c.heading_skip_steps = -1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
+// The course (scenarios/bfmc_course.yaml) rendered as its closed loop sees it, under low sun:
+// the curve exit after the parking zone, where seed 19's lane estimate jumped 0.31 m.
+struct CourseCurveExit {
+  CourseCurveExit()
+      : scenario(sim::load_scenario(test::source_dir() / "scenarios" / "bfmc_course.yaml",
+                                    {"seed=19", "lighting.preset=low_sun_glare"})),
+        road(sim::build_road(scenario, test::source_dir() / "scenarios")),
+        renderer(sim::renderer_config(scenario), road, sim::world_props(scenario, road)) {}
+  // the worst error (m) of the fitted right marking against the road's right edge over
+  // x = 0.6 .. 1.0 m (the near road the fit follows, fit.near_weight_m), for the car on the lane centre at station s turned `heading` off the road;
+  // +inf when it is not fitted there
+  double right_marking_error(LanePipeline& lanes, double s, double heading, std::uint64_t frame) {
+    const tracks::Pose2 p = road.lane_pose_at(road.centerline().normalize_station(s));
+    const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad + heading};
+    const LaneEstimate& e = lanes.process(renderer.render(pose, frame)).estimate;
+    const double cy = std::cos(pose.yaw_rad), sy = std::sin(pose.yaw_rad);
+    const double offset = road.layout_at(s).marking_offset_m(0);
+    double worst = 0.0;
+    for (double x = 0.6; x <= 1.0001; x += 0.1) {
+      // the edge's lateral position at forward distance x (vehicle frame), from a fine sampling
+      double truth = std::nan(""), best = 1e9;
+      for (double t = s; t < s + 2.0; t += 0.002) {
+        const Eigen::Vector2d w = road.point_at(road.centerline().normalize_station(t), offset) - p.position_m;
+        const double vx = cy * w.x() + sy * w.y(), vy = -sy * w.x() + cy * w.y();
+        if (std::abs(vx - x) < best) {
+          best = std::abs(vx - x);
+          truth = vy;
+        }
+      }
+      // either label: which one it gets is the identity's business, not the fit's
+      double err = std::numeric_limits<double>::infinity();
+      for (const LanePolynomial* f : {&e.right, &e.left})
+        if (f->valid && x >= f->x_min_m - 0.01 && x <= f->x_max_m + 0.01) err = std::min(err, std::abs(f->y(x) - truth));
+      worst = std::max(worst, err);
+    }
+    return worst;
+  }
+  sim::Scenario scenario;
+  tracks::Road road;
+  render::Renderer renderer;
+};
+
+// why (issue 15): the frames of that curve exit whose fit stopped after 5 cm under the old rule
+TEST(LaneFit, TheCourseCurveExitUnderLowSunKeepsTheWholeRightMarking) {
+  CourseCurveExit course;
+  int bad_old = 0, bad = 0, frames = 0;
+  for (int skip : {0, FitConfig{}.heading_skip_steps}) {
+    LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
+    lc.fit.heading_skip_steps = skip;
+    LanePipeline lanes(lc);
+    std::uint64_t frame = 0;
+    // the car 0.14 rad right of the road (as in the run), its origin 44.50 .. 45.30 m
+    for (double s = 44.50; s <= 45.3001; s += 0.02) {
+      const double err = course.right_marking_error(lanes, s, -0.14, ++frame);
+      (skip == 0 ? bad_old : bad) += err > 0.04;
+      frames += skip != 0;
+      if (skip != 0 && err > 0.04) ADD_FAILURE() << "station " << s << ": right marking off by " << err << " m";
+    }
+  }
+  EXPECT_GE(bad_old, 3) << "the premise: the old rule cuts some of these frames' fits";
+  EXPECT_EQ(bad, 0) << "of " << frames;
+  std::printf("course curve exit, low sun: %d of %d frames' right marking off by > 4 cm (old rule: %d)\n", bad, frames, bad_old);
 }
 
 }  // namespace

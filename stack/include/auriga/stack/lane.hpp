@@ -246,7 +246,8 @@ class DbscanTracker {
 // lane missing it is the available lane shifted by half the lane width toward the lane centre (the
 // paper's "biased translation"). y(x) is single-valued only while a marking runs forward, so on a
 // hairpin the pixels a tracker collected after its heading passed `max_heading_rad` (the part
-// turning sideways, see TrackStep) are left out of the fit. If both lanes are found but their spacing at the bottom row is
+// turning sideways, see TrackStep) are left out of the fit (a short wobble past it, after which
+// the track heads on, leaves out only its own steps: `heading_skip_steps`). If both lanes are found but their spacing at the bottom row is
 // outside [min_width_ratio, max_width_ratio] x lane width, the lane with fewer pixels is dropped.
 // ---------------------------------------------------------------------------------------------
 
@@ -258,6 +259,12 @@ struct FitConfig {
   double min_span_m = 0.05;         // m, forward extent a lane needs to be fitted at all
   double quadratic_span_m = 0.25;   // m, forward extent below which the fit is linear
   double max_heading_rad = 1.05;    // rad, pixels of steps heading further sideways are not fitted
+  /// Steps past `max_heading_rad` after which the track heads within it again are a wobble (a
+  /// square pulled aside by glare beside the marking, then re-centred): up to this many in a
+  /// row only leave their own pixels out; a longer run ends the fit there (the hairpin). 0: the
+  /// fit ends at the first such step (before issue 15: one wobble at the bottom of the view
+  /// cut a marking's fit to its first 5 cm).
+  int heading_skip_steps = 2;
   double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
   double max_width_ratio = 1.5;
   /// m, 0 = plain least squares (the paper). > 0: each pixel weighs exp(-(x - x_near) / this),
@@ -620,6 +627,8 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
   ar("min_span_m", c.min_span_m, "m", 0.0, 5.0, "forward extent a lane needs");
   ar("quadratic_span_m", c.quadratic_span_m, "m", 0.0, 10.0, "forward extent for a quadratic fit");
   ar("max_heading_rad", c.max_heading_rad, "rad", 0.1, 3.2, "fit only pixels of steps heading less sideways");
+  ar("heading_skip_steps", c.heading_skip_steps, "", 0, 100,
+     "runs of up to this many steps past max_heading_rad, then back within it, only leave their pixels out (0: the fit ends there)");
   ar("min_width_ratio", c.min_width_ratio, "", 0.0, 1.0, "accepted lane spacing, low, x lane width");
   ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
   ar("near_weight_m", c.near_weight_m, "m", 0.0, 100.0,
