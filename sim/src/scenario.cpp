@@ -60,6 +60,12 @@ Scenario default_scenario() {
   // fit along the lanes when they run more than 0.15 rad off the car's axis: on paper_fig8 the
   // full controller's RMS halves (1.48 -> 0.76 cm), and sharp_turns can read at the camera
   s.stack.lanes.fit.rotate_above_rad = 0.15;
+  // a zebra's stripes are cleared before the trackers look, with or without the behaviour layer
+  s.stack.lanes.structures.mask_zebra = true;
+  // a dash gap longer than the ribbon's reach is bridged along the heading (the highway's 9 cm
+  // gaps, dashes the glare wiped out): quick eval grid with features 60.9 -> 62.5 % hit rate,
+  // false lanes unchanged (9.7 %)
+  s.stack.lanes.ribbon.gap_bridge_m = 0.10;
   // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
   // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
   // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles

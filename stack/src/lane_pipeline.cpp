@@ -187,6 +187,9 @@ void LanePipeline::run_tracking(const LaneMotion& motion) {
         clear_wide_runs(result_.binary, static_cast<int>(std::lround(config_.structures.max_run_m / g.m_per_px())),
                         static_cast<int>(std::lround(config_.structures.band_m / g.m_per_px())),
                         static_cast<int>(std::lround(config_.structures.gap_m / g.m_per_px())));
+  result_.zebra_pixels = 0;
+  if (config_.structures.mask_zebra)
+    result_.zebra_pixels = zebra_.mask_zebra(result_.binary, g, zebra_.detect(result_.binary, g));
   result_.base = find_base_points(result_.binary, g, config_.base_points, base_workspace_);
   switch (config_.tracker) {
     case TrackerKind::Ribbon: ribbon_.track(result_.binary, result_.base, result_.tracks); break;

@@ -22,11 +22,15 @@ void validate(const RibbonConfig& c) {
   detail::check_int("ribbon.max_steps", c.max_steps, 1, 10000);
   detail::check_int("ribbon.heading_bins", c.heading_bins, 4, 360);
   detail::check_range("ribbon.heading_smoothing", c.heading_smoothing, 0.0, 0.95);
+  detail::check_range("ribbon.gap_bridge_m", c.gap_bridge_m, 0.0, 1.0);
+  detail::check_range("ribbon.gap_bridge_side_m", c.gap_bridge_side_m, 0.0, 0.5);
 }
 
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// rad: the move after a bridged gap may turn this much from the heading before it
+constexpr double kBridgeTurnRad = 0.5;
 
 // inside the pear: half ellipse ahead (semi-axis a_ahead), half ellipse behind (a_behind)
 bool inside_pear(double u, double v, double ahead, double behind, double side) {
@@ -49,6 +53,9 @@ RibbonTracker::RibbonTracker(const RibbonConfig& config, double m_per_px) : conf
   const double ahead = config_.ribbon_ahead_m / m_per_px, behind = config_.ribbon_behind_m / m_per_px,
                side = config_.ribbon_side_m / m_per_px;
   reach_px_ = static_cast<int>(std::ceil(std::max({ahead, behind, side})));
+  ahead_px_ = ahead;
+  bridge_px_ = config_.gap_bridge_m / m_per_px;
+  bridge_side_px_ = config_.gap_bridge_side_m / m_per_px;
   ribbons_.assign(static_cast<size_t>(config_.heading_bins), {});
   for (int k = 0; k < config_.heading_bins; ++k) {
     const double psi = kTwoPi * k / config_.heading_bins;
@@ -105,6 +112,19 @@ void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, uin
   uchar* lab = labels_.data;
   const int bins = config_.heading_bins;
   double heading = 0.0;
+  // a bridged square stays only if the track runs on from it in the heading it had before the
+  // gap (the next dash), not turned aside (a stop line or a bay's end line across the corridor)
+  bool bridged = false;
+  double bridge_heading = 0.0;
+  auto undo_bridge = [&]() {
+    const TrackStep& last = out.steps.back();
+    for (int i = 0; i < last.captured; ++i) {
+      const cv::Point q = out.pixels.back();
+      lab[q.y * lstep + q.x] = 0;
+      out.pixels.pop_back();
+    }
+    out.steps.pop_back();
+  };
   for (int step = 0; step < config_.max_steps; ++step) {
     const int cx = static_cast<int>(std::lround(col)), cy = static_cast<int>(std::lround(row));
     // the square assigns its free white pixels to this lane
@@ -151,7 +171,37 @@ void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, uin
         }
       }
     }
-    if (n < config_.min_ribbon_pixels) break;
+    if (n < config_.min_ribbon_pixels) {
+      // a gap longer than the ribbon's reach: the nearest free white pixel on along the heading
+      if (bridge_px_ <= 0.0) break;
+      const double fc = -std::sin(heading), fr = -std::cos(heading), lc = -std::cos(heading), lr = std::sin(heading);
+      const int side_px = static_cast<int>(std::lround(bridge_side_px_));
+      bool found = false;
+      for (int d = static_cast<int>(std::ceil(ahead_px_)); d <= static_cast<int>(ahead_px_ + bridge_px_) && !found; ++d)
+        for (int j = 0; j <= 2 * side_px && !found; ++j) {
+          const int k = (j + 1) / 2 * (j % 2 ? 1 : -1);  // 0, 1, -1, 2, -2, ...
+          const int c = static_cast<int>(std::lround(cx + d * fc + k * lc)), r = static_cast<int>(std::lround(cy + d * fr + k * lr));
+          if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
+          if (bin[r * bstep + c] && !lab[r * lstep + c]) {
+            // the next square's near edge on that pixel
+            sum_c = c + static_cast<long>(std::lround(s * fc)) - cx;
+            sum_r = r + static_cast<long>(std::lround(s * fr)) - cy;
+            found = true;
+          }
+        }
+      if (!found) break;
+      n = 1;
+      // (a bridged square that captured a whole dash has an empty ribbon too: it bridges on)
+      bridged = true;
+      bridge_heading = heading;
+    } else if (bridged) {
+      const double dc = static_cast<double>(sum_c) / n, dr = static_cast<double>(sum_r) / n;
+      if (std::abs(wrap_angle(std::atan2(-dc, -dr) - bridge_heading)) > kBridgeTurnRad) {
+        undo_bridge();
+        break;
+      }
+      bridged = false;
+    }
     const double dc = static_cast<double>(sum_c) / n, dr = static_cast<double>(sum_r) / n;
     if (dc * dc + dr * dr < 0.25) break;  // no progress
     const double move_heading = std::atan2(-dc, -dr);

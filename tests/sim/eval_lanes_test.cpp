@@ -3,6 +3,7 @@
 #include "auriga/sim/eval_lanes.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -265,6 +266,37 @@ TEST(EvalLanes, TruthTheCameraCannotSeeIsNotCounted) {
   EXPECT_LT(w.left.points, 52) << "52 points of the view's rectangle; the lower left corner is not seen";
   EXPECT_GE(w.left.points, 40);
   EXPECT_GE(w.right.hits, 0.9 * w.right.points);
+}
+
+// why: a zebra's stripes run along the lane like markings 7 cm apart; unmasked, the ribbon
+// follows them (the harness's crosswalk frames: 19 % hit rate, 44 % false lanes). The lane
+// pipeline clears them itself now (stack.lanes.structures.mask_zebra), as the behaviour layer's
+// road marks did in the closed loop only
+TEST(EvalLanes, AZebraCrosswalkIsMaskedBeforeTheTrackersLook) {
+  LaneEvalConfig c = one_condition({0.0});
+  c.features = {"crosswalk"};
+  c.laterals_m = {-0.05, 0.0, 0.05};
+  c.headings_deg = {-7.5, 0.0, 7.5};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  auto rates = [&](bool mask, double* false_lanes) {
+    const LaneEvalResult r = evaluate_lanes(
+        load_scenario_text(mask ? "name: z\n" : "name: z\nstack: {lanes: {structures: {mask_zebra: false}}}\n", "z.yaml"), c);
+    int found = 0, wrong = 0;
+    for (const auto& w : r.rows)
+      for (const auto* l : {&w.left, &w.right})
+        if (l->found) {
+          ++found;
+          wrong += !l->correct;
+        }
+    *false_lanes = found ? double(wrong) / found : 0.0;
+    return hit_rate(r, stack::TrackerKind::Ribbon);
+  };
+  double false_off = 0.0, false_on = 0.0;
+  const double off = rates(false, &false_off), on = rates(true, &false_on);
+  std::printf("crosswalk frames: hit rate %.1f -> %.1f %%, false lanes %.1f -> %.1f %%\n", 100 * off, 100 * on,
+              100 * false_off, 100 * false_on);
+  EXPECT_GT(on, off + 0.15);
+  EXPECT_LT(false_on, false_off - 0.2);
 }
 
 }  // namespace

@@ -66,6 +66,46 @@ TEST(RibbonTracker, BridgesDashedLineGaps) {
   EXPECT_LT(out.right.steps.back().centre.y, 10.0f);
 }
 
+// why (issue 17): the highway's dashes (and real roads') leave gaps longer than the ribbon
+// reaches; the paper's tracker stops at the first one, the bridge looks on along the heading
+TEST(RibbonTracker, BridgesGapsLongerThanTheRibbonAlongItsHeading) {
+  Scene s(SynthRoad{.left_dashed = true, .right_dashed = true, .dash_on_m = 0.09, .dash_off_m = 0.15});
+  ASSERT_TRUE(s.base.left_found && s.base.right_found);
+  LaneTracks paper, bridged;
+  RibbonTracker(RibbonConfig{}, s.g.m_per_px()).track(s.binary, s.base, paper);
+  RibbonTracker(RibbonConfig{.gap_bridge_m = 0.10}, s.g.m_per_px()).track(s.binary, s.base, bridged);
+  for (int m : {1, 2}) {
+    const LaneTrack& a = m == 1 ? paper.left : paper.right;
+    const LaneTrack& b = m == 1 ? bridged.left : bridged.right;
+    EXPECT_LT(score(a, s.labels, m).coverage, 0.5) << "the paper's ribbon stops at a 15 cm gap";
+    EXPECT_GT(score(b, s.labels, m).coverage, 0.95);
+    EXPECT_EQ(score(b, s.labels, m).precision, 1.0);
+  }
+}
+
+// why: a bridge that lands on paint across the corridor (a stop line, a parking bay's end line)
+// would turn the track along it: such a bridged square is taken back
+TEST(RibbonTracker, ABridgeOntoALineAcrossTheCorridorIsTakenBack) {
+  const BirdsEye g = default_geometry();
+  cv::Mat b = cv::Mat::zeros(g.size(), CV_8UC1);
+  const int c0 = static_cast<int>(std::lround(g.col_of_y(-0.18)));
+  const int line_row = static_cast<int>(std::lround(g.row_of_x(0.75)));
+  cv::line(b, {c0, g.rows() - 1}, {c0, static_cast<int>(std::lround(g.row_of_x(0.55)))}, cv::Scalar(255), 2);
+  // a transverse line 20 cm beyond the marking's end, reaching from it to the car's axis
+  cv::line(b, {c0, line_row}, {static_cast<int>(std::lround(g.col_of_y(0.0))), line_row}, cv::Scalar(255), 2);
+  BasePoints base;
+  base.right_found = true;
+  base.right_col = c0;
+  base.right_row = g.rows() - 1;
+  LaneTracks out;
+  RibbonTracker(RibbonConfig{.gap_bridge_m = 0.15}, g.m_per_px()).track(b, base, out);
+  ASSERT_FALSE(out.right.pixels.empty());
+  for (const cv::Point& q : out.right.pixels) EXPECT_GT(q.y, line_row + 2) << "a pixel of the line across was kept";
+  RibbonConfig bad;
+  bad.gap_bridge_m = -0.1;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
 // Fig. 7 of the paper: on a sharp turn (radius 0.4 m at 1:10, the tightest BFMC curve) the
 // rectangular windows, re-centred in x only, fall off the marking, while the ribbon follows it
 // as it turns sideways, because its next point is the mean in x and y.

@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include "auriga/stack/preprocess.hpp"
+#include "auriga/stack/road_marks.hpp"
 
 namespace auriga::stack {
 
@@ -152,6 +153,12 @@ struct RibbonConfig {
   int max_steps = 80;              // hard cap on steps per lane
   int heading_bins = 32;           // quantized headings of the precomputed ribbons
   double heading_smoothing = 0.3;  // 0..1, weight of the previous heading in the new one
+  /// m, > 0: where the ribbon holds too few free white pixels, the tracker looks on along its
+  /// heading this much beyond the ribbon, within `gap_bridge_side_m` across it, and continues
+  /// from the nearest free white pixel there (a dash gap longer than the ribbon's reach: the
+  /// highway's 9 cm gaps, a dash the glare wiped out). 0: tracking stops there (the paper).
+  double gap_bridge_m = 0.0;
+  double gap_bridge_side_m = 0.03; // m, half width of that corridor
 };
 
 class RibbonTracker {
@@ -179,6 +186,7 @@ class RibbonTracker {
   double m_per_px_ = 0.01;
   int square_half_px_ = 3;
   int reach_px_ = 9;                            // max |offset| of any ribbon
+  double ahead_px_ = 12.0, bridge_px_ = 0.0, bridge_side_px_ = 3.0;
   std::vector<std::vector<Offset>> ribbons_;    // per heading bin
   cv::Mat labels_;                              // 0 free, 1 left, 2 right
 };
@@ -482,6 +490,12 @@ struct StructureConfig {
   double gap_m = 0.05;                     // m, gaps a run may have (an edge binarized in pieces); it must stay half white
   double ignore_rows_from = 1.0;           // fraction of the camera image height; rows below are ignored (1: none)
   std::vector<double> ignore_polygon_px;   // camera px u0,v0,u1,v1,... (>= 3 points) to ignore; empty: none
+  /// A zebra crosswalk's stripes run along the lane like markings 7 cm apart and pull the base
+  /// points and the ribbon off the lane: found by the road-mark detector (road_marks.hpp, its
+  /// default config) and cleared, except where a marking runs on beyond the zebra, before the
+  /// trackers look (what Pipeline does with the behaviour layer on, here for any use of the
+  /// lane pipeline). false: the stripes stay.
+  bool mask_zebra = false;
 };
 
 /// Clears the white runs along each row of `binary` (0/255) longer than `max_run_px`, the rows
@@ -517,6 +531,7 @@ struct LanePipelineConfig {
 struct LaneResult {
   LaneEstimate estimate;
   int structure_pixels = 0;   // white pixels cleared as structures (wide runs)
+  int zebra_pixels = 0;       // white pixels cleared as a zebra's stripes (StructureConfig::mask_zebra)
   BasePoints base;
   LaneTracks tracks;
   cv::Mat binary;      // binary bird's-eye image (0/255), size of the BirdsEye
@@ -567,6 +582,7 @@ class LanePipeline {
   RibbonTracker ribbon_;
   SlidingWindowTracker sliding_;
   DbscanTracker dbscan_;
+  RoadMarksDetector zebra_{RoadMarksConfig{}};
   void build_ignore_mask();
   BasePointWorkspace base_workspace_;
   MarkingPrediction prediction_;
@@ -606,6 +622,8 @@ template <class Ar> void fields(Ar& ar, RibbonConfig& c) {
   ar("max_steps", c.max_steps, "", 1, 10000, "steps per lane at most");
   ar("heading_bins", c.heading_bins, "", 4, 360, "quantized headings of the precomputed ribbons");
   ar("heading_smoothing", c.heading_smoothing, "", 0.0, 0.95, "weight of the previous heading");
+  ar("gap_bridge_m", c.gap_bridge_m, "m", 0.0, 1.0, "an empty ribbon: look on this far beyond it along the heading (0 = stop)");
+  ar("gap_bridge_side_m", c.gap_bridge_side_m, "m", 0.0, 0.5, "half width of the corridor looked along");
 }
 
 template <class Ar> void fields(Ar& ar, SlidingWindowConfig& c) {
@@ -666,6 +684,7 @@ template <class Ar> void fields(Ar& ar, StructureConfig& c) {
   ar("gap_m", c.gap_m, "m", 0.0, 0.5, "gaps a run may have (it must stay half white)");
   ar("ignore_rows_from", c.ignore_rows_from, "", 0.0, 1.0, "camera rows below this fraction of the height are ignored (1 = none)");
   ar("ignore_polygon_px", c.ignore_polygon_px, "px", -1e5, 1e5, "camera pixels u0,v0,u1,v1,... of a region to ignore");
+  ar("mask_zebra", c.mask_zebra, "", 0, 1, "clear a zebra crosswalk's stripes (not the markings crossing it) before tracking");
 }
 
 template <class Ar> void fields(Ar& ar, LanePipelineConfig& c) {
