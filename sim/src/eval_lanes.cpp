@@ -398,6 +398,13 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
           for (double hdg : cfg.headings_deg) {
             const Eigen::Vector2d p = lp.position_m + lat * left_dir;
             const render::VehiclePose pose{.x_m = p.x(), .y_m = p.y(), .yaw_rad = lp.heading_rad + hdg * kDeg};
+            if (base.stack_lanes_from_road) {
+              // the road's markings where the bird's-eye view starts, as the closed loop hands
+              // them to the stack (a parking zone's dashed edge)
+              const StackLaneGeometry here = stack_lane_geometry(road, s + pc.lanes.preprocess.birds_eye.x_min_m);
+              for (auto& pl : pipelines)
+                if (!(pl->lane_geometry() == here)) pl->set_lane_geometry(here);
+            }
             const cv::Mat image = renderer.render(pose, frame);
             const Polyline tl = marking_in_vehicle(road, lane + 1, s, pose);
             const Polyline tr = marking_in_vehicle(road, lane, s, pose);

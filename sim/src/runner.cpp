@@ -89,7 +89,8 @@ Runner::Runner(const Scenario& scenario, const fs::path& base_dir)
   // the road where the car looks, when it is the road's own (stack_lanes_from_road, nothing
   // set to other values by the scenario)
   lane_geometry_ = pipeline_->lanes().lane_geometry();
-  follow_layout_ = scenario_.stack_lanes_from_road && !road_.features().highway.empty() &&
+  follow_layout_ = scenario_.stack_lanes_from_road &&
+                   (!road_.features().highway.empty() || !road_.features().parking.empty()) &&
                    lane_geometry_ == stack_lane_geometry(road_.layout());
   if (pc.parking.enabled) {
     const auto& v = scenario_.sim.vehicle;
@@ -156,11 +157,12 @@ void Runner::tick() {
       const tracks::Frenet f = road_.project(ahead, layout_station_);
       layout_station_ = f.station_m;
       const tracks::LaneLayout& here = road_.layout_at(f.station_m);
-      const stack::LaneGeometry g = stack_lane_geometry(here);
+      const stack::LaneGeometry g = stack_lane_geometry(road_, f.station_m);
       if (!(g == lane_geometry_)) {
         pipeline_->set_lane_geometry(g);
         lane_geometry_ = g;
-        add_event(here == road_.layout() ? "lane_geometry:road" : "lane_geometry:highway");
+        add_event(!(here == road_.layout()) ? "lane_geometry:highway"
+                  : g == stack_lane_geometry(here) ? "lane_geometry:road" : "lane_geometry:parking");
       }
     }
     pipeline_->on_camera_lanes(cap.stamp_s, frame);

@@ -283,6 +283,20 @@ StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout) {
   return g;
 }
 
+StackLaneGeometry stack_lane_geometry(const tracks::Road& road, double station_m) {
+  const double s = road.centerline().normalize_station(station_m);
+  StackLaneGeometry g = stack_lane_geometry(road.layout_at(s));
+  for (const tracks::ParkingZone& z : road.features().parking) {
+    if (s < z.station_m || s >= z.station_m + z.length_m()) continue;
+    const std::size_t i = z.side == tracks::RoadSide::Right ? 0 : g.road_markings.size() - 1;
+    if (g.road_markings[i] == 's') g.road_markings[i] = 'd';
+  }
+  const std::size_t j = static_cast<std::size_t>(g.driving_lane);
+  const bool rd = g.road_markings[j] == 'd', ld = g.road_markings[j + 1] == 'd';
+  g.dashed_marking = ld && !rd ? stack::DashedSide::Left : (rd && !ld ? stack::DashedSide::Right : stack::DashedSide::None);
+  return g;
+}
+
 Scenario load_scenario_text(const std::string& text, const std::string& source,
                             const std::vector<std::string>& overrides, const fs::path& base_dir) {
   YAML::Node root = parse_yaml(text, source);

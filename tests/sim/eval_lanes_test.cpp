@@ -299,5 +299,31 @@ TEST(EvalLanes, AZebraCrosswalkIsMaskedBeforeTheTrackersLook) {
   EXPECT_LT(false_on, false_off - 0.2);
 }
 
+// why (issue 17/14): in front of a parking zone's bays the road's edge line is dashed (the BFMC
+// rulebook, tracks::Road paints it so); read with the city's pattern "sds" a dashed marking on
+// the right is the centre line, and the lane was taken one lane to the right (46.8 % false
+// lanes on the harness's bfmc parking frames). The stack now gets "dds" there.
+TEST(EvalLanes, ADashedEdgeInFrontOfParkingBaysIsStillTheRightMarking) {
+  LaneEvalConfig c = one_condition({0.0});
+  c.features = {"parking"};
+  c.headings_deg = {-7.5};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  const LaneEvalResult r = evaluate_lanes(default_scenario(), c);
+  ASSERT_EQ(r.rows.size(), 1u);
+  const LaneEvalRow& w = r.rows[0];
+  ASSERT_TRUE(w.right.found);
+  EXPECT_TRUE(w.right.correct);
+  EXPECT_EQ(w.right.marking, 0);
+  EXPECT_TRUE(!w.left.found || w.left.correct);
+  EXPECT_NEAR(w.distance_est_m, w.distance_truth_m, 0.03);
+  // the geometry itself: dashed edge inside the zone only
+  double start = 0.0;
+  const tracks::Road road = with_eval_feature(eval_road(0.0, 0, c, &start), "parking", 2.0);
+  const tracks::ParkingZone& z = road.features().parking.at(0);
+  EXPECT_EQ(stack_lane_geometry(road, z.station_m + 0.1).road_markings, "dds");
+  EXPECT_EQ(stack_lane_geometry(road, z.station_m - 0.1).road_markings, "sds");
+  EXPECT_EQ(stack_lane_geometry(road, z.station_m + z.length_m() + 0.1).road_markings, "sds");
+}
+
 }  // namespace
 }  // namespace auriga::sim

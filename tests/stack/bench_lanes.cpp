@@ -188,6 +188,21 @@ void BM_PipelineRibbonPattern(benchmark::State& st) {
   st.counters["valid"] = p.result().estimate.valid;
   st.counters["both"] = p.result().estimate.quality == LaneQuality::BothLanes;
 }
+// BM_PipelineRibbonPattern with issue 15/17's additions of the simulator's configuration: the
+// zebra mask (the road-mark detector on every frame), the ribbon's gap bridge, the fit's wobble
+// rule; to be read as a ratio against BM_PipelineRibbon in one run (within 1.2x)
+void BM_PipelineRibbonSim(benchmark::State& st) {
+  Setup s(static_cast<int>(st.range(0)), PreprocessOrder::Fused);
+  s.config.fit.road_markings = "sds";
+  s.config.structures.mask_zebra = true;
+  s.config.ribbon.gap_bridge_m = 0.10;
+  LanePipeline p(s.config);
+  for (auto _ : st) {
+    const LaneResult& r = p.process(s.frame);
+    benchmark::DoNotOptimize(r.estimate.distance_error_m);
+  }
+  st.counters["valid"] = p.result().estimate.valid;
+}
 void BM_PipelineRibbonPaperOrder(benchmark::State& st) { pipeline(st, TrackerKind::Ribbon, PreprocessOrder::Paper); }
 void BM_PipelineSlidingWindow(benchmark::State& st) { pipeline(st, TrackerKind::SlidingWindow, PreprocessOrder::Fused); }
 void BM_PipelineDbscan(benchmark::State& st) { pipeline(st, TrackerKind::Dbscan, PreprocessOrder::Fused); }
@@ -207,6 +222,7 @@ BENCHMARK(BM_Fit) SIZES;
 BENCHMARK(BM_PipelineRibbon) SIZES;
 BENCHMARK(BM_PipelineRibbonIdentity) SIZES;
 BENCHMARK(BM_PipelineRibbonPattern) SIZES;
+BENCHMARK(BM_PipelineRibbonSim) SIZES;
 BENCHMARK(BM_PipelineRibbonPaperOrder) SIZES;
 BENCHMARK(BM_PipelineSlidingWindow) SIZES;
 BENCHMARK(BM_PipelineDbscan) SIZES;

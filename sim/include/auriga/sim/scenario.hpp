@@ -192,6 +192,10 @@ std::string infeasible_turn_message(const Scenario& s, const tracks::Road& road)
 /// and fit.driving_lane (every marking's style, right to left, and the lane driven in).
 using StackLaneGeometry = stack::LaneGeometry;
 StackLaneGeometry stack_lane_geometry(const tracks::LaneLayout& layout);
+/// The same where the road is at station s: its layout there (a highway section), and in front
+/// of a parking zone's bays the edge marking on the zone's side is dashed (the BFMC rulebook;
+/// tracks::Road paints it so), which fit.road_markings says ('d' there).
+StackLaneGeometry stack_lane_geometry(const tracks::Road& road, double station_m);
 
 /// The road the scenario drives on. Relative road files resolve against `base_dir`.
 tracks::Road build_road(const Scenario& s, const std::filesystem::path& base_dir = {});
