@@ -21,6 +21,7 @@ endif()
 add_library(auriga_stack
   src/preprocess.cpp
   src/calibration.cpp
+  src/storage_guard.cpp
   src/base_points.cpp
   src/ribbon_tracker.cpp
   src/sliding_window_tracker.cpp

@@ -10,6 +10,7 @@
 #include <opencv2/objdetect.hpp>
 
 #include "auriga/stack/signs_classic.hpp"
+#include "../storage_guard.hpp"
 #include "signs_internal.hpp"
 
 namespace auriga::stack {
@@ -349,7 +350,7 @@ ClassicSignModel load_classic_sign_model(const std::string& file) {
   }
   cv::FileStorage fs;
   try {
-    if (!fs.open(file, cv::FileStorage::READ)) bad_model(file, "not an OpenCV YAML/XML file");
+    if (!detail::open_storage_for_read(file, fs)) bad_model(file, "not an OpenCV YAML/XML file");
   } catch (const cv::Exception& e) {
     bad_model(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
   } catch (const std::invalid_argument&) {

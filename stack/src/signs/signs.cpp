@@ -7,6 +7,7 @@
 #include <opencv2/dnn.hpp>
 
 #include "../check.hpp"
+#include "../storage_guard.hpp"
 #include "auriga/stack/signs.hpp"
 #include "signs_internal.hpp"
 
@@ -140,7 +141,7 @@ SignDistanceModel load_sign_distance(const std::string& file) {
   }
   cv::FileStorage fs;
   try {
-    if (!fs.open(file, cv::FileStorage::READ)) bad_file(file, "not an OpenCV YAML/XML file");
+    if (!detail::open_storage_for_read(file, fs)) bad_file(file, "not an OpenCV YAML/XML file");
   } catch (const cv::Exception& e) {
     bad_file(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
   } catch (const std::invalid_argument&) {

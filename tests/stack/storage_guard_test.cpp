@@ -1,0 +1,116 @@
+// OpenCV storage files read without trusting OpenCV 4.6's YAML parser on malformed text (issue 16):
+// the shapes it does not return on are refused with file:line:column before it sees them, and
+// every well-formed file the stack writes or ships still loads.
+#include <chrono>
+#include <cstdlib>
+#include <future>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "auriga/stack/calibration.hpp"
+#include "auriga/stack/signs.hpp"
+#include "auriga/stack/signs_classic.hpp"
+#include "storage_guard.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using auriga::stack::detail::check_opencv_yaml_shape;
+
+// Runs `load` on a thread and returns the std::invalid_argument message it threw ("" when it
+// returned). OpenCV's parser does not return on these inputs without the guard: a load still
+// running after 30 s fails the test and ends the process (the thread cannot be joined).
+template <class F>
+std::string error_within_time(F load) {
+  std::packaged_task<std::string()> task([load] {
+    try {
+      load();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  });
+  auto result = task.get_future();
+  std::thread(std::move(task)).detach();
+  if (result.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
+    ADD_FAILURE() << "the loader did not return within 30 s";
+    std::cerr << "the loader did not return within 30 s: OpenCV's YAML parser is looping\n";
+    std::_Exit(1);
+  }
+  return result.get();
+}
+
+fs::path known_hangs() { return auriga::test::source_dir() / "tests/fuzz/regressions/sign_classic_model"; }
+
+TEST(StorageGuard, TheFuzzersHangInputsAreRefusedWithTheirLineAndColumn) {
+  // the reduced one: `   - a` (a sequence indented 3) then `Y` at column 0
+  const fs::path minimal = known_hangs() / "hang-minimal-sequence-then-bare-scalar.yml";
+  const std::string e = error_within_time([&] { auriga::stack::load_classic_sign_model(minimal.string()); });
+  EXPECT_NE(e.find(minimal.string() + ":3:1: indented less than the top-level collection above it (column 4)"),
+            std::string::npos)
+      << e;
+  // the 87-byte input libFuzzer found
+  const fs::path found = known_hangs() / "hang-timeout-bbe27faf8d73c5713cfe8036fcf685e5e786f106";
+  const std::string e2 = error_within_time([&] { auriga::stack::load_classic_sign_model(found.string()); });
+  EXPECT_NE(e2.find(found.string() + ":"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("not valid YAML"), std::string::npos) << e2;
+}
+
+TEST(StorageGuard, EveryLoaderOfOpenCvStorageRefusesTheShape) {
+  const fs::path dir = auriga::test::temp_dir("storage_guard");
+  const fs::path bad = dir / "bad.yml";
+  auriga::test::write_file(bad, "%YAML:1.0\n    - a\n\nY\n");
+  const std::string d = error_within_time([&] { auriga::stack::load_sign_distance(bad.string()); });
+  EXPECT_NE(d.find(bad.string() + ":4:1:"), std::string::npos) << d;
+  const std::string c = error_within_time([&] {
+    auriga::stack::CameraModel cam;
+    auriga::stack::read_camera_yaml_text("%YAML:1.0\n   - a\nY\n", "camera.yaml", cam);
+  });
+  EXPECT_NE(c.find("camera.yaml:3:1:"), std::string::npos) << c;
+}
+
+TEST(StorageGuard, TextAfterATopLevelFlowCollectionIsRefused) {
+  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n[1, 2]\nY\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n--- [1, 2] x\n", "f"), std::invalid_argument);
+  try {
+    check_opencv_yaml_shape("%YAML:1.0\n---\n[1,\n  \"]\", 2]\n\n  Y: 1\n", "f.yml");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("f.yml:6:3: text after the top-level flow collection"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(StorageGuard, WellFormedShapesPass) {
+  for (const char* text : {
+           "%YAML:1.0\n---\nkind: a\nlist:\n   - 1\n   - [1, 2,\n  3]\nm: {a: 1}\n",
+           "%YAML:1.0\n   a: 1\n   b: 2\n",                    // an indented top-level map alone
+           "%YAML:1.0\n   a: 1\n# a comment\n\n...\n",         // ended by `...`
+           "%YAML:1.0\n---\n   a: 1\n---\nb: 2\n",              // two documents
+           "%YAML:1.0\r\n---\r\na: 1\r\n   \r\nb: [1]\r\n",     // CRLF
+           "%YAML:1.0\n--- {a: 1} # c\n...\n",                  // a flow document
+           "<?xml version=\"1.0\"?>\n<opencv_storage><a>1</a></opencv_storage>\n",
+           "{\"a\": 1}\n",
+           ""}) {
+    EXPECT_NO_THROW(check_opencv_yaml_shape(text, "f")) << text;
+  }
+}
+
+TEST(StorageGuard, TheShippedModelsStillLoad) {
+  const fs::path models = auriga::test::source_dir() / "stack/models";
+  const auto classic = auriga::stack::load_classic_sign_model((models / "signs_classic.yml.gz").string());
+  EXPECT_EQ(classic.names.size(), 12u);
+  const auto distance = auriga::stack::load_sign_distance((models / "sign_distance.yml").string());
+  (void)distance;
+}
+
+TEST(StorageGuard, AMissingFileIsAClearError) {
+  EXPECT_THROW(auriga::stack::load_sign_distance("/nonexistent/sign_distance.yml"), std::invalid_argument);
+}
+
+}  // namespace
