@@ -7,16 +7,16 @@
 namespace auriga::stack::detail {
 namespace {
 
-bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
-
 [[noreturn]] void bad_shape(const std::string& source, std::size_t line, std::size_t column, const std::string& what) {
   throw std::invalid_argument(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what +
                               " (not valid YAML, and a shape OpenCV's YAML parser does not return on)");
 }
 
+constexpr std::size_t kNone = std::string_view::npos;
+
 // Scans a flow collection ({...} or [...]) from text[pos], which holds its opening bracket,
-// honouring quoted strings. Returns the position after its closing bracket, or npos when the text
-// ends first (OpenCV reports that itself).
+// honouring quoted strings. Returns the position after its closing bracket, or kNone when the
+// text ends first (OpenCV reports that itself).
 std::size_t flow_end(std::string_view text, std::size_t pos) {
   int depth = 0;
   char quote = 0;
@@ -24,80 +24,115 @@ std::size_t flow_end(std::string_view text, std::size_t pos) {
     const char c = text[pos];
     if (quote) {
       if (c == '\\' && quote == '"') ++pos;
-      else if (c == quote) quote = 0;
-      else if (c == '\n') quote = 0;  // OpenCV refuses multi-line strings itself
+      else if (c == quote || c == '\n') quote = 0;  // OpenCV refuses multi-line strings itself
       continue;
     }
     if (c == '"' || c == '\'') quote = c;
     else if (c == '{' || c == '[') ++depth;
     else if ((c == '}' || c == ']') && --depth == 0) return pos + 1;
   }
-  return std::string_view::npos;
+  return kNone;
+}
+
+// The next character from `pos` that OpenCV's skipSpaces stops at: spaces, line ends and
+// comments skipped. kNone at the end of the text.
+std::size_t next_significant(std::string_view text, std::size_t pos) {
+  while (pos < text.size()) {
+    const char c = text[pos];
+    if (c == ' ' || c == '\r' || c == '\n' || c == '\0') ++pos;
+    else if (c == '#') {
+      pos = text.find('\n', pos);
+      if (pos == kNone) return kNone;
+    } else
+      return pos;
+  }
+  return kNone;
+}
+
+bool at(std::string_view text, std::size_t pos, std::string_view s) { return text.substr(pos, s.size()) == s; }
+
+struct Locator {
+  std::string_view text;
+  const std::string& source;
+  [[noreturn]] void fail(std::size_t pos, const std::string& what) const {
+    std::size_t line = 1;
+    for (std::size_t i = 0; i < pos; ++i) line += text[i] == '\n';
+    bad_shape(source, line, column(pos) + 1, what);
+  }
+  std::size_t column(std::size_t pos) const {
+    const std::size_t line_start = pos == 0 ? kNone : text.rfind('\n', pos - 1);
+    return line_start == kNone ? pos : pos - line_start - 1;
+  }
+};
+
+// Where the top-level block collection starting at `pos` ends: the first line (blank and
+// comment lines aside) indented less than its column, or a `...` at its column; kNone when it
+// runs to the end of the text.
+std::size_t block_end(std::string_view text, std::size_t pos, std::size_t root_col) {
+  std::size_t line = text.find('\n', pos);
+  while (line != kNone) {
+    const std::size_t start = line + 1;
+    line = text.find('\n', start);
+    const std::size_t first = text.find_first_not_of(" \r", start);
+    if (first == kNone) return kNone;
+    if (text[first] == '\n' || text[first] == '#') continue;
+    const std::size_t col = first - start;
+    if (col < root_col || (col == root_col && at(text, first, "..."))) return first;
+  }
+  return kNone;
 }
 
 }  // namespace
 
+// A model of the top-level loop of OpenCV 4.6's YAMLParser::parse (persistence_yml.cpp), which is
+// where it loops: (1) after a top-level collection it steps three characters unconditionally,
+// expecting `---` or `...`; anything else sends it past the line into its buffer's stale bytes;
+// (2) looking for the next document, it spins on a `-` that does not begin `---`. Nested
+// collections are left to OpenCV, whose errors there are exceptions.
 void check_opencv_yaml_shape(std::string_view text, const std::string& source) {
-  const std::size_t first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos || text[first] == '<' || text[first] == '{') return;
-
-  // Walk the lines: before a document's top-level collection starts, directives (%), comments,
-  // blank lines and `---` pass; a block collection starting at column c ends at the first line
-  // indented less, which must then be `---` or `...`; a flow collection must be the last thing
-  // of its document.
-  constexpr std::size_t kNone = std::string_view::npos;
-  std::size_t root_col = kNone;  // the current document's top-level block column, none before it starts
-  std::size_t after_flow = kNone;  // the position after a top-level flow collection, once closed
-  std::size_t pos = 0, line_no = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == kNone) end = text.size();
-    const std::size_t line_start = pos;
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    std::size_t col = line.find_first_not_of(' ');
-    if (after_flow != kNone && after_flow > line_start) {
-      // the rest of the line that closed a top-level flow collection
-      col = line.find_first_not_of(' ', after_flow - line_start);
-      if (col == kNone || line[col] == '#') continue;
-      bad_shape(source, line_no, col + 1, "text after the top-level flow collection");
+  const std::size_t first_char = text.find_first_not_of(" \t\r\n");
+  if (first_char == kNone || text[first_char] == '<' || text[first_char] == '{') return;  // XML, JSON
+  const Locator loc{text, source};
+  bool first = true;
+  std::size_t pos = 0;
+  for (;;) {
+    // 1. reach the next document: directives, `---`, or (the first time) a collection's start
+    std::size_t p;
+    for (;;) {
+      p = next_significant(text, pos);
+      if (p == kNone) return;
+      if (text[p] == '%') {
+        pos = text.find('\n', p);
+        if (pos == kNone) return;
+      } else if (at(text, p, "---")) {
+        p += 3;
+        break;
+      } else if (text[p] == '-') {
+        if (!first) loc.fail(p, "a '-' where a new document ('---') must start");
+        break;
+      } else {
+        if (!first) return;  // OpenCV: "The YAML streams must start with '---'", or its syntax error
+        break;
+      }
     }
-    if (col == kNone || line[col] == '#') continue;
-    const std::string_view rest = line.substr(col);
-    const bool boundary = starts_with(rest, "---") || starts_with(rest, "...");
-    if (after_flow != kNone) {
-      if (!boundary) bad_shape(source, line_no, col + 1, "text after the top-level flow collection");
-    } else if (root_col != kNone && col >= root_col) {
-      continue;  // inside the top-level block collection
-    } else if (root_col != kNone && !boundary) {
-      bad_shape(source, line_no, col + 1,
-                "indented less than the top-level collection above it (column " + std::to_string(root_col + 1) + ")");
+    // 2. the document's top-level collection, unless it is empty (`...`)
+    p = next_significant(text, p);
+    if (p == kNone) return;
+    if (!at(text, p, "...")) {
+      const bool flow = text[p] == '{' || text[p] == '[';
+      const std::size_t root_col = loc.column(p);
+      const std::size_t end = flow ? flow_end(text, p) : block_end(text, p, root_col);
+      if (end == kNone) return;  // to the end of the text, or an unclosed flow OpenCV reports
+      // 3. what follows must be the next document's `---` or the end marker `...`
+      p = next_significant(text, end);
+      if (p == kNone) return;
+      if (!at(text, p, "---") && !at(text, p, "..."))
+        loc.fail(p, flow ? std::string("text after the top-level flow collection")
+                         : "indented less than the top-level collection above it (column " +
+                               std::to_string(root_col + 1) + ")");
     }
-    // outside any top-level collection (before the first, or at a document boundary)
-    root_col = kNone;
-    after_flow = kNone;
-    std::size_t start = col;  // where a top-level collection starts on this line, if it does
-    if (rest[0] == '%') continue;  // a directive: OpenCV skips the whole line
-    if (starts_with(rest, "...")) continue;
-    if (starts_with(rest, "---")) {
-      start = line.find_first_not_of(' ', col + 3);
-      if (start == kNone || line[start] == '#') continue;
-    }
-    if (line[start] == '{' || line[start] == '[') {
-      after_flow = flow_end(text, line_start + start);
-      if (after_flow == kNone) return;  // unclosed: OpenCV reports it
-      // re-read from the line holding the closing bracket
-      const std::size_t close_line_start = text.rfind('\n', after_flow - 1);
-      const std::size_t next = close_line_start == kNone ? 0 : close_line_start + 1;
-      for (std::size_t p = line_start; p < next; ++p)
-        if (text[p] == '\n') ++line_no;
-      line_no -= 1;  // the loop counts the closing line again
-      pos = next;
-      continue;
-    }
-    root_col = start;
+    pos = p + 3;
+    first = false;
   }
 }
 

@@ -74,6 +74,16 @@ TEST(StorageGuard, EveryLoaderOfOpenCvStorageRefusesTheShape) {
   EXPECT_NE(c.find("camera.yaml:3:1:"), std::string::npos) << c;
 }
 
+TEST(StorageGuard, ADashWhereTheNextDocumentMustStartIsRefused) {
+  // OpenCV spins on a '-' that is not '---' after a document's end (found by fuzzing, 2108 bytes)
+  const fs::path found = known_hangs() / "hang-timeout-1bbd63edc756f5b5dd263f490f6e0c08327d0e89";
+  const std::string e = error_within_time([&] { auriga::stack::load_classic_sign_model(found.string()); });
+  EXPECT_NE(e.find(found.string() + ":11:4: a '-' where a new document ('---') must start"), std::string::npos) << e;
+  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\na: 1\n...\n- b\n", "f"), std::invalid_argument);
+  // a document ended by '---' is followed by a second '---' in OpenCV's reading
+  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n---\n   a: 1\n---\n- 2\n", "f"), std::invalid_argument);
+}
+
 TEST(StorageGuard, TextAfterATopLevelFlowCollectionIsRefused) {
   EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n[1, 2]\nY\n", "f"), std::invalid_argument);
   EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n--- [1, 2] x\n", "f"), std::invalid_argument);
@@ -91,7 +101,8 @@ TEST(StorageGuard, WellFormedShapesPass) {
            "%YAML:1.0\n---\nkind: a\nlist:\n   - 1\n   - [1, 2,\n  3]\nm: {a: 1}\n",
            "%YAML:1.0\n   a: 1\n   b: 2\n",                    // an indented top-level map alone
            "%YAML:1.0\n   a: 1\n# a comment\n\n...\n",         // ended by `...`
-           "%YAML:1.0\n---\n   a: 1\n---\nb: 2\n",              // two documents
+           "%YAML:1.0\n---\na: 1\n...\n---\nb: 2\n",            // two documents, as OpenCV appends them
+           "%YAML:1.0\na: 1\n...\n%YAML:1.0\n---\n- b\n",         // a directive between them
            "%YAML:1.0\r\n---\r\na: 1\r\n   \r\nb: [1]\r\n",     // CRLF
            "%YAML:1.0\n--- {a: 1} # c\n...\n",                  // a flow document
            "<?xml version=\"1.0\"?>\n<opencv_storage><a>1</a></opencv_storage>\n",
