@@ -75,7 +75,7 @@ CalibrationResult calibrate_camera(const std::vector<cv::Mat>& images, const Cal
 void read_camera_yaml_text(const std::string& text, const std::string& source, CameraModel& cam) {
   cv::Mat k, d;
   int w = 0, h = 0;
-  detail::check_opencv_yaml_shape(text, source);
+  detail::check_opencv_storage_text(text, source);
   try {
     cv::FileStorage fsr(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fsr.isOpened()) throw std::invalid_argument(source + ": not an OpenCV camera YAML");

@@ -39,7 +39,7 @@ std::size_t flow_end(std::string_view text, std::size_t pos) {
 std::size_t next_significant(std::string_view text, std::size_t pos) {
   while (pos < text.size()) {
     const char c = text[pos];
-    if (c == ' ' || c == '\r' || c == '\n' || c == '\0') ++pos;
+    if (c == ' ' || c == '\r' || c == '\n') ++pos;
     else if (c == '#') {
       pos = text.find('\n', pos);
       if (pos == kNone) return kNone;
@@ -89,7 +89,13 @@ std::size_t block_end(std::string_view text, std::size_t pos, std::size_t root_c
 // expecting `---` or `...`; anything else sends it past the line into its buffer's stale bytes;
 // (2) looking for the next document, it spins on a `-` that does not begin `---`. Nested
 // collections are left to OpenCV, whose errors there are exceptions.
-void check_opencv_yaml_shape(std::string_view text, const std::string& source) {
+void check_opencv_storage_text(std::string_view text, const std::string& source) {
+  // OpenCV's parsers take the text as a C string: a NUL inside it crashes the XML one (a null
+  // dereference, found by fuzzing) and no text storage file holds one
+  if (const std::size_t nul = text.find('\0'); nul != kNone) {
+    const Locator loc{text, source};
+    loc.fail(nul, "a NUL byte: not a text file");
+  }
   const std::size_t first_char = text.find_first_not_of(" \t\r\n");
   if (first_char == kNone || text[first_char] == '<' || text[first_char] == '{') return;  // XML, JSON
   const Locator loc{text, source};
@@ -151,7 +157,7 @@ bool open_storage_for_read(const std::string& file, cv::FileStorage& fs) {
   std::string text(static_cast<std::size_t>(size), '\0');
   if (!in.read(text.data(), size)) throw std::invalid_argument(file + ": cannot read the file");
   if (text.empty()) return false;
-  check_opencv_yaml_shape(text, file);
+  check_opencv_storage_text(text, file);
   return fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
 }
 

@@ -17,10 +17,11 @@ namespace auriga::stack::detail {
 /// The largest storage file read whole: the uncompressed classic sign model is ~10 MB.
 inline constexpr std::size_t kMaxStorageBytes = std::size_t{256} << 20;
 
-/// Throws std::invalid_argument "<source>:<line>:<column>: ..." when `text`, read as OpenCV YAML,
-/// has a shape OpenCV's parser does not return on (see above). Such text is never valid YAML.
-/// Text that OpenCV would read as XML or JSON (its first character `<` or `{`) is not checked.
-void check_opencv_yaml_shape(std::string_view text, const std::string& source);
+/// Throws std::invalid_argument "<source>:<line>:<column>: ..." when `text` holds a NUL byte
+/// (OpenCV's XML parser dereferences null on one) or, read as OpenCV YAML, has a shape OpenCV's
+/// parser does not return on (see above); such text is never valid. Text that OpenCV reads as
+/// XML or JSON (its first character `<` or `{`) is otherwise not checked.
+void check_opencv_storage_text(std::string_view text, const std::string& source);
 
 /// Opens `file` for reading: a plain file is read whole (at most kMaxStorageBytes), its YAML shape
 /// checked, and parsed from memory, so the bytes checked are the bytes parsed; a gzip file

@@ -20,7 +20,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using auriga::stack::detail::check_opencv_yaml_shape;
+using auriga::stack::detail::check_opencv_storage_text;
 
 // Runs `load` on a thread and returns the std::invalid_argument message it threw ("" when it
 // returned). OpenCV's parser does not return on these inputs without the guard: a load still
@@ -79,16 +79,29 @@ TEST(StorageGuard, ADashWhereTheNextDocumentMustStartIsRefused) {
   const fs::path found = known_hangs() / "hang-timeout-1bbd63edc756f5b5dd263f490f6e0c08327d0e89";
   const std::string e = error_within_time([&] { auriga::stack::load_classic_sign_model(found.string()); });
   EXPECT_NE(e.find(found.string() + ":11:4: a '-' where a new document ('---') must start"), std::string::npos) << e;
-  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\na: 1\n...\n- b\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\na: 1\n...\n- b\n", "f"), std::invalid_argument);
   // a document ended by '---' is followed by a second '---' in OpenCV's reading
-  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n---\n   a: 1\n---\n- 2\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n---\n   a: 1\n---\n- 2\n", "f"), std::invalid_argument);
+}
+
+TEST(StorageGuard, ANulByteIsRefusedBeforeOpenCvsXmlParserDereferencesNull) {
+  // 24 bytes libFuzzer found: an XML header with two NULs in it; OpenCV 4.6 crashes (SEGV) on it
+  const fs::path found = auriga::test::source_dir() /
+                         "tests/fuzz/regressions/sign_classic_model/crash-xml-nul-72f8cecea9431bcb5bd772ce99cab3d727181570";
+  try {
+    auriga::stack::load_classic_sign_model(found.string());
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(found.string() + ":1:14: a NUL byte"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(check_opencv_storage_text(std::string_view("%YAML:1.0\na: 1\0\n", 17), "f"), std::invalid_argument);
 }
 
 TEST(StorageGuard, TextAfterATopLevelFlowCollectionIsRefused) {
-  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n[1, 2]\nY\n", "f"), std::invalid_argument);
-  EXPECT_THROW(check_opencv_yaml_shape("%YAML:1.0\n--- [1, 2] x\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n[1, 2]\nY\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n--- [1, 2] x\n", "f"), std::invalid_argument);
   try {
-    check_opencv_yaml_shape("%YAML:1.0\n---\n[1,\n  \"]\", 2]\n\n  Y: 1\n", "f.yml");
+    check_opencv_storage_text("%YAML:1.0\n---\n[1,\n  \"]\", 2]\n\n  Y: 1\n", "f.yml");
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("f.yml:6:3: text after the top-level flow collection"), std::string::npos)
@@ -108,7 +121,7 @@ TEST(StorageGuard, WellFormedShapesPass) {
            "<?xml version=\"1.0\"?>\n<opencv_storage><a>1</a></opencv_storage>\n",
            "{\"a\": 1}\n",
            ""}) {
-    EXPECT_NO_THROW(check_opencv_yaml_shape(text, "f")) << text;
+    EXPECT_NO_THROW(check_opencv_storage_text(text, "f")) << text;
   }
 }
 
