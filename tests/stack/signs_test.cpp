@@ -274,6 +274,43 @@ TEST(ClassicSigns, ModelsOpenCvCannotReadOrWithProposalsOutOfRangeAreLoadErrors)
   EXPECT_NO_THROW(det->detect(cv::Mat(120, 160, CV_8UC3, cv::Scalar(0, 0, 200)), 0.0));
 }
 
+// why: cv::ml reads a forest without checking it and maps each split's feature through var_idx
+// with no bounds check: fuzzing found a var_idx that leaves out a feature a split uses (SEGV
+// inside RTrees::read) and a split on feature var_all (the table's end). Both are load errors.
+TEST(ClassicSigns, ForestsWhoseSplitsOrFeatureIndexCvMlWouldReadOutOfBoundsAreLoadErrors) {
+  const auto dir = test::temp_dir("classic_forest_fuzzed");
+  SignsConfig sc;
+  sc.enabled = true;
+  auto message = [&](const std::string& f) {
+    sc.model = f;
+    try {
+      make_sign_detector(sc);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string seed = test::read_file(test::source_dir() / "tests/fuzz/seeds/sign_classic_model/one_tree.yml");
+  ASSERT_EQ(message((test::source_dir() / "tests/fuzz/seeds/sign_classic_model/one_tree.yml").string()), "no error");
+  std::string short_idx = seed;
+  const std::size_t cut = short_idx.find(",287,");
+  ASSERT_NE(cut, std::string::npos);
+  short_idx.erase(cut, short_idx.find(",343,") - cut);  // features 287..342 left out; the tree splits on 341
+  test::write_file(dir / "var_idx.yml", short_idx);
+  const std::string m1 = message((dir / "var_idx.yml").string());
+  EXPECT_NE(m1.find("forest.var_idx: expected the features 0..345 in order"), std::string::npos) << m1;
+  std::string far = seed;
+  far.replace(far.find("var:341"), 7, "var:346");
+  test::write_file(dir / "split.yml", far);
+  const std::string m2 = message((dir / "split.yml").string());
+  EXPECT_NE(m2.find("forest.trees: every split must be on one of the features 0..345"), std::string::npos) << m2;
+  std::string cls = seed;
+  cls.replace(cls.find("norm_class_idx: 0"), 17, "norm_class_idx: 40");
+  test::write_file(dir / "class.yml", cls);
+  const std::string m3 = message((dir / "class.yml").string());
+  EXPECT_NE(m3.find("norm_class_idx 40: expected 0..12"), std::string::npos) << m3;
+}
+
 TEST(PipelineSigns, DetectorRunsAtItsRateOnFramesTheLanesAlreadyHave) {
   // a trained two-class model is enough to exercise the rate logic
   ClassicTrainConfig tc;

@@ -310,6 +310,43 @@ void check_forest_header(const cv::FileNode& f, const std::string& file, int nam
   bool ok = static_cast<int>(var_type.size()) == kClassicFeatureSize + 1 && var_type.back() == 1;
   for (int i = 0; ok && i < kClassicFeatureSize; ++i) ok = var_type[static_cast<std::size_t>(i)] == 0;
   if (!ok) bad_model(file, "forest.var_type: expected " + std::to_string(kClassicFeatureSize) + " ordered variables, then the class");
+  // cv::ml maps each split's feature through var_idx without a bounds check (a var_idx that
+  // leaves out a feature a split uses crashed inside read(): found by fuzzing): the trainer
+  // writes every feature, in order
+  expect("global_var_idx", 1);
+  std::vector<int> var_idx;
+  f["var_idx"] >> var_idx;
+  ok = static_cast<int>(var_idx.size()) == kClassicFeatureSize;
+  for (int i = 0; ok && i < kClassicFeatureSize; ++i) ok = var_idx[static_cast<std::size_t>(i)] == i;
+  if (!ok) bad_model(file, "forest.var_idx: expected the features 0.." + std::to_string(kClassicFeatureSize - 1) + " in order");
+  // categories: none (every feature is ordered): two zero offsets per feature, no category map
+  std::vector<int> cat_ofs;
+  f["cat_ofs"] >> cat_ofs;
+  ok = static_cast<int>(cat_ofs.size()) == 2 * kClassicFeatureSize;
+  for (std::size_t i = 0; ok && i < cat_ofs.size(); ++i) ok = cat_ofs[i] == 0;
+  if (!ok) bad_model(file, "forest.cat_ofs: expected " + std::to_string(2 * kClassicFeatureSize) + " zeros (no categorical feature)");
+  if (!f["cat_map"].empty()) bad_model(file, "forest.cat_map: a classic sign forest has no categorical feature");
+  if (!f["missing_subst"].empty() && (!f["missing_subst"].isSeq() || f["missing_subst"].size() > kClassicFeatureSize + 1u))
+    bad_model(file, "forest.missing_subst: expected at most " + std::to_string(kClassicFeatureSize + 1) + " numbers");
+  // every split of every tree on one of the features (read() checks var <= var_all only, then
+  // indexes a table of var_all entries with it)
+  const cv::FileNode trees = f["trees"];
+  if (!trees.isSeq()) bad_model(file, "forest.trees: expected a list of trees");
+  for (const cv::FileNode& tree : trees) {
+    if (!tree.isMap() || !tree["nodes"].isSeq()) bad_model(file, "forest.trees: every tree must be a map with its nodes");
+    for (const cv::FileNode& node : tree["nodes"]) {
+      if (!node.isMap()) bad_model(file, "forest.trees: every node must be a map");
+      const cv::FileNode splits = node["splits"];
+      if (splits.empty()) continue;
+      if (!splits.isSeq()) bad_model(file, "forest.trees: a node's splits must be a list");
+      for (const cv::FileNode& sp : splits) {
+        const cv::FileNode var = sp.isMap() ? sp["var"] : cv::FileNode();
+        if (!var.isInt() || static_cast<int>(var) < 0 || static_cast<int>(var) >= kClassicFeatureSize)
+          bad_model(file, "forest.trees: every split must be on one of the features 0.." +
+                              std::to_string(kClassicFeatureSize - 1));
+      }
+    }
+  }
   std::vector<int> labels;
   f["class_labels"] >> labels;
   if (labels.empty()) bad_model(file, "forest.class_labels: expected the class labels");
@@ -321,7 +358,7 @@ void check_forest_header(const cv::FileNode& f, const std::string& file, int nam
 
 // the trees as read: every index in range, children after their parent (no cycles), splits on
 // one of the features (all ordered, by the header)
-void check_forest_trees(const cv::ml::RTrees& forest, const std::string& file) {
+void check_forest_trees(const cv::ml::RTrees& forest, const std::string& file, int classes) {
   const auto& nodes = forest.getNodes();
   const auto& splits = forest.getSplits();
   const int nn = static_cast<int>(nodes.size()), ns = static_cast<int>(splits.size());
@@ -330,6 +367,10 @@ void check_forest_trees(const cv::ml::RTrees& forest, const std::string& file) {
     if (r < 0 || r >= nn) bad_model(file, "forest: a tree's root is not one of its nodes");
   for (int i = 0; i < nn; ++i) {
     const auto& n = nodes[static_cast<std::size_t>(i)];
+    // predict() counts a vote for the leaf's class in a table of `classes` entries
+    if (n.classIdx < 0 || n.classIdx >= classes)
+      bad_model(file, "forest: node " + std::to_string(i) + " has norm_class_idx " + std::to_string(n.classIdx) +
+                          ": expected 0.." + std::to_string(classes - 1));
     if (n.split < 0) continue;
     if (n.split >= ns || n.left <= i || n.left >= nn || n.right <= i || n.right >= nn)
       bad_model(file, "forest: node " + std::to_string(i) + " refers to a split or child that does not exist");
@@ -437,7 +478,7 @@ ClassicSignModel read_classic_sign_model(const cv::FileStorage& fs, const std::s
   if (m.forest->getVarCount() != kClassicFeatureSize)
     bad_model(file, "forest: expects " + std::to_string(m.forest->getVarCount()) + " features, this build computes " +
                         std::to_string(kClassicFeatureSize));
-  check_forest_trees(*m.forest, file);
+  check_forest_trees(*m.forest, file, static_cast<int>(forest["class_labels"].size()));
   return m;
 }
 
