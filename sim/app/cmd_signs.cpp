@@ -18,10 +18,11 @@ namespace auriga::app {
 namespace {
 namespace fs = std::filesystem;
 
-// the extension OpenCV's FileStorage reads the format from: .yml, .yaml, .xml, each maybe .gz
+// the extension OpenCV's FileStorage writes the format by: .yml or .yaml, maybe .gz (the stack
+// reads OpenCV YAML only: OpenCV 4.6's XML parser crashes on malformed files, stack/src/storage_guard.hpp)
 std::string storage_ext(const fs::path& p) {
   const std::string name = p.filename().string();
-  for (const char* e : {".yml.gz", ".yaml.gz", ".xml.gz", ".yml", ".yaml", ".xml"}) {
+  for (const char* e : {".yml.gz", ".yaml.gz", ".yml", ".yaml"}) {
     const std::string ext = e;
     if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0) return ext;
   }
@@ -39,7 +40,7 @@ fs::path temp_beside(const fs::path& out) {
 
 void check_out_ext(const fs::path& out) {
   if (storage_ext(out).empty())
-    throw std::invalid_argument(out.string() + ": expected a .yml, .yaml or .xml output file (optionally .gz)");
+    throw std::invalid_argument(out.string() + ": expected a .yml or .yaml output file (optionally .gz; the stack reads OpenCV YAML only)");
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
     throw std::invalid_argument(out.string() + ": its folder does not exist");
 }
@@ -143,7 +144,7 @@ void register_signs(CLI::App& app) {
   auto to = std::make_shared<TrainOptions>();
   auto* ts = train->add_subcommand("signs", "Train the classic sign detector from a YOLO-format dataset");
   ts->add_option("dataset", to->dataset, "dataset folder or its data.yaml")->required();
-  ts->add_option("--out", to->out, "model file (.yml, .yaml or .xml)")->required();
+  ts->add_option("--out", to->out, "model file (.yml or .yaml, optionally .gz)")->required();
   ts->add_option("--splits", to->splits, "splits to train on")->capture_default_str();
   ts->add_option("--trees", to->trees, "random forest size")->capture_default_str()->check(CLI::Range(1, 2000));
   ts->add_option("--max-images", to->max_images, "use at most this many images (0: all)")->check(CLI::Range(0, 100000000));
@@ -153,7 +154,7 @@ void register_signs(CLI::App& app) {
   auto dop = std::make_shared<DistanceOptions>();
   auto* sd = cal->add_subcommand("sign-distance",
                                  "Fit single-camera sign distance: render signs at known distances, fit h = a/(z+b)+c");
-  sd->add_option("--out", dop->out, "calibration file (.yml, .yaml or .xml)")->required();
+  sd->add_option("--out", dop->out, "calibration file (.yml or .yaml, optionally .gz)")->required();
   sd->add_option("--scenario", dop->scenario, "take the camera from this scenario (default: the default scenario's)")
       ->check(CLI::ExistingFile);
   sd->add_option("--model", dop->model, "fit the heights of this detector's boxes (the paper's way); default: truth boxes")

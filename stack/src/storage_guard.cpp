@@ -96,9 +96,15 @@ void check_opencv_storage_text(std::string_view text, const std::string& source)
     const Locator loc{text, source};
     loc.fail(nul, "a NUL byte: not a text file");
   }
-  const std::size_t first_char = text.find_first_not_of(" \t\r\n");
-  if (first_char == kNone || text[first_char] == '<' || text[first_char] == '{') return;  // XML, JSON
   const Locator loc{text, source};
+  // OpenCV's XML parser dereferences null on malformed declarations and tags (`<?xml ve`, 9
+  // bytes: found by fuzzing), so the stack reads YAML only, and parses it as YAML whatever it
+  // starts with
+  const std::size_t first_char = text.find_first_not_of(" \t\r\n");
+  if (first_char == kNone) return;
+  if (text[first_char] == '<')
+    loc.fail(first_char, "an XML file: the stack reads OpenCV YAML storage only (OpenCV 4.6's XML parser crashes on "
+                         "malformed files); write it as .yml");
   bool first = true;
   std::size_t pos = 0;
   for (;;) {
@@ -145,8 +151,16 @@ void check_opencv_storage_text(std::string_view text, const std::string& source)
 bool open_storage_for_read(const std::string& file, cv::FileStorage& fs) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::invalid_argument(file + ": cannot open the file");
-  const bool gz = file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0;
-  if (gz) return fs.open(file, cv::FileStorage::READ);
+  auto ends_with = [&](std::string_view e) {
+    return file.size() >= e.size() && file.compare(file.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends_with(".gz")) {
+    // OpenCV picks the parser by the name inside (.xml.gz: XML, which the stack does not read)
+    if (!ends_with(".yml.gz") && !ends_with(".yaml.gz"))
+      throw std::invalid_argument(file + ": a compressed storage file must be .yml.gz or .yaml.gz (the stack reads "
+                                  "OpenCV YAML only)");
+    return fs.open(file, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+  }
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw std::invalid_argument(file + ": cannot read the file");
@@ -158,7 +172,7 @@ bool open_storage_for_read(const std::string& file, cv::FileStorage& fs) {
   if (!in.read(text.data(), size)) throw std::invalid_argument(file + ": cannot read the file");
   if (text.empty()) return false;
   check_opencv_storage_text(text, file);
-  return fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  return fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
 }
 
 }  // namespace auriga::stack::detail

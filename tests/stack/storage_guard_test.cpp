@@ -97,6 +97,23 @@ TEST(StorageGuard, ANulByteIsRefusedBeforeOpenCvsXmlParserDereferencesNull) {
   EXPECT_THROW(check_opencv_storage_text(std::string_view("%YAML:1.0\na: 1\0\n", 17), "f"), std::invalid_argument);
 }
 
+TEST(StorageGuard, XmlIsRefusedSinceOpenCvsXmlParserCrashesOnMalformedFiles) {
+  // libFuzzer's finds: `<?xml ve` (9 bytes) and a second declaration in a tag: SEGV inside OpenCV
+  const fs::path regressions = auriga::test::source_dir() / "tests/fuzz/regressions";
+  const fs::path decl = regressions / "sign_distance/crash-xml-declaration-3b1e67fe061db51c67baa85da36385c1e35ce530";
+  const fs::path tag = regressions / "sign_classic_model/crash-xml-tag-fdd16aa6d2bad0aed574ce5cd8dcfa79c32450c1";
+  const std::string d = error_within_time([&] { auriga::stack::load_sign_distance(decl.string()); });
+  EXPECT_NE(d.find(decl.string() + ":1:1: an XML file: the stack reads OpenCV YAML storage only"), std::string::npos) << d;
+  const std::string t = error_within_time([&] { auriga::stack::load_classic_sign_model(tag.string()); });
+  EXPECT_NE(t.find(tag.string() + ":1:1: an XML file"), std::string::npos) << t;
+  // even a well-formed one, and a compressed one by its name
+  EXPECT_THROW(check_opencv_storage_text("  <?xml version=\"1.0\"?>\n<opencv_storage/>\n", "f"), std::invalid_argument);
+  const fs::path dir = auriga::test::temp_dir("storage_guard_xml");
+  auriga::test::write_file(dir / "m.xml.gz", "not even gzip");
+  const std::string g = error_within_time([&] { auriga::stack::load_sign_distance((dir / "m.xml.gz").string()); });
+  EXPECT_NE(g.find("must be .yml.gz or .yaml.gz"), std::string::npos) << g;
+}
+
 TEST(StorageGuard, TextAfterATopLevelFlowCollectionIsRefused) {
   EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n[1, 2]\nY\n", "f"), std::invalid_argument);
   EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n--- [1, 2] x\n", "f"), std::invalid_argument);
@@ -118,8 +135,7 @@ TEST(StorageGuard, WellFormedShapesPass) {
            "%YAML:1.0\na: 1\n...\n%YAML:1.0\n---\n- b\n",         // a directive between them
            "%YAML:1.0\r\n---\r\na: 1\r\n   \r\nb: [1]\r\n",     // CRLF
            "%YAML:1.0\n--- {a: 1} # c\n...\n",                  // a flow document
-           "<?xml version=\"1.0\"?>\n<opencv_storage><a>1</a></opencv_storage>\n",
-           "{\"a\": 1}\n",
+           "%YAML:1.0\n{\"a\": 1}\n",
            ""}) {
     EXPECT_NO_THROW(check_opencv_storage_text(text, "f")) << text;
   }
