@@ -1,5 +1,5 @@
 // Fuzz target: the classic sign detector's model file (signs.backend classic, signs.model: an
-// OpenCV YAML/XML written by `aurigasim train signs`), loaded as the stack loads it
+// OpenCV YAML written by `aurigasim train signs`), loaded as the stack loads it
 // (make_sign_detector). A bad file must be std::invalid_argument; a model that loads must give a
 // detector whose detect() does not throw (its contract) on a frame with sign-coloured patches, and
 // whose detections name one of its classes with a score in [0, 1] and a finite box.

@@ -1,5 +1,5 @@
 // Fuzz target: the sign-distance calibration (signs.distance.file, sign_distance.yml of
-// `aurigasim calibrate sign-distance`; OpenCV YAML/XML). A bad file must be
+// `aurigasim calibrate sign-distance`; OpenCV YAML). A bad file must be
 // std::invalid_argument; a calibration that loads must give finite distances within its
 // [min_distance_m, max_distance_m] for every class and box height, and save and load back to
 // the same numbers.

@@ -141,14 +141,14 @@ SignDistanceModel load_sign_distance(const std::string& file) {
   }
   cv::FileStorage fs;
   try {
-    if (!detail::open_storage_for_read(file, fs)) bad_file(file, "not an OpenCV YAML/XML file");
+    if (!detail::open_storage_for_read(file, fs)) bad_file(file, "not an OpenCV YAML file");
   } catch (const cv::Exception& e) {
-    bad_file(file, std::string("not an OpenCV YAML/XML file (") + e.msg + ")");
+    bad_file(file, std::string("not an OpenCV YAML file (") + e.msg + ")");
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {
     // OpenCV's parser lets std::length_error out on some malformed keys (found by fuzzing)
-    bad_file(file, std::string("not an OpenCV YAML/XML file (") + e.what() + ")");
+    bad_file(file, std::string("not an OpenCV YAML file (") + e.what() + ")");
   }
   // OpenCV asserts (cv::Exception) on a node of the wrong kind (a key looked up in a list, a
   // matrix whose data does not match its size): every such file is bad input (found by fuzzing)

@@ -11,7 +11,7 @@
 //  - `classic` (signs_classic.cpp): colour proposals (red, blue, yellow, green paint, lit lamps)
 //    in the part of the image where signs can be, a fixed-size HOG descriptor of each proposal, a
 //    `cv::ml` classifier with a background class, a per-class box correction learnt in training,
-//    per-class NMS. Its model is one OpenCV YAML/XML file (`aurigasim train signs`).
+//    per-class NMS. Its model is one OpenCV YAML file (`aurigasim train signs`).
 //  - `yolo_onnx`: an Ultralytics YOLOv8-format detection export through `cv::dnn`.
 //
 // Loading a model (at construction) reads a file: that is the only file I/O, and it happens
@@ -155,7 +155,7 @@ void fields(Ar& ar, SignDistanceConfig& c) {
 struct SignsConfig {
   bool enabled = false;             // run a detector at all
   SignBackend backend = SignBackend::Classic;
-  std::string model;                // model file (classic: .yml/.xml; yolo_onnx: .onnx)
+  std::string model;                // model file (classic: .yml or .yml.gz; yolo_onnx: .onnx)
   double rate_hz = 10.0;            // Hz, detection rate (on frames the lane pipeline already has)
   double score_threshold = 0.5;     // detections below are dropped
   double nms_iou = 0.45;            // per-class non-maximum suppression overlap
@@ -170,7 +170,7 @@ void fields(Ar& ar, SignsConfig& c) {
   ar("enabled", c.enabled, "", 0, 1, "run the sign detector");
   ar.choice("backend", c.backend, {{"classic", SignBackend::Classic}, {"yolo_onnx", SignBackend::YoloOnnx}},
             "detector backend");
-  ar("model", c.model, "model file (classic: .yml/.xml from aurigasim train signs; yolo_onnx: .onnx)");
+  ar("model", c.model, "model file (classic: .yml or .yml.gz from aurigasim train signs; yolo_onnx: .onnx)");
   ar("rate_hz", c.rate_hz, "Hz", 0.1, 1000, "detection rate (frames are skipped in between)");
   ar("score_threshold", c.score_threshold, "", 0.0, 1.0, "smallest score kept");
   ar("nms_iou", c.nms_iou, "", 0.0, 1.0, "per-class NMS overlap");
