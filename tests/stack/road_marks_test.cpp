@@ -119,8 +119,13 @@ struct Rendered {
       : scenario(sim::default_scenario()),
         road(tracks::preset("paper_fig8").with_features(features)),
         renderer(config(scenario, lighting), road, {}),
-        lanes(sim::pipeline_config(scenario).lanes),
+        lanes(unmasked(sim::pipeline_config(scenario).lanes)),
         detector(RoadMarksConfig{}) {}
+  // the detector reads the binary image before any zebra mask, as Pipeline runs it
+  static LanePipelineConfig unmasked(LanePipelineConfig c) {
+    c.structures.mask_zebra = false;
+    return c;
+  }
   static render::RendererConfig config(const sim::Scenario& s, const std::string& lighting) {
     render::RendererConfig c = sim::renderer_config(s);
     c.lighting = render::lighting_preset(lighting);
