@@ -3,10 +3,14 @@
 // whole entry plan, and the plan spread over the Plan phase's ticks.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <vector>
 #include <string>
 
 #include "auriga/stack/parking.hpp"
+#include "../../stack/src/parking/parking_internal.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -42,23 +46,63 @@ void BM_ParkingPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_ParkingPlan)->Arg(560)->Arg(780)->Unit(benchmark::kMillisecond);
 
-// what one control tick of the Plan phase costs: the k-th batch of plan_budget candidates (the
-// default 64) of the 637, the car standing; the whole search takes ceil(637 / 64) = 10 ticks
-void BM_ParkingPlanTick(benchmark::State& state) {
+// every control tick of the Plan phase, timed one by one: the plan run tick by tick
+// (plan_budget model evaluations each) `reps` times; each tick's time is the least over the
+// repetitions (the same work each time: what is left is the machine's noise), and the counters
+// report the slowest tick, the mean tick, the number of ticks (the car stands that many control
+// ticks: at 100 Hz, ticks / 100 s) and the evaluations of the whole plan. Slots: the sweep's
+// shortest gap (0.56 m), a middling one with the neighbours offset and yawed, a long one.
+void BM_ParkingPlanWorstTick(benchmark::State& state) {
   const ParkingConfig c{.enabled = true};
   const double gap = static_cast<double>(state.range(0)) / 1000.0;
-  const int tick = static_cast<int>(state.range(1));
   SlotMap s{.rear_x_m = 0.0, .front_x_m = gap, .face_y_m = -0.27, .target_y_m = -0.37, .target_x_m = 0.5 * gap - 0.13};
+  if (state.range(1)) {
+    s.rear_face_y_m = -0.27 + 0.02;
+    s.front_face_y_m = -0.27 - 0.015;
+    s.rear_slope = 0.05;
+    s.front_slope = -0.06;
+  }
+  constexpr int reps = 15;
+  std::vector<double> best;
+  long evals = 0;
   ParkPlanner p;
   for (auto _ : state) {
-    state.PauseTiming();
-    p.begin(c, s, 0.0, -1e9);
-    for (int t = 0; t < tick; ++t) p.step(c.plan_budget);
-    state.ResumeTiming();
-    benchmark::DoNotOptimize(p.step(c.plan_budget));
+    for (int r = 0; r < reps; ++r) {
+      p.begin(c, s, 0.0, s.target_x_m + 0.2);
+      for (std::size_t t = 0;; ++t) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const bool done = p.step(c.plan_budget);
+        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        if (t >= best.size()) best.push_back(us);
+        best[t] = std::min(best[t], us);
+        if (done) break;
+      }
+      evals = p.evaluations();
+    }
+    benchmark::DoNotOptimize(p.result());
   }
+  double worst = 0.0, sum = 0.0;
+  for (double b : best) {
+    worst = std::max(worst, b);
+    sum += b;
+  }
+  state.counters["worst_tick_us"] = worst;
+  state.counters["mean_tick_us"] = sum / static_cast<double>(best.size());
+  state.counters["ticks"] = static_cast<double>(best.size());
+  state.counters["evaluations"] = static_cast<double>(evals);
+  state.SetLabel(p.result().ok ? "planned" : "no plan");
 }
-BENCHMARK(BM_ParkingPlanTick)->ArgsProduct({{560, 780}, {0, 3, 6, 9}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ParkingPlanWorstTick)->ArgsProduct({{560, 660, 780}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// the exit's feasibility check (one per exit move, in the tick that starts it)
+void BM_ParkingExitCheck(benchmark::State& state) {
+  const ParkingConfig c{.enabled = true};
+  const double gap = static_cast<double>(state.range(0)) / 1000.0;
+  SlotMap s{.rear_x_m = 0.0, .front_x_m = gap, .face_y_m = -0.27, .target_y_m = -0.37, .target_x_m = 0.5 * gap - 0.13};
+  const RoadPose parked{s.target_x_m, s.target_y_m, 0.0};
+  for (auto _ : state) benchmark::DoNotOptimize(detail::exit_clearance(c, s, parked, 0.0));
+}
+BENCHMARK(BM_ParkingExitCheck)->Arg(560)->Arg(780)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace auriga::stack

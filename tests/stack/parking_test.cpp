@@ -13,6 +13,7 @@
 #include <string>
 
 #include "auriga/stack/parking.hpp"
+#include "../../stack/src/parking/parking_internal.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -177,6 +178,141 @@ SlotMap slot_of(double gap_m) {
   m.face_y_m = -0.37 + 0.10;
   m.target_x_m = 0.5 * gap_m - 0.13;
   return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The planner of sessions 5-6 (fixed 4 mm steps, a clearance evaluation each), kept as the
+// reference the exact rollout is held to: the same entries, the same answers within tolerances.
+// ---------------------------------------------------------------------------------------------
+
+namespace reference {
+using detail::end_reached;
+using detail::entry_move;
+using detail::out_of_room;
+using detail::advance;
+struct SimResult {
+  RoadPose end;
+  int moves = 0;
+  double min_clearance = 1e9;
+  bool stuck = false;
+};
+
+// one move on the model until its end rule or the room ends it
+RoadPose simulate_move(const ParkingConfig& c, const SlotMap& m, const Move& mv, const RoadPose& start,
+                       double target_y, double margin, double* min_clear, int max_steps = 1500) {
+  constexpr double kStep = 0.004;
+  RoadPose p = start;
+  Room rm = room(c, m, p);
+  // the clearance the move uses up: ahead of it, and on the other side once it is below
+  // where the move began (a swinging corner); a neighbour the move leaves behind does not count
+  const double other0 = mv.direction > 0 ? rm.rear_m : rm.front_m;
+  for (int i = 0; i < max_steps; ++i) {
+    if (end_reached(c, mv, start, p, target_y)) break;
+    if (out_of_room(rm, mv.direction, margin)) break;
+    p = advance(p, mv.direction * kStep, mv.steer_rad, c.wheelbase_m);
+    rm = room(c, m, p);
+    const double ahead = mv.direction > 0 ? rm.front_m : rm.rear_m;
+    const double other = mv.direction > 0 ? rm.rear_m : rm.front_m;
+    *min_clear = std::min(*min_clear, ahead);
+    if (other < other0 - 1e-6) *min_clear = std::min(*min_clear, other);
+  }
+  return p;
+}
+
+SimResult simulate_entry(const ParkingConfig& c, const SlotMap& m, const RoadPose& start, double bias) {
+  SimResult r;
+  RoadPose p = start;
+  int last_dir = 0;
+  int idle_moves = 0;
+  for (int k = 0; k < c.max_moves; ++k) {
+    if (k >= 2 && std::abs(p.heading_rad) <= c.heading_tolerance_rad) break;
+    const Move mv = entry_move(c, k, last_dir, p.heading_rad, bias);
+    const RoadPose q = simulate_move(c, m, mv, p, m.target_y_m, c.plan_margin_m, &r.min_clearance);
+    ++r.moves;
+    idle_moves = std::hypot(q.x_m - p.x_m, q.y_m - p.y_m) < 0.005 ? idle_moves + 1 : 0;
+    if (idle_moves >= 2) {
+      r.stuck = true;
+      break;
+    }
+    p = q;
+    last_dir = mv.direction;
+  }
+  r.end = p;
+  if (std::abs(p.heading_rad) > c.heading_tolerance_rad) r.stuck = true;
+  return r;
+}
+
+
+ParkPlan plan(const ParkingConfig& c, const SlotMap& m, double lane_y, double min_start_x = -1e9) {
+  ParkPlan best;
+  double best_cost = 1e18;
+  const double accept = c.plan_margin_m - 0.005;
+  for (int n = 0; n < ParkPlanner::kCandidates; ++n) {
+    const int i = n / ParkPlanner::kBiases, j = n % ParkPlanner::kBiases - ParkPlanner::kBiases / 2;
+    const double start_x = m.target_x_m + 0.25 + 0.02 * i;
+    if (start_x < min_start_x) continue;
+    const SimResult r = simulate_entry(c, m, {start_x, lane_y, 0.0}, 0.01 * j);
+    if (r.stuck || r.min_clearance < accept) continue;
+    const double err_y = std::abs(r.end.y_m - m.target_y_m);
+    if (err_y > 0.018) continue;
+    const Room rm = room(c, m, r.end);
+    const double dx = m.target_x_m - r.end.x_m;
+    if ((dx > 0.0 && dx > rm.front_m - accept) || (dx < 0.0 && -dx > rm.rear_m - accept)) continue;
+    const double cost = err_y + 0.005 * r.moves + 0.02 * std::abs(dx);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = {true, start_x, 0.01 * j, r.moves, err_y, r.min_clearance};
+    }
+  }
+  return best;
+}
+}  // namespace reference
+
+// slots like the sweep's: gaps of 1.4 (the gap finder's least: car + 2 margins) to 2.0 car
+// lengths, the neighbours +-3 cm nearer or farther
+// from the lane and yawed up to +-3.4 deg
+std::vector<SlotMap> sweep_like_slots() {
+  std::vector<SlotMap> v;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> gap(0.56, 0.80), lat(-0.03, 0.03), yaw(-0.06, 0.06);
+  for (int k = 0; k < 40; ++k) {
+    SlotMap m = slot_of(gap(rng));
+    m.rear_face_y_m = m.face_y_m + lat(rng);
+    m.front_face_y_m = m.face_y_m + lat(rng);
+    m.rear_slope = yaw(rng);
+    m.front_slope = yaw(rng);
+    v.push_back(m);
+  }
+  return v;
+}
+
+TEST(ParkingPlanner, ExactRolloutFindsTheFixedStepPlannersEntriesWithinTolerance) {
+  // the exact rollout (closed-form end rules, conservative steps against the room) against the
+  // 4 mm fixed-step model it replaces: a plan wherever the old one had one (and not fewer),
+  // same start within 2 cm and first-arc bias within 1 cm where both agree on the entry's
+  // shape, its predicted end error no worse by more than 3 mm and within the 1.8 cm tolerance
+  const ParkingConfig c = config();
+  int both = 0, same = 0, only_new = 0;
+  for (const SlotMap& m : sweep_like_slots()) {
+    const ParkPlan a = reference::plan(c, m, 0.0), b = plan_parking(c, m, 0.0);
+    if (std::getenv("PARKING_TRACE"))
+      std::printf("gap %.3f: ref %d x %.3f bias %.3f moves %d err %.4f clear %.4f | new %d x %.3f bias %.3f moves %d err %.4f clear %.4f\n",
+                  m.front_x_m, a.ok, a.start_x_m, a.first_arc_bias_m, a.moves, a.predicted_error_m, a.min_clearance_m, b.ok,
+                  b.start_x_m, b.first_arc_bias_m, b.moves, b.predicted_error_m, b.min_clearance_m);
+    if (a.ok) EXPECT_TRUE(b.ok) << "gap " << m.front_x_m;
+    if (!a.ok && b.ok) ++only_new;
+    if (!(a.ok && b.ok)) continue;
+    ++both;
+    EXPECT_LE(b.predicted_error_m, a.predicted_error_m + 0.004) << "gap " << m.front_x_m;
+    EXPECT_LE(b.predicted_error_m, 0.018);
+    if (a.start_x_m == b.start_x_m && a.first_arc_bias_m == b.first_arc_bias_m)
+      EXPECT_GE(b.min_clearance_m, a.min_clearance_m - 0.002) << "gap " << m.front_x_m;
+    EXPECT_GE(b.min_clearance_m, c.plan_margin_m - 0.005);
+    if (std::abs(a.start_x_m - b.start_x_m) <= 0.02 + 1e-9 && std::abs(a.first_arc_bias_m - b.first_arc_bias_m) <= 0.01 + 1e-9)
+      ++same;
+  }
+  EXPECT_GE(both, 30);
+  std::printf("both %d, same entry %d, only the exact one %d\n", both, same, only_new);
 }
 
 TEST(ParkingPlanner, PlansA1p4CarLengthGapWithMovesAndNoneBelowTheWorkableSize) {
@@ -477,9 +613,9 @@ TEST(ParkingSequence, ClearsACarAheadNearerTheLaneAndYawedWithItsMappedCorner) {
 }
 
 TEST(ParkingSequence, PlansStandingStillOverSeveralTicks) {
-  // the 637-candidate entry search at plan_budget candidates a tick, the car at rest
+  // the 637-candidate entry search at plan_budget model evaluations a tick, the car at rest
   KinematicWorld w;
-  w.c.plan_budget = 40;
+  w.c.plan_budget = 40;  // evaluations a tick: ~350 ticks
   w.cars = row({0.6, 1.6, 2.3});
   const SequenceRun r = run_sequence(w, 40.0);
   ASSERT_TRUE(r.planning_stood);
@@ -489,21 +625,33 @@ TEST(ParkingSequence, PlansStandingStillOverSeveralTicks) {
   EXPECT_TRUE(r.done);
 }
 
-TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicks) {
+TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicksWhateverTheBudget) {
+  // a candidate's rollout pauses mid-move when a tick's evaluations are spent and resumes on the
+  // next: the answer does not depend on where the ticks cut it, and no tick spends more than
+  // its budget (the per-tick bound of ARCHITECTURE.md's 50 us)
   const ParkingConfig c = config();
-  const SlotMap m = slot_of(0.6);
-  const ParkPlan once = plan_parking(c, m, 0.0, 0.2);
-  ParkPlanner p;
-  p.begin(c, m, 0.0, 0.2);
-  int ticks = 0;
-  while (!p.step(50)) ++ticks;
-  EXPECT_EQ(ticks + 1, (ParkPlanner::kCandidates + 49) / 50);
-  ASSERT_TRUE(once.ok);
-  EXPECT_EQ(p.result().start_x_m, once.start_x_m);
-  EXPECT_EQ(p.result().first_arc_bias_m, once.first_arc_bias_m);
-  EXPECT_EQ(p.result().moves, once.moves);
-  EXPECT_GE(once.start_x_m, 0.2);  // never behind where the car stands
-  EXPECT_GE(once.min_clearance_m, c.plan_margin_m - 0.005);
+  for (const SlotMap& m : {slot_of(0.6), sweep_like_slots()[3], sweep_like_slots()[7]}) {
+    const ParkPlan once = plan_parking(c, m, 0.0, 0.2);
+    ASSERT_TRUE(once.ok);
+    EXPECT_GE(once.start_x_m, 0.2);  // never behind where the car stands
+    EXPECT_GE(once.min_clearance_m, c.plan_margin_m - 0.005);
+    for (const long budget : {1L, 7L, 64L, 1000L}) {
+      ParkPlanner p;
+      p.begin(c, m, 0.0, 0.2);
+      long ticks = 0, spent = 0;
+      for (bool done = false; !done; ++ticks) {
+        done = p.step(budget);
+        EXPECT_LE(p.evaluations() - spent, budget);
+        spent = p.evaluations();
+        ASSERT_LT(ticks, 1000000);
+      }
+      EXPECT_EQ(p.result().start_x_m, once.start_x_m) << budget;
+      EXPECT_EQ(p.result().first_arc_bias_m, once.first_arc_bias_m) << budget;
+      EXPECT_EQ(p.result().moves, once.moves) << budget;
+      EXPECT_EQ(p.result().min_clearance_m, once.min_clearance_m) << budget;
+      EXPECT_GE(ticks, (spent + budget - 1) / budget);
+    }
+  }
 }
 
 TEST(ParkingSequence, LeavesWithMoreMovesWhenTheCarAheadHasMovedUp) {

@@ -64,6 +64,16 @@ Move entry_move(const ParkingConfig& c, int index, int last_direction, double he
 /// Whether, from `from`, a forward full-lock arc out (capped at exit_heading_rad) and a straight
 /// reach the lane's merge point keeping plan_margin_m + exit_slack_m from the mapped cars.
 bool exit_feasible(const ParkingConfig& c, const SlotMap& m, const RoadPose& from, double lane_y);
-/// The least clearance of that direct exit (-1 when the model's room stops it short).
+/// The least clearance of that direct exit (-1 when the model's room stops it short; below
+/// plan_margin_m + exit_slack_m as soon as it is known to fail).
 double exit_clearance(const ParkingConfig& c, const SlotMap& m, const RoadPose& from, double lane_y);
+
+/// The room around the outline against a slot's precomputed corners.
+Room room(const ParkingConfig& c, const SlotGeometry& g, const RoadPose& p);
+/// The distance the rear axle travels along `m` from `start` until its end rule holds (0: it
+/// holds at the start; infinity: never), solved in closed form on the arc or straight.
+double end_distance(const ParkingConfig& c, const Move& m, const RoadPose& start, double target_y);
+/// The fastest speed of a point of the outline per unit of rear-axle travel along `m` (the
+/// Lipschitz constant of the clearance along the move).
+double outline_speed(const ParkingConfig& c, const Move& m);
 }  // namespace auriga::stack::detail

@@ -241,7 +241,7 @@ void ParkingSequence::finish_search(Seconds t) {
   event(t, "gap", fmt("free stretch from %.3f m to %.3f m", g.start_m, g.end_m) +
                       fmt(", corners at y %.3f / %.3f m", slot_.rear_x_m > -1e8 ? room_face(true) : 0.0,
                           slot_.front_x_m < 1e8 ? room_face(false) : 0.0));
-  // stop, then plan standing (spread over ticks, plan_budget candidates each)
+  // stop, then plan standing (spread over ticks, plan_budget model evaluations each)
   planning_ = false;
   set_phase(ParkingPhase::Plan, t);
 }
@@ -264,7 +264,8 @@ void ParkingSequence::finish_plan(Seconds t) {
   }
   event(t, "plan", fmt("reverse from x %.3f m (first arc bias %.3f m)", plan_.start_x_m, plan_.first_arc_bias_m) +
                        fmt(", %.0f moves, least clearance %.3f m", plan_.moves, plan_.min_clearance_m) +
-                       fmt(", %.0f candidates over %.0f ticks", planner_.tried(), plan_ticks_));
+                       fmt(", %.0f candidates over %.0f ticks", planner_.tried(), plan_ticks_) +
+                       fmt(" (%.0f model evaluations)", static_cast<double>(planner_.evaluations())));
   set_phase(ParkingPhase::Approach, t);
 }
 
@@ -430,7 +431,7 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
       return true;
     }
     case ParkingPhase::Plan: {
-      // standing still while the entry is searched, plan_budget candidates a tick; only
+      // standing still while the entry is searched, plan_budget model evaluations a tick; only
       // starts ahead of where the car stands are tried (it drives forward to its start)
       cmd_ = {0.0, 0.0};
       if (!planning_) {

@@ -64,7 +64,7 @@ struct ParkingConfig {
   double face_map_m = 0.25;             // m, the car ahead's side mapped this far before the gap is planned
   double plan_margin_m = 0.035;         // m, least clearance the planned path keeps to the mapped cars (2-D, corners included)
   double exit_slack_m = 0.01;           // m, a direct exit is taken when it clears the mapped cars by plan_margin_m + this
-  int plan_budget = 64;                 // entry candidates simulated per control tick while planning (standing)
+  int plan_budget = 128;                // model clearance evaluations per control tick while planning (standing; ~0.25 us each)
   // manoeuvre
   double approach_speed_mps = 0.25;     // m/s, to the start pose
   double maneuver_speed_mps = 0.12;     // m/s, every move inside the zone
@@ -108,7 +108,7 @@ void fields(Ar& ar, ParkingConfig& c) {
   ar("face_map_m", c.face_map_m, "m", 0.0, 2.0, "the car ahead's side mapped this far before planning");
   ar("plan_margin_m", c.plan_margin_m, "m", 0.0, 0.5, "least clearance of the planned path to the mapped cars (corners included)");
   ar("exit_slack_m", c.exit_slack_m, "m", 0.0, 0.5, "a direct exit must clear the mapped cars by plan_margin_m + this");
-  ar("plan_budget", c.plan_budget, "", 1, 100000, "entry candidates simulated per control tick while planning");
+  ar("plan_budget", c.plan_budget, "", 1, 100000, "model clearance evaluations of the entry search per control tick while planning");
   ar("approach_speed_mps", c.approach_speed_mps, "m/s", 0.02, 2.0, "speed to the start pose");
   ar("maneuver_speed_mps", c.maneuver_speed_mps, "m/s", 0.02, 1.0, "speed of every move in the zone");
   ar("settle_s", c.settle_s, "s", 0.0, 5.0, "standing still after each steering change");
@@ -254,23 +254,93 @@ struct ParkPlan {
 /// car only drives forward to its start).
 ParkPlan plan_parking(const ParkingConfig& c, const SlotMap& m, double lane_y_m, double min_start_x_m = -1e9);
 
+namespace detail {
+/// A neighbour's corner and its face's direction, precomputed for the clearance.
+struct Corner {
+  bool present = false;
+  double x = 0.0, y = 0.0;     // the corner (road frame, right-side convention)
+  double ca = 1.0, sa = 0.0;   // cos / sin of the face's angle
+  double su = 1.0;             // +1: the car ahead (its quarter-plane is ahead), -1: behind
+};
+struct SlotGeometry {
+  Corner rear, front;
+};
+SlotGeometry geometry(const SlotMap& m);
+
+/// One move on the kinematic model, rolled out exactly (closed-form pose and end rule,
+/// conservative steps against the room) in pieces: advance() spends at most `budget`
+/// clearance evaluations and resumes where it stopped. Internal to the planner.
+class MoveRollout {
+ public:
+  /// `margin`: the room that ends the move; `floor`: a clearance below which the rollout stops
+  /// at once as rejected.
+  void begin(const ParkingConfig& c, const Move& m, const RoadPose& start, double target_y, double margin, double floor);
+  /// True once the move has ended (`budget` is decreased by the evaluations spent); the least
+  /// clearance used up goes into `min_clear`.
+  bool advance(const ParkingConfig& c, const SlotGeometry& g, long& budget, double* min_clear);
+  const RoadPose& pose() const { return pose_; }
+  bool rejected() const { return rejected_; }
+  bool end_reached() const { return by_rule_; }   // ended by its end rule, not by the room
+
+ private:
+  Move mv_;
+  RoadPose start_, pose_;
+  Room room_;
+  double target_y_ = 0.0, margin_ = 0.0, floor_ = 0.0, s_ = 0.0, s_end_ = 0.0, lip_ = 1.0, other0_ = 0.0;
+  bool started_ = false, done_ = false, rejected_ = false, by_rule_ = false, rule_at_end_ = false;
+};
+
+struct EntryResult {
+  RoadPose end;
+  int moves = 0;
+  double min_clearance = 1e9;
+  bool stuck = false;          // not parallel at the end, the room ended two moves in a row, or rejected
+};
+
+/// One entry candidate (the two reverse arcs, then forward and back towards heading 0) as a
+/// resumable sequence of MoveRollouts. Internal to the planner.
+class EntryRollout {
+ public:
+  void begin(const RoadPose& start, double bias);
+  bool advance(const ParkingConfig& c, const SlotMap& m, const SlotGeometry& g, double floor, long& budget);
+  const EntryResult& result() const { return r_; }
+
+ private:
+  double bias_ = 0.0;
+  RoadPose p_;
+  int k_ = 0, last_dir_ = 0, idle_moves_ = 0;
+  bool in_move_ = false, finished_ = false;
+  Move move_;
+  MoveRollout roll_;
+  EntryResult r_;
+};
+}  // namespace detail
+
 /// The same search spread over control ticks: begin(), then step(budget) each tick until it
-/// returns true; result() is then plan_parking's answer (the same candidates, the same order).
+/// returns true; result() is then plan_parking's answer (the same candidates in the same order,
+/// whatever the budget). The budget counts the model's clearance evaluations, each a bounded
+/// amount of work (two outline-to-corner distances and a pose), so a tick's cost is bounded by
+/// the budget whatever the candidate: a candidate's rollout pauses mid-move and resumes.
 class ParkPlanner {
  public:
   void begin(const ParkingConfig& c, const SlotMap& m, double lane_y_m, double min_start_x_m);
-  /// Simulates up to `budget` more candidates; true once every candidate was tried.
-  bool step(int budget);
+  /// Spends at most `budget` more clearance evaluations; true once every candidate was tried.
+  bool step(long budget);
   bool done() const { return next_ >= kCandidates; }
   const ParkPlan& result() const { return best_; }
   int tried() const { return next_; }
+  long evaluations() const { return evaluations_; }   // spent since begin()
   static constexpr int kStarts = 49, kBiases = 13, kCandidates = kStarts * kBiases;
 
  private:
   ParkingConfig c_;
   SlotMap m_;
+  detail::SlotGeometry g_;
   double lane_y_ = 0.0, min_start_x_ = -1e9;
   int next_ = kCandidates;
+  bool in_candidate_ = false;
+  detail::EntryRollout entry_;
+  long evaluations_ = 0;
   ParkPlan best_;
   double best_cost_ = 1e18;
 };
