@@ -389,6 +389,8 @@ struct KinematicWorld {
   std::vector<Box> cars;
   std::mt19937_64 rng{7};
   Command last;
+  // the side sensor stuck at "no echo" while it is between these x (a fault)
+  double side_no_echo_from = 1e9, side_no_echo_to = -1e9;
 
   // distance along the ray to the nearest box side, if within 4 m
   std::optional<double> cast(double ox, double oy, double a) const {
@@ -510,7 +512,10 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s,
     if (k % 10 == 0) {
       seq.on_range(w.range(0, w.c.front_sensor_x_m, 0.0, 0.0));
       seq.on_range(w.range(1, w.c.rear_sensor_x_m, 0.0, M_PI));
-      seq.on_range(w.range(3, w.c.side_sensor_x_m, -0.095, -M_PI / 2));
+      RangeSample side = w.range(3, w.c.side_sensor_x_m, -0.095, -M_PI / 2);
+      const double sx = w.x + w.c.side_sensor_x_m * std::cos(w.yaw);
+      if (sx >= w.side_no_echo_from && sx < w.side_no_echo_to) side = {.stamp_s = w.t, .sensor = 3, .range_m = 8.191, .valid = false};
+      seq.on_range(side);
     }
     if (k == 50) seq.request_parking(0.5, w.t);
     Command cmd{std::clamp(-2.0 * w.y - 1.0 * w.yaw, -0.4, 0.4), 0.3};
@@ -652,6 +657,42 @@ TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicksWhateverTheBudget) {
       EXPECT_GE(ticks, (spent + budget - 1) / budget);
     }
   }
+}
+
+TEST(ParkingSequence, DoesNotTakeAGapMadeByASideSensorStuckAtNoEcho) {
+  // issue 16: a full row (BFMC bays, 0.365 m between cars) and the side sensor stuck at "no
+  // echo" for a car length (0.40 m) from 0.2 m into the space before the second car: the map
+  // shows 0.6 m of free roadside (a gap) and the second car's last 0.165 m as the "car ahead".
+  // The stack names the gap suspect and searches on (then declines: no other gap), no contact.
+  // With the check off (short_car_m 0) the phantom gap is taken: the check is what saves it
+  KinematicWorld w;
+  w.cars = row({0.5, 1.265, 2.03, 2.795, 3.56});
+  w.side_no_echo_from = 1.1;
+  w.side_no_echo_to = 1.5;
+  const SequenceRun r = run_sequence(w, 25.0);
+  EXPECT_TRUE(has(r, "gap_suspect"));
+  EXPECT_FALSE(has(r, "gap"));
+  EXPECT_FALSE(r.parked_seen);
+  EXPECT_TRUE(r.declined);
+  EXPECT_FALSE(r.collided);
+
+  KinematicWorld off;
+  off.c.short_car_m = 0.0;
+  off.cars = w.cars;
+  off.side_no_echo_from = 1.1;
+  off.side_no_echo_to = 1.5;
+  const SequenceRun taken = run_sequence(off, 25.0);
+  EXPECT_FALSE(has(taken, "gap_suspect"));
+  EXPECT_TRUE(has(taken, "gap"));
+
+  // a real gap (the second car absent) reads no echo throughout too, but its car ahead is a
+  // whole car: taken, parked
+  KinematicWorld real;
+  real.cars = row({0.5, 2.03, 2.795, 3.56});
+  const SequenceRun parked = run_sequence(real, 40.0);
+  EXPECT_FALSE(has(parked, "gap_suspect"));
+  EXPECT_TRUE(parked.parked_seen);
+  EXPECT_FALSE(parked.collided);
 }
 
 TEST(ParkingSequence, LeavesWithMoreMovesWhenTheCarAheadHasMovedUp) {

@@ -220,6 +220,42 @@ bool ParkingSequence::move_done(const RoadPose& p) {
   return false;
 }
 
+bool ParkingSequence::gap_suspect(Seconds t) {
+  // a side sensor stuck at "no echo" while it passes a parked car maps the car as free roadside:
+  // the stretch reads no return throughout (a real gap does too), and the stuck ends somewhere
+  // on the car, which then shows up as a "car ahead" shorter than any car before the roadside
+  // is free again (a car length of stuck readings begun in the 0.365 m between two BFMC cars
+  // leaves at most 0.2 m of the next car, mapped ~9 cm shorter by the cone). Such a gap is
+  // not taken: the search goes on beyond the short car
+  const Gap& g = gap_.gap;
+  if (g.open_end) return false;
+  const Gap* next = nullptr;
+  for (const Gap& s : gap_.stretches)
+    if (s.start_m > g.end_m) {
+      next = &s;
+      break;
+    }
+  if (!next || next->start_m - g.end_m >= c_.short_car_m) return false;
+  // the stretch's own readings, away from its ends: the cone sees a neighbour's end face
+  // (depth + car width) tan(fov / 2) = 9 cm into the stretch, and its ends reach into the
+  // neighbours by depth tan(fov / 2)
+  const double edge = 0.5 * c_.width_m + 2.0 * g.neighbour_depth_m * std::tan(0.5 * c_.side_fov_rad) + 0.02;
+  int inside = 0;
+  for (const DepthPoint& d : mapper_.profile()) {
+    if (d.s_m <= g.start_m + edge || d.s_m >= g.end_m - edge) continue;
+    if (d.raw_valid) return false;  // an echo in the stretch: not a sensor stuck at no return
+    ++inside;
+  }
+  if (inside < 10) return false;
+  event(t, "gap_suspect", fmt("the stretch from %.3f m to %.3f m read no echo throughout", g.start_m, g.end_m) +
+                              fmt(" and the car ahead ends %.3f m after it (shorter than short_car_m %.3f m):",
+                                  next->start_m - g.end_m, c_.short_car_m) +
+                              " the side sensor was stuck; searching on beyond");
+  search_from_m_ = next->start_m;
+  gap_ = GapResult{};
+  return true;
+}
+
 void ParkingSequence::finish_search(Seconds t) {
   const Gap& g = gap_.gap;
   // the bay: its centre line from the lane's midline; the neighbours' sides from their depth
@@ -422,6 +458,7 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
         // the car ahead's side mapped along face_map_m before the gap is taken: its corner's
         // depth and slope come from those readings (at the first one only its end is seen)
         if (!gap_.gap.open_end && mapper_.last_s_m() < gap_.gap.end_m + c_.face_map_m) return true;
+        if (gap_suspect(t)) return true;
         fix_road_frame();
         finish_search(t);
       } else if (mapper_.last_s_m() > sign_x_ + c_.sign_ahead_m + c_.search_length_m) {

@@ -62,6 +62,7 @@ struct ParkingConfig {
   // gap
   double margin_m = 0.08;               // m, free length wanted at each end of the car
   double face_map_m = 0.25;             // m, the car ahead's side mapped this far before the gap is planned
+  double short_car_m = 0.20;            // m, a car ahead mapped shorter than this next to an all-no-echo gap: a stuck side sensor (gap_suspect)
   double plan_margin_m = 0.035;         // m, least clearance the planned path keeps to the mapped cars (2-D, corners included)
   double exit_slack_m = 0.01;           // m, a direct exit is taken when it clears the mapped cars by plan_margin_m + this
   int plan_budget = 128;                // model clearance evaluations per control tick while planning (standing; ~0.25 us each)
@@ -105,6 +106,8 @@ void fields(Ar& ar, ParkingConfig& c) {
   ar("free_depth_m", c.free_depth_m, "m", 0.05, 10.0, "a depth at least this is free roadside");
   ar("glitch_length_m", c.glitch_length_m, "m", 0.0, 1.0, "shorter runs are noise, interpolated");
   ar("margin_m", c.margin_m, "m", 0.0, 1.0, "free length wanted at each end of the car");
+  ar("short_car_m", c.short_car_m, "m", 0.0, 2.0,
+     "a car ahead mapped shorter than this next to an all-no-echo gap means a stuck side sensor: gap_suspect");
   ar("face_map_m", c.face_map_m, "m", 0.0, 2.0, "the car ahead's side mapped this far before planning");
   ar("plan_margin_m", c.plan_margin_m, "m", 0.0, 0.5, "least clearance of the planned path to the mapped cars (corners included)");
   ar("exit_slack_m", c.exit_slack_m, "m", 0.0, 0.5, "a direct exit must clear the mapped cars by plan_margin_m + this");
@@ -421,6 +424,7 @@ class ParkingSequence {
   double move_target_y() const;
   void move_finished(Seconds t);
   void finish_search(Seconds t);
+  bool gap_suspect(Seconds t);
   void next_in_move(Seconds t);
   void next_centre_move(Seconds t);
   void next_out_move(Seconds t);
