@@ -27,6 +27,16 @@ bool has_event(const std::vector<TickRecord>& rows, const std::string& e) {
     if (r.events.find(e) != std::string::npos) return true;
   return false;
 }
+// the event itself, not one whose name it begins (parking:gap, not parking:gap_suspect)
+bool has_exact_event(const std::vector<TickRecord>& rows, const std::string& e) {
+  for (const auto& r : rows)
+    for (std::size_t b = 0; b <= r.events.size();) {
+      const std::size_t end = std::min(r.events.find(';', b), r.events.size());
+      if (r.events.compare(b, end - b, e) == 0) return true;
+      b = end + 1;
+    }
+  return false;
+}
 
 TEST(ParkingClosedLoop, ParksInTheFirstFittingGapWaitsLeavesAndDrivesOn) {
   // the shipped scenario, shortened: parked by 26 s in the reference run, back in the lane by 42 s
@@ -94,6 +104,25 @@ TEST(ParkingClosedLoop, ToFSpikesDropoutsAndAStuckSensorMakeNoPhantomGapInAFullZ
   EXPECT_EQ(r.metrics.collisions, 0);
   EXPECT_EQ(r.records.back().parking_phase, "idle");
   EXPECT_GT(r.records.back().station_m, 6.0);  // past the zone, lane keeping
+}
+
+TEST(ParkingClosedLoop, ASideToFStuckAtNoEchoAcrossACarMakesASuspectGapNotAParkingAttempt) {
+  // issue 16: scenarios/parking_tof_stuck.yaml, a full zone and every ToF stuck at "no echo"
+  // for a car length from 0.15 m into a space: the map shows a 0.63 m free stretch (a gap) and
+  // 0.13 m of the car beyond it. The stack names it suspect and declines, no contact; with the
+  // check off the phantom gap is taken and the car reverses into the parked car
+  const RunResult r = run_shipped("parking_tof_stuck.yaml", {"duration_s=24", "outputs.plot=false"}, {});
+  EXPECT_TRUE(has_event(r.records, "fault:tof_stuck_start:s3"));
+  EXPECT_TRUE(has_event(r.records, "parking:gap_suspect"));
+  EXPECT_FALSE(has_exact_event(r.records, "parking:gap"));
+  EXPECT_TRUE(r.metrics.parking.declined);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_GT(r.records.back().station_m, 6.0);  // past the zone, lane keeping
+
+  const RunResult off =
+      run_shipped("parking_tof_stuck.yaml", {"duration_s=24", "outputs.plot=false", "stack.parking.short_car_m=0"}, {});
+  EXPECT_TRUE(has_exact_event(off.records, "parking:gap"));
+  EXPECT_GT(off.metrics.collisions, 0);
 }
 
 TEST(ParkingScenario, ParkingWithoutASideSensorIsAnErrorAtTheRangeList) {

@@ -225,7 +225,8 @@ bool ParkingSequence::gap_suspect(Seconds t) {
   // the stretch reads no return throughout (a real gap does too), and the stuck ends somewhere
   // on the car, which then shows up as a "car ahead" shorter than any car before the roadside
   // is free again (a car length of stuck readings begun in the 0.365 m between two BFMC cars
-  // leaves at most 0.2 m of the next car, mapped ~9 cm shorter by the cone). Such a gap is
+  // leaves at most 0.2 m of the next car, mapped ~9 cm shorter by the cone; a whole car maps
+  // 0.31 m between the free stretches either side). Such a gap is
   // not taken: the search goes on beyond the short car
   const Gap& g = gap_.gap;
   if (g.open_end) return false;

@@ -62,7 +62,7 @@ struct ParkingConfig {
   // gap
   double margin_m = 0.08;               // m, free length wanted at each end of the car
   double face_map_m = 0.25;             // m, the car ahead's side mapped this far before the gap is planned
-  double short_car_m = 0.20;            // m, a car ahead mapped shorter than this next to an all-no-echo gap: a stuck side sensor (gap_suspect)
+  double short_car_m = 0.25;            // m, a car ahead mapped shorter than this next to an all-no-echo gap: a stuck side sensor (gap_suspect)
   double plan_margin_m = 0.035;         // m, least clearance the planned path keeps to the mapped cars (2-D, corners included)
   double exit_slack_m = 0.01;           // m, a direct exit is taken when it clears the mapped cars by plan_margin_m + this
   int plan_budget = 128;                // model clearance evaluations per control tick while planning (standing; ~0.25 us each)
