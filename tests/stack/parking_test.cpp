@@ -391,6 +391,8 @@ struct KinematicWorld {
   Command last;
   // the side sensor stuck at "no echo" while it is between these x (a fault)
   double side_no_echo_from = 1e9, side_no_echo_to = -1e9;
+  // ... stuck on one echo of this range (m) between these x
+  double side_held_m = 0.0, side_held_from = 1e9, side_held_to = -1e9;
 
   // distance along the ray to the nearest box side, if within 4 m
   std::optional<double> cast(double ox, double oy, double a) const {
@@ -515,6 +517,7 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s,
       RangeSample side = w.range(3, w.c.side_sensor_x_m, -0.095, -M_PI / 2);
       const double sx = w.x + w.c.side_sensor_x_m * std::cos(w.yaw);
       if (sx >= w.side_no_echo_from && sx < w.side_no_echo_to) side = {.stamp_s = w.t, .sensor = 3, .range_m = 8.191, .valid = false};
+      if (sx >= w.side_held_from && sx < w.side_held_to) side = {.stamp_s = w.t, .sensor = 3, .range_m = w.side_held_m, .valid = true};
       seq.on_range(side);
     }
     if (k == 50) seq.request_parking(0.5, w.t);
@@ -693,6 +696,23 @@ TEST(ParkingSequence, DoesNotTakeAGapMadeByASideSensorStuckAtNoEcho) {
   EXPECT_FALSE(has(parked, "gap_suspect"));
   EXPECT_TRUE(parked.parked_seen);
   EXPECT_FALSE(parked.collided);
+}
+
+TEST(ParkingSequence, DoesNotTakeAGapMadeByASideSensorStuckOnOneFarEcho) {
+  // the other stuck case: a spike of 1.2 m held, noise-free, across the whole second car: the
+  // map is free from the first car to the third (1.17 m) with whole cars either side, so the
+  // short-car check cannot see it, but no real sensor repeats one reading to the last bit
+  KinematicWorld w;
+  w.cars = row({0.5, 1.265, 2.03, 2.795, 3.56});
+  w.side_held_m = 1.2;
+  w.side_held_from = 1.0;
+  w.side_held_to = 1.75;
+  const SequenceRun r = run_sequence(w, 25.0);
+  EXPECT_TRUE(has(r, "gap_suspect"));
+  EXPECT_FALSE(has(r, "gap"));
+  EXPECT_FALSE(r.parked_seen);
+  EXPECT_TRUE(r.declined);
+  EXPECT_FALSE(r.collided);
 }
 
 TEST(ParkingSequence, LeavesWithMoreMovesWhenTheCarAheadHasMovedUp) {

@@ -226,9 +226,29 @@ bool ParkingSequence::gap_suspect(Seconds t) {
   // on the car, which then shows up as a "car ahead" shorter than any car before the roadside
   // is free again (a car length of stuck readings begun in the 0.365 m between two BFMC cars
   // leaves at most 0.2 m of the next car, mapped ~9 cm shorter by the cone; a whole car maps
-  // 0.31 m between the free stretches either side). Such a gap is
-  // not taken: the search goes on beyond the short car
+  // 0.31 m between the free stretches either side). Such a gap is not taken: the search goes
+  // on beyond the short car
   const Gap& g = gap_.gap;
+  const std::vector<DepthPoint> prof = mapper_.profile();
+  // a sensor stuck on an echo: the same valid reading, to the last bit, kHeldReadings times in a
+  // row within the stretch (a real reading is noisy: even at the VL53L1X's 1 mm steps and 2 mm
+  // of noise, 8 equal readings in a row happen about once in 10^5)
+  constexpr int kHeldReadings = 8;
+  int held = 0;
+  for (std::size_t i = 1; i < prof.size(); ++i) {
+    if (prof[i].s_m < g.start_m || prof[i].s_m > g.end_m) continue;
+    const bool same = prof[i].raw_valid && prof[i - 1].raw_valid && prof[i].raw_m == prof[i - 1].raw_m;
+    held = same ? held + 1 : 0;
+    if (held + 1 >= kHeldReadings) {
+      event(t, "gap_suspect", fmt("the stretch from %.3f m to %.3f m", g.start_m, g.end_m) +
+                                  fmt(" holds one echo (%.4f m) unchanged over %.0f readings: the side sensor was stuck;",
+                                      prof[i].raw_m, kHeldReadings) +
+                                  " searching on beyond");
+      search_from_m_ = g.end_m;
+      gap_ = GapResult{};
+      return true;
+    }
+  }
   if (g.open_end) return false;
   const Gap* next = nullptr;
   for (const Gap& s : gap_.stretches)
@@ -242,7 +262,7 @@ bool ParkingSequence::gap_suspect(Seconds t) {
   // neighbours by depth tan(fov / 2)
   const double edge = 0.5 * c_.width_m + 2.0 * g.neighbour_depth_m * std::tan(0.5 * c_.side_fov_rad) + 0.02;
   int inside = 0;
-  for (const DepthPoint& d : mapper_.profile()) {
+  for (const DepthPoint& d : prof) {
     if (d.s_m <= g.start_m + edge || d.s_m >= g.end_m - edge) continue;
     if (d.raw_valid) return false;  // an echo in the stretch: not a sensor stuck at no return
     ++inside;
