@@ -13,7 +13,8 @@
 #include <string>
 
 #include "auriga/stack/parking.hpp"
-#include "../../stack/src/parking/parking_internal.hpp"
+#include "parking_reference.hpp"
+#include "parking_world.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -180,93 +181,6 @@ SlotMap slot_of(double gap_m) {
   return m;
 }
 
-// ---------------------------------------------------------------------------------------------
-// The planner of sessions 5-6 (fixed 4 mm steps, a clearance evaluation each), kept as the
-// reference the exact rollout is held to: the same entries, the same answers within tolerances.
-// ---------------------------------------------------------------------------------------------
-
-namespace reference {
-using detail::end_reached;
-using detail::entry_move;
-using detail::out_of_room;
-using detail::advance;
-struct SimResult {
-  RoadPose end;
-  int moves = 0;
-  double min_clearance = 1e9;
-  bool stuck = false;
-};
-
-// one move on the model until its end rule or the room ends it
-RoadPose simulate_move(const ParkingConfig& c, const SlotMap& m, const Move& mv, const RoadPose& start,
-                       double target_y, double margin, double* min_clear, int max_steps = 1500) {
-  constexpr double kStep = 0.004;
-  RoadPose p = start;
-  Room rm = room(c, m, p);
-  // the clearance the move uses up: ahead of it, and on the other side once it is below
-  // where the move began (a swinging corner); a neighbour the move leaves behind does not count
-  const double other0 = mv.direction > 0 ? rm.rear_m : rm.front_m;
-  for (int i = 0; i < max_steps; ++i) {
-    if (end_reached(c, mv, start, p, target_y)) break;
-    if (out_of_room(rm, mv.direction, margin)) break;
-    p = advance(p, mv.direction * kStep, mv.steer_rad, c.wheelbase_m);
-    rm = room(c, m, p);
-    const double ahead = mv.direction > 0 ? rm.front_m : rm.rear_m;
-    const double other = mv.direction > 0 ? rm.rear_m : rm.front_m;
-    *min_clear = std::min(*min_clear, ahead);
-    if (other < other0 - 1e-6) *min_clear = std::min(*min_clear, other);
-  }
-  return p;
-}
-
-SimResult simulate_entry(const ParkingConfig& c, const SlotMap& m, const RoadPose& start, double bias) {
-  SimResult r;
-  RoadPose p = start;
-  int last_dir = 0;
-  int idle_moves = 0;
-  for (int k = 0; k < c.max_moves; ++k) {
-    if (k >= 2 && std::abs(p.heading_rad) <= c.heading_tolerance_rad) break;
-    const Move mv = entry_move(c, k, last_dir, p.heading_rad, bias);
-    const RoadPose q = simulate_move(c, m, mv, p, m.target_y_m, c.plan_margin_m, &r.min_clearance);
-    ++r.moves;
-    idle_moves = std::hypot(q.x_m - p.x_m, q.y_m - p.y_m) < 0.005 ? idle_moves + 1 : 0;
-    if (idle_moves >= 2) {
-      r.stuck = true;
-      break;
-    }
-    p = q;
-    last_dir = mv.direction;
-  }
-  r.end = p;
-  if (std::abs(p.heading_rad) > c.heading_tolerance_rad) r.stuck = true;
-  return r;
-}
-
-
-ParkPlan plan(const ParkingConfig& c, const SlotMap& m, double lane_y, double min_start_x = -1e9) {
-  ParkPlan best;
-  double best_cost = 1e18;
-  const double accept = c.plan_margin_m - 0.005;
-  for (int n = 0; n < ParkPlanner::kCandidates; ++n) {
-    const int i = n / ParkPlanner::kBiases, j = n % ParkPlanner::kBiases - ParkPlanner::kBiases / 2;
-    const double start_x = m.target_x_m + 0.25 + 0.02 * i;
-    if (start_x < min_start_x) continue;
-    const SimResult r = simulate_entry(c, m, {start_x, lane_y, 0.0}, 0.01 * j);
-    if (r.stuck || r.min_clearance < accept) continue;
-    const double err_y = std::abs(r.end.y_m - m.target_y_m);
-    if (err_y > 0.018) continue;
-    const Room rm = room(c, m, r.end);
-    const double dx = m.target_x_m - r.end.x_m;
-    if ((dx > 0.0 && dx > rm.front_m - accept) || (dx < 0.0 && -dx > rm.rear_m - accept)) continue;
-    const double cost = err_y + 0.005 * r.moves + 0.02 * std::abs(dx);
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = {true, start_x, 0.01 * j, r.moves, err_y, r.min_clearance};
-    }
-  }
-  return best;
-}
-}  // namespace reference
 
 // slots like the sweep's: gaps of 1.4 (the gap finder's least: car + 2 margins) to 2.0 car
 // lengths, the neighbours +-3 cm nearer or farther
@@ -379,115 +293,6 @@ TEST(ParkingRoom, TurnsAYawedNeighboursCornerWithItsFace) {
 // range sensors cast against box-shaped parked cars.
 // ---------------------------------------------------------------------------------------------
 
-struct Box {
-  double x, y, yaw, l, w;
-};
-
-struct KinematicWorld {
-  ParkingConfig c = config();
-  double x = 0.0, y = 0.0, yaw = 0.0, v = 0.0, steer = 0.0, dist = 0.0, t = 0.0;
-  std::vector<Box> cars;
-  std::mt19937_64 rng{7};
-  Command last;
-  // the side sensor stuck at "no echo" while it is between these x (a fault)
-  double side_no_echo_from = 1e9, side_no_echo_to = -1e9;
-  // ... stuck on one echo of this range (m) between these x
-  double side_held_m = 0.0, side_held_from = 1e9, side_held_to = -1e9;
-
-  // distance along the ray to the nearest box side, if within 4 m
-  std::optional<double> cast(double ox, double oy, double a) const {
-    std::optional<double> best;
-    const double dx = std::cos(a), dy = std::sin(a);
-    for (const Box& b : cars) {
-      const double cb = std::cos(b.yaw), sb = std::sin(b.yaw);
-      const double px = cb * (ox - b.x) + sb * (oy - b.y), py = -sb * (ox - b.x) + cb * (oy - b.y);
-      const double qx = cb * dx + sb * dy, qy = -sb * dx + cb * dy;
-      double t0 = -1e9, t1 = 1e9;
-      auto slab = [&](double p, double q, double h) {
-        if (std::abs(q) < 1e-12) {
-          if (std::abs(p) > h) t0 = 1e9;
-          return;
-        }
-        double a1 = (-h - p) / q, a2 = (h - p) / q;
-        if (a1 > a2) std::swap(a1, a2);
-        t0 = std::max(t0, a1);
-        t1 = std::min(t1, a2);
-      };
-      slab(px, qx, 0.5 * b.l);
-      slab(py, qy, 0.5 * b.w);
-      if (t0 <= t1 && t0 > 0.0 && t0 < 4.0 && (!best || t0 < *best)) best = t0;
-    }
-    return best;
-  }
-  RangeSample range(int sensor, double mx, double my, double myaw) {
-    std::optional<double> best;
-    for (int i = 0; i < 5; ++i) {
-      const double a = yaw + myaw - 0.5 * c.side_fov_rad + c.side_fov_rad * i / 4.0;
-      const auto d = cast(x + std::cos(yaw) * mx - std::sin(yaw) * my, y + std::sin(yaw) * mx + std::cos(yaw) * my, a);
-      if (d && (!best || *d < *best)) best = d;
-    }
-    std::normal_distribution<double> n(0.0, 0.003);
-    RangeSample s{.stamp_s = t, .sensor = sensor, .range_m = best ? *best + n(rng) : 8.191, .valid = bool(best)};
-    return s;
-  }
-  bool collides() const {
-    // car outline corners inside a box, or a box corner inside the car
-    const double xs[2] = {-c.rear_overhang_m, c.front_overhang_m}, ys[2] = {-0.095, 0.095};
-    for (const Box& b : cars) {
-      const double cb = std::cos(b.yaw), sb = std::sin(b.yaw);
-      for (double u : xs)
-        for (double w : ys) {
-          const double px = x + std::cos(yaw) * u - std::sin(yaw) * w - b.x, py = y + std::sin(yaw) * u + std::cos(yaw) * w - b.y;
-          if (std::abs(cb * px + sb * py) < 0.5 * b.l && std::abs(-sb * px + cb * py) < 0.5 * b.w) return true;
-        }
-      for (double su : {-0.5, 0.5})
-        for (double sw : {-0.5, 0.5}) {
-          const double px = b.x + cb * su * b.l - sb * sw * b.w - x, py = b.y + sb * su * b.l + cb * sw * b.w - y;
-          const double u = std::cos(yaw) * px + std::sin(yaw) * py, w = -std::sin(yaw) * px + std::cos(yaw) * py;
-          if (u > xs[0] && u < xs[1] && std::abs(w) < 0.095) return true;
-        }
-    }
-    return false;
-  }
-  // the least distance between the car's outline and a parked car (0 when they touch)
-  double clearance() const {
-    if (collides()) return 0.0;
-    auto outline = [](double x, double y, double yaw, double u0, double u1, double hw) {
-      std::array<std::array<double, 2>, 4> p;
-      const double us[4] = {u0, u1, u1, u0}, vs[4] = {-hw, -hw, hw, hw};
-      for (int i = 0; i < 4; ++i)
-        p[i] = {x + std::cos(yaw) * us[i] - std::sin(yaw) * vs[i], y + std::sin(yaw) * us[i] + std::cos(yaw) * vs[i]};
-      return p;
-    };
-    auto seg = [](const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
-      const double dx = b[0] - a[0], dy = b[1] - a[1];
-      const double t = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-      return std::hypot(q[0] - a[0] - t * dx, q[1] - a[1] - t * dy);
-    };
-    const auto me = outline(x, y, yaw, -c.rear_overhang_m, c.front_overhang_m, 0.095);
-    double d = 1e9;
-    for (const Box& b : cars) {
-      const auto o = outline(b.x, b.y, b.yaw, -0.5 * b.l, 0.5 * b.l, 0.5 * b.w);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          d = std::min(d, seg(me[i], o[j], o[(j + 1) % 4]));
-          d = std::min(d, seg(o[i], me[j], me[(j + 1) % 4]));
-        }
-    }
-    return d;
-  }
-  void physics(const Command& cmd, double dt) {
-    steer += std::clamp(cmd.steer_rad - steer, -10.0 * dt, 10.0 * dt);
-    v += (cmd.speed_mps - v) * (1.0 - std::exp(-dt / 0.08));
-    const double ds = v * dt;
-    yaw += ds * std::tan(steer) / c.wheelbase_m;
-    x += ds * std::cos(yaw);
-    y += ds * std::sin(yaw);
-    dist += ds;
-    t += dt;
-  }
-};
-
 struct SequenceRun {
   std::vector<std::string> events;
   ParkingPhase final_phase = ParkingPhase::Idle;
@@ -557,11 +362,6 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s,
   return r;
 }
 
-std::vector<Box> row(std::initializer_list<double> rear_ends) {
-  std::vector<Box> v;
-  for (double a : rear_ends) v.push_back({a + 0.20, -0.37, 0.0, 0.40, 0.19});
-  return v;
-}
 
 TEST(ParkingSequence, ParksCentredInA1p5CarLengthGapAndLeavesWithoutTouching) {
   // cars behind and ahead of a 0.60 m gap (1.5 car lengths) on the right, 0.37 m from the lane
