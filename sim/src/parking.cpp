@@ -239,7 +239,7 @@ void ParkingJudge::write_fig11(const stack::ParkingSequence& seq, const fs::path
   gp << "set terminal pngcairo size 1100,520 font 'Sans,11'\n";
   gp << "if (!exists(\"outfile\")) outfile = '" << png.filename().string() << "'\n";
   gp << "set output outfile\n";
-  gp << "set title '" << title << "'\n";
+  gp << "set title '" << title << "' noenhanced\n";
   gp << "set xlabel 'road-frame distance since the parking sign was seen (m; encoder + IMU heading)'\n";
   gp << "set ylabel 'side depth (mm; 2000 = out of range)'\n";
   gp << "set yrange [0:2200]\nset grid\nset key outside right top\nset datafile separator ','\n";
@@ -302,7 +302,7 @@ void ParkingJudge::write_fig12(const fs::path& png, const std::string& title) co
   gp << "set terminal pngcairo size 1100,620 font 'Sans,11'\n";
   gp << "if (!exists(\"outfile\")) outfile = '" << png.filename().string() << "'\n";
   gp << "set output outfile\n";
-  gp << "set title '" << title << "'\n";
+  gp << "set title '" << title << "' noenhanced\n";
   gp << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nset grid\nset key outside right top\n";
   gp << "set datafile separator ','\n";
   int id = 1;
