@@ -220,6 +220,8 @@ bool ParkingSequence::move_done(const RoadPose& p) {
   return false;
 }
 
+// true: the gap is not taken this tick (suspect: with an event, and the search goes on beyond;
+// or not decided yet)
 bool ParkingSequence::gap_suspect(Seconds t) {
   // a side sensor stuck at "no echo" while it passes a parked car maps the car as free roadside:
   // the stretch reads no return throughout (a real gap does too), and the stuck ends somewhere
@@ -257,6 +259,14 @@ bool ParkingSequence::gap_suspect(Seconds t) {
       break;
     }
   if (!next || next->start_m - g.end_m >= c_.short_car_m) return false;
+  // the free stretch beyond the short car must be more than a glitch: a spike among the latest
+  // readings looks the same until the next reading on the car repairs it (nothing follows it
+  // yet), so the decision waits until that stretch has held free for 3 glitch lengths
+  if (next->open_end) {
+    double first = mapper_.last_s_m();
+    for (auto it = prof.rbegin(); it != prof.rend() && it->depth_m >= c_.free_depth_m; ++it) first = it->s_m;
+    if (mapper_.last_s_m() - first < 3.0 * c_.glitch_length_m) return true;  // not yet: decide on a later tick
+  }
   // the stretch's own readings, away from its ends: the cone sees a neighbour's end face
   // (depth + car width) tan(fov / 2) = 9 cm into the stretch, and its ends reach into the
   // neighbours by depth tan(fov / 2)
