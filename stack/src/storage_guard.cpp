@@ -131,6 +131,15 @@ void check_opencv_storage_text(std::string_view text, const std::string& source)
     p = next_significant(text, p);
     if (p == kNone) return;
     if (!at(text, p, "...")) {
+      // a type tag (`!!opencv-matrix`, `!A`) before the collection: the collection's column is
+      // where its value starts, which may be on a later line (found by fuzzing: `!A A:d`, then
+      // `-d` at column 0, never returned)
+      if (text[p] == '!') {
+        std::size_t q = p;
+        while (q < text.size() && text[q] != ' ' && static_cast<unsigned char>(text[q]) >= 0x20 && text[q] != 0x7f) ++q;
+        p = next_significant(text, q);
+        if (p == kNone) return;
+      }
       const bool flow = text[p] == '{' || text[p] == '[';
       const std::size_t root_col = loc.column(p);
       const std::size_t end = flow ? flow_end(text, p) : block_end(text, p, root_col);

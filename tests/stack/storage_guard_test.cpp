@@ -97,6 +97,26 @@ TEST(StorageGuard, ANulByteIsRefusedBeforeOpenCvsXmlParserDereferencesNull) {
   EXPECT_THROW(check_opencv_storage_text(std::string_view("%YAML:1.0\na: 1\0\n", 17), "f"), std::invalid_argument);
 }
 
+TEST(StorageGuard, ATypeTagBeforeTheTopLevelCollectionMovesItsColumn) {
+  // libFuzzer (camera_yaml, minimized to 25 bytes): the map after `!A ` starts at column 4, so
+  // `-d` at column 1 ends it on a shape OpenCV never returns on
+  const std::string e = error_within_time([] {
+    auriga::stack::CameraModel cam;
+    auriga::stack::read_camera_yaml_text("%YAML:1.0\n---\n!A A:d\n-d\n-", "camera.yaml", cam);
+  });
+  EXPECT_NE(e.find("camera.yaml:4:1: indented less than the top-level collection above it (column 4)"), std::string::npos)
+      << e;
+  const fs::path found = auriga::test::source_dir() / "tests/fuzz/regressions/camera_yaml/hang-type-tag-6b5bc044c9b5d277f7d6207a2fd646ce3d094e88";
+  const std::string f = error_within_time([&] {
+    auriga::stack::CameraModel cam;
+    auriga::stack::read_camera_yaml(found.string(), cam);
+  });
+  EXPECT_NE(f.find(found.string() + ":4:5: text after the top-level flow collection"), std::string::npos) << f;
+  // a tag on its own line, the collection below it
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n!!opencv-matrix\n   rows: 1\ncols: 1\n", "f"), std::invalid_argument);
+  EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\n--- !!opencv-matrix\nrows: 1\ncols: 1\n", "f"));
+}
+
 TEST(StorageGuard, XmlIsRefusedSinceOpenCvsXmlParserCrashesOnMalformedFiles) {
   // libFuzzer's finds: `<?xml ve` (9 bytes) and a second declaration in a tag: SEGV inside OpenCV
   const fs::path regressions = auriga::test::source_dir() / "tests/fuzz/regressions";
