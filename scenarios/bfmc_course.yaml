@@ -1,15 +1,16 @@
 # One generated BFMC-style lap with every decision of the behaviour layer (docs/stack.md,
-# "Behaviour"), each on a straight of the loop: a parking sign with parked cars in BFMC bays
-# (the stack parks in the 0.78 m gap, waits and leaves), a painted stop line with its stop sign
+# "Behaviour"): a BFMC parking zone (track.features: bays, parked cars, its sign; the stack
+# parks in the 0.78 m gap, waits and leaves), a painted stop line with its stop sign
 # (stand >= 3 s at the line, seen in the bird's-eye view), a zebra crosswalk with its sign and a
 # pedestrian doll on it (slow through the zone, yield to the doll), a cycling traffic light, priority / roundabout /
-# one-way / no-entry signs (recorded), a highway stretch between an entrance and an exit sign
-# (cruise 0.7 m/s) and a stopped car in the lane at the end (stop and wait: overtaking is out of
+# one-way / no-entry signs (recorded), a painted highway section (0.37 m lanes) with its entrance
+# and exit signs (cruise 0.7 m/s) and a stopped car in the lane at the end (stop and wait: overtaking is out of
 # scope). The full stack: lanes, controller and fusion, the classic sign detector with its
 # distance calibration, behaviour, parking.
 # metrics.json judges the rules (stop_ok, red_light_ok, crosswalk_ok, highway_speed_ok,
-# obstacle_ok, parked, rules_broken) against the truth: the painted stop line and crosswalk are
-# road features (track.features, with their signs 0.30 m before them); crosswalk_ok also needs
+# obstacle_ok, parked, rules_broken) against the truth: the stop line, crosswalk, highway section
+# and parking zone are road features (track.features, with their signs 0.30 m before them); the
+# highway speed is judged on the painted section, parked in its bays; crosswalk_ok also needs
 # that the car does not enter the stripes while the doll is on the road and never touches it.
 name: bfmc_course
 seed: 1
@@ -24,6 +25,21 @@ track:
       - {station_m: 6.5}
     crosswalks:
       - {station_m: 8.9}
+    # straight 23.0-28.2 to straight 33.7-37.5 over the curve: the BFMC highway layout (0.37 m
+    # lanes, 4 cm lines, 9/9 cm dashes) from 24.9 to 35.5; its entrance sign 0.30 m before the
+    # start (24.6), its exit sign 0.30 m before the end (35.2)
+    highway:
+      - {station_m: 24.9, length_m: 10.6}
+    # straight 38.7-43.8: four BFMC bays from 40.5 (the parking sign at 40.2); cars the robot's
+    # size in bays 0, 1 (0.13 m forward) and 3 (0.26 m back): a 0.515 m gap the car skips, then
+    # the 0.78 m one it parks in (as scenarios/parking.yaml)
+    parking:
+      - station_m: 40.5
+        bay_count: 4
+        cars:
+          - {bay: 0, color_rgb: [0.45, 0.45, 0.45]}
+          - {bay: 1, offset_long_m: 0.13, color_rgb: [0.25, 0.35, 0.25]}
+          - {bay: 3, offset_long_m: -0.26, color_rgb: [0.45, 0.45, 0.45]}
 start:
   station_m: 38.8
 sim:
@@ -48,23 +64,13 @@ stack:
   parking:
     enabled: true
 props:
-  # parking zone (straight 38.7-43.8): the sign, three cars the robot's size in the bays
-  - {kind: sign, id: 1, sign: parking, station_m: 40.2, offset_m: -0.42, yaw_rad: 3.14159}
-  - {kind: box, id: 11, station_m: 40.7825, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12,
-     color_rgb: [0.45, 0.45, 0.45]}
-  - {kind: box, id: 12, station_m: 41.6975, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12,
-     color_rgb: [0.25, 0.35, 0.25]}
-  - {kind: box, id: 13, station_m: 42.8775, offset_m: -0.555, length_m: 0.40, width_m: 0.19, height_m: 0.12,
-     color_rgb: [0.45, 0.45, 0.45]}
   # straight 15.5-20.7: traffic light, priority
   - {kind: traffic_light, id: 4, light: cycle, cycle_s: [6, 6, 1], station_m: 17.6, offset_m: -0.42,
      yaw_rad: 3.14159}
   - {kind: sign, id: 5, sign: priority, station_m: 20.2, offset_m: -0.42, yaw_rad: 3.14159}
-  # straight 23.0-28.2: highway entrance, roundabout
-  - {kind: sign, id: 6, sign: highway_entrance, station_m: 24.6, offset_m: -0.42, yaw_rad: 3.14159}
-  - {kind: sign, id: 7, sign: roundabout, station_m: 26.6, offset_m: -0.42, yaw_rad: 3.14159}
-  # straight 33.7-37.5: highway exit, one-way, no-entry, a stopped car in the lane
-  - {kind: sign, id: 8, sign: highway_exit, station_m: 35.2, offset_m: -0.42, yaw_rad: 3.14159}
+  # on the highway (its road edge at -0.43 m): roundabout
+  - {kind: sign, id: 7, sign: roundabout, station_m: 26.6, offset_m: -0.49, yaw_rad: 3.14159}
+  # straight 33.7-37.5 after the highway: one-way, no-entry, a stopped car in the lane
   - {kind: sign, id: 9, sign: one_way, station_m: 36.0, offset_m: -0.42, yaw_rad: 3.14159}
   - {kind: sign, id: 10, sign: no_entry, station_m: 36.7, offset_m: -0.42, yaw_rad: 3.14159}
   - {kind: box, id: 30, station_m: 37.5, offset_m: -0.185, color_rgb: [0.7, 0.1, 0.1]}

@@ -105,6 +105,10 @@ JudgeMarks judge_marks(const tracks::Road& road, const std::vector<JudgeMarks::P
     m.crosswalks.push_back({.index = static_cast<int>(i),
                             .station_m = road.centerline().normalize_station(f.crosswalks[i].station_m),
                             .length_m = f.crosswalks[i].length_m});
+  for (std::size_t i = 0; i < f.highway.size(); ++i)
+    m.highway.push_back({.index = static_cast<int>(i),
+                         .station_m = road.centerline().normalize_station(f.highway[i].station_m),
+                         .length_m = f.highway[i].length_m});
   m.pedestrians = pedestrians;
   for (auto& p : m.pedestrians) p.station_m = road.centerline().normalize_station(p.station_m);
   m.actors = std::move(actors);
@@ -192,25 +196,57 @@ RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<P
                                                      c.crosswalk_max_speed_mps)));
     }
   };
+  // the mean speed with the front from x to x_end (judged when the car spent >= 1 s there)
+  const auto judge_highway = [&](double x, double x_end, const std::string& name) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (run.front[i] < x || run.front[i] > x_end) continue;
+      sum += rows[i].speed_mps;
+      ++n;
+    }
+    if (n * run.dt < 1.0) return;  // less than a second on it: not judged
+    ++res.highway.judged;
+    const double mean = sum / n;
+    if (mean >= c.highway_min_speed_mps)
+      ++res.highway.obeyed;
+    else
+      res.highway.broken.push_back(name + fmt(": mean speed %.2f m/s (needs %.2f m/s)", mean, c.highway_min_speed_mps));
+  };
+  enum class Painted { StopLine, Crosswalk, Highway };
   // a sign prop announces a painted feature of its kind when one starts within reach after it
-  const auto painted_after = [&](double sign_station, bool stop) {
-    if (stop) {
-      for (const auto& l : marks.stop_lines)
-        if (forward(sign_station, l.station_m, g.road_length_m) <= c.sign_feature_reach_m) return true;
-    } else {
-      for (const auto& w : marks.crosswalks)
-        if (forward(sign_station, w.station_m, g.road_length_m) <= c.sign_feature_reach_m) return true;
+  const auto painted_after = [&](double sign_station, Painted kind) {
+    const auto near = [&](double s) { return forward(sign_station, s, g.road_length_m) <= c.sign_feature_reach_m; };
+    switch (kind) {
+      case Painted::StopLine:
+        for (const auto& l : marks.stop_lines)
+          if (near(l.station_m)) return true;
+        break;
+      case Painted::Crosswalk:
+        for (const auto& w : marks.crosswalks)
+          if (near(w.station_m)) return true;
+        break;
+      case Painted::Highway:
+        for (const auto& h : marks.highway)
+          if (near(h.station_m)) return true;
+        break;
     }
     return false;
   };
 
   for (const auto& l : marks.stop_lines) judge_stop(l.station_m, "stop line " + std::to_string(l.index));
   for (const auto& w : marks.crosswalks) judge_crosswalk(w.station_m, w.length_m, "crosswalk " + std::to_string(w.index));
+  // the painted highway sections: their true extent, whatever signs stand before them
+  for (const auto& h : marks.highway) {
+    const double settle = std::min(c.highway_settle_m, 0.5 * h.length_m);
+    for (double x : run.passes(h.station_m + settle, 0.0))
+      judge_highway(x, x - settle + h.length_m, "highway section " + std::to_string(h.index));
+  }
 
   for (const auto& p : props) {
     const tracks::Prop& pr = p.prop;
     // stop signs without a painted line: the line at the sign
-    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Stop && !painted_after(p.station_m, true))
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Stop && !painted_after(p.station_m, Painted::StopLine))
       judge_stop(p.station_m + c.stop_line_from_sign_m, "stop sign " + std::to_string(pr.id));
     // traffic lights: never cross on red
     if (pr.kind == tracks::PropKind::TrafficLight) {
@@ -227,10 +263,11 @@ RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<P
       }
     }
     // crosswalk signs without painted stripes: the crosswalk placed from the sign
-    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Crosswalk && !painted_after(p.station_m, false))
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::Crosswalk && !painted_after(p.station_m, Painted::Crosswalk))
       judge_crosswalk(p.station_m + c.crosswalk_from_sign_m, c.crosswalk_length_m, "crosswalk of sign " + std::to_string(pr.id));
-    // highway: from an entrance to the next exit
-    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::HighwayEntrance) {
+    // highway entrance signs without a painted section: from the sign to the next exit sign
+    if (pr.kind == tracks::PropKind::Sign && pr.sign == tracks::SignType::HighwayEntrance &&
+        !painted_after(p.station_m, Painted::Highway)) {
       double exit = std::numeric_limits<double>::infinity();
       for (const auto& q : props) {
         if (q.prop.kind != tracks::PropKind::Sign || q.prop.sign != tracks::SignType::HighwayExit) continue;
@@ -239,24 +276,8 @@ RuleResults judge_rules(const std::vector<TickRecord>& rows, const std::vector<P
         if (d > 0.0) exit = std::min(exit, d);
       }
       if (!std::isfinite(exit)) continue;
-      for (double x : run.passes(p.station_m + c.highway_settle_m, 0.0)) {
-        const double end = x - c.highway_settle_m + exit;
-        double sum = 0.0;
-        int n = 0;
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          if (run.front[i] < x || run.front[i] > end) continue;
-          sum += rows[i].speed_mps;
-          ++n;
-        }
-        if (n * run.dt < 1.0) continue;  // less than a second on it: not judged
-        ++res.highway.judged;
-        const double mean = sum / n;
-        if (mean >= c.highway_min_speed_mps)
-          ++res.highway.obeyed;
-        else
-          res.highway.broken.push_back("highway after sign " + std::to_string(pr.id) +
-                                       fmt(": mean speed %.2f m/s (needs %.2f m/s)", mean, c.highway_min_speed_mps));
-      }
+      for (double x : run.passes(p.station_m + c.highway_settle_m, 0.0))
+        judge_highway(x, x - c.highway_settle_m + exit, "highway after sign " + std::to_string(pr.id));
     }
     // a box in the driving lane: stand before it, never touch it
     if (pr.kind == tracks::PropKind::Box && std::abs(p.offset_m - g.lane_center_m) < g.lane_half_width_m) {

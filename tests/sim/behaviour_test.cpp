@@ -150,6 +150,22 @@ TEST(BehaviourClosedLoop, HighwaySpeedBetweenEntranceAndExit) {
   EXPECT_EQ(hw->obeyed, 1) << broken(m);
 }
 
+// the highway as a road feature: its own signs (entrance before it, exit before its end) switch
+// the speed, and the judge checks the painted section's 37 cm lanes, not the signs
+TEST(BehaviourClosedLoop, PaintedHighwaySectionIsDrivenAtTheHighwaySpeed) {
+  Runner r(straight_features(13.0, "    highway:\n      - {station_m: 2.3, length_m: 4.7}\n",
+                             "  behaviour: {enabled: true}\n"));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* hw = rule(m, "highway");
+  ASSERT_NE(hw, nullptr);
+  EXPECT_EQ(hw->judged, 1);
+  EXPECT_EQ(hw->obeyed, 1) << broken(m);
+  EXPECT_TRUE(has_event(r, "highway_on", "highway entrance"));
+  EXPECT_TRUE(has_event(r, "highway_off", "highway exit"));
+  EXPECT_EQ(m.collisions, 0);
+}
+
 TEST(BehaviourClosedLoop, StoppedCarInTheLaneIsWaitedBehindUntouched) {
   Runner r(straight(9.0, "  - {kind: box, id: 7, station_m: 3.0, offset_m: -0.185}\n"));
   r.run_to_end();

@@ -87,6 +87,30 @@ TEST(ScenarioFeatures, BadFeaturesAreNamedAtTheirFileLineColumn) {
   EXPECT_EQ(e.rfind("s.yaml:13:21: props[0].id = 100001: taken by a road feature's prop", 0), 0u) << e;
 }
 
+// the course's highway and parking zone are features: their bad placements are input errors too
+TEST(ScenarioFeatures, BadHighwaySectionsAreNamedAtTheirFileLineColumn) {
+  // a highway section over a parking zone
+  std::string e = error_of("name: z\ntrack:\n  features:\n    parking:\n      - {station_m: 1}\n"
+                           "    highway:\n      - {station_m: 2, length_m: 3}\n");
+  EXPECT_EQ(e.rfind("s.yaml:5:21: track.features.parking[0].station_m: parking[0].station_m = 1: the zone overlaps a "
+                    "highway section",
+                    0),
+            0u)
+      << e;
+  // two sections overlapping
+  e = error_of("name: z\ntrack:\n  features:\n    highway:\n      - {station_m: 2, length_m: 3}\n"
+               "      - {station_m: 4, length_m: 3}\n");
+  EXPECT_EQ(e.rfind("s.yaml:6:21: track.features.highway[1].station_m: highway[1]: overlaps highway[0]", 0), 0u) << e;
+  // longer than the loop (25 m), and starting past its end
+  e = error_of("name: z\ntrack:\n  features:\n    highway:\n      - {station_m: 2, length_m: 30}\n");
+  EXPECT_NE(e.find("track.features.highway[0].length_m: highway[0].length_m = 30: must be shorter than the loop"),
+            std::string::npos)
+      << e;
+  e = error_of("name: z\ntrack:\n  features:\n    highway:\n      - {station_m: 26}\n");
+  EXPECT_NE(e.find("s.yaml:5:21: track.features.highway[0].station_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be below the road's length 25 m"), std::string::npos) << e;
+}
+
 // Parking maps the roadside with the side ToF sensors: a parked car must be what they hit.
 TEST(ScenarioFeatures, ParkedCarIsHitByTheRightToFRay) {
   const Scenario s = load_scenario_text(kZone, "s.yaml");

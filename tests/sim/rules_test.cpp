@@ -116,6 +116,31 @@ TEST(Rules, HighwayNeedsTheHighwaySpeedBetweenEntranceAndExit) {
   EXPECT_EQ(r.highway.obeyed, 1);
 }
 
+// why: the speed rule belongs to the painted highway (37 cm lanes), not to where its signs stand
+TEST(Rules, HighwayIsJudgedOnThePaintedSectionAndItsSignPropsAreNotJudgedTwice) {
+  JudgeMarks marks;
+  marks.highway.push_back({.index = 0, .station_m = 2.0, .length_m = 4.0});
+  // signs that disagree with the paint: entrance 1.0 m before it, exit at 4.0 (mid-section)
+  const std::vector<PropOnRoad> props = {sign(tracks::SignType::HighwayEntrance, 1.0, 5),
+                                         sign(tracks::SignType::HighwayExit, 4.0, 6)};
+  // fast between the signs only: slow over the painted 4.0 .. 6.0
+  const auto by_signs = drive(16.0, [](double, double front) { return front > 1.0 && front < 4.0 ? 0.7 : 0.4; });
+  const RuleResults r1 = judge_rules(by_signs, props, {}, {}, marks);
+  EXPECT_EQ(r1.highway.judged, 1);
+  EXPECT_EQ(r1.highway.obeyed, 0);
+  ASSERT_EQ(r1.highway.broken.size(), 1u);
+  EXPECT_NE(r1.highway.broken[0].find("highway section 0"), std::string::npos) << r1.highway.broken[0];
+  // fast over the painted section: obeyed, and judged once (not again from the sign)
+  const auto by_paint = drive(16.0, [](double, double front) { return front > 2.0 && front < 6.0 ? 0.7 : 0.4; });
+  const RuleResults r2 = judge_rules(by_paint, props, {}, {}, marks);
+  EXPECT_EQ(r2.highway.judged, 1);
+  EXPECT_EQ(r2.highway.obeyed, 1);
+  // without the paint the signs are the highway: fast between them obeys
+  const RuleResults r3 = judge_rules(by_signs, props, {}, {});
+  EXPECT_EQ(r3.highway.judged, 1);
+  EXPECT_EQ(r3.highway.obeyed, 1);
+}
+
 TEST(Rules, ObstacleInTheLaneNeedsAStandBeforeItAndNoContact) {
   PropOnRoad box;
   box.prop.kind = tracks::PropKind::Box;

@@ -9,8 +9,11 @@
 //                judge.crosswalk_max_speed_mps and touches nothing; its front does not enter
 //                the stripes while a pedestrian walking on that crosswalk is on the road; the
 //                car never touches that pedestrian
-//   highway      between a highway entrance sign and the next exit sign (after
-//                judge.highway_settle_m) the mean speed is >= judge.highway_min_speed_mps
+//   highway      on each painted highway section of the road (from its start +
+//                judge.highway_settle_m to its end) the mean speed is >=
+//                judge.highway_min_speed_mps; a highway entrance sign of the scenario's props
+//                with no painted section within judge.sign_feature_reach_m after it: the same
+//                from the sign (+ settle) to the next exit sign
 //   obstacle     a box standing in the driving lane is not touched, and the car stood with its
 //                front 0..judge.obstacle_max_gap_m before it
 //
@@ -44,7 +47,7 @@ struct JudgeConfig {
   double crosswalk_length_m = 0.5;      // m, along the road
   double crosswalk_max_speed_mps = 0.3; // m/s, on the crosswalk
   double highway_min_speed_mps = 0.6;   // m/s, mean speed on the highway
-  double highway_settle_m = 0.5;        // m, after the entrance sign before the speed counts
+  double highway_settle_m = 0.5;        // m, after the highway's start before the speed counts
   double obstacle_max_gap_m = 0.5;      // m, front to the obstacle while standing, at most
   double sign_feature_reach_m = 1.5;    // m, a sign prop with a painted feature this near after it is that feature's
 };
@@ -60,10 +63,10 @@ void fields(Ar& ar, JudgeConfig& c) {
   ar("crosswalk_length_m", c.crosswalk_length_m, "m", 0.01, 5.0, "crosswalk length along the road");
   ar("crosswalk_max_speed_mps", c.crosswalk_max_speed_mps, "m/s", 0.0, 10.0, "speed limit on a crosswalk");
   ar("highway_min_speed_mps", c.highway_min_speed_mps, "m/s", 0.0, 10.0, "least mean speed on a highway");
-  ar("highway_settle_m", c.highway_settle_m, "m", 0.0, 10.0, "after the entrance sign before the speed counts");
+  ar("highway_settle_m", c.highway_settle_m, "m", 0.0, 10.0, "after the highway's start (painted section, or entrance sign) before the speed counts");
   ar("obstacle_max_gap_m", c.obstacle_max_gap_m, "m", 0.0, 5.0, "front to the obstacle while standing: at most");
   ar("sign_feature_reach_m", c.sign_feature_reach_m, "m", 0.0, 10.0,
-     "a stop / crosswalk sign prop with a painted stop line / crosswalk this near after it announces that one");
+     "a stop / crosswalk / highway entrance sign prop with a painted stop line / crosswalk / highway section this near after it announces that one");
 }
 
 /// One rule over a run: how often it was judged and obeyed, and why it was broken.
@@ -114,12 +117,19 @@ struct JudgeMarks {
     int id = 0;
     double station_m = 0.0;                // the line it walks on
   };
+  struct Highway {
+    int index = 0;                         // in the road's highway sections
+    double station_m = 0.0;                // start of the section
+    double length_m = 0.0;                 // along the road
+  };
   std::vector<StopLine> stop_lines;
   std::vector<Crosswalk> crosswalks;
+  std::vector<Highway> highway;
   std::vector<Pedestrian> pedestrians;
   std::vector<ActorRecord> actors;         // the pedestrians' truth, per control tick (same t_s as the rows)
 };
-/// The road's stop lines and crosswalks, with the scenario's pedestrians and their records.
+/// The road's stop lines, crosswalks and highway sections, with the scenario's pedestrians and
+/// their records.
 JudgeMarks judge_marks(const tracks::Road& road, const std::vector<JudgeMarks::Pedestrian>& pedestrians,
                        std::vector<ActorRecord> actors);
 
