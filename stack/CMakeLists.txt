@@ -33,6 +33,7 @@ add_library(auriga_stack
   src/heading_fusion.cpp
   src/behaviour.cpp
   src/road_marks.cpp
+  src/lane_obstacle.cpp
   src/pipeline.cpp
   src/signs/signs.cpp
   src/signs/classic.cpp

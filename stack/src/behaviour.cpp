@@ -38,6 +38,10 @@ void validate(const BehaviourConfig& c) {
   detail::check_range(p + "highway_speed_mps", c.highway_speed_mps, 0.0, 10.0);
   detail::check_range(p + "parking_trigger_m", c.parking_trigger_m, 0.0, 10.0);
   validate(c.marks);
+  detail::check_int(p + "camera_confirm_frames", c.camera_confirm_frames, 1, 100);
+  detail::check_range(p + "camera_match_m", c.camera_match_m, 0.005, 2.0);
+  detail::check_range(p + "camera_timeout_s", c.camera_timeout_s, 0.001, 10.0);
+  validate(c.camera_obstacle);
   if (c.obstacle_slow_m < c.obstacle_stop_m)
     detail::fail(p + "obstacle_slow_m", c.obstacle_slow_m,
                  "must be >= stack.behaviour.obstacle_stop_m = " + std::to_string(c.obstacle_stop_m));
@@ -102,6 +106,9 @@ void Behaviour::reset() {
   stood_since_ = -1.0;
   zone_end_m_ = 0.0;
   clear_since_ = -1.0;
+  cam_seen_ = 0;
+  cam_cand_at_m_ = 0.0;
+  cam_stamp_s_ = -1e300;
   resume_ = BehaviourState::Cruise;
   after_obstacle_ = BehaviourState::Cruise;
 }
@@ -203,6 +210,18 @@ double Behaviour::profile_speed(double remaining_m, double cruise) const {
   return std::min(cruise, std::max(config_.creep_speed_mps, std::sqrt(2.0 * config_.decel_mps2 * remaining_m)));
 }
 
+void Behaviour::on_camera_obstacle(Seconds stamp_s, bool found, double distance_from_camera_m,
+                                   double odometry_at_capture_m) {
+  if (!found || !std::isfinite(distance_from_camera_m)) {
+    cam_seen_ = 0;
+    return;
+  }
+  const double at = odometry_at_capture_m + distance_from_camera_m;
+  cam_seen_ = cam_seen_ > 0 && std::abs(at - cam_cand_at_m_) <= config_.camera_match_m ? cam_seen_ + 1 : 1;
+  cam_cand_at_m_ = at;
+  if (cam_seen_ >= config_.camera_confirm_frames) cam_stamp_s_ = stamp_s;
+}
+
 const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
   const BehaviourConfig& c = config_;
   const Seconds t = in.t_s;
@@ -214,7 +233,12 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
   out_.request_parking = false;
   front_m_ = in.odometry_m + c.front_from_camera_m;
   const double cruise = highway_ ? c.highway_speed_mps : in.cruise_speed_mps;
-  const double range = in.front_range_valid && std::isfinite(in.front_range_m) ? in.front_range_m : 1e9;
+  const double tof = in.front_range_valid && std::isfinite(in.front_range_m) ? in.front_range_m : 1e9;
+  // the camera's confirmed obstacle, front to its foot now (it stands: carried by odometry)
+  const bool cam_on = cam_seen_ >= c.camera_confirm_frames && t - cam_stamp_s_ <= c.camera_timeout_s + 1e-9;
+  const double cam = cam_on ? std::max(0.0, cam_cand_at_m_ - front_m_) : 1e9;
+  const double range = std::min(tof, cam);
+  const char* cue = cam < tof ? "camera" : "front ToF";
 
   // signs far behind are forgotten (a lap later the same sign is a new one)
   std::erase_if(tracks_, [&](const Track& tr) { return tr.at_m < front_m_ - c.forget_behind_m && tr.id != stop_track_; });
@@ -330,11 +354,11 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
   if (moving_state) {
     if (s == BehaviourState::Crosswalk && range < c.pedestrian_range_m) {
       clear_since_ = -1.0;
-      enter(BehaviourState::CrosswalkYield, t, "yield", metres("crosswalk: front ToF", range));
+      enter(BehaviourState::CrosswalkYield, t, "yield", metres((std::string("crosswalk: ") + cue).c_str(), range));
     } else if (range < c.obstacle_stop_m) {
       clear_since_ = -1.0;
       after_obstacle_ = s;
-      enter(BehaviourState::Obstacle, t, "stop", metres("obstacle: front ToF", range));
+      enter(BehaviourState::Obstacle, t, "stop", metres((std::string("obstacle: ") + cue).c_str(), range));
     }
   }
 
@@ -402,7 +426,7 @@ const BehaviourOutput& Behaviour::step(const BehaviourInput& in) {
         clear_since_ = t;
       } else if (t - clear_since_ >= wait - 1e-9) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "front ToF clear for %.2f s", t - clear_since_);
+        std::snprintf(buf, sizeof buf, "front ToF and camera clear for %.2f s", t - clear_since_);
         enter(out_.state == BehaviourState::CrosswalkYield ? BehaviourState::Crosswalk : after_obstacle_, t, "go", buf);
         clear_since_ = -1.0;
       }

@@ -42,6 +42,7 @@ Pipeline::Pipeline(const PipelineConfig& config)
       controller_(config.controller),
       behaviour_(config.behaviour),
       marks_(config.behaviour.marks),
+      obstacle_(config.behaviour.camera_obstacle, lanes_.preprocessor()),
       parking_(config.parking) {
   validate(config.signs);
   if (config.signs.enabled) {
@@ -197,6 +198,13 @@ void Pipeline::on_camera_lanes(Seconds capture_stamp_s, const cv::Mat& frame_bgr
     const double odo = odometry_at(capture_stamp_s);
     if (tm.marks.stop_line) behaviour_.on_stop_line(capture_stamp_s, tm.marks.stop_line_x_m - cam_x, odo);
     if (tm.marks.crosswalk) behaviour_.on_crosswalk_marks(capture_stamp_s, tm.marks.crosswalk_x_m - cam_x, odo);
+  }
+  // the camera's obstacle cue: a coloured upright object in the lane corridor ahead
+  tm.obstacle = LaneObstacle{};
+  if (config_.behaviour.enabled && config_.behaviour.camera_obstacle.enabled) {
+    tm.obstacle = obstacle_.detect(frame_bgr, est);
+    const double cam_x = config_.lanes.preprocess.camera.mount.x_m;
+    behaviour_.on_camera_obstacle(capture_stamp_s, tm.obstacle.found, tm.obstacle.x_m - cam_x, odometry_at(capture_stamp_s));
   }
 }
 

@@ -140,6 +140,37 @@ TEST(BehaviourClosedLoop, PedestrianOnTheCrosswalkIsYieldedToUntilItIsOff) {
   EXPECT_EQ(m.collisions, 0);
 }
 
+// why: the front ToF sees along a narrow beam; a doll standing in the lane 8 cm off the car's
+// axis is missed by a single-ray ToF, but not by the camera's obstacle cue (stack/lane_obstacle)
+TEST(BehaviourClosedLoop, DollOffTheToFBeamIsYieldedToOnTheCameraCue) {
+  const std::string zebra = "    crosswalks: [{station_m: 3.0}]\n";
+  // one-ray front ToF; the doll stands 8 cm left of the lane centre (in the car's path: the body
+  // is 19 cm wide), walks to the kerb at 9 s
+  const std::string extra =
+      "  behaviour: {enabled: true}\nsim:\n  sensors:\n    range:\n      - {name: front, x_m: 0.33, rays: 1}\n"
+      "actors:\n  pedestrians:\n"
+      "    - {id: 40, station_m: 3.175, from_offset_m: -0.105, to_offset_m: -0.55, schedule_s: [9.0]}\n";
+  Runner r(straight_features(16.0, zebra, extra));
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  const auto* cw = rule(m, "crosswalk");
+  ASSERT_NE(cw, nullptr);
+  EXPECT_EQ(cw->judged, 1);
+  EXPECT_EQ(cw->obeyed, 1) << broken(m);
+  EXPECT_TRUE(has_event(r, "yield", "crosswalk: camera"));
+  EXPECT_EQ(m.collisions, 0);
+  // the same run without the camera cue: the ToF misses the doll and the car runs into it
+  Scenario blind_s = straight_features(16.0, zebra, extra);
+  blind_s.stack.behaviour.camera_obstacle.enabled = false;
+  Runner blind(blind_s);
+  blind.run_to_end();
+  const Metrics mb = blind.metrics();
+  const auto* cwb = rule(mb, "crosswalk");
+  ASSERT_NE(cwb, nullptr);
+  EXPECT_EQ(cwb->obeyed, 0);
+  EXPECT_GT(mb.collisions, 0);
+}
+
 TEST(BehaviourClosedLoop, HighwaySpeedBetweenEntranceAndExit) {
   Runner r(straight(13.0, "  - {kind: sign, id: 1, sign: highway_entrance, station_m: 2.0, offset_m: -0.42, yaw_rad: 3.14159}\n"
                           "  - {kind: sign, id: 2, sign: highway_exit, station_m: 7.0, offset_m: -0.42, yaw_rad: 3.14159}\n"));

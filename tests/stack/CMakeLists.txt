@@ -5,6 +5,7 @@ auriga_add_test(stack_pipeline_test SOURCES pipeline_test.cpp LIBS auriga::stack
 # behaviour layer (issue 15)
 auriga_add_test(stack_behaviour_test SOURCES behaviour_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_test(stack_road_marks_test SOURCES road_marks_test.cpp LIBS auriga::stack auriga::sim auriga::render auriga::tracks LABELS stack)
+auriga_add_test(stack_lane_obstacle_test SOURCES lane_obstacle_test.cpp LIBS auriga::stack auriga::sim auriga::render auriga::tracks LABELS stack)
 # parking (issue 14)
 auriga_add_test(stack_parking_test SOURCES parking_test.cpp LIBS auriga::stack LABELS stack)
 auriga_add_benchmark(bench_parking SOURCES bench_parking.cpp LIBS auriga::stack)

@@ -41,6 +41,8 @@ class Drive {
   std::vector<SignAt> signs;
   std::function<std::optional<double>(double t, double front_odo)> tof = [](double, double) { return std::nullopt; };
   std::function<std::optional<double>(double odo)> stop_line;  // distance from the camera, when seen
+  // the camera's obstacle cue at 30 Hz: the object's foot ahead of the camera, when seen
+  std::function<std::optional<double>(double t, double odo)> camera;
   bool parking_available = false, parking_active = false;
   double cruise = 0.5;
   double t = 0.0, odo = 0.0, speed = 0.0;
@@ -72,6 +74,10 @@ class Drive {
         if (stop_line) {
           if (auto d = stop_line(odo)) b.on_stop_line(t, *d, odo);
         }
+      }
+      if (camera && std::lround(t * 100) % 3 == 0) {
+        const auto c = camera(t, odo);
+        b.on_camera_obstacle(t, c.has_value(), c.value_or(0.0), odo);
       }
       BehaviourInput in;
       in.t_s = t;
@@ -302,6 +308,52 @@ TEST(Behaviour, ObstacleAheadStopsAndWaitsUntilItIsGone) {
   EXPECT_EQ(d.b.state(), BehaviourState::Cruise);
   EXPECT_TRUE(d.has_event("stop", "obstacle"));
   EXPECT_TRUE(d.has_event("go", "clear"));
+}
+
+// the camera sees a pedestrian standing in the lane off the ToF's beam: it yields on the camera
+TEST(Behaviour, CameraObstacleCueYieldsAtTheCrosswalkWithoutTheToF) {
+  Drive d;
+  d.signs = {{SignClass::Crosswalk, 2.0}};
+  // the doll's foot 2.3 m along the path from 2 s to 7 s; the camera sees it up to 1.2 m ahead
+  d.camera = [](double t, double odo) -> std::optional<double> {
+    const double z = 2.3 - odo;
+    if (t < 2.0 || t > 7.0 || z < 0.25 || z > 1.2) return std::nullopt;
+    return z;
+  };
+  d.run(6.0);
+  EXPECT_EQ(d.b.state(), BehaviourState::CrosswalkYield);
+  EXPECT_GT(2.3 - d.front(), 0.0);
+  EXPECT_TRUE(d.has_event("yield", "crosswalk: camera"));
+  d.run(3.2);  // gone at 7 s, then crosswalk_clear_s
+  EXPECT_EQ(d.b.state(), BehaviourState::Crosswalk);
+  EXPECT_TRUE(d.has_event("go", "front ToF and camera clear"));
+}
+
+TEST(Behaviour, CameraObstacleCueStopsBeforeAStoppedCarAndASingleFrameDoesNot) {
+  {
+    Drive d;
+    d.camera = [](double, double odo) -> std::optional<double> {
+      const double z = 2.5 - odo;
+      return z > 0.25 && z < 1.2 ? std::optional<double>(z) : std::nullopt;
+    };
+    d.run(8.0);
+    EXPECT_EQ(d.b.state(), BehaviourState::Obstacle);
+    const double gap = 2.5 - d.front();
+    EXPECT_GT(gap, 0.2);
+    EXPECT_LT(gap, d.config.obstacle_stop_m);
+    EXPECT_TRUE(d.has_event("stop", "obstacle: camera"));
+  }
+  {
+    // one frame only (a false positive of the cue): nothing happens
+    Drive d;
+    d.camera = [](double t, double odo) -> std::optional<double> {
+      if (std::abs(t - 3.0) > 0.015) return std::nullopt;
+      return 2.5 - odo < 0.0 ? std::nullopt : std::optional<double>(0.3);
+    };
+    d.run(8.0);
+    EXPECT_EQ(d.time_in(BehaviourState::Obstacle), 0.0);
+    EXPECT_GT(d.speed, 0.45);
+  }
 }
 
 TEST(Behaviour, HighwayEntranceRaisesTheCruiseSpeedAndTheExitRestoresIt) {

@@ -1,13 +1,19 @@
 // The behaviour layer's cost per control tick (issue 15: <= 50 us): Behaviour::step with a
 // realistic load (a dozen sign tracks, a front ToF reading, sign observations every 10th tick
 // as at a 10 Hz detector under a 100 Hz control loop); and the bird's-eye road marks it reads
-// once per camera frame (RoadMarksDetector::detect + mask_zebra).
+// once per camera frame (RoadMarksDetector::detect + mask_zebra); and the camera's obstacle cue
+// on a 640x480 frame (LaneObstacleDetector::detect), against the whole lane pipeline on the same
+// frame (the perception budget it joins: under 1.5 ms).
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
 #include "auriga/stack/behaviour.hpp"
+#include "auriga/stack/lane.hpp"
+#include "auriga/stack/lane_obstacle.hpp"
 #include "auriga/stack/road_marks.hpp"
+
+#include <opencv2/imgproc.hpp>
 
 namespace {
 
@@ -71,5 +77,43 @@ void BM_RoadMarksPerFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RoadMarksPerFrame);
+
+// a 640x480 frame of the default camera: dark road, two white lane markings, a coloured
+// upright blob (a doll's shirt and trousers) standing in the lane 1 m ahead
+cv::Mat lane_frame(const Preprocessor& pre) {
+  cv::Mat f(pre.image_size(), CV_8UC3, cv::Scalar(40, 40, 42));
+  const auto quad = [&](double x0, double x1, double y0, double y1, const cv::Scalar& bgr) {
+    std::vector<cv::Point> pts;
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+      cv::Point2d px;
+      pre.ground_to_raw(x, y, px);
+      pts.emplace_back(static_cast<int>(px.x), static_cast<int>(px.y));
+    }
+    cv::fillConvexPoly(f, pts, bgr);
+  };
+  quad(0.3, 3.0, 0.165, 0.185, cv::Scalar(235, 235, 235));
+  quad(0.3, 3.0, -0.185, -0.165, cv::Scalar(235, 235, 235));
+  cv::rectangle(f, cv::Rect(300, 200, 40, 100), cv::Scalar(20, 140, 220), cv::FILLED);
+  cv::rectangle(f, cv::Rect(305, 300, 30, 40), cv::Scalar(150, 60, 50), cv::FILLED);
+  return f;
+}
+
+void BM_CameraObstaclePerFrame(benchmark::State& state) {
+  LanePipeline lanes(LanePipelineConfig{});
+  const cv::Mat frame = lane_frame(lanes.preprocessor());
+  const LaneEstimate est = lanes.process(frame).estimate;
+  LaneObstacleDetector d(LaneObstacleConfig{}, lanes.preprocessor());
+  for (auto _ : state) benchmark::DoNotOptimize(d.detect(frame, est).x_m);
+  state.counters["found"] = d.detect(frame, est).found ? 1 : 0;
+}
+BENCHMARK(BM_CameraObstaclePerFrame);
+
+// the lane pipeline on the same frame: the perception stage the cue is added to
+void BM_LanePipelineSameFrame(benchmark::State& state) {
+  LanePipeline lanes(LanePipelineConfig{});
+  const cv::Mat frame = lane_frame(lanes.preprocessor());
+  for (auto _ : state) benchmark::DoNotOptimize(lanes.process(frame).estimate.distance_error_m);
+}
+BENCHMARK(BM_LanePipelineSameFrame);
 
 }  // namespace

@@ -16,7 +16,8 @@
 //     -> light_stop      a confirmed red or yellow light ahead, far enough to stop before it
 //     -> crosswalk       the front comes within crosswalk_slow_before_m of a confirmed crosswalk sign
 //                        or of confirmed zebra markings in the bird's-eye view
-//     -> obstacle        the front ToF reads less than obstacle_stop_m outside a crosswalk
+//     -> obstacle        the front ToF (or the camera's obstacle cue) reads less than obstacle_stop_m
+//                        outside a crosswalk
 //     -> parking         a confirmed parking sign, with a parking sequence available
 //   stop_approach  speed min(cruise, sqrt(2 a d)) down to the point stop_gap_m before the line
 //     -> stop_hold       the front reached that point (d <= 0) and the car stands
@@ -25,16 +26,22 @@
 //   light_stop     the same profile to light_stop_gap_m before the light, then standing
 //     -> cruise          the light is confirmed green (or no longer ahead)
 //   crosswalk      crosswalk_speed_mps through the zone (crosswalk_zone_m after the sign)
-//     -> crosswalk_yield the front ToF reads less than pedestrian_range_m (someone on it)
+//     -> crosswalk_yield the front ToF or the camera's cue reads less than pedestrian_range_m
+//                        (someone on it)
 //     -> cruise          the rear left the zone
 //   crosswalk_yield speed 0
-//     -> crosswalk       the ToF has been clear for crosswalk_clear_s (the pedestrian, out of
-//                        the ToF's view, walks on across the other lane)
+//     -> crosswalk       ToF and camera have been clear for crosswalk_clear_s (the pedestrian,
+//                        out of their view, walks on across the other lane)
 //   obstacle       speed 0 (overtaking is out of scope)
-//     -> cruise          the ToF has been clear for clear_s
+//     -> cruise          ToF and camera have been clear for clear_s
 //   parking        the parking sequence drives (Pipeline hands the command over)
 //     -> cruise          the parking sequence is no longer active
 //
+// "Range" below is the nearer of the front ToF reading and the camera's confirmed obstacle
+// (LaneObstacleDetector: a coloured upright object in the lane corridor, its foot's distance on
+// the ground plane, carried to the front by odometry): the camera sees a pedestrian standing in
+// the lane off the ToF's narrow beam; the ToF remains the last line for what the camera misses
+// (grey objects, a lane estimate thrown off).
 // From every state but parking, an obstacle closer than obstacle_stop_m stops the car
 // (crosswalk_yield inside a crosswalk zone, obstacle elsewhere); a stop the car was
 // approaching is resumed afterwards. Priority, roundabout, one-way and no-entry signs are
@@ -49,6 +56,7 @@
 #include <string>
 #include <vector>
 
+#include "auriga/stack/lane_obstacle.hpp"
 #include "auriga/stack/road_marks.hpp"
 #include "auriga/stack/signs.hpp"
 #include "auriga/stack/types.hpp"
@@ -94,6 +102,12 @@ struct BehaviourConfig {
   double parking_trigger_m = 1.05;       // m, hand over when the front is this close to the parking sign
   // the bird's-eye cues (Pipeline runs the detector on each frame's binary bird's-eye image)
   RoadMarksConfig marks;
+  // the camera's obstacle cue (Pipeline runs LaneObstacleDetector on each camera frame): beside
+  // the front ToF, it feeds the crosswalk yield, the obstacle stop and the slowing down
+  LaneObstacleConfig camera_obstacle;
+  int camera_confirm_frames = 2;         // consecutive frames agreeing before the cue counts
+  double camera_match_m = 0.1;           // m, sightings this close (along the path) agree
+  double camera_timeout_s = 0.2;         // s, an older confirmed sighting counts as none
 };
 void validate(const BehaviourConfig& c);
 template <class Ar>
@@ -128,6 +142,10 @@ void fields(Ar& ar, BehaviourConfig& c) {
   ar("highway_speed_mps", c.highway_speed_mps, "m/s", 0.0, 10.0, "cruise speed on a highway");
   ar("parking_trigger_m", c.parking_trigger_m, "m", 0.0, 10.0, "hand over to parking this close to the sign");
   ar("marks", c.marks, "stop lines and zebra crosswalks in the bird's-eye view (road_marks.hpp)");
+  ar("camera_obstacle", c.camera_obstacle, "coloured upright objects in the lane corridor ahead, from the camera (lane_obstacle.hpp)");
+  ar("camera_confirm_frames", c.camera_confirm_frames, "", 1, 100, "consecutive camera frames agreeing before the obstacle cue counts");
+  ar("camera_match_m", c.camera_match_m, "m", 0.005, 2.0, "camera obstacle sightings this close along the path agree");
+  ar("camera_timeout_s", c.camera_timeout_s, "s", 0.001, 10.0, "an older confirmed camera obstacle counts as none");
 }
 
 /// The behaviour states (see the top of this file).
@@ -175,6 +193,12 @@ class Behaviour {
   /// of the camera: once confirmed like a sign, a crosswalk zone like a crosswalk sign's (from
   /// crosswalk_slow_before_m before the markings to marks_zone_m after them), also without the sign.
   void on_crosswalk_marks(Seconds stamp_s, double distance_from_camera_m, double odometry_at_capture_m);
+  /// The camera's obstacle cue on the frame captured at `stamp_s` (odometry
+  /// `odometry_at_capture_m`): `found` with the object's foot `distance_from_camera_m` ahead of
+  /// the camera. Once camera_confirm_frames consecutive frames agree within camera_match_m it
+  /// counts like a front ToF reading (the nearer of the two acts), until camera_timeout_s after
+  /// the last agreeing frame; a frame without it resets the count.
+  void on_camera_obstacle(Seconds stamp_s, bool found, double distance_from_camera_m, double odometry_at_capture_m);
   /// One control tick.
   const BehaviourOutput& step(const BehaviourInput& in);
   void reset();
@@ -220,7 +244,11 @@ class Behaviour {
   Seconds stood_since_ = -1.0;          // stop_hold: when the car came to stand
   // crosswalk zone (odometry of the front)
   double zone_end_m_ = 0.0;
-  Seconds clear_since_ = -1.0;          // ToF clear since (yield, obstacle)
+  Seconds clear_since_ = -1.0;          // ToF and camera clear since (yield, obstacle)
+  // the camera's obstacle cue (odometry of the object's foot)
+  double cam_cand_at_m_ = 0.0;
+  int cam_seen_ = 0;                    // consecutive frames that agreed
+  Seconds cam_stamp_s_ = -1e300;        // capture stamp of the last confirmed sighting
   BehaviourState resume_ = BehaviourState::Cruise;  // after a stop: cruise, or a crosswalk zone the stop was in
   BehaviourState after_obstacle_ = BehaviourState::Cruise;  // the state an obstacle interrupted
 };

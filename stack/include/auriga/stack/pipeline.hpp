@@ -124,6 +124,7 @@ struct Telemetry {
   bool highway = false;                // between a highway entrance and exit sign
   double odometry_m = 0.0;             // encoder distance at the last step()
   RoadMarks marks;                     // the latest frame's stop line / zebra (behaviour.marks.enabled)
+  LaneObstacle obstacle;               // the latest frame's camera obstacle cue (behaviour.camera_obstacle.enabled)
   // the modules' decisions and phase changes since the previous step() (handed out by step())
   EventLog events;
   // parking
@@ -196,6 +197,7 @@ class Pipeline {
   std::unique_ptr<SignDetector> signs_;
   Behaviour behaviour_;
   RoadMarksDetector marks_;
+  LaneObstacleDetector obstacle_;      // on the lane pipeline's camera model (after lanes_)
   double odometry_m_ = 0.0;            // latest encoder distance
   Seconds odometry_stamp_ = 0.0;
   /// Encoder distance at a past stamp (the latest, less what the fusion's history says was
