@@ -13,6 +13,8 @@
 #include <string>
 
 #include "auriga/stack/parking.hpp"
+#include "parking_reference.hpp"
+#include "parking_world.hpp"
 
 namespace auriga::stack {
 namespace {
@@ -179,6 +181,54 @@ SlotMap slot_of(double gap_m) {
   return m;
 }
 
+
+// slots like the sweep's: gaps of 1.4 (the gap finder's least: car + 2 margins) to 2.0 car
+// lengths, the neighbours +-3 cm nearer or farther
+// from the lane and yawed up to +-3.4 deg
+std::vector<SlotMap> sweep_like_slots() {
+  std::vector<SlotMap> v;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> gap(0.56, 0.80), lat(-0.03, 0.03), yaw(-0.06, 0.06);
+  for (int k = 0; k < 40; ++k) {
+    SlotMap m = slot_of(gap(rng));
+    m.rear_face_y_m = m.face_y_m + lat(rng);
+    m.front_face_y_m = m.face_y_m + lat(rng);
+    m.rear_slope = yaw(rng);
+    m.front_slope = yaw(rng);
+    v.push_back(m);
+  }
+  return v;
+}
+
+TEST(ParkingPlanner, ExactRolloutFindsTheFixedStepPlannersEntriesWithinTolerance) {
+  // the exact rollout (closed-form end rules, conservative steps against the room) against the
+  // 4 mm fixed-step model it replaces: a plan wherever the old one had one (and not fewer),
+  // same start within 2 cm and first-arc bias within 1 cm where both agree on the entry's
+  // shape, its predicted end error no worse by more than 3 mm and within the 1.8 cm tolerance
+  const ParkingConfig c = config();
+  int both = 0, same = 0, only_new = 0;
+  for (const SlotMap& m : sweep_like_slots()) {
+    const ParkPlan a = reference::plan(c, m, 0.0), b = plan_parking(c, m, 0.0);
+    if (std::getenv("PARKING_TRACE"))
+      std::printf("gap %.3f: ref %d x %.3f bias %.3f moves %d err %.4f clear %.4f | new %d x %.3f bias %.3f moves %d err %.4f clear %.4f\n",
+                  m.front_x_m, a.ok, a.start_x_m, a.first_arc_bias_m, a.moves, a.predicted_error_m, a.min_clearance_m, b.ok,
+                  b.start_x_m, b.first_arc_bias_m, b.moves, b.predicted_error_m, b.min_clearance_m);
+    if (a.ok) EXPECT_TRUE(b.ok) << "gap " << m.front_x_m;
+    if (!a.ok && b.ok) ++only_new;
+    if (!(a.ok && b.ok)) continue;
+    ++both;
+    EXPECT_LE(b.predicted_error_m, a.predicted_error_m + 0.004) << "gap " << m.front_x_m;
+    EXPECT_LE(b.predicted_error_m, 0.018);
+    if (a.start_x_m == b.start_x_m && a.first_arc_bias_m == b.first_arc_bias_m)
+      EXPECT_GE(b.min_clearance_m, a.min_clearance_m - 0.002) << "gap " << m.front_x_m;
+    EXPECT_GE(b.min_clearance_m, c.plan_margin_m - 0.005);
+    if (std::abs(a.start_x_m - b.start_x_m) <= 0.02 + 1e-9 && std::abs(a.first_arc_bias_m - b.first_arc_bias_m) <= 0.01 + 1e-9)
+      ++same;
+  }
+  EXPECT_GE(both, 30);
+  std::printf("both %d, same entry %d, only the exact one %d\n", both, same, only_new);
+}
+
 TEST(ParkingPlanner, PlansA1p4CarLengthGapWithMovesAndNoneBelowTheWorkableSize) {
   const ParkingConfig c = config();
   const ParkPlan p = plan_parking(c, slot_of(0.56), 0.0);
@@ -243,111 +293,6 @@ TEST(ParkingRoom, TurnsAYawedNeighboursCornerWithItsFace) {
 // range sensors cast against box-shaped parked cars.
 // ---------------------------------------------------------------------------------------------
 
-struct Box {
-  double x, y, yaw, l, w;
-};
-
-struct KinematicWorld {
-  ParkingConfig c = config();
-  double x = 0.0, y = 0.0, yaw = 0.0, v = 0.0, steer = 0.0, dist = 0.0, t = 0.0;
-  std::vector<Box> cars;
-  std::mt19937_64 rng{7};
-  Command last;
-
-  // distance along the ray to the nearest box side, if within 4 m
-  std::optional<double> cast(double ox, double oy, double a) const {
-    std::optional<double> best;
-    const double dx = std::cos(a), dy = std::sin(a);
-    for (const Box& b : cars) {
-      const double cb = std::cos(b.yaw), sb = std::sin(b.yaw);
-      const double px = cb * (ox - b.x) + sb * (oy - b.y), py = -sb * (ox - b.x) + cb * (oy - b.y);
-      const double qx = cb * dx + sb * dy, qy = -sb * dx + cb * dy;
-      double t0 = -1e9, t1 = 1e9;
-      auto slab = [&](double p, double q, double h) {
-        if (std::abs(q) < 1e-12) {
-          if (std::abs(p) > h) t0 = 1e9;
-          return;
-        }
-        double a1 = (-h - p) / q, a2 = (h - p) / q;
-        if (a1 > a2) std::swap(a1, a2);
-        t0 = std::max(t0, a1);
-        t1 = std::min(t1, a2);
-      };
-      slab(px, qx, 0.5 * b.l);
-      slab(py, qy, 0.5 * b.w);
-      if (t0 <= t1 && t0 > 0.0 && t0 < 4.0 && (!best || t0 < *best)) best = t0;
-    }
-    return best;
-  }
-  RangeSample range(int sensor, double mx, double my, double myaw) {
-    std::optional<double> best;
-    for (int i = 0; i < 5; ++i) {
-      const double a = yaw + myaw - 0.5 * c.side_fov_rad + c.side_fov_rad * i / 4.0;
-      const auto d = cast(x + std::cos(yaw) * mx - std::sin(yaw) * my, y + std::sin(yaw) * mx + std::cos(yaw) * my, a);
-      if (d && (!best || *d < *best)) best = d;
-    }
-    std::normal_distribution<double> n(0.0, 0.003);
-    RangeSample s{.stamp_s = t, .sensor = sensor, .range_m = best ? *best + n(rng) : 8.191, .valid = bool(best)};
-    return s;
-  }
-  bool collides() const {
-    // car outline corners inside a box, or a box corner inside the car
-    const double xs[2] = {-c.rear_overhang_m, c.front_overhang_m}, ys[2] = {-0.095, 0.095};
-    for (const Box& b : cars) {
-      const double cb = std::cos(b.yaw), sb = std::sin(b.yaw);
-      for (double u : xs)
-        for (double w : ys) {
-          const double px = x + std::cos(yaw) * u - std::sin(yaw) * w - b.x, py = y + std::sin(yaw) * u + std::cos(yaw) * w - b.y;
-          if (std::abs(cb * px + sb * py) < 0.5 * b.l && std::abs(-sb * px + cb * py) < 0.5 * b.w) return true;
-        }
-      for (double su : {-0.5, 0.5})
-        for (double sw : {-0.5, 0.5}) {
-          const double px = b.x + cb * su * b.l - sb * sw * b.w - x, py = b.y + sb * su * b.l + cb * sw * b.w - y;
-          const double u = std::cos(yaw) * px + std::sin(yaw) * py, w = -std::sin(yaw) * px + std::cos(yaw) * py;
-          if (u > xs[0] && u < xs[1] && std::abs(w) < 0.095) return true;
-        }
-    }
-    return false;
-  }
-  // the least distance between the car's outline and a parked car (0 when they touch)
-  double clearance() const {
-    if (collides()) return 0.0;
-    auto outline = [](double x, double y, double yaw, double u0, double u1, double hw) {
-      std::array<std::array<double, 2>, 4> p;
-      const double us[4] = {u0, u1, u1, u0}, vs[4] = {-hw, -hw, hw, hw};
-      for (int i = 0; i < 4; ++i)
-        p[i] = {x + std::cos(yaw) * us[i] - std::sin(yaw) * vs[i], y + std::sin(yaw) * us[i] + std::cos(yaw) * vs[i]};
-      return p;
-    };
-    auto seg = [](const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
-      const double dx = b[0] - a[0], dy = b[1] - a[1];
-      const double t = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-      return std::hypot(q[0] - a[0] - t * dx, q[1] - a[1] - t * dy);
-    };
-    const auto me = outline(x, y, yaw, -c.rear_overhang_m, c.front_overhang_m, 0.095);
-    double d = 1e9;
-    for (const Box& b : cars) {
-      const auto o = outline(b.x, b.y, b.yaw, -0.5 * b.l, 0.5 * b.l, 0.5 * b.w);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          d = std::min(d, seg(me[i], o[j], o[(j + 1) % 4]));
-          d = std::min(d, seg(o[i], me[j], me[(j + 1) % 4]));
-        }
-    }
-    return d;
-  }
-  void physics(const Command& cmd, double dt) {
-    steer += std::clamp(cmd.steer_rad - steer, -10.0 * dt, 10.0 * dt);
-    v += (cmd.speed_mps - v) * (1.0 - std::exp(-dt / 0.08));
-    const double ds = v * dt;
-    yaw += ds * std::tan(steer) / c.wheelbase_m;
-    x += ds * std::cos(yaw);
-    y += ds * std::sin(yaw);
-    dist += ds;
-    t += dt;
-  }
-};
-
 struct SequenceRun {
   std::vector<std::string> events;
   ParkingPhase final_phase = ParkingPhase::Idle;
@@ -374,7 +319,11 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s,
     if (k % 10 == 0) {
       seq.on_range(w.range(0, w.c.front_sensor_x_m, 0.0, 0.0));
       seq.on_range(w.range(1, w.c.rear_sensor_x_m, 0.0, M_PI));
-      seq.on_range(w.range(3, w.c.side_sensor_x_m, -0.095, -M_PI / 2));
+      RangeSample side = w.range(3, w.c.side_sensor_x_m, -0.095, -M_PI / 2);
+      const double sx = w.x + w.c.side_sensor_x_m * std::cos(w.yaw);
+      if (sx >= w.side_no_echo_from && sx < w.side_no_echo_to) side = {.stamp_s = w.t, .sensor = 3, .range_m = 8.191, .valid = false};
+      if (sx >= w.side_held_from && sx < w.side_held_to) side = {.stamp_s = w.t, .sensor = 3, .range_m = w.side_held_m, .valid = true};
+      seq.on_range(side);
     }
     if (k == 50) seq.request_parking(0.5, w.t);
     Command cmd{std::clamp(-2.0 * w.y - 1.0 * w.yaw, -0.4, 0.4), 0.3};
@@ -413,11 +362,6 @@ SequenceRun run_sequence(KinematicWorld& w, double duration_s,
   return r;
 }
 
-std::vector<Box> row(std::initializer_list<double> rear_ends) {
-  std::vector<Box> v;
-  for (double a : rear_ends) v.push_back({a + 0.20, -0.37, 0.0, 0.40, 0.19});
-  return v;
-}
 
 TEST(ParkingSequence, ParksCentredInA1p5CarLengthGapAndLeavesWithoutTouching) {
   // cars behind and ahead of a 0.60 m gap (1.5 car lengths) on the right, 0.37 m from the lane
@@ -477,9 +421,9 @@ TEST(ParkingSequence, ClearsACarAheadNearerTheLaneAndYawedWithItsMappedCorner) {
 }
 
 TEST(ParkingSequence, PlansStandingStillOverSeveralTicks) {
-  // the 637-candidate entry search at plan_budget candidates a tick, the car at rest
+  // the 637-candidate entry search at plan_budget model evaluations a tick, the car at rest
   KinematicWorld w;
-  w.c.plan_budget = 40;
+  w.c.plan_budget = 40;  // evaluations a tick: ~350 ticks
   w.cars = row({0.6, 1.6, 2.3});
   const SequenceRun r = run_sequence(w, 40.0);
   ASSERT_TRUE(r.planning_stood);
@@ -489,21 +433,86 @@ TEST(ParkingSequence, PlansStandingStillOverSeveralTicks) {
   EXPECT_TRUE(r.done);
 }
 
-TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicks) {
+TEST(ParkingPlanner, GivesTheSameAnswerSpreadOverTicksWhateverTheBudget) {
+  // a candidate's rollout pauses mid-move when a tick's evaluations are spent and resumes on the
+  // next: the answer does not depend on where the ticks cut it, and no tick spends more than
+  // its budget (the per-tick bound of ARCHITECTURE.md's 50 us)
   const ParkingConfig c = config();
-  const SlotMap m = slot_of(0.6);
-  const ParkPlan once = plan_parking(c, m, 0.0, 0.2);
-  ParkPlanner p;
-  p.begin(c, m, 0.0, 0.2);
-  int ticks = 0;
-  while (!p.step(50)) ++ticks;
-  EXPECT_EQ(ticks + 1, (ParkPlanner::kCandidates + 49) / 50);
-  ASSERT_TRUE(once.ok);
-  EXPECT_EQ(p.result().start_x_m, once.start_x_m);
-  EXPECT_EQ(p.result().first_arc_bias_m, once.first_arc_bias_m);
-  EXPECT_EQ(p.result().moves, once.moves);
-  EXPECT_GE(once.start_x_m, 0.2);  // never behind where the car stands
-  EXPECT_GE(once.min_clearance_m, c.plan_margin_m - 0.005);
+  for (const SlotMap& m : {slot_of(0.6), sweep_like_slots()[3], sweep_like_slots()[7]}) {
+    const ParkPlan once = plan_parking(c, m, 0.0, 0.2);
+    ASSERT_TRUE(once.ok);
+    EXPECT_GE(once.start_x_m, 0.2);  // never behind where the car stands
+    EXPECT_GE(once.min_clearance_m, c.plan_margin_m - 0.005);
+    for (const long budget : {1L, 7L, 64L, 1000L}) {
+      ParkPlanner p;
+      p.begin(c, m, 0.0, 0.2);
+      long ticks = 0, spent = 0;
+      for (bool done = false; !done; ++ticks) {
+        done = p.step(budget);
+        EXPECT_LE(p.evaluations() - spent, budget);
+        spent = p.evaluations();
+        ASSERT_LT(ticks, 1000000);
+      }
+      EXPECT_EQ(p.result().start_x_m, once.start_x_m) << budget;
+      EXPECT_EQ(p.result().first_arc_bias_m, once.first_arc_bias_m) << budget;
+      EXPECT_EQ(p.result().moves, once.moves) << budget;
+      EXPECT_EQ(p.result().min_clearance_m, once.min_clearance_m) << budget;
+      EXPECT_GE(ticks, (spent + budget - 1) / budget);
+    }
+  }
+}
+
+TEST(ParkingSequence, DoesNotTakeAGapMadeByASideSensorStuckAtNoEcho) {
+  // issue 16: a full row (BFMC bays, 0.365 m between cars) and the side sensor stuck at "no
+  // echo" for a car length (0.40 m) from 0.2 m into the space before the second car: the map
+  // shows 0.6 m of free roadside (a gap) and the second car's last 0.165 m as the "car ahead".
+  // The stack names the gap suspect and searches on (then declines: no other gap), no contact.
+  // With the check off (short_car_m 0) the phantom gap is taken: the check is what saves it
+  KinematicWorld w;
+  w.cars = row({0.5, 1.265, 2.03, 2.795, 3.56});
+  w.side_no_echo_from = 1.1;
+  w.side_no_echo_to = 1.5;
+  const SequenceRun r = run_sequence(w, 25.0);
+  EXPECT_TRUE(has(r, "gap_suspect"));
+  EXPECT_FALSE(has(r, "gap"));
+  EXPECT_FALSE(r.parked_seen);
+  EXPECT_TRUE(r.declined);
+  EXPECT_FALSE(r.collided);
+
+  KinematicWorld off;
+  off.c.short_car_m = 0.0;
+  off.cars = w.cars;
+  off.side_no_echo_from = 1.1;
+  off.side_no_echo_to = 1.5;
+  const SequenceRun taken = run_sequence(off, 25.0);
+  EXPECT_FALSE(has(taken, "gap_suspect"));
+  EXPECT_TRUE(has(taken, "gap"));
+
+  // a real gap (the second car absent) reads no echo throughout too, but its car ahead is a
+  // whole car: taken, parked
+  KinematicWorld real;
+  real.cars = row({0.5, 2.03, 2.795, 3.56});
+  const SequenceRun parked = run_sequence(real, 40.0);
+  EXPECT_FALSE(has(parked, "gap_suspect"));
+  EXPECT_TRUE(parked.parked_seen);
+  EXPECT_FALSE(parked.collided);
+}
+
+TEST(ParkingSequence, DoesNotTakeAGapMadeByASideSensorStuckOnOneFarEcho) {
+  // the other stuck case: a spike of 1.2 m held, noise-free, across the whole second car: the
+  // map is free from the first car to the third (1.17 m) with whole cars either side, so the
+  // short-car check cannot see it, but no real sensor repeats one reading to the last bit
+  KinematicWorld w;
+  w.cars = row({0.5, 1.265, 2.03, 2.795, 3.56});
+  w.side_held_m = 1.2;
+  w.side_held_from = 1.0;
+  w.side_held_to = 1.75;
+  const SequenceRun r = run_sequence(w, 25.0);
+  EXPECT_TRUE(has(r, "gap_suspect"));
+  EXPECT_FALSE(has(r, "gap"));
+  EXPECT_FALSE(r.parked_seen);
+  EXPECT_TRUE(r.declined);
+  EXPECT_FALSE(r.collided);
 }
 
 TEST(ParkingSequence, LeavesWithMoreMovesWhenTheCarAheadHasMovedUp) {

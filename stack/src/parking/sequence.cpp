@@ -220,6 +220,73 @@ bool ParkingSequence::move_done(const RoadPose& p) {
   return false;
 }
 
+// true: the gap is not taken this tick (suspect: with an event, and the search goes on beyond;
+// or not decided yet)
+bool ParkingSequence::gap_suspect(Seconds t) {
+  // a side sensor stuck at "no echo" while it passes a parked car maps the car as free roadside:
+  // the stretch reads no return throughout (a real gap does too), and the stuck ends somewhere
+  // on the car, which then shows up as a "car ahead" shorter than any car before the roadside
+  // is free again (a car length of stuck readings begun in the 0.365 m between two BFMC cars
+  // leaves at most 0.2 m of the next car, mapped ~9 cm shorter by the cone; a whole car maps
+  // 0.31 m between the free stretches either side). Such a gap is not taken: the search goes
+  // on beyond the short car
+  const Gap& g = gap_.gap;
+  const std::vector<DepthPoint> prof = mapper_.profile();
+  // a sensor stuck on an echo: the same valid reading, to the last bit, kHeldReadings times in a
+  // row within the stretch (a real reading is noisy: even at the VL53L1X's 1 mm steps and 2 mm
+  // of noise, 8 equal readings in a row happen about once in 10^5)
+  constexpr int kHeldReadings = 8;
+  int held = 0;
+  for (std::size_t i = 1; i < prof.size(); ++i) {
+    if (prof[i].s_m < g.start_m || prof[i].s_m > g.end_m) continue;
+    const bool same = prof[i].raw_valid && prof[i - 1].raw_valid && prof[i].raw_m == prof[i - 1].raw_m;
+    held = same ? held + 1 : 0;
+    if (held + 1 >= kHeldReadings) {
+      event(t, "gap_suspect", fmt("the stretch from %.3f m to %.3f m", g.start_m, g.end_m) +
+                                  fmt(" holds one echo (%.4f m) unchanged over %.0f readings: the side sensor was stuck;",
+                                      prof[i].raw_m, kHeldReadings) +
+                                  " searching on beyond");
+      search_from_m_ = g.end_m;
+      gap_ = GapResult{};
+      return true;
+    }
+  }
+  if (g.open_end) return false;
+  const Gap* next = nullptr;
+  for (const Gap& s : gap_.stretches)
+    if (s.start_m > g.end_m) {
+      next = &s;
+      break;
+    }
+  if (!next || next->start_m - g.end_m >= c_.short_car_m) return false;
+  // the free stretch beyond the short car must be more than a glitch: a spike among the latest
+  // readings looks the same until the next reading on the car repairs it (nothing follows it
+  // yet), so the decision waits until that stretch has held free for 3 glitch lengths
+  if (next->open_end) {
+    double first = mapper_.last_s_m();
+    for (auto it = prof.rbegin(); it != prof.rend() && it->depth_m >= c_.free_depth_m; ++it) first = it->s_m;
+    if (mapper_.last_s_m() - first < 3.0 * c_.glitch_length_m) return true;  // not yet: decide on a later tick
+  }
+  // the stretch's own readings, away from its ends: the cone sees a neighbour's end face
+  // (depth + car width) tan(fov / 2) = 9 cm into the stretch, and its ends reach into the
+  // neighbours by depth tan(fov / 2)
+  const double edge = 0.5 * c_.width_m + 2.0 * g.neighbour_depth_m * std::tan(0.5 * c_.side_fov_rad) + 0.02;
+  int inside = 0;
+  for (const DepthPoint& d : prof) {
+    if (d.s_m <= g.start_m + edge || d.s_m >= g.end_m - edge) continue;
+    if (d.raw_valid) return false;  // an echo in the stretch: not a sensor stuck at no return
+    ++inside;
+  }
+  if (inside < 10) return false;
+  event(t, "gap_suspect", fmt("the stretch from %.3f m to %.3f m read no echo throughout", g.start_m, g.end_m) +
+                              fmt(" and the car ahead ends %.3f m after it (shorter than short_car_m %.3f m):",
+                                  next->start_m - g.end_m, c_.short_car_m) +
+                              " the side sensor was stuck; searching on beyond");
+  search_from_m_ = next->start_m;
+  gap_ = GapResult{};
+  return true;
+}
+
 void ParkingSequence::finish_search(Seconds t) {
   const Gap& g = gap_.gap;
   // the bay: its centre line from the lane's midline; the neighbours' sides from their depth
@@ -241,7 +308,7 @@ void ParkingSequence::finish_search(Seconds t) {
   event(t, "gap", fmt("free stretch from %.3f m to %.3f m", g.start_m, g.end_m) +
                       fmt(", corners at y %.3f / %.3f m", slot_.rear_x_m > -1e8 ? room_face(true) : 0.0,
                           slot_.front_x_m < 1e8 ? room_face(false) : 0.0));
-  // stop, then plan standing (spread over ticks, plan_budget candidates each)
+  // stop, then plan standing (spread over ticks, plan_budget model evaluations each)
   planning_ = false;
   set_phase(ParkingPhase::Plan, t);
 }
@@ -264,7 +331,8 @@ void ParkingSequence::finish_plan(Seconds t) {
   }
   event(t, "plan", fmt("reverse from x %.3f m (first arc bias %.3f m)", plan_.start_x_m, plan_.first_arc_bias_m) +
                        fmt(", %.0f moves, least clearance %.3f m", plan_.moves, plan_.min_clearance_m) +
-                       fmt(", %.0f candidates over %.0f ticks", planner_.tried(), plan_ticks_));
+                       fmt(", %.0f candidates over %.0f ticks", planner_.tried(), plan_ticks_) +
+                       fmt(" (%.0f model evaluations)", static_cast<double>(planner_.evaluations())));
   set_phase(ParkingPhase::Approach, t);
 }
 
@@ -421,6 +489,7 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
         // the car ahead's side mapped along face_map_m before the gap is taken: its corner's
         // depth and slope come from those readings (at the first one only its end is seen)
         if (!gap_.gap.open_end && mapper_.last_s_m() < gap_.gap.end_m + c_.face_map_m) return true;
+        if (gap_suspect(t)) return true;
         fix_road_frame();
         finish_search(t);
       } else if (mapper_.last_s_m() > sign_x_ + c_.sign_ahead_m + c_.search_length_m) {
@@ -430,7 +499,7 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
       return true;
     }
     case ParkingPhase::Plan: {
-      // standing still while the entry is searched, plan_budget candidates a tick; only
+      // standing still while the entry is searched, plan_budget model evaluations a tick; only
       // starts ahead of where the car stands are tried (it drives forward to its start)
       cmd_ = {0.0, 0.0};
       if (!planning_) {
