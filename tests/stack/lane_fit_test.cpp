@@ -340,7 +340,9 @@ TEST(LaneFit, AOneStepWobbleLeavesOnlyItsOwnPixelsOut) {
   const LaneEstimate cut = fit_lanes(t, g, old_rule);
   ASSERT_TRUE(cut.right.valid);
   EXPECT_LT(cut.right.x_max_m - cut.right.x_min_m, 0.1) << "the old rule ends the fit at the wobble";
-  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  FitConfig skip;
+  skip.heading_skip_steps = 2;
+  const LaneEstimate e = fit_lanes(t, g, skip);
   ASSERT_TRUE(e.right.valid);
   EXPECT_GT(e.right.x_max_m - e.right.x_min_m, 1.0);
   EXPECT_EQ(e.right.pixels, static_cast<int>(t.right.pixels.size()) - t.right.steps[2].captured);
@@ -357,7 +359,9 @@ TEST(LaneFit, ATrackThatStaysTurnedPastTheLimitStillEndsTheFit) {
   headings.resize(30, 0.3);  // whatever follows the turn is not fitted
   LaneTracks t;
   t.left = stepped_track(g, 0.18, 0.0, headings);
-  const LaneEstimate e = fit_lanes(t, g, FitConfig{});
+  FitConfig skip;
+  skip.heading_skip_steps = 2;  // with wobbles allowed (the default ends at the first step past)
+  const LaneEstimate e = fit_lanes(t, g, skip);
   ASSERT_TRUE(e.left.valid);
   EXPECT_EQ(e.left.pixels, 12 * 5);  // the 12 steps before the turn, 5 rows each
   EXPECT_LT(e.left.x_max_m, g.x_bottom_m() + 0.6);
@@ -412,7 +416,7 @@ struct CourseCurveExit {
 TEST(LaneFit, TheCourseCurveExitUnderLowSunKeepsTheWholeRightMarking) {
   CourseCurveExit course;
   int bad_old = 0, bad = 0, frames = 0;
-  for (int skip : {0, FitConfig{}.heading_skip_steps}) {
+  for (int skip : {0, 2}) {
     LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
     lc.fit.heading_skip_steps = skip;
     LanePipeline lanes(lc);

@@ -270,9 +270,11 @@ struct FitConfig {
   /// Steps past `max_heading_rad` after which the track heads within it again are a wobble (a
   /// square pulled aside by glare beside the marking, then re-centred): up to this many in a
   /// row only leave their own pixels out; a longer run ends the fit there (the hairpin). 0: the
-  /// fit ends at the first such step (before issue 15: one wobble at the bottom of the view
-  /// cut a marking's fit to its first 5 cm).
-  int heading_skip_steps = 2;
+  /// fit ends at the first such step, the default: 2 kept the BFMC course's curve exit under low
+  /// sun (one wobble at the bottom of the view cut a marking's fit to its first 5 cm) but let a
+  /// fit run on past the signs course's R 0.94 m left turn into a lane departure, so it is a
+  /// scenario's choice (scenarios/bfmc_course.yaml sets 2).
+  int heading_skip_steps = 0;
   double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
   double max_width_ratio = 1.5;
   /// m, 0 = plain least squares (the paper). > 0: each pixel weighs exp(-(x - x_near) / this),
