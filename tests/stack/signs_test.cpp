@@ -212,19 +212,22 @@ TEST(ClassicSigns, TrainedModelTellsDiscsFromSquaresSavesAndLoads) {
   EXPECT_LE(false_pos, 2);
 }
 
+// the std::invalid_argument message make_sign_detector gives for `model`, "no error" when it loads
+std::string detector_error(SignsConfig sc, const std::string& model) {
+  sc.model = model;
+  try {
+    make_sign_detector(sc);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(ClassicSigns, BadModelFilesAreClearErrors) {
   const auto dir = test::temp_dir("classic_bad");
   SignsConfig sc;
   sc.enabled = true;
-  auto message = [&](const std::string& f) {
-    sc.model = f;
-    try {
-      make_sign_detector(sc);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& f) { return detector_error(sc, f); };
   EXPECT_NE(message((dir / "none.yml").string()).find("cannot open"), std::string::npos);
   test::write_file(dir / "garbage.yml", "\x01\x02 not a model");
   EXPECT_NE(message((dir / "garbage.yml").string()).find("garbage.yml"), std::string::npos);
@@ -244,15 +247,7 @@ TEST(ClassicSigns, ModelsOpenCvCannotReadOrWithProposalsOutOfRangeAreLoadErrors)
   const auto dir = test::temp_dir("classic_fuzzed");
   SignsConfig sc;
   sc.enabled = true;
-  auto message = [&](const std::string& f) {
-    sc.model = f;
-    try {
-      make_sign_detector(sc);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& f) { return detector_error(sc, f); };
   test::write_file(dir / "short.yml",
                    "%YAML:1.0\n---\nkind: auriga_classic_signs\nnames: [a]\n"
                    "proposals: {roi_top: 0., roi_bottom: 0.75, work_scale: 0.5, min_box_px: 8, max_proposals: 24}\n"
@@ -281,15 +276,7 @@ TEST(ClassicSigns, ForestsWhoseSplitsOrFeatureIndexCvMlWouldReadOutOfBoundsAreLo
   const auto dir = test::temp_dir("classic_forest_fuzzed");
   SignsConfig sc;
   sc.enabled = true;
-  auto message = [&](const std::string& f) {
-    sc.model = f;
-    try {
-      make_sign_detector(sc);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& f) { return detector_error(sc, f); };
   const std::string seed = test::read_file(test::source_dir() / "tests/fuzz/seeds/sign_classic_model/one_tree.yml");
   ASSERT_EQ(message((test::source_dir() / "tests/fuzz/seeds/sign_classic_model/one_tree.yml").string()), "no error");
   std::string short_idx = seed;
