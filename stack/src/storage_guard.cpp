@@ -97,6 +97,13 @@ void check_opencv_storage_text(std::string_view text, const std::string& source)
     loc.fail(nul, "a NUL byte: not a text file");
   }
   const Locator loc{text, source};
+  // OpenCV's skipSpaces reads the next line on a carriage return, dropping the rest of the line
+  // after it: after a lone `\r` the parser's view of the text parts from this model's (found by
+  // fuzzing: `...\r` then text, then `-` at column 0, never returned). A `\r` ending a line
+  // (`\r\n`) means the same to both.
+  for (std::size_t cr = text.find('\r'); cr != kNone; cr = text.find('\r', cr + 1))
+    if (cr + 1 < text.size() && text[cr + 1] != '\n')
+      loc.fail(cr, "a carriage return inside a line (line ends must be \\n or \\r\\n)");
   // OpenCV's XML parser dereferences null on malformed declarations and tags (`<?xml ve`, 9
   // bytes: found by fuzzing), so the stack reads YAML only, and parses it as YAML whatever it
   // starts with

@@ -84,6 +84,24 @@ TEST(StorageGuard, ADashWhereTheNextDocumentMustStartIsRefused) {
   EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n---\n   a: 1\n---\n- 2\n", "f"), std::invalid_argument);
 }
 
+TEST(StorageGuard, ALoneCarriageReturnIsRefusedSinceOpenCvDropsTheRestOfItsLine) {
+  // 139 bytes libFuzzer found (CI, camera_yaml): `...\r\r` then text, then `-` at column 0.
+  // OpenCV reads the next line at the `\r`, so the text after it is never seen, and spins on the
+  // `-` where the next document must start
+  const fs::path found = auriga::test::source_dir() /
+                         "tests/fuzz/regressions/camera_yaml/hang-timeout-679488c076e352651246d4fbfac45b9cd88ea59b";
+  const std::string e = error_within_time([&] {
+    auriga::stack::CameraModel cam;
+    auriga::stack::read_camera_yaml_text(auriga::test::read_file(found), found.string(), cam);
+  });
+  EXPECT_NE(e.find(found.string() + ":3:4: a carriage return inside a line"), std::string::npos) << e;
+  // the shape reduced: without the guard OpenCV 4.6 never returns on it
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n- a\n...\rx\n-\n", "f"), std::invalid_argument);
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\na: 1\rb: 2\n", "f"), std::invalid_argument);
+  EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\r\na: 1\r\n", "f"));
+  EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\na: 1\r", "f"));  // a last line ended by \r alone
+}
+
 TEST(StorageGuard, ANulByteIsRefusedBeforeOpenCvsXmlParserDereferencesNull) {
   // 24 bytes libFuzzer found: an XML header with two NULs in it; OpenCV 4.6 crashes (SEGV) on it
   const fs::path found = auriga::test::source_dir() /
