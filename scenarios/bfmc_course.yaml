@@ -51,13 +51,6 @@ sim:
       - {name: left, x_m: 0.13, y_m: 0.095, yaw_rad: 1.57079633}
       - {name: right, x_m: 0.13, y_m: -0.095, yaw_rad: -1.57079633}
 stack:
-  lanes:
-    fit:
-      # a one- or two-step wobble of the ribbon past max_heading_rad leaves out only its own
-      # pixels: under low sun the course's curve exit after the parking zone lost the lane without
-      # it (seeds 18, 19). Off by default: on the signs course's R 0.94 m left turn it let a fit
-      # run on past the curve and the car left the lane (docs/stack.md)
-      heading_skip_steps: 2
   signs:
     enabled: true
     backend: classic

@@ -66,6 +66,14 @@ Scenario default_scenario() {
   // gaps, dashes the glare wiped out): quick eval grid with features 60.9 -> 62.5 % hit rate,
   // false lanes unchanged (9.7 %)
   s.stack.lanes.ribbon.gap_bridge_m = 0.10;
+  // the first ribbon looks along the markings' direction found with the base points: with the
+  // wobble rule below, full eval grid (docs/results.md) hit rate 77.6 -> 78.9 %, false lanes
+  // 3.2 -> 3.0 %; the course's curve exit under low sun no longer wobbles off the marking at
+  // the bottom of the view
+  s.stack.lanes.ribbon.start_along_slope = true;
+  // a wobble of one or two ribbon steps past fit.max_heading_rad within 0.2 m of the track's
+  // start leaves out only its own pixels; further up such a run still ends the fit
+  s.stack.lanes.fit.heading_skip_steps = 2;
   // gains for a measuring point d = 0.2 m ahead of the rear axle at v = 0.5 m/s (the
   // derivation of control.hpp with the lever arm): for de_d/dt = v theta + d (v/L) delta the
   // closed loop is s^3 + a(d Kd + Ka) s^2 + a(v Kd + d Ki) s + a v Ki with a = v / L; poles

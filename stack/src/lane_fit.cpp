@@ -65,6 +65,7 @@ void validate(const FitConfig& c) {
   detail::check_range("fit.quadratic_span_m", c.quadratic_span_m, 0.0, 10.0);
   detail::check_range("fit.max_heading_rad", c.max_heading_rad, 0.1, 3.2);
   detail::check_int("fit.heading_skip_steps", c.heading_skip_steps, 0, 100);
+  detail::check_range("fit.heading_skip_within_m", c.heading_skip_within_m, 0.0, 5.0);
   detail::check_range("fit.min_width_ratio", c.min_width_ratio, 0.0, 1.0);
   detail::check_range("fit.max_width_ratio", c.max_width_ratio, 1.0, 10.0);
   detail::check_range("fit.near_weight_m", c.near_weight_m, 0.0, 100.0);
@@ -283,9 +284,13 @@ namespace {
 // the pixels a fit uses: those of the steps before the track turned past the heading limit for
 // good. A run of at most `heading_skip_steps` steps past it, after which the track heads within
 // it again, is a wobble (a square pulled aside by glare or a blob beside the marking, then
-// re-centred): only that run's pixels are left out. Returns the count of a prefix of
-// track.pixels when nothing inside is left out, else fills `kept` and returns its size.
-size_t usable_pixels(const LaneTrack& track, const FitConfig& config, std::vector<cv::Point>& kept, bool* copied) {
+// re-centred) when it starts less than `heading_skip_within_m` (`within_px` rows) ahead of the
+// track's first step: only that run's pixels are left out. Further up such a run ends the fit:
+// there a track that turns past the limit and back has left a curve the marking really takes
+// (for another marking, or noise). Returns the count of a prefix of track.pixels when nothing
+// inside is left out, else fills `kept` and returns its size.
+size_t usable_pixels(const LaneTrack& track, const FitConfig& config, double within_px, std::vector<cv::Point>& kept,
+                     bool* copied) {
   *copied = false;
   size_t total = 0;
   for (const TrackStep& s : track.steps) total += static_cast<size_t>(std::max(0, s.captured));
@@ -295,7 +300,8 @@ size_t usable_pixels(const LaneTrack& track, const FitConfig& config, std::vecto
   for (const TrackStep& s : track.steps) {
     const size_t n = static_cast<size_t>(s.captured);
     if (std::abs(s.heading_rad) > config.max_heading_rad) {
-      if (++run > config.heading_skip_steps) break;
+      const bool near_start = within_px <= 0.0 || track.steps.front().centre.y - s.centre.y < within_px;
+      if (++run > config.heading_skip_steps || !near_start) break;
     } else {
       if (run > 0) {
         // the wobble's pixels are left out: from here on the kept ones are copied
@@ -327,7 +333,7 @@ LanePolynomial fit_one(const LaneTrack& track, const BirdsEye& g, const FitConfi
   };
   std::vector<cv::Point> kept;
   bool copied = false;
-  const size_t usable = usable_pixels(track, config, kept, &copied);
+  const size_t usable = usable_pixels(track, config, config.heading_skip_within_m / g.m_per_px(), kept, &copied);
   const std::span<const cv::Point> pixels(copied ? kept.data() : track.pixels.data(), usable);
   const int n = static_cast<int>(pixels.size());
   p.pixels = n;

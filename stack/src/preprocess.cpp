@@ -242,10 +242,13 @@ Preprocessor::Preprocessor(const PreprocessConfig& config) : config_(config) {
   }
   cv::convertMaps(warp_x, warp_y, warp_map1_, warp_map2_, CV_16SC2);
   cv::convertMaps(fused_x, fused_y, fused_map1_, fused_map2_, CV_16SC2);
-  // drop the gradient of the view border: keep pixels at least the gradient reach inside
+  // drop the gradient of the view border: keep pixels at least the gradient reach inside. The
+  // image's own edges are where the region of interest is cut, not where the view ends (the
+  // ground goes on beyond them): no border there; clearing one took the nearest and the
+  // farthest 4 cm off every marking
   const int margin = 2 + static_cast<int>(std::lround(config_.binarize.gradient_reach_m / config_.birds_eye.m_per_px));
   cv::erode(valid_mask_, binary_mask_, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin + 1, 2 * margin + 1}),
-            {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+            {-1, -1}, 1, cv::BORDER_REPLICATE);
 
   // full-frame scale at the middle of the region: lateral px per metre
   const double xm = 0.5 * (birds_eye_.x_min_m() + birds_eye_.x_max_m());

@@ -99,19 +99,23 @@ void RibbonTracker::track(const cv::Mat& binary, const BasePoints& base, LaneTra
   // the lane that starts nearer the car goes first: on a sharp turn one marking can sweep through
   // both base regions, and the lane it reaches first owns it
   const bool right_first = base.right_found && (!base.left_found || base.right_row > base.left_row);
-  if (right_first) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
-  if (base.left_found) track_one(binary, base.left_col, start(base.left_row), 1, out.left);
-  if (base.right_found && !right_first) track_one(binary, base.right_col, start(base.right_row), 2, out.right);
+  // the first ribbon looks along the markings' direction the base-point histogram found (its
+  // slope, columns per row up the image: heading atan(slope), positive left)
+  const double h0 = config_.start_along_slope ? std::atan(base.slope) : 0.0;
+  if (right_first) track_one(binary, base.right_col, start(base.right_row), h0, 2, out.right);
+  if (base.left_found) track_one(binary, base.left_col, start(base.left_row), h0, 1, out.left);
+  if (base.right_found && !right_first) track_one(binary, base.right_col, start(base.right_row), h0, 2, out.right);
 }
 
-void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, uint8_t label, LaneTrack& out) {
+void RibbonTracker::track_one(const cv::Mat& binary, double col, double row, double heading0, uint8_t label,
+                              LaneTrack& out) {
   out.found = true;
   const int cols = binary.cols, rows = binary.rows, s = square_half_px_, reach = reach_px_;
   const size_t bstep = binary.step, lstep = labels_.step;
   const uchar* bin = binary.data;
   uchar* lab = labels_.data;
   const int bins = config_.heading_bins;
-  double heading = 0.0;
+  double heading = heading0;
   // a bridged square stays only if the track runs on from it in the heading it had before the
   // gap (the next dash), not turned aside (a stop line or a bay's end line across the corridor)
   bool bridged = false;

@@ -210,7 +210,13 @@ LaneEvalRow one_frame(const std::string& layout, double radius, int turn, CurveP
   c.laterals_m = {lateral};
   c.headings_deg = {heading_deg};
   c.trackers = {stack::TrackerKind::Ribbon};
-  const Scenario base = paper ? load_scenario_text("name: e\nstack_lanes_from_road: false\n", "e.yaml") : default_scenario();
+  // paper: the per-frame rules without the road's geometry, and the ribbon's start and fit rule
+  // before session 8 (straight ahead; the fit ends at the first step past the heading limit)
+  const Scenario base =
+      paper ? load_scenario_text("name: e\nstack_lanes_from_road: false\nstack:\n  lanes:\n    ribbon: {start_along_slope: false}\n"
+                                 "    fit: {heading_skip_steps: 0}\n",
+                                 "e.yaml")
+            : default_scenario();
   const LaneEvalResult r = evaluate_lanes(base, c);
   EXPECT_EQ(r.rows.size(), 1u);
   return r.rows.empty() ? LaneEvalRow{} : r.rows.front();
@@ -245,12 +251,14 @@ TEST(EvalLanes, TheMiddleOfThreeLanesIsToldByTheSolidEdgeBesideIt) {
 // why: on a tight right turn the left view holds the road's outer edge; read one lane inward by
 // a shift of c0 alone it keeps the edge's curvature and misses the centre line by more than the
 // 5 cm of "correct" over the view; its refitted parallel (stack::offset_lane) follows it
+// (the car turned 7.5 deg left: straight ahead, the bird's-eye view's kept bottom rows now let
+// the centre line itself be found there)
 TEST(EvalLanes, AnEdgeReadOneLaneInwardFollowsTheCentreLinesCurve) {
-  const LaneEvalRow paper = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 0.0, true);
+  const LaneEvalRow paper = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 7.5, true);
   ASSERT_TRUE(paper.left.found);
   EXPECT_EQ(paper.left.lanes_shifted, -1);
   EXPECT_FALSE(paper.left.correct);
-  const LaneEvalRow w = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 0.0);
+  const LaneEvalRow w = one_frame("bfmc", 0.6, -1, CurvePosition::Inside, 0.0, 7.5);
   ASSERT_TRUE(w.left.found);
   EXPECT_EQ(w.left.lanes_shifted, -1);
   EXPECT_TRUE(w.left.correct);

@@ -370,6 +370,34 @@ TEST(LaneFit, ATrackThatStaysTurnedPastTheLimitStillEndsTheFit) {
   EXPECT_THROW(validate(c), std::invalid_argument);
 }
 
+// why: further up the view a track that turns past the limit and back has left a curve the
+// marking really takes (the signs course's R 0.94 m left turn: with wobbles skipped anywhere the
+// fit ran on past the turn, the estimate jumped 0.21 m and the car left the lane); only a
+// wobble near the track's start (fit.heading_skip_within_m) is skipped
+TEST(LaneFit, AWobbleFarFromTheTracksStartStillEndsTheFit) {
+  const BirdsEye g = geometry();
+  std::vector<double> headings(30, 0.4);
+  headings[10] = 1.2;  // 10 steps of 5 rows: 0.5 m ahead of the first step
+  LaneTracks t;
+  t.right = stepped_track(g, -0.2, 0.4, headings);
+  FitConfig c;
+  c.heading_skip_steps = 2;
+  c.heading_skip_within_m = 0.2;
+  const LaneEstimate e = fit_lanes(t, g, c);
+  ASSERT_TRUE(e.right.valid);
+  EXPECT_EQ(e.right.pixels, 10 * 5) << "the fit ends at the far wobble";
+  c.heading_skip_within_m = 0.0;  // no limit: skipped wherever it is
+  const LaneEstimate anywhere = fit_lanes(t, g, c);
+  EXPECT_EQ(anywhere.right.pixels, static_cast<int>(t.right.pixels.size()) - t.right.steps[10].captured);
+  headings.assign(30, 0.4);
+  headings[2] = 1.2;  // 0.1 m ahead: a wobble, skipped
+  t.right = stepped_track(g, -0.2, 0.4, headings);
+  c.heading_skip_within_m = 0.2;
+  EXPECT_EQ(fit_lanes(t, g, c).right.pixels, static_cast<int>(t.right.pixels.size()) - t.right.steps[2].captured);
+  c.heading_skip_within_m = -0.1;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+}
+
 // The course (scenarios/bfmc_course.yaml) rendered as its closed loop sees it, under low sun:
 // the curve exit after the parking zone, where seed 19's lane estimate jumped 0.31 m.
 struct CourseCurveExit {
@@ -413,25 +441,50 @@ struct CourseCurveExit {
 };
 
 // why (issue 15): the frames of that curve exit whose fit stopped after 5 cm under the old rule
+// (the first ribbon looking straight ahead, the fit ending at the first step past the limit);
+// the ribbon's first square now looks along the base points' direction (the wobble came from a
+// square looking straight ahead at a marking that leaves it to the left), and a wobble near the
+// track's start only leaves out its own pixels
 TEST(LaneFit, TheCourseCurveExitUnderLowSunKeepsTheWholeRightMarking) {
   CourseCurveExit course;
   int bad_old = 0, bad = 0, frames = 0;
-  for (int skip : {0, 2}) {
+  for (bool now : {false, true}) {
     LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
-    lc.fit.heading_skip_steps = skip;
+    EXPECT_TRUE(lc.ribbon.start_along_slope);
+    EXPECT_EQ(lc.fit.heading_skip_steps, 2);
+    if (!now) {
+      lc.ribbon.start_along_slope = false;
+      lc.fit.heading_skip_steps = 0;
+    }
     LanePipeline lanes(lc);
     std::uint64_t frame = 0;
     // the car 0.14 rad right of the road (as in the run), its origin 44.50 .. 45.30 m
     for (double s = 44.50; s <= 45.3001; s += 0.02) {
       const double err = course.right_marking_error(lanes, s, -0.14, ++frame);
-      (skip == 0 ? bad_old : bad) += err > 0.04;
-      frames += skip != 0;
-      if (skip != 0 && err > 0.04) ADD_FAILURE() << "station " << s << ": right marking off by " << err << " m";
+      (now ? bad : bad_old) += err > 0.04;
+      frames += now;
+      if (now && err > 0.04) ADD_FAILURE() << "station " << s << ": right marking off by " << err << " m";
     }
   }
-  EXPECT_GE(bad_old, 3) << "the premise: the old rule cuts some of these frames' fits";
+  EXPECT_GE(bad_old, 3) << "the premise: the old start and rule cut some of these frames' fits";
   EXPECT_EQ(bad, 0) << "of " << frames;
-  std::printf("course curve exit, low sun: %d of %d frames' right marking off by > 4 cm (old rule: %d)\n", bad, frames, bad_old);
+  std::printf("course curve exit, low sun: %d of %d frames' right marking off by > 4 cm (old: %d)\n", bad, frames, bad_old);
+}
+
+// why: each half of the change holds that curve exit on its own: the start along the base
+// points' direction with the old fit rule, and the wobble rule with a straight-ahead start
+TEST(LaneFit, TheCourseCurveExitHoldsWithEitherTheSlopedStartOrTheWobbleRule) {
+  CourseCurveExit course;
+  for (bool sloped : {false, true}) {
+    LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
+    lc.ribbon.start_along_slope = sloped;
+    lc.fit.heading_skip_steps = sloped ? 0 : 2;
+    LanePipeline lanes(lc);
+    std::uint64_t frame = 0;
+    int bad = 0;
+    for (double s = 44.50; s <= 45.3001; s += 0.02) bad += course.right_marking_error(lanes, s, -0.14, ++frame) > 0.04;
+    EXPECT_LE(bad, 1) << (sloped ? "sloped start, old fit rule" : "straight start, wobble rule");
+  }
 }
 
 }  // namespace

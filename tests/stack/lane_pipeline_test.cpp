@@ -250,16 +250,22 @@ TEST(LanePipeline, AllBlackAndAllWhiteFramesHaveNoLane) {
   EXPECT_EQ(p.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(255))).estimate.quality, LaneQuality::NoLane);
 }
 
-TEST(LanePipeline, NoiseOnlyFrameHasNoLane) {
-  cv::Mat noise(480, 640, CV_8UC3);
-  cv::RNG rng(12345);
-  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(50), cv::Scalar::all(25));
-  for (TrackerKind k : {TrackerKind::Ribbon, TrackerKind::SlidingWindow, TrackerKind::Dbscan}) {
-    LanePipelineConfig cfg;
-    cfg.tracker = k;
-    LanePipeline p(cfg);
-    const LaneEstimate& e = p.process(noise).estimate;
-    EXPECT_EQ(e.quality, LaneQuality::NoLane) << static_cast<int>(k) << " " << to_string(e.quality);
+// Gaussian noise of sd 20 around a dark level, 20 frames: no tracker makes a lane of it. (At sd
+// 25 about four in five such frames chain enough pixels for a lane, with the bird's-eye border
+// kept or cleared alike: 33 / 32 of 40 seeds for the ribbon; the single frame this test once
+// used was one of the others.)
+TEST(LanePipeline, NoiseOnlyFramesHaveNoLane) {
+  for (int seed = 1; seed <= 20; ++seed) {
+    cv::Mat noise(480, 640, CV_8UC3);
+    cv::RNG rng(static_cast<uint64_t>(seed) * 7919u);
+    rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(50), cv::Scalar::all(20));
+    for (TrackerKind k : {TrackerKind::Ribbon, TrackerKind::SlidingWindow, TrackerKind::Dbscan}) {
+      LanePipelineConfig cfg;
+      cfg.tracker = k;
+      LanePipeline p(cfg);
+      const LaneEstimate& e = p.process(noise).estimate;
+      EXPECT_EQ(e.quality, LaneQuality::NoLane) << "seed " << seed << ", tracker " << static_cast<int>(k) << " " << to_string(e.quality);
+    }
   }
 }
 

@@ -1,4 +1,5 @@
 // Preprocessing: bird's-eye geometry, ground homography, warps and binarization.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -237,6 +238,40 @@ TEST(Preprocess, ValidMaskIsTheCameraView) {
   EXPECT_EQ(m.at<uchar>(119, 99), 0);
   EXPECT_EQ(m.at<uchar>(119, 50), 255);
   EXPECT_EQ(m.at<uchar>(0, 0), 255);
+}
+
+// why: the bird's-eye image's top and bottom rows are where the region of interest is cut, not
+// where the camera's view ends; clearing a border there (the view border's gradient) took the
+// nearest and farthest 4 cm off every marking (lane harness: 75.0 -> 77.6 % of truth points hit)
+TEST(Preprocess, MarkingsReachTheBirdsEyeImagesOwnTopAndBottomRows) {
+  PreprocessConfig cfg;
+  Preprocessor p(cfg);
+  const cv::Mat frame = test::draw_camera(test::SynthRoad{.offset_m = 0.05}, cfg.camera);
+  cv::Mat bin;
+  p.run(frame, bin);
+  const int rows = bin.rows;
+  int checked = 0;
+  for (double y : {0.185 - 0.05, -0.185 - 0.05}) {
+    const int c = static_cast<int>(std::lround(p.birds_eye().col_of_y(y)));
+    for (int r : {0, 1, rows - 2, rows - 1}) {
+      // where the camera sees the ground well beside the marking (the right one leaves the view low down)
+      if (cv::countNonZero(p.valid_mask().row(r).colRange(c - 8, c + 9)) < 17) continue;
+      ++checked;
+      EXPECT_GT(cv::countNonZero(bin.row(r).colRange(c - 2, c + 3)), 0) << "marking at y " << y << ", row " << r;
+    }
+  }
+  EXPECT_GE(checked, 4);
+  // the view border (the bottom corners outside the camera's view) is still cleared with a margin
+  const cv::Mat& m = p.binary_mask();
+  EXPECT_EQ(m.at<uchar>(rows - 1, 0), 0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < m.cols; ++c)
+      if (m.at<uchar>(r, c)) {
+        for (int d = -3; d <= 3; ++d) {
+          const int cc = std::clamp(c + d, 0, m.cols - 1);
+          ASSERT_EQ(p.valid_mask().at<uchar>(r, cc), 255) << "row " << r << ", col " << c;
+        }
+      }
 }
 
 TEST(Preprocess, ConfigErrorsNameTheField) {

@@ -159,6 +159,12 @@ struct RibbonConfig {
   /// highway's 9 cm gaps, a dash the glare wiped out). 0: tracking stops there (the paper).
   double gap_bridge_m = 0.0;
   double gap_bridge_side_m = 0.03; // m, half width of that corridor
+  /// true: the first ribbon looks along the markings' direction the base points found
+  /// (BasePoints::slope) instead of straight ahead; a car turned to the road, or entering a
+  /// curve, sees the marking leave its first square sideways, and a ribbon looking straight
+  /// ahead drifts onto glare or blobs beside it (the BFMC course's curve exit under low sun).
+  /// false: straight ahead (the paper).
+  bool start_along_slope = false;
 };
 
 class RibbonTracker {
@@ -181,7 +187,7 @@ class RibbonTracker {
   struct Offset {
     int16_t dc, dr;
   };
-  void track_one(const cv::Mat& binary, double col, double row, uint8_t label, LaneTrack& out);
+  void track_one(const cv::Mat& binary, double col, double row, double heading0, uint8_t label, LaneTrack& out);
   RibbonConfig config_;
   double m_per_px_ = 0.01;
   int square_half_px_ = 3;
@@ -269,12 +275,15 @@ struct FitConfig {
   double max_heading_rad = 1.05;    // rad, pixels of steps heading further sideways are not fitted
   /// Steps past `max_heading_rad` after which the track heads within it again are a wobble (a
   /// square pulled aside by glare beside the marking, then re-centred): up to this many in a
-  /// row only leave their own pixels out; a longer run ends the fit there (the hairpin). 0: the
-  /// fit ends at the first such step, the default: 2 kept the BFMC course's curve exit under low
-  /// sun (one wobble at the bottom of the view cut a marking's fit to its first 5 cm) but let a
-  /// fit run on past the signs course's R 0.94 m left turn into a lane departure, so it is a
-  /// scenario's choice (scenarios/bfmc_course.yaml sets 2).
+  /// row only leave their own pixels out when the run starts less than `heading_skip_within_m`
+  /// ahead of the track's first step; a longer run, or one further ahead, ends the fit there (the hairpin, or a turn the marking really takes). 0: the fit ends at the first
+  /// such step (the paper). Without the span limit, 2 kept the BFMC course's curve exit under
+  /// low sun (one wobble at the bottom of the view cut a marking's fit to its first 5 cm) but
+  /// let a fit run on past the signs course's R 0.94 m left turn into a lane departure.
   int heading_skip_steps = 0;
+  /// m: a wobble is skipped only this near the track's start (forward distance of its first
+  /// step from the track's first step); further on, a run past the limit ends the fit. 0: no limit.
+  double heading_skip_within_m = 0.2;
   double min_width_ratio = 0.6;     // both lanes: accepted spacing range, x lane width
   double max_width_ratio = 1.5;
   /// m, 0 = plain least squares (the paper). > 0: each pixel weighs exp(-(x - x_near) / this),
@@ -624,6 +633,7 @@ template <class Ar> void fields(Ar& ar, RibbonConfig& c) {
   ar("max_steps", c.max_steps, "", 1, 10000, "steps per lane at most");
   ar("heading_bins", c.heading_bins, "", 4, 360, "quantized headings of the precomputed ribbons");
   ar("heading_smoothing", c.heading_smoothing, "", 0.0, 0.95, "weight of the previous heading");
+  ar("start_along_slope", c.start_along_slope, "", 0, 1, "the first ribbon looks along the base points' marking direction (false: straight ahead)");
   ar("gap_bridge_m", c.gap_bridge_m, "m", 0.0, 1.0, "an empty ribbon: look on this far beyond it along the heading (0 = stop)");
   ar("gap_bridge_side_m", c.gap_bridge_side_m, "m", 0.0, 0.5, "half width of the corridor looked along");
 }
@@ -649,6 +659,8 @@ template <class Ar> void fields(Ar& ar, FitConfig& c) {
   ar("max_heading_rad", c.max_heading_rad, "rad", 0.1, 3.2, "fit only pixels of steps heading less sideways");
   ar("heading_skip_steps", c.heading_skip_steps, "", 0, 100,
      "runs of up to this many steps past max_heading_rad, then back within it, only leave their pixels out (0: the fit ends there)");
+  ar("heading_skip_within_m", c.heading_skip_within_m, "m", 0.0, 5.0,
+     "such a run is skipped only when it starts less than this ahead of the track's first step (0: no limit)");
   ar("min_width_ratio", c.min_width_ratio, "", 0.0, 1.0, "accepted lane spacing, low, x lane width");
   ar("max_width_ratio", c.max_width_ratio, "", 1.0, 10.0, "accepted lane spacing, high, x lane width");
   ar("near_weight_m", c.near_weight_m, "m", 0.0, 100.0,
