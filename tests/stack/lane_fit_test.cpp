@@ -441,7 +441,8 @@ struct CourseCurveExit {
 };
 
 // why (issue 15): the frames of that curve exit whose fit stopped after 5 cm under the old rule
-// (the first ribbon looking straight ahead, the fit ending at the first step past the limit);
+// (the first ribbon looking straight ahead with the paper's 0.12 m pear, the fit ending at the
+// first step past the limit);
 // the ribbon's first square now looks along the base points' direction (the wobble came from a
 // square looking straight ahead at a marking that leaves it to the left), and a wobble near the
 // track's start only leaves out its own pixels
@@ -452,8 +453,10 @@ TEST(LaneFit, TheCourseCurveExitUnderLowSunKeepsTheWholeRightMarking) {
     LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
     EXPECT_TRUE(lc.ribbon.start_along_slope);
     EXPECT_EQ(lc.fit.heading_skip_steps, 2);
+    EXPECT_DOUBLE_EQ(lc.ribbon.ribbon_ahead_m, 0.18);
     if (!now) {
       lc.ribbon.start_along_slope = false;
+      lc.ribbon.ribbon_ahead_m = 0.12;
       lc.fit.heading_skip_steps = 0;
     }
     LanePipeline lanes(lc);
@@ -478,6 +481,7 @@ TEST(LaneFit, TheCourseCurveExitHoldsWithEitherTheSlopedStartOrTheWobbleRule) {
   for (bool sloped : {false, true}) {
     LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
     lc.ribbon.start_along_slope = sloped;
+    lc.ribbon.ribbon_ahead_m = 0.12;
     lc.fit.heading_skip_steps = sloped ? 0 : 2;
     LanePipeline lanes(lc);
     std::uint64_t frame = 0;
