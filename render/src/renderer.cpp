@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -166,6 +167,70 @@ uniform vec2 u_grid_scale;
 uniform vec2 u_grid_offset;
 uniform float u_gamma;
 out vec4 o_color;
+#ifdef REAL
+// what real roads show (SceneConfig::asphalt, shadows): seeded value noise on the world's
+// ground coordinates, and a planar shadow map of the casters on the ground
+uniform uint u_seed;
+uniform vec3 u_mat_rgb;
+uniform float u_mat_spec;
+uniform float u_mat_shin;
+uniform vec4 u_asphalt;  // strength, 1 / grain, 1 / patch, unused
+uniform vec4 u_wear;     // wear, 1 / faded patch, 1 / chip, unused
+uniform sampler2D u_shadow;
+uniform vec2 u_shadow_origin;
+uniform vec2 u_shadow_scale;
+uniform float u_shadow_strength;
+float cell(ivec2 c, uint salt) {
+  uint h = uint(c.x) * 0x8da6b343u + uint(c.y) * 0xd8163841u + (u_seed + salt) * 0xcb1ab31fu;
+  h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15; h *= 0x846ca68bu; h ^= h >> 16;
+  return float(h >> 8) * (1.0 / 16777216.0);
+}
+float vnoise(vec2 p, uint salt) {
+  vec2 i = floor(p), f = p - i;
+  f = f * f * (3.0 - 2.0 * f);
+  ivec2 c = ivec2(i);
+  return mix(mix(cell(c, salt), cell(c + ivec2(1, 0), salt), f.x),
+             mix(cell(c + ivec2(0, 1), salt), cell(c + ivec2(1, 1), salt), f.x), f.y);
+}
+// how many cells of size 1 / k the pixel's footprint covers: fine detail fades to its mean
+float detail_fade(vec2 xy, float k) { return clamp(1.5 - length(fwidth(xy)) * k, 0.0, 1.0); }
+// the mat's albedo factor: tone patches, aggregate stones in a darker binder, fine grit
+float asphalt(vec2 xy) {
+#ifdef ASPHALT
+  float s = u_asphalt.x;
+  float patches = 0.65 * vnoise(xy * u_asphalt.z, 1u) + 0.35 * vnoise(xy * (2.7 * u_asphalt.z), 2u);
+  float tone = 1.0 + s * 1.6 * (patches - 0.5);
+  float fade = detail_fade(xy, u_asphalt.y);
+  float stones = smoothstep(0.55, 0.75, vnoise(xy * u_asphalt.y, 3u)) - 0.25;
+  float grit = vnoise(xy * (3.1 * u_asphalt.y), 4u) - 0.5;
+  return max(tone * (1.0 + s * fade * (1.2 * stones + 0.6 * grit)), 0.0);
+#else
+  return 1.0;
+#endif
+}
+// the fraction of a marking's paint left: faded patches and chips (their mean far away)
+float paint_left(vec2 xy) {
+#ifdef WEAR
+  float w = u_wear.x;
+  float faded = 0.85 * w * smoothstep(0.35, 0.75, vnoise(xy * u_wear.y, 5u));
+  float t = 0.4 * w;  // chipped where the chip noise is below t
+  float chipped = 1.0 - smoothstep(t - 0.03, t + 0.03, vnoise(xy * u_wear.z, 6u));
+  chipped = mix(0.6 * t, chipped, detail_fade(xy, u_wear.z));
+  return (1.0 - faded) * (1.0 - chipped);
+#else
+  return 1.0;
+#endif
+}
+// the sun's share reaching a point of the ground (1: no shadow); 1 off the ground
+float sun_visible(vec3 p, vec3 n) {
+#ifdef SHADOWS
+  if (p.z > 0.005 || abs(n.z) < 0.99) return 1.0;
+  return 1.0 - u_shadow_strength * texture(u_shadow, (p.xy - u_shadow_origin) * u_shadow_scale).r;
+#else
+  return 1.0;
+#endif
+}
+#endif
 void main() {
 #if MODE == 6
   // the mat without multisampling: a mark (alpha 0) the CPU fills from the same grid after
@@ -180,6 +245,13 @@ void main() {
   return;
 #endif
   vec3 albedo = v_col;
+  vec3 light = u_light;
+#ifdef REAL
+  light *= sun_visible(v_pos, v_nrm);
+#if MODE == 8
+  albedo *= asphalt(v_pos.xy);
+#endif
+#endif
 #if MODE == 2 || MODE == 3
   vec4 t = texture(u_tex, v_uv);
   if (t.a < 0.5) discard;
@@ -191,7 +263,7 @@ void main() {
   // unlit: the vertex colour is already exposed and gamma-encoded (upload_scene)
   vec3 c = albedo;
 #else
-#if MODE == 5
+#if MODE == 5 || MODE == 8
   vec3 v = normalize(u_eye - v_pos);
   vec3 n = vec3(0.0, 0.0, v.z < 0.0 ? -1.0 : 1.0);
 #else
@@ -212,14 +284,23 @@ void main() {
 #else
   float blinn = (u_shin + 8.0) / 25.1327 * pow(ndh, u_shin);
 #endif
-  vec3 c = albedo * (u_ambient + u_light * ndl)
-    + u_spec * u_light * blinn * ndl * (0.3 + fresnel)
+  vec3 c = albedo * (u_ambient + light * ndl)
+    + u_spec * light * blinn * ndl * (0.3 + fresnel)
     + u_spec * fresnel * u_sky * 0.2;
 #if MODE == 5
+#ifdef REAL
+  // the mat under the paint, shaded here as the mat's own fragments are (MODE 8)
+  float mat_blinn = (u_mat_shin + 8.0) / 25.1327 * pow(ndh, u_mat_shin);
+  vec3 mat = u_mat_rgb * asphalt(v_pos.xy) * (u_ambient + light * ndl)
+    + u_mat_spec * light * mat_blinn * ndl * (0.3 + fresnel) + u_mat_spec * fresnel * u_sky * 0.2;
+  mat = clamp(mat * u_exposure, 0.0, 1.0);
+  float coverage = paint_coverage(v_uv) * paint_left(v_pos.xy);
+#else
   // the mat under the paint: the same grid as the mat's own pixels (no seam at the strip's
   // margin), back in exposed linear light for the mix
   vec3 mat = pow(texture(u_mat_grid, gl_FragCoord.xy * u_grid_scale + u_grid_offset).rgb, vec3(u_gamma));
   float coverage = paint_coverage(v_uv);
+#endif
 #ifdef OVERLAY
   // a road feature's paint over the lane markings: nothing of it where it has no paint
   if (coverage <= 0.0) discard;
@@ -265,12 +346,13 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) {
+GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode, const std::string& defines = "") {
   GLuint s = gl.CreateShader(type);
   // mode 7 is mode 5 for a feature's paint drawn over the lane markings (OVERLAY)
   const std::string head = mode < 0 ? ""
-                           : mode == 7 ? "#version 330 core\n#define MODE 5\n#define OVERLAY 1\n"
-                                       : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n";
+                           : (mode == 7 ? "#version 330 core\n#define MODE 5\n#define OVERLAY 1\n"
+                                        : "#version 330 core\n#define MODE " + std::to_string(mode) + "\n") +
+                                 defines;
   const bool paint = mode == 5 || mode == 7;
   const char* parts[3] = {head.c_str(), paint && type == GL_FRAGMENT_SHADER ? kPaintGlsl : "", src};
   gl.ShaderSource(s, 3, parts, nullptr);
@@ -285,8 +367,9 @@ GLuint compile(const detail::GlApi& gl, GLenum type, const char* src, int mode) 
   return s;
 }
 
-GLuint link(const detail::GlApi& gl, const char* vs, const char* fs, int mode = -1) {
-  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, vs == kPaintVs ? mode : -1), f = compile(gl, GL_FRAGMENT_SHADER, fs, mode);
+GLuint link(const detail::GlApi& gl, const char* vs, const char* fs, int mode = -1, const std::string& defines = "") {
+  GLuint v = compile(gl, GL_VERTEX_SHADER, vs, vs == kPaintVs ? mode : -1),
+         f = compile(gl, GL_FRAGMENT_SHADER, fs, mode, defines);
   GLuint p = gl.CreateProgram();
   gl.AttachShader(p, v);
   gl.AttachShader(p, f);
@@ -320,7 +403,9 @@ int batch_mode(const Batch& b) {
   }
 }
 
-constexpr int kModes = 8;  // shader variants (MODE above; 6: the mat marked for the CPU; 7: overlay paint)
+// shader variants (MODE above; 6: the mat marked for the CPU; 7: overlay paint; 8: the mat
+// shaded per fragment, with the asphalt texture and shadows)
+constexpr int kModes = 9;
 
 struct DrawRange {
   GLint first = 0;
@@ -399,6 +484,8 @@ struct Renderer::Impl {
     gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = config.msaa_samples > 1 ? std::min(config.msaa_samples, static_cast<int>(max_samples)) : 0;
     add_walls();
+    add_bonnet();
+    build_shadow_map();
     build_programs();
     upload_scene();
     build_framebuffers();
@@ -413,6 +500,7 @@ struct Renderer::Impl {
       gl.DeleteProgram(id_prog[m]);
     }
     gl.DeleteTextures(1, &mat_grid_tex);
+    if (shadow_tex != 0) gl.DeleteTextures(1, &shadow_tex);
     gl.DeleteVertexArrays(1, &vao);
     gl.DeleteBuffers(1, &vbo);
     gl.DeleteBuffers(1, &id_vbo);
@@ -442,6 +530,159 @@ struct Renderer::Impl {
     scene.batches.push_back(std::move(b));
   }
 
+  // what real roads show (SceneConfig::asphalt, shadows): with any of it on, the mat and the
+  // paint's mat are shaded per fragment (MODE 8, REAL) rather than from the CPU's grid
+  bool real() const {
+    const SceneConfig& c = config.scene;
+    return c.asphalt.strength > 0 || c.asphalt.wear > 0 || c.shadows.enabled;
+  }
+  std::string real_defines() const {
+    if (!real()) return "";
+    const SceneConfig& c = config.scene;
+    std::string d = "#define REAL 1\n";
+    if (c.asphalt.strength > 0) d += "#define ASPHALT 1\n";
+    if (c.asphalt.wear > 0) d += "#define WEAR 1\n";
+    if (shadow_tex != 0) d += "#define SHADOWS 1\n";
+    return d;
+  }
+
+  // The bonnet (SceneConfig::bonnet): a crowned surface in the vehicle frame, from its front
+  // edge `length_m` ahead of the camera back to under the camera, rising 2 cm toward the
+  // windscreen, its front edge bent down over 1.2 cm (the highlight line of a real hood).
+  // A dynamic part, placed at the vehicle's pose each frame, drawn first (it hides the road).
+  int bonnet_part = -1;
+  int bonnet_batch = -1;
+  void add_bonnet() {
+    const BonnetConfig& bc = config.scene.bonnet;
+    if (!bc.enabled) return;
+    const CameraConfig& cc = camera.config();
+    Batch b;
+    b.kind = BatchKind::Solid;
+    b.specular = bc.specular;
+    b.shininess = bc.shininess;
+    b.dynamic = bonnet_part = scene.dynamic_parts++;
+    const double x_front = cc.mount_x_m + bc.length_m, x_back = cc.mount_x_m - 0.05, rise = 0.02, lip = 0.012;
+    const double half = 0.5 * bc.width_m;
+    // surface: t in [0, 1] from the back to the front edge, then the lip t in (1, 1.5]
+    auto point = [&](double t, double y) {
+      const double crown = bc.crown_m * (y / half) * (y / half);
+      if (t <= 1.0) return Eigen::Vector3d(x_back + t * (x_front - x_back), cc.mount_y_m + y,
+                                           bc.height_m + rise * (1.0 - t) - crown);
+      // the lip: a quadratic Bezier leaving the edge 60 deg down (steeper than any ray from the
+      // camera to it, so the edge stays the bonnet's outline) and ending nearly vertical
+      const double a = (t - 1.0) / 0.5;
+      const Eigen::Vector2d p0(x_front, bc.height_m - crown), p1 = p0 + 0.6 * lip * Eigen::Vector2d(0.5, -0.866),
+                            p2 = p0 + lip * Eigen::Vector2d(0.35, -1.0);
+      const Eigen::Vector2d q = (1 - a) * (1 - a) * p0 + 2 * a * (1 - a) * p1 + a * a * p2;
+      return Eigen::Vector3d(q.x(), cc.mount_y_m + y, q.y());
+    };
+    const int nt = 16, ny = 24;
+    auto t_of = [&](int i) { return i <= 12 ? i / 12.0 : 1.0 + (i - 12) / 8.0; };
+    for (int i = 0; i < nt; ++i)
+      for (int j = 0; j < ny; ++j) {
+        const double t0 = t_of(i), t1 = t_of(i + 1);
+        const double y0 = -half + bc.width_m * j / ny, y1 = -half + bc.width_m * (j + 1) / ny;
+        const Eigen::Vector3d p00 = point(t0, y0), p10 = point(t1, y0), p11 = point(t1, y1), p01 = point(t0, y1);
+        auto normal = [&](double t, double y) {
+          const double e = 1e-4;
+          const Eigen::Vector3d dt = point(t + e, y) - point(t - e, y), dy = point(t, y + e) - point(t, y - e);
+          Eigen::Vector3d n = dy.cross(dt).normalized();
+          return n.z() < 0 ? Eigen::Vector3d(-n) : n;
+        };
+        auto v = [&](const Eigen::Vector3d& p, double t, double y) {
+          const Eigen::Vector3d n = normal(std::min(t, 1.5 - 1e-4), y);
+          return Vertex{{float(p.x()), float(p.y()), float(p.z())}, {float(n.x()), float(n.y()), float(n.z())},
+                        {0, 0}, {float(bc.rgb[0]), float(bc.rgb[1]), float(bc.rgb[2])}};
+        };
+        for (const auto& [p, t, y] : {std::tuple{p00, t0, y0}, {p10, t1, y0}, {p11, t1, y1},
+                                      {p00, t0, y0}, {p11, t1, y1}, {p01, t0, y1}})
+          b.vertices.push_back(v(p, t, y));
+        b.triangle_ids.insert(b.triangle_ids.end(), 2, 0u);
+      }
+    bonnet_batch = static_cast<int>(scene.batches.size());
+    scene.batches.push_back(std::move(b));
+    dynamic_pose.resize(static_cast<std::size_t>(scene.dynamic_parts), Eigen::Isometry3d::Identity());
+    dynamic_model.resize(static_cast<std::size_t>(scene.dynamic_parts), kIdentity);
+  }
+  void place_bonnet(const VehiclePose& pose) {
+    if (bonnet_part >= 0) set_dynamic_pose(bonnet_part, world_from_vehicle(pose));
+  }
+
+  // The shadow map (SceneConfig::shadows): every triangle of the batches that cast shadows,
+  // projected along the sun's direction onto the ground plane, filled into a top-down mask over
+  // the road's bounding box (plus the casters' reach), a texel's value the shadowed fraction.
+  // With it a floor quad over the same box shows the shadows beyond the mat (the floor is
+  // otherwise the clear colour).
+  GLuint shadow_tex = 0;
+  Eigen::Vector2d shadow_origin = Eigen::Vector2d::Zero();
+  double shadow_px_m = 0.0;
+  cv::Size shadow_size;
+  void build_shadow_map() {
+    const ShadowConfig& sc = config.scene.shadows;
+    if (!sc.enabled) return;
+    const LightingConfig& l = config.lighting;
+    const double az = l.light_azimuth_deg * kDeg, el = std::max(l.light_elevation_deg, 3.0) * kDeg;
+    const Eigen::Vector3d to_sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
+    for (const Batch& b : scene.batches)
+      if (b.kind == BatchKind::Road)
+        for (const Vertex& v : b.vertices) {
+          lo = lo.cwiseMin(Eigen::Vector2d(v.position[0], v.position[1]));
+          hi = hi.cwiseMax(Eigen::Vector2d(v.position[0], v.position[1]));
+        }
+    if (lo.x() > hi.x()) return;  // no road: nothing to shade
+    lo -= Eigen::Vector2d(1.0, 1.0);
+    hi += Eigen::Vector2d(1.0, 1.0);
+    shadow_px_m = std::max(sc.map_px_m, std::max(hi.x() - lo.x(), hi.y() - lo.y()) / 4094.0);
+    shadow_origin = lo;
+    shadow_size = cv::Size(static_cast<int>(std::ceil((hi.x() - lo.x()) / shadow_px_m)) + 2,
+                           static_cast<int>(std::ceil((hi.y() - lo.y()) / shadow_px_m)) + 2);
+    // 4x4 sub-texels per texel (fixed-point polygon fill), then box-filtered down: soft edges
+    constexpr int kShift = 2;
+    cv::Mat mask = cv::Mat::zeros(shadow_size, CV_8U);
+    auto to_map = [&](const Eigen::Vector3d& p) {
+      const Eigen::Vector3d g = p - (p.z() / to_sun.z()) * to_sun;  // along the sun's rays to z = 0
+      return cv::Point(static_cast<int>(std::lround((g.x() - lo.x()) / shadow_px_m * (1 << kShift))),
+                       static_cast<int>(std::lround((g.y() - lo.y()) / shadow_px_m * (1 << kShift))));
+    };
+    cv::Mat fine = cv::Mat::zeros(shadow_size.height << kShift, shadow_size.width << kShift, CV_8U);
+    for (const Batch& b : scene.batches) {
+      if (!b.casts_shadow || b.dynamic >= 0) continue;
+      for (std::size_t t = 0; t + 2 < b.vertices.size(); t += 3) {
+        cv::Point tri[3];
+        for (int k = 0; k < 3; ++k) {
+          const float* q = b.vertices[t + k].position;
+          tri[k] = to_map(Eigen::Vector3d(q[0], q[1], std::max(0.0f, q[2])));
+        }
+        cv::fillConvexPoly(fine, tri, 3, cv::Scalar(255), cv::LINE_8);
+      }
+    }
+    cv::resize(fine, mask, shadow_size, 0, 0, cv::INTER_AREA);
+    cv::rectangle(mask, cv::Rect(0, 0, mask.cols, mask.rows), cv::Scalar(0), 1);  // clamped edge: no shadow
+    gl.GenTextures(1, &shadow_tex);
+    gl.ActiveTexture(GL_TEXTURE2);
+    gl.BindTexture(GL_TEXTURE_2D, shadow_tex);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, mask.cols, mask.rows, 0, GL_RED, GL_UNSIGNED_BYTE, mask.data);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.ActiveTexture(GL_TEXTURE0);
+    // the floor under the map's box, lit per fragment with the same colour as the clear (no
+    // gloss), 3 mm below the mat
+    if (scene.has_floor) {
+      Batch f;
+      f.kind = BatchKind::Solid;
+      f.specular = 0.0;
+      const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+      const double z = -0.003;
+      detail_add_quad(f, {lo.x(), lo.y(), z}, {hi.x(), lo.y(), z}, {hi.x(), hi.y(), z}, {lo.x(), hi.y(), z}, up,
+                      scene.floor_rgb);
+      scene.batches.push_back(std::move(f));
+    }
+  }
+
   static void detail_add_quad(Batch& b, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                               const Eigen::Vector3d& p2, const Eigen::Vector3d& p3, const Eigen::Vector3d& n,
                               const std::array<double, 3>& rgb) {
@@ -467,7 +708,7 @@ struct Renderer::Impl {
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
       const char* vs = m == 5 || m == 7 ? kPaintVs : kSceneVs;
-      scene_prog[m] = link(gl, vs, kSceneFs, m);
+      scene_prog[m] = link(gl, vs, kSceneFs, m, real_defines());
       id_prog[m] = link(gl, vs, kIdFs, m);
     }
   }
@@ -512,6 +753,7 @@ struct Renderer::Impl {
       r.first = static_cast<GLint>(verts.size());
       r.count = static_cast<GLsizei>(b.vertices.size());
       r.mode = batch_mode(b);
+      if (r.mode == 4 && real()) r.mode = 8;  // the mat shaded per fragment (asphalt, shadows)
       if (r.mode == 4 && samples == 0) r.mode = 6;  // the mat's colour filled in on the CPU
       r.marking = b.kind == BatchKind::Marking;
       r.paint = r.marking ? b.paint : -1;
@@ -553,7 +795,7 @@ struct Renderer::Impl {
         ids.insert(ids.end(), 3, id);
       }
       if (r.mode == 6) mat_marked = true;
-      r.order = draw_order(b.kind);
+      r.order = static_cast<int>(&b - scene.batches.data()) == bonnet_batch ? -1 : draw_order(b.kind);
       r.batch = static_cast<int>(&b - scene.batches.data());
       ranges.push_back(r);
     }
@@ -711,6 +953,25 @@ struct Renderer::Impl {
     gl.Uniform2f(gl.GetUniformLocation(prog, "u_grid_offset"), float((0.5 - 0.5 / step) / grid_w),
                 float((0.5 - 0.5 / step) / grid_h));
     gl.Uniform1f(gl.GetUniformLocation(prog, "u_gamma"), float(l.gamma));
+    if (real()) {
+      const SceneConfig& sc = config.scene;
+      gl.Uniform1ui(gl.GetUniformLocation(prog, "u_seed"),
+                    static_cast<GLuint>(splitmix64(sc.asphalt.seed) & 0xffffffffu));
+      gl.Uniform3f(gl.GetUniformLocation(prog, "u_mat_rgb"), float(scene.mat_rgb[0]), float(scene.mat_rgb[1]),
+                   float(scene.mat_rgb[2]));
+      gl.Uniform1f(gl.GetUniformLocation(prog, "u_mat_spec"), float(scene.mat_specular * l.specular_scale));
+      gl.Uniform1f(gl.GetUniformLocation(prog, "u_mat_shin"), float(scene.mat_shininess));
+      gl.Uniform4f(gl.GetUniformLocation(prog, "u_asphalt"), float(sc.asphalt.strength), float(1.0 / sc.asphalt.grain_m),
+                   float(1.0 / sc.asphalt.patch_m), 0.0f);
+      gl.Uniform4f(gl.GetUniformLocation(prog, "u_wear"), float(sc.asphalt.wear), float(1.0 / sc.asphalt.wear_patch_m),
+                   float(1.0 / sc.asphalt.chip_m), 0.0f);
+      gl.Uniform1i(gl.GetUniformLocation(prog, "u_shadow"), 2);
+      gl.Uniform2f(gl.GetUniformLocation(prog, "u_shadow_origin"), float(shadow_origin.x()), float(shadow_origin.y()));
+      gl.Uniform2f(gl.GetUniformLocation(prog, "u_shadow_scale"),
+                   shadow_px_m > 0 ? float(1.0 / (shadow_px_m * shadow_size.width)) : 0.0f,
+                   shadow_px_m > 0 ? float(1.0 / (shadow_px_m * shadow_size.height)) : 0.0f);
+      gl.Uniform1f(gl.GetUniformLocation(prog, "u_shadow_strength"), float(sc.shadows.strength));
+    }
   }
 
   static constexpr std::array<float, 16> kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
@@ -756,6 +1017,12 @@ struct Renderer::Impl {
 
   void draw(const GLuint (&progs)[kModes], const VehiclePose& pose, bool ids, bool signs_only) {
     last_pose = pose;
+    place_bonnet(pose);
+    if (shadow_tex != 0) {
+      gl.ActiveTexture(GL_TEXTURE2);
+      gl.BindTexture(GL_TEXTURE_2D, shadow_tex);
+      gl.ActiveTexture(GL_TEXTURE0);
+    }
     Eigen::Vector3d eye;
     const Eigen::Matrix4d clip = clip_from_world(pose, &eye);
     const auto m = column_major(clip);

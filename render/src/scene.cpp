@@ -30,6 +30,27 @@ void validate(const SceneConfig& c) {
   check_range(s, "sign_face_m", c.sign_face_m, 0.01, 1);
   check_range(s, "traffic_light_height_m", c.traffic_light_height_m, 0.05, 2);
   check_range(s, "traffic_lamp_m", c.traffic_lamp_m, 0.005, 0.2);
+  const auto& a = c.asphalt;
+  check_range(s + ".asphalt", "strength", a.strength, 0, 1);
+  check_range(s + ".asphalt", "grain_m", a.grain_m, 0.0005, 0.1);
+  check_range(s + ".asphalt", "patch_m", a.patch_m, 0.01, 20);
+  check_range(s + ".asphalt", "wear", a.wear, 0, 1);
+  check_range(s + ".asphalt", "wear_patch_m", a.wear_patch_m, 0.01, 20);
+  check_range(s + ".asphalt", "chip_m", a.chip_m, 0.0005, 0.2);
+  const auto& h = c.shadows;
+  check_range(s + ".shadows", "casters_per_m", h.casters_per_m, 0, 20);
+  check_range(s + ".shadows", "strength", h.strength, 0, 1);
+  check_range(s + ".shadows", "distance_m", h.distance_m, 0, 10);
+  check_range(s + ".shadows", "height_m", h.height_m, 0.01, 20);
+  check_range(s + ".shadows", "map_px_m", h.map_px_m, 0.0005, 0.1);
+  const auto& b = c.bonnet;
+  check_range(s + ".bonnet", "height_m", b.height_m, 0, 5);
+  check_range(s + ".bonnet", "length_m", b.length_m, 0.005, 5);
+  check_range(s + ".bonnet", "width_m", b.width_m, 0.01, 5);
+  check_range(s + ".bonnet", "crown_m", b.crown_m, 0, 1);
+  check_range(s + ".bonnet", "rgb", b.rgb, 0, 1);
+  check_range(s + ".bonnet", "specular", b.specular, 0, 10);
+  check_range(s + ".bonnet", "shininess", b.shininess, 1, 2000);
 }
 
 namespace {

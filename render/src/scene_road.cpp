@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -56,6 +57,57 @@ void add_chunked(Batch& b, const tracks::Road& road, double a, double b_m, doubl
 // where tracks places it: a solid line is one piece, a dashed one a periodic run of pieces. A
 // marking whose layout changes along the road (highway sections) becomes several strips: a
 // strip runs while the offset, the width and the dash pattern stay the same.
+// Seeded shadow casters beside the road, each side (ShadowConfig): a pole, a tree (trunk and a
+// two-tier crown) or a building's edge (a long tall box), placed beyond the mat and any
+// feature's extra mat, never on another part of the road. Drawn like props and casting shadows.
+void add_shadow_casters(Scene& scene, const tracks::Road& road, const SceneConfig& config) {
+  const ShadowConfig& sc = config.shadows;
+  if (!sc.enabled || sc.casters_per_m <= 0) return;
+  std::mt19937_64 rng(sc.seed ^ 0x736861646f77ull);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double edge = road.layout().half_width_m() + config.road_margin_m;
+  double outer_right = edge, outer_left = edge;  // a feature's mat (parking bays) reaches farther
+  for (const tracks::StationBox& m : tracks::feature_mat(road, config.road_margin_m)) {
+    outer_right = std::max(outer_right, -m.lateral_min_m);
+    outer_left = std::max(outer_left, m.lateral_max_m);
+  }
+  Batch solids;
+  solids.kind = BatchKind::Solid;
+  solids.specular = 0.1;
+  solids.shininess = 8;
+  solids.casts_shadow = true;
+  const std::array<double, 3> pole_rgb = {0.30, 0.30, 0.32}, bark_rgb = {0.16, 0.10, 0.06},
+                              leaf_rgb = {0.07, 0.16, 0.05}, wall_rgb = {0.45, 0.40, 0.34};
+  const double length = road.length_m(), spacing = 1.0 / sc.casters_per_m;
+  for (int side : {-1, 1}) {
+    const double outer = side < 0 ? outer_right : outer_left;
+    for (double s = spacing * u01(rng); s < length; s += spacing * (0.5 + u01(rng))) {
+      const double kind = u01(rng), h = sc.height_m * (0.5 + u01(rng));
+      const double depth = kind < 0.8 ? 0.0 : 0.3 + 0.5 * u01(rng);  // a building reaches back from its front
+      const double d = side * (outer + sc.distance_m + 0.3 * u01(rng) + 0.5 * depth);
+      const double st = road.centerline().normalize_station(s);
+      const Eigen::Vector2d p = road.point_at(st, d);
+      // not on (or hanging over) another part of a road that comes back near itself
+      const tracks::Frenet f = road.project(p);
+      if (std::abs(f.road_lateral_m) < outer + sc.distance_m + 0.5 * depth - 1e-6) continue;
+      const double yaw = road.centerline().heading_at(st);
+      const Eigen::Vector3d foot(p.x(), p.y(), 0.0);
+      if (kind < 0.4) {
+        detail::add_box(solids, foot, yaw, 0.02, 0.02, h, pole_rgb, 0);
+        detail::add_box(solids, foot + Eigen::Vector3d(0, 0, h - 0.01), yaw, 0.02, 0.25 * h, 0.01, pole_rgb, 0);
+      } else if (kind < 0.8) {
+        const double r = 0.25 * h;
+        detail::add_box(solids, foot, yaw, 0.035, 0.035, 0.55 * h, bark_rgb, 0);
+        detail::add_box(solids, foot + Eigen::Vector3d(0, 0, 0.45 * h), yaw + 0.4, 2 * r, 2 * r, 0.35 * h, leaf_rgb, 0);
+        detail::add_box(solids, foot + Eigen::Vector3d(0, 0, 0.7 * h), yaw + 1.1, 1.3 * r, 1.3 * r, 0.3 * h, leaf_rgb, 0);
+      } else {
+        detail::add_box(solids, foot, yaw, 0.6 + 1.2 * u01(rng), depth, 1.2 * h, wall_rgb, 0);
+      }
+    }
+  }
+  if (!solids.vertices.empty()) scene.batches.push_back(std::move(solids));
+}
+
 std::vector<PaintStrip> paint_strips(const tracks::Road& road) {
   const auto pieces = road.marking_pieces();
   std::vector<PaintStrip> out;
@@ -230,7 +282,12 @@ Scene build_scene(const tracks::Road& road, const std::vector<tracks::Prop>& pro
   }
   scene.marking_count = road.layout().lane_count + 1;
 
+  const std::size_t before_props = scene.batches.size();
   detail::add_props(scene, props, config);
+  if (config.shadows.enabled && config.shadows.props)
+    for (std::size_t i = before_props; i < scene.batches.size(); ++i)
+      scene.batches[i].casts_shadow = scene.batches[i].dynamic < 0;
+  add_shadow_casters(scene, road, config);
   return scene;
 }
 

@@ -29,8 +29,9 @@ struct EvalOptions {
   std::string scenario;
   std::vector<std::string> set;
   std::vector<double> radii, laterals_cm, headings_deg;
-  std::vector<std::string> lightings, trackers, turns, positions, layouts, features;
+  std::vector<std::string> lightings, trackers, turns, positions, layouts, features, appearances;
   bool quick = false;
+  bool dashcam = false;
   bool quiet = false;
   std::vector<std::uint64_t> frames;
   std::string out;
@@ -54,6 +55,18 @@ void run_eval_lanes(const EvalOptions& o) {
     c.laterals_m = {-0.10, 0.0, 0.10};
     c.headings_deg = {-15.0, 0.0, 15.0};
   }
+  if (o.dashcam) {
+    // the rendered dash-camera set (issue 17): the BFMC layout and every road feature with every
+    // appearance feature on (asphalt, worn paint, shadows, the bonnet masked), every lighting,
+    // poses a car keeping its lane takes
+    c.layouts = {"bfmc"};
+    c.features = sim::eval_feature_names();
+    c.appearances = {"all"};
+    c.radii_m = {0.7, 1.0, 1.5, 0.0};
+    c.laterals_m = {-0.05, 0.0, 0.05};
+    c.headings_deg = {-7.5, 0.0, 7.5};
+  }
+  if (!o.appearances.empty()) c.appearances = o.appearances;
   if (!o.radii.empty()) c.radii_m = o.radii;
   if (!o.lightings.empty()) c.lightings = o.lightings;
   if (!o.layouts.empty()) c.layouts = o.layouts;
@@ -249,6 +262,11 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--features", o->features,
                     "paint that is not a lane marking, on the straight: none stop_line crosswalk parking highway_start (default none)");
   lanes->add_option("--frames", o->frames, "frame numbers (lanes.csv) whose camera overlay and bird's-eye view are written to frames/");
+  lanes->add_option("--appearances", o->appearances,
+                    "the road's look: plain asphalt worn shadows bonnet all (default plain; the bonnet is masked in the stack)");
+  lanes->add_flag("--dashcam", o->dashcam,
+                  "the rendered dash-camera set: BFMC layout, every road feature, appearance all, every lighting, "
+                  "radii 0.7 1 1.5 and straight, offsets -5 0 5 cm, headings -7.5 0 7.5 deg");
   lanes->add_flag("--quick", o->quick, "a small grid: radii 0.6 1 and straight, nominal and dim light, offsets -10 0 10 cm, headings -15 0 15 deg");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
   lanes->add_option("--out", o->out, "output folder")->required();

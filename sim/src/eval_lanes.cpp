@@ -200,6 +200,11 @@ void validate(const LaneEvalConfig& c) {
       throw std::invalid_argument("eval.features: '" + f + "': known: " + known);
     }
   }
+  check_list("appearances", c.appearances.empty());
+  for (const auto& a : c.appearances) {
+    render::SceneConfig probe;
+    apply_eval_appearance(a, probe);  // throws on an unknown name
+  }
   check_list("positions", c.positions.empty());
   check_list("lightings", c.lightings.empty());
   for (const auto& l : c.lightings) (void)render::lighting_preset(l);  // throws on an unknown name
@@ -219,6 +224,37 @@ void validate(const LaneEvalConfig& c) {
   if (!(c.point_step_m >= 0.005 && c.point_step_m <= 0.2)) throw std::invalid_argument("eval.point_step_m: must be within [0.005, 0.2]");
   if (!(c.entry_before_m >= 0 && c.entry_before_m <= 1.5)) throw std::invalid_argument("eval.entry_before_m: must be within [0, 1.5]");
   if (!(c.inside_after_m >= 0 && c.inside_after_m <= 1.5)) throw std::invalid_argument("eval.inside_after_m: must be within [0, 1.5]");
+}
+
+std::vector<std::string> eval_appearance_names() { return {"plain", "asphalt", "worn", "shadows", "bonnet", "all"}; }
+
+void apply_eval_appearance(const std::string& name, render::SceneConfig& scene) {
+  const bool all = name == "all";
+  if (name == "asphalt" || all) {
+    // a grey, less glossy road than the black slate-like mat, with its seeded texture
+    scene.road_rgb = {0.045, 0.045, 0.048};
+    scene.road_specular = 0.5;
+    scene.asphalt.strength = 0.8;
+  }
+  if (name == "worn" || all) scene.asphalt.wear = 0.6;
+  if (name == "shadows" || all) scene.shadows.enabled = true;
+  if (name == "bonnet" || all) scene.bonnet.enabled = true;
+  const auto names = eval_appearance_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("eval.appearances: '" + name + "': known: " + known);
+  }
+}
+
+double bonnet_ignore_rows_from(const render::RendererConfig& rc) {
+  const render::BonnetConfig& b = rc.scene.bonnet;
+  if (!b.enabled) return 1.0;
+  const render::CameraModel cam(rc.camera);
+  const Eigen::Vector3d edge(rc.camera.mount_x_m + b.length_m, rc.camera.mount_y_m, b.height_m);
+  Eigen::Vector2d px;
+  if (!cam.project(edge, render::VehiclePose{}, &px) || px.y() >= cam.height()) return 1.0;
+  return std::clamp((std::floor(px.y()) - 3.0) / cam.height(), 0.0, 1.0);
 }
 
 std::vector<std::string> eval_layout_names() {
@@ -351,7 +387,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   std::size_t total = 0;
   for (const std::string& name : cfg.layouts)
     for (const Geometry& g : geometries(eval_layout(name).layout))
-      total += cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : cfg.features.size()) * cfg.laterals_m.size() *
+      total += cfg.appearances.size() * cfg.lightings.size() * (g.radius > 0 ? cfg.positions.size() : cfg.features.size()) * cfg.laterals_m.size() *
                cfg.headings_deg.size();
   if (total == 0)
     throw std::invalid_argument("eval: no condition: every turn asked for is one the road cannot make or the vehicle cannot drive");
@@ -361,10 +397,16 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   for (const std::string& layout_name : cfg.layouts) {
   const EvalLayout el = eval_layout(layout_name);
   // the stack's lane geometry is the layout's, as a scenario's stack_lanes_from_road
-  std::vector<std::unique_ptr<stack::LanePipeline>> pipelines;
-  for (stack::TrackerKind k : cfg.trackers) {
+  // per tracker, a pipeline without and one with the bonnet masked (appearances with a bonnet)
+  std::vector<std::unique_ptr<stack::LanePipeline>> plain_pipelines, masked_pipelines;
+  render::RendererConfig bonnet_rc = renderer_config(base);
+  bonnet_rc.scene.bonnet.enabled = true;
+  const double bonnet_rows_from = bonnet_ignore_rows_from(bonnet_rc);
+  for (stack::TrackerKind k : cfg.trackers)
+  for (bool masked : {false, true}) {
     stack::LanePipelineConfig lc = pc.lanes;
     lc.tracker = k;
+    if (masked && lc.structures.ignore_rows_from >= 1.0) lc.structures.ignore_rows_from = bonnet_rows_from;
     if (base.stack_lanes_from_road) {
       const StackLaneGeometry sg = stack_lane_geometry(el.layout);
       lc.base_points.lane_width_m = lc.fit.lane_width_m = sg.lane_width_m;
@@ -373,7 +415,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
       lc.fit.road_markings = sg.road_markings;
       lc.fit.driving_lane = sg.driving_lane;
     }
-    pipelines.push_back(std::make_unique<stack::LanePipeline>(lc));
+    (masked ? masked_pipelines : plain_pipelines).push_back(std::make_unique<stack::LanePipeline>(lc));
   }
   for (const Geometry& g : geometries(el.layout)) {
     double curve_start = 0;
@@ -382,10 +424,13 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
     const std::vector<std::string> features = g.radius > 0 ? std::vector<std::string>{"none"} : cfg.features;
     for (const std::string& feature : features) {
     const tracks::Road road = with_eval_feature(plain_road, feature, camera_station(g.radius, CurvePosition::Inside, curve_start, cfg));
+    for (const std::string& appearance : cfg.appearances) {
     for (const std::string& lighting : cfg.lightings) {
       render::RendererConfig rc = renderer_config(base);
       rc.lighting = render::lighting_preset(lighting);
       if (layout_name != "bfmc") rc.scene.marking_rgb = el.paint_rgb;
+      apply_eval_appearance(appearance, rc.scene);
+      auto& pipelines = rc.scene.bonnet.enabled ? masked_pipelines : plain_pipelines;
       render::Renderer renderer(rc, road, {});
       const std::vector<CurvePosition> positions =
           g.radius > 0 ? cfg.positions : std::vector<CurvePosition>{CurvePosition::Inside};
@@ -424,6 +469,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               row.frame = frame;
               row.layout = layout_name;
               row.feature = feature;
+              row.appearance = appearance;
               row.tracker = cfg.trackers[k];
               row.radius_m = g.radius;
               row.turn = g.turn;
@@ -480,6 +526,7 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
           }
         }
       }
+    }
     }
     }
   }
@@ -546,7 +593,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     os << "," << side << "_points," << side << "_hits," << side << "_continuity," << side << "_lanes_shifted";
     os << "," << side << "_marking";
   }
-  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout,feature\n";
+  os << ",measure_x_m,estimate_valid,distance_truth_m,distance_est_m,angle_truth_rad,angle_est_rad,layout,feature,appearance\n";
   for (const LaneEvalRow& w : r.rows) {
     os << w.frame << "," << tracker_name(w.tracker) << "," << num(w.radius_m) << "," << turn_name(w.turn) << ","
        << to_string(w.position) << "," << w.lighting << "," << num(w.lateral_m) << "," << num(w.heading_deg) << ","
@@ -562,7 +609,7 @@ std::string lanes_csv(const LaneEvalResult& r) {
     }
     os << "," << num(w.measure_x_m) << "," << int(w.estimate_valid) << "," << num(w.distance_truth_m) << ","
        << (w.estimate_valid ? num(w.distance_est_m) : "") << "," << num(w.angle_truth_rad) << ","
-       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "," << w.feature << "\n";
+       << (w.estimate_valid ? num(w.angle_est_rad) : "") << "," << w.layout << "," << w.feature << "," << w.appearance << "\n";
   }
   return os.str();
 }
@@ -573,6 +620,7 @@ std::string level_of(const LaneEvalRow& w, const std::string& factor) {
   if (factor == "all") return "all";
   if (factor == "layout") return w.layout;
   if (factor == "feature") return w.feature;
+  if (factor == "appearance") return w.appearance;
   if (factor == "radius") return w.radius_m > 0 ? std::string(w.turn > 0 ? "L " : "R ") + num(w.radius_m) : "straight";
   if (factor == "lighting") return w.lighting;
   if (factor == "lateral") return num(w.lateral_m);
@@ -586,7 +634,7 @@ std::string level_of(const LaneEvalRow& w, const std::string& factor) {
 
 std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::string& factor) {
   struct Acc {
-    int frames = 0, lv = 0, lc = 0, rv = 0, rc = 0, found = 0, wrong = 0, valid = 0, nd = 0, na = 0;
+    int frames = 0, lv = 0, lc = 0, rv = 0, rc = 0, found = 0, wrong = 0, valid = 0, nd = 0, na = 0, bv = 0, bc = 0;
     long points = 0, hits = 0;
     std::vector<double> sum_abs, sum_sq, max_abs, sum_sq_ok;
     std::vector<int> n, n_ok;
@@ -616,6 +664,8 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
     a.lc += w.left.visible && w.left.correct;
     a.rv += w.right.visible;
     a.rc += w.right.visible && w.right.correct;
+    a.bv += w.left.visible && w.right.visible;
+    a.bc += w.left.visible && w.right.visible && w.left.correct && w.right.correct;
     for (const LaneEvalLane* l : {&w.left, &w.right}) {
       a.found += l->found;
       a.wrong += l->found && !l->correct;
@@ -678,6 +728,7 @@ std::vector<LaneEvalSummary> summarize(const LaneEvalResult& r, const std::strin
       s.angle_rms_correct_rad = a.nd_ok ? std::sqrt(a.sa_ok / a.nd_ok) : kNaN;
       s.valid = a.frames ? double(a.valid) / a.frames : 0.0;
       s.hit_rate = a.points ? double(a.hits) / double(a.points) : kNaN;
+      s.both_found = a.bv ? double(a.bc) / a.bv : kNaN;
       out.push_back(std::move(s));
     }
   return out;
@@ -688,7 +739,7 @@ std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vec
   os << "tracker,factor,level,frames,left_detection,right_detection,false_lanes";
   for (double x : la) os << ",mean_abs_cm_at_" << num(x, 3) << "m,rms_cm_at_" << num(x, 3) << "m,max_abs_cm_at_" << num(x, 3) << "m";
   for (double x : la) os << ",rms_correct_cm_at_" << num(x, 3) << "m";
-  os << ",distance_rms_cm,angle_rms_deg,distance_rms_correct_cm,angle_rms_correct_deg,valid,hit_rate\n";
+  os << ",distance_rms_cm,angle_rms_deg,distance_rms_correct_cm,angle_rms_correct_deg,valid,hit_rate,both_found\n";
   for (const auto& s : rows) {
     os << s.tracker << "," << s.factor << "," << s.level << "," << s.frames << "," << num(s.left_detection, 4) << ","
        << num(s.right_detection, 4) << "," << num(s.false_lanes, 4);
@@ -697,7 +748,7 @@ std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vec
     for (std::size_t i = 0; i < la.size(); ++i) os << "," << num(100 * s.rms_correct_m[i], 4);
     os << "," << num(100 * s.distance_rms_m, 4) << "," << num(s.angle_rms_rad / kDeg, 4) << ","
        << num(100 * s.distance_rms_correct_m, 4) << "," << num(s.angle_rms_correct_rad / kDeg, 4) << "," << num(s.valid, 4)
-       << "," << num(s.hit_rate, 4) << "\n";
+       << "," << num(s.hit_rate, 4) << "," << num(s.both_found, 4) << "\n";
   }
   return os.str();
 }
@@ -715,9 +766,9 @@ std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std
   // look-aheads as the CSV columns name them (3 decimals); "correct" = the marking / lane it should be
   for (double x : la) os << " RMS @" << num(x, 3) << " m (cm) |";
   os << " max @" << (la.empty() ? "" : num(la.front(), 3)) << " m (cm) | RMS @" << (la.empty() ? "" : num(la.front(), 3))
-     << " m, correct markings (cm) | distance RMS (cm) | angle RMS (deg) | distance / angle RMS, correct lanes (cm / deg) | hit rate |\n|---|---|---|---|---|---|";
+     << " m, correct markings (cm) | distance RMS (cm) | angle RMS (deg) | distance / angle RMS, correct lanes (cm / deg) | hit rate | both found |\n|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < la.size(); ++i) os << "---|";
-  os << "---|---|---|---|---|---|\n";
+  os << "---|---|---|---|---|---|---|\n";
   for (const auto& s : rows) {
     os << "| " << s.tracker << " | " << s.level << " | " << s.frames << " | " << fixed(100 * s.left_detection, 1) << " % | "
        << fixed(100 * s.right_detection, 1) << " % | " << fixed(100 * s.false_lanes, 1) << " % |";
@@ -725,7 +776,7 @@ std::string summary_markdown(const std::vector<LaneEvalSummary>& rows, const std
     os << " " << (s.max_abs_m.empty() ? "-" : fixed(100 * s.max_abs_m[0], 2)) << " | "
        << (s.rms_correct_m.empty() ? "-" : fixed(100 * s.rms_correct_m[0], 2)) << " | " << fixed(100 * s.distance_rms_m, 2)
        << " | " << fixed(s.angle_rms_rad / kDeg, 2) << " | " << fixed(100 * s.distance_rms_correct_m, 2) << " / "
-       << fixed(s.angle_rms_correct_rad / kDeg, 2) << " | " << fixed(100 * s.hit_rate, 1) << " % |\n";
+       << fixed(s.angle_rms_correct_rad / kDeg, 2) << " | " << fixed(100 * s.hit_rate, 1) << " % | " << fixed(100 * s.both_found, 1) << " % |\n";
   }
   return os.str();
 }
@@ -773,7 +824,7 @@ std::vector<std::filesystem::path> write_lane_eval(const LaneEvalResult& result,
   };
   put("lanes.csv", lanes_csv(result));
   std::string all_csv, md;
-  const char* factors[] = {"all", "layout", "feature", "radius", "turn", "position", "lighting", "lateral", "heading"};
+  const char* factors[] = {"all", "layout", "feature", "appearance", "radius", "turn", "position", "lighting", "lateral", "heading"};
   std::vector<std::string> trackers;
   for (const char* f : factors) {
     const auto rows = summarize(result, f);

@@ -242,8 +242,9 @@ TEST(Config, FieldListsCoverTheConfigsAndHoldTheDefaults) {
   RendererConfig c;
   FieldCounter f;
   fields(f, c);
-  EXPECT_EQ(f.nested, 3);
-  EXPECT_EQ(f.numbers, 16 + 11 + 14 + 4);  // camera, lighting, scene, msaa + seed + mat grid + lod
+  EXPECT_EQ(f.nested, 3 + 3);  // camera, lighting, scene; the scene's asphalt, shadows, bonnet
+  // camera, lighting, scene (asphalt, shadows, bonnet), msaa + seed + mat grid + lod
+  EXPECT_EQ(f.numbers, 16 + 11 + 14 + 7 + 8 + 8 + 4);
   EXPECT_TRUE(f.bad.empty()) << f.bad.front();
   for (const auto& n : lighting_preset_names()) {
     LightingConfig l = lighting_preset(n);

@@ -354,5 +354,163 @@ TEST(RoadScene, TrianglesPerFrameDoNotGrowWithTheTrack) {
   EXPECT_LT(tb / 10, 0.1 * static_cast<double>(all_big));
 }
 
+
+// ---- what real roads show (SceneConfig::asphalt, shadows, bonnet; issue 17) ----
+
+cv::Mat grey_of(const cv::Mat& bgr) {
+  cv::Mat g;
+  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+// a pixel of a world point on the ground for `pose` (inside the frame)
+cv::Point pixel_of(const Renderer& r, const VehiclePose& pose, double x, double y) {
+  Eigen::Vector2d px;
+  EXPECT_TRUE(r.camera().project({x, y, 0.0}, pose, &px));
+  return {static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y()))};
+}
+
+// Off, every key of the three features leaves the frame byte-identical: the golden images and
+// every shipped figure stay what they were.
+TEST(RealRoad, FeaturesOffLeaveTheFrameByteIdentical) {
+  const tracks::Road road = straight_road();
+  const VehiclePose pose{.x_m = 0.5, .y_m = road.layout().lane_center_offset_m(0)};
+  RendererConfig off = quiet();
+  off.scene.asphalt.grain_m = 0.01;
+  off.scene.asphalt.seed = 7;
+  off.scene.shadows.casters_per_m = 3.0;
+  off.scene.bonnet.height_m = 0.15;
+  Renderer plain(quiet(), road, {}), tweaked(off, road, {});
+  const cv::Mat a = plain.render(pose, 3), b = tweaked.render(pose, 3);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_EQ(build_scene(road, {}, quiet().scene).batches.size(), build_scene(road, {}, off.scene).batches.size());
+}
+
+// The asphalt texture varies the mat near the car (grain and patches) and leaves the sky and
+// the labels alone; a pixel's footprint covering many stones sees their mean.
+TEST(RealRoad, AsphaltTexturesTheMatAndNothingElse) {
+  const tracks::Road road = straight_road();
+  const VehiclePose pose{.x_m = 0.5, .y_m = road.layout().lane_center_offset_m(0)};
+  RendererConfig c = quiet();
+  c.scene.road_rgb = {0.05, 0.05, 0.05};
+  Renderer plain(c, road, {});
+  c.scene.asphalt.strength = 1.0;
+  Renderer textured(c, road, {});
+  const cv::Mat a = grey_of(plain.render(pose, 0)), b = grey_of(textured.render(pose, 0));
+  // a patch of mat in the driving lane, 0.3-0.5 m ahead
+  const cv::Point p0 = pixel_of(plain, pose, 1.0, road.layout().lane_center_offset_m(0) + 0.05);
+  const cv::Point p1 = pixel_of(plain, pose, 0.8, road.layout().lane_center_offset_m(0) - 0.05);
+  const cv::Rect patch(cv::Point(std::min(p0.x, p1.x), std::min(p0.y, p1.y)), cv::Point(std::max(p0.x, p1.x), std::max(p0.y, p1.y)));
+  ASSERT_GT(patch.area(), 400);
+  cv::Scalar mean_a, sd_a, mean_b, sd_b;
+  cv::meanStdDev(a(patch), mean_a, sd_a);
+  cv::meanStdDev(b(patch), mean_b, sd_b);
+  EXPECT_LT(sd_a[0], 1.5);               // the plain mat is smooth here
+  EXPECT_GT(sd_b[0], 2.5 * sd_a[0] + 1); // the texture is not
+  EXPECT_NEAR(mean_b[0], mean_a[0], 0.35 * mean_a[0]);  // around the same tone
+  // the sky (above the horizon) untouched, and so are the labels
+  const int horizon = static_cast<int>(plain.camera().forward_vanishing_point().y()) - 5;
+  EXPECT_EQ(cv::norm(a.rowRange(0, horizon), b.rowRange(0, horizon), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(plain.truth(pose).marking_labels, textured.truth(pose).marking_labels, cv::NORM_INF), 0.0);
+}
+
+// Worn paint: seeded patches and chips where the mat shows through the lines; the truth still
+// labels the painted line where it was laid out.
+TEST(RealRoad, WornPaintShowsTheMatInPatchesAndKeepsItsLabels) {
+  const tracks::Road road = straight_road();
+  const VehiclePose pose{.x_m = 0.5, .y_m = road.layout().lane_center_offset_m(0)};
+  RendererConfig c = quiet();
+  Renderer plain(c, road, {});
+  c.scene.asphalt.wear = 0.8;
+  Renderer worn(c, road, {});
+  const cv::Mat a = grey_of(plain.render(pose, 0)), b = grey_of(worn.render(pose, 0));
+  const FrameTruth t = plain.truth(pose);
+  cv::Mat paint = t.marking_labels > 0;
+  cv::erode(paint, paint, cv::Mat(), cv::Point(-1, -1), 1);  // inside the lines: no edge pixels
+  int n = 0, dark_a = 0, dark_b = 0;
+  for (int v = a.rows / 2; v < a.rows; ++v)
+    for (int u = 0; u < a.cols; ++u) {
+      if (!paint.at<std::uint8_t>(v, u)) continue;
+      ++n;
+      dark_a += a.at<std::uint8_t>(v, u) < 120;
+      dark_b += b.at<std::uint8_t>(v, u) < 120;
+    }
+  ASSERT_GT(n, 2000);
+  EXPECT_LT(dark_a, n / 200);   // intact paint: bright everywhere inside
+  EXPECT_GT(dark_b, n / 20);    // worn: over 5 % of it shows the mat
+  EXPECT_LT(dark_b, n / 2);     // but it is still a painted line
+  EXPECT_EQ(cv::norm(t.marking_labels, worn.truth(pose).marking_labels, cv::NORM_INF), 0.0);
+}
+
+// A tall box beside the road, the sun low from the right of the road: its shadow lies across
+// the lane where the sun's ray from the ground meets the box, and nowhere the ray is free.
+TEST(RealRoad, ShadowsFallWhereThePropHidesTheSun) {
+  const tracks::Road road = straight_road();
+  const VehiclePose pose{.x_m = 0.3, .y_m = road.layout().lane_center_offset_m(0)};
+  tracks::Prop box;
+  box.kind = tracks::PropKind::Box;
+  box.id = 1;
+  box.x_m = 1.2;
+  box.y_m = -0.75;
+  box.length_m = box.width_m = 0.1;
+  box.height_m = 1.0;
+  RendererConfig c = quiet();
+  c.scene.road_rgb = {0.05, 0.05, 0.05};  // a matt grey road (the glossy black mat mirrors the sky, unshadowed)
+  c.scene.road_specular = 0.3;
+  c.lighting.light_azimuth_deg = -90;  // from -y: the shadow points to +y, across the road
+  c.lighting.light_elevation_deg = 40;
+  Renderer plain(c, road, {box});
+  c.scene.shadows.enabled = true;
+  c.scene.shadows.casters_per_m = 0;   // the prop alone
+  c.scene.shadows.strength = 1.0;
+  Renderer shaded(c, road, {box});
+  const cv::Mat a = grey_of(plain.render(pose, 0)), b = grey_of(shaded.render(pose, 0));
+  // shadowed: ground points whose ray to the sun passes through the box (reach 1.19 m across)
+  for (double y : {-0.3, -0.1, 0.1}) {
+    const cv::Point p = pixel_of(plain, pose, 1.2, y);
+    EXPECT_LT(b.at<std::uint8_t>(p), 0.8 * a.at<std::uint8_t>(p)) << "y " << y;
+  }
+  // lit: beside the shadow along the road
+  for (double x : {0.9, 1.6}) {
+    const cv::Point p = pixel_of(plain, pose, x, -0.1);
+    EXPECT_NEAR(b.at<std::uint8_t>(p), a.at<std::uint8_t>(p), 2) << "x " << x;
+  }
+  // and beyond the mat, on the floor, it goes on
+  const cv::Point floor_px = pixel_of(plain, pose, 1.2, 0.5 - 0.02);
+  EXPECT_NEAR(b.at<std::uint8_t>(pixel_of(plain, pose, 1.6, 0.62)), a.at<std::uint8_t>(pixel_of(plain, pose, 1.6, 0.62)), 2);
+  EXPECT_LT(b.at<std::uint8_t>(floor_px), 0.8 * a.at<std::uint8_t>(floor_px));
+}
+
+// The bonnet hides the rows below its edge, the same in every pose (it is fixed to the car),
+// and nothing above it; the truth there has no markings.
+TEST(RealRoad, BonnetHidesTheNearRoadBelowItsEdgeInEveryPose) {
+  const tracks::Road road = straight_road();
+  RendererConfig c = quiet();
+  Renderer plain(c, road, {});
+  c.scene.bonnet.enabled = true;
+  Renderer hooded(c, road, {});
+  // the edge's row at the image centre, from the camera model
+  Eigen::Vector2d edge;
+  ASSERT_TRUE(hooded.camera().project({c.camera.mount_x_m + c.scene.bonnet.length_m, 0.0, c.scene.bonnet.height_m},
+                                      VehiclePose{}, &edge));
+  const int row = static_cast<int>(edge.y());
+  ASSERT_GT(row, 300);
+  ASSERT_LT(row, 470);
+  cv::Mat first;
+  for (double x : {0.5, 1.3}) {
+    const VehiclePose pose{.x_m = x, .y_m = road.layout().lane_center_offset_m(0)};
+    const cv::Mat a = plain.render(pose, 0), b = hooded.render(pose, 0);
+    EXPECT_EQ(cv::norm(a.rowRange(0, row - 3), b.rowRange(0, row - 3), cv::NORM_INF), 0.0);
+    // below the edge in the middle third (its crowned sides run lower toward the corners)
+    const cv::Rect under(b.cols / 3, row + 6, b.cols / 3, b.rows - row - 6);
+    const cv::Mat below = b(under);
+    EXPECT_GT(cv::norm(a(under), below, cv::NORM_INF), 20.0);
+    if (first.empty()) first = below.clone();
+    else EXPECT_EQ(cv::norm(first, below, cv::NORM_INF), 0.0);  // the same bonnet wherever the car is
+    EXPECT_EQ(cv::countNonZero(hooded.truth(pose).marking_labels(under)), 0);
+    EXPECT_GT(cv::countNonZero(plain.truth(pose).marking_labels.rowRange(row + 6, b.rows)), 100);
+  }
+}
+
 }  // namespace
 }  // namespace auriga::render

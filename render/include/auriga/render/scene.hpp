@@ -19,6 +19,80 @@ namespace auriga::render {
 /// (render/assets/signs, compiled into the library) or this project's own drawings.
 enum class SignArtwork { Official, Builtin };
 
+/// What real roads show beyond a clean mat (issue 17): a seeded procedural surface on the mat
+/// and wear on the paint. Both off by default (strength 0, wear 0: the plain mat and paint).
+struct AsphaltConfig {
+  double strength = 0.0;        // contrast of the mat's tone patches and aggregate grain: 0 = off, 1 = strong
+  double grain_m = 0.0015;      // size of the aggregate stones (faded to their mean where a pixel covers many)
+  double patch_m = 0.5;         // size of the tone patches (repairs, dry and damp, oil)
+  double wear = 0.0;            // paint wear: 0 = intact, 1 = heavily faded patches and chipped paint
+  double wear_patch_m = 0.25;   // size of the faded patches of paint
+  double chip_m = 0.006;        // size of the chips where the paint is gone
+  std::uint64_t seed = 1;       // seeds the surface and the wear
+};
+
+template <class Ar>
+void fields(Ar& ar, AsphaltConfig& c) {
+  ar("strength", c.strength, "", 0, 1, "contrast of the mat's tone patches and aggregate grain (0 = plain mat)");
+  ar("grain_m", c.grain_m, "m", 0.0005, 0.1, "size of the aggregate stones");
+  ar("patch_m", c.patch_m, "m", 0.01, 20, "size of the tone patches");
+  ar("wear", c.wear, "", 0, 1, "paint wear: faded patches and chips (0 = intact paint)");
+  ar("wear_patch_m", c.wear_patch_m, "m", 0.01, 20, "size of the faded patches of paint");
+  ar("chip_m", c.chip_m, "m", 0.0005, 0.2, "size of the chips of missing paint");
+  ar("seed", c.seed, "", 0, 1.8e19, "seed of the surface and wear patterns");
+}
+
+/// Shadows across the road: seeded casters beside it (poles, trees, building edges) and the
+/// scene's props, projected on the ground along the lighting's sun direction (a planar shadow
+/// map of their real triangles; they fall on the mat, the paint and the floor, not on props).
+struct ShadowConfig {
+  bool enabled = false;          // off: no casters, no shadows (the plain scene)
+  double casters_per_m = 0.5;    // seeded casters per metre of road on each side
+  bool props = true;             // the scene's own static props (signs, lights, boxes) cast shadows too
+  double strength = 0.85;        // fraction of the direct light a shadow blocks (ambient light stays)
+  double distance_m = 0.12;      // nearest a caster stands beyond the mat's outer edge
+  double height_m = 0.8;         // typical caster height (each drawn 0.5-1.5x; buildings are taller)
+  double map_px_m = 0.004;       // ground size of one shadow-map texel (coarsened to fit 4096 texels a side)
+  std::uint64_t seed = 1;        // seeds the casters
+};
+
+template <class Ar>
+void fields(Ar& ar, ShadowConfig& c) {
+  ar("enabled", c.enabled, "", 0, 1, "shadows of casters beside the road and of the props on the ground");
+  ar("casters_per_m", c.casters_per_m, "1/m", 0, 20, "seeded casters (poles, trees, building edges) per metre, each side");
+  ar("props", c.props, "", 0, 1, "the scene's static props cast shadows too");
+  ar("strength", c.strength, "", 0, 1, "fraction of the direct light a shadow blocks");
+  ar("distance_m", c.distance_m, "m", 0, 10, "nearest a caster stands beyond the mat's edge");
+  ar("height_m", c.height_m, "m", 0.01, 20, "typical caster height");
+  ar("map_px_m", c.map_px_m, "m", 0.0005, 0.1, "ground size of a shadow-map texel");
+  ar("seed", c.seed, "", 0, 1.8e19, "seed of the casters");
+}
+
+/// A car's bonnet (hood) at the bottom of the view: a crowned, glossy painted surface fixed
+/// to the car, in front of and below the camera, hiding the near road.
+struct BonnetConfig {
+  bool enabled = false;          // off: no bonnet
+  double height_m = 0.13;        // height of the hood's front edge above the ground, at the car's centre line
+  double length_m = 0.10;        // front edge ahead of the camera
+  double width_m = 0.19;         // across the car
+  double crown_m = 0.015;        // how much lower the hood's sides are than its centre line
+  std::array<double, 3> rgb = {0.10, 0.13, 0.20};  // paint, linear RGB
+  double specular = 1.0;         // gloss: strength of its sun highlight and sky reflection
+  double shininess = 150.0;      // Blinn-Phong exponent (a polished paint: high)
+};
+
+template <class Ar>
+void fields(Ar& ar, BonnetConfig& c) {
+  ar("enabled", c.enabled, "", 0, 1, "a car bonnet at the bottom of the view");
+  ar("height_m", c.height_m, "m", 0.0, 5, "height of its front edge above the ground");
+  ar("length_m", c.length_m, "m", 0.005, 5, "front edge ahead of the camera");
+  ar("width_m", c.width_m, "m", 0.01, 5, "width across the car");
+  ar("crown_m", c.crown_m, "m", 0, 1, "drop of its sides below its centre line");
+  ar("rgb", c.rgb, "", 0, 1, "paint colour, linear RGB");
+  ar("specular", c.specular, "", 0, 10, "gloss: highlight and reflection strength");
+  ar("shininess", c.shininess, "", 1, 2000, "Blinn-Phong exponent");
+}
+
 /// Materials and sizes of the built scene. Colours are linear RGB 0..1.
 struct SceneConfig {
   std::array<double, 3> road_rgb = {0.010, 0.010, 0.011};    // black slate-like mat
@@ -36,6 +110,9 @@ struct SceneConfig {
   double traffic_light_height_m = 0.24;  // total height of a traffic light without its own height_m (BFMC: 24 cm)
   double traffic_lamp_m = 0.045;       // lamp diameter (BFMC: 4.5 cm); the housing is sized to three
   SignArtwork sign_artwork = SignArtwork::Official;  // signs without a texture file
+  AsphaltConfig asphalt;               // mat texture and paint wear (off by default)
+  ShadowConfig shadows;                // shadows across the road (off by default)
+  BonnetConfig bonnet;                 // the car's bonnet at the bottom of the view (off by default)
 };
 
 template <class Ar>
@@ -56,6 +133,9 @@ void fields(Ar& ar, SceneConfig& c) {
   ar("traffic_lamp_m", c.traffic_lamp_m, "m", 0.005, 0.2, "traffic light lamp diameter");
   ar.choice("sign_artwork", c.sign_artwork, {{"official", SignArtwork::Official}, {"builtin", SignArtwork::Builtin}},
             "artwork of signs without a texture file: the official BFMC signs (embedded) or the built-in drawings");
+  ar("asphalt", c.asphalt, "mat texture and paint wear (off by default)");
+  ar("shadows", c.shadows, "shadows of casters beside the road and of props (off by default)");
+  ar("bonnet", c.bonnet, "a car bonnet at the bottom of the view (off by default)");
 }
 
 /// Throws std::invalid_argument "scene.field = value: rule".
@@ -131,6 +211,9 @@ struct Batch {
   int light = -1;
   tracks::LightState lamp = tracks::LightState::Red;
   bool lamp_lit = false;
+  /// Its triangles throw shadows on the ground when shadows are on (ShadowConfig): the seeded
+  /// casters, and the props when ShadowConfig::props.
+  bool casts_shadow = false;
   /// A movable part (index into the scene's dynamic parts, -1: static): its vertices are in the
   /// part's own frame, placed in the world each frame by Renderer::set_dynamic_pose (a model
   /// matrix in the vertex shader: nothing is re-uploaded or rebuilt).

@@ -44,6 +44,19 @@ struct EvalLayout {
 EvalLayout eval_layout(const std::string& name);
 std::vector<std::string> eval_layout_names();
 
+/// The road's look in the harness (render::SceneConfig::asphalt, shadows, bonnet; issue 17):
+/// "plain" (the clean black mat), "asphalt" (a grey seeded asphalt texture), "worn" (faded,
+/// chipped paint), "shadows" (seeded casters beside the road and their shadows), "bonnet" (a
+/// car bonnet at the bottom of the view), "all" (every one of them). Throws
+/// std::invalid_argument listing the names.
+void apply_eval_appearance(const std::string& name, render::SceneConfig& scene);
+std::vector<std::string> eval_appearance_names();
+/// The first camera row (fraction of the image height, for stack::StructureConfig::
+/// ignore_rows_from) a user masks for the bonnet of `render`: the row of the bonnet's highest
+/// point in the image (its front edge on the car's centre line, projected as a user reads it
+/// off a still frame), less 3 px. 1 without a bonnet or when the bonnet is out of view.
+double bonnet_ignore_rows_from(const render::RendererConfig& render);
+
 struct LaneEvalConfig {
   /// Lane layouts (eval_layout names); the stack's lane geometry follows each (as a scenario's
   /// stack_lanes_from_road) unless the base scenario turns that off.
@@ -55,6 +68,10 @@ struct LaneEvalConfig {
   /// out), "highway_start" (a highway section from 1.0 m ahead: 0.37 m lanes, 4 cm lines, 9/9 cm
   /// dashes beyond it). Throws in validate() naming the known ones.
   std::vector<std::string> features = {"none"};
+  /// The road's look (apply_eval_appearance names). In "bonnet" and "all" rows the stack masks
+  /// the bonnet as a user would: ignore_rows_from at the bonnet's image row
+  /// (bonnet_ignore_rows_from), unless the base scenario already masks rows.
+  std::vector<std::string> appearances = {"plain"};
   /// Radii (m) of the driving lane's centre (the path the car follows) on the curves; 0 = a
   /// straight road. Each curve is a turn of `turn_angle_deg` between straights. Turns the BFMC
   /// road cannot make (its inner edge would cross the turn's centre: left turns under ~0.7 m,
@@ -111,6 +128,7 @@ struct LaneEvalRow {
   std::uint64_t frame = 0;
   std::string layout = "bfmc";
   std::string feature = "none";   // LaneEvalConfig::features
+  std::string appearance = "plain";  // LaneEvalConfig::appearances
   stack::TrackerKind tracker = stack::TrackerKind::Ribbon;
   double radius_m = 0.0;   // 0 = straight
   int turn = 0;            // +1 left, -1 right, 0 straight
@@ -155,11 +173,12 @@ struct LaneEvalSummary {
   double distance_rms_m = 0, angle_rms_rad = 0;     // over frames with a valid estimate
   double distance_rms_correct_m = 0, angle_rms_correct_rad = 0;  // ... whose found lanes are all right
   double valid = 0;                                 // frames with a valid estimate
+  double both_found = 0;                            // frames with both lanes right / frames with both visible
   double hit_rate = 0;                              // hits / truth points, both lanes
 };
 
-/// Summaries by tracker for `factor` in {"all", "layout", "feature", "radius", "lighting", "lateral",
-/// "heading", "position", "turn"}, levels in the order of the configuration.
+/// Summaries by tracker for `factor` in {"all", "layout", "feature", "appearance", "radius", "lighting",
+/// "lateral", "heading", "position", "turn"}, levels in the order of the configuration.
 std::vector<LaneEvalSummary> summarize(const LaneEvalResult& result, const std::string& factor);
 std::string summary_csv(const std::vector<LaneEvalSummary>& rows, const std::vector<double>& lookaheads_m);
 /// Markdown table of `rows` (for docs/results.md).
