@@ -325,5 +325,48 @@ TEST(EvalLanes, ADashedEdgeInFrontOfParkingBaysIsStillTheRightMarking) {
   EXPECT_EQ(stack_lane_geometry(road, z.station_m + z.length_m() + 0.1).road_markings, "sds");
 }
 
+
+// why (issue 17): a dash camera sees its car's bonnet at the bottom of the view, whose edge
+// spans the image like a line across the lane; the harness's bonnet rows mask it as a user
+// would (ignore_rows_from at the edge's row read off a frame, not the renderer's labels) and
+// with it the ribbon finds both markings
+TEST(EvalLanes, TheBonnetIsMaskedInTheHarnessRowsAtItsImageRow) {
+  const Scenario base = default_scenario();
+  render::RendererConfig rc = renderer_config(base);
+  rc.lighting.noise_sigma = 0;
+  rc.scene.bonnet.enabled = true;
+  const double from = bonnet_ignore_rows_from(rc);
+  ASSERT_LT(from, 1.0);
+  // the first row where the bonnet changes the frame, in the image's middle column
+  double start = 0;
+  const tracks::Road road = eval_road(0.0, 0, LaneEvalConfig{}, &start);
+  const tracks::Pose2 lp = road.lane_pose_at(1.0);
+  const render::VehiclePose pose{.x_m = lp.position_m.x(), .y_m = lp.position_m.y(), .yaw_rad = lp.heading_rad};
+  render::Renderer hooded(rc, road, {});
+  rc.scene.bonnet.enabled = false;
+  render::Renderer plain(rc, road, {});
+  const cv::Mat a = plain.render(pose, 0), b = hooded.render(pose, 0);
+  int first = -1;
+  for (int v = 0; v < a.rows && first < 0; ++v)
+    if (a.at<cv::Vec3b>(v, a.cols / 2) != b.at<cv::Vec3b>(v, a.cols / 2)) first = v;
+  ASSERT_GT(first, 0);
+  EXPECT_GE(first, from * a.rows);      // the mask starts above the bonnet ...
+  EXPECT_LE(first, from * a.rows + 6);  // ... by the few rows a user leaves
+
+  LaneEvalConfig c = one_condition({0.0});
+  c.appearances = {"bonnet"};
+  c.laterals_m = {-0.05, 0.0, 0.05};
+  c.headings_deg = {-7.5, 0.0, 7.5};
+  c.trackers = {stack::TrackerKind::Ribbon};
+  const LaneEvalResult r = evaluate_lanes(base, c);
+  ASSERT_EQ(r.rows.size(), 9u);
+  for (const auto& w : r.rows) EXPECT_EQ(w.appearance, "bonnet");
+  const auto s = summarize(r, "appearance");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].level, "bonnet");
+  EXPECT_GE(s[0].both_found, 0.9);
+  EXPECT_LE(s[0].false_lanes, 0.05);
+}
+
 }  // namespace
 }  // namespace auriga::sim
