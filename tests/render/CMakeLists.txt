@@ -4,6 +4,9 @@ auriga_add_test(render_renderer_test SOURCES renderer_test.cpp
 # the contact sheet of docs/render.md (not a test): render_contact_sheet OUT_DIR [SIGN_DIR]
 add_executable(render_contact_sheet contact_sheet.cpp)
 target_link_libraries(render_contact_sheet PRIVATE auriga::render auriga::stack opencv_imgproc opencv_imgcodecs auriga::options)
+# the comparison picture of docs/render.md "What real roads show": render_realism_sheet OUT.png
+add_executable(render_realism_sheet realism_sheet.cpp)
+target_link_libraries(render_realism_sheet PRIVATE auriga::render auriga::tracks opencv_imgproc opencv_imgcodecs)
 auriga_add_test(render_scene_test SOURCES scene_test.cpp
   LIBS auriga::render auriga::tracks opencv_imgproc opencv_imgcodecs LABELS render)
 auriga_add_test(render_context_test SOURCES context_test.cpp
