@@ -402,6 +402,24 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
   render::RendererConfig bonnet_rc = renderer_config(base);
   bonnet_rc.scene.bonnet.enabled = true;
   const double bonnet_rows_from = bonnet_ignore_rows_from(bonnet_rc);
+  // the bird's-eye cells the camera sees above the bonnet's masked rows (truth under the bonnet
+  // is not counted), once
+  cv::Mat bonnet_seen_mask;
+  auto bonnet_seen = [&](const stack::LanePipeline& pl) -> const cv::Mat& {
+    if (bonnet_seen_mask.empty()) {
+      const stack::Preprocessor& pre = pl.preprocessor();
+      const stack::BirdsEye& g = pre.birds_eye();
+      bonnet_seen_mask = pre.valid_mask().clone();
+      const double row_limit = bonnet_rows_from * pre.image_size().height;
+      for (int r = 0; r < g.rows(); ++r)
+        for (int c = 0; c < g.cols(); ++c) {
+          cv::Point2d px;
+          if (pre.ground_to_raw(g.x_of_row(r), g.y_of_col(c), px) && px.y >= row_limit)
+            bonnet_seen_mask.at<uchar>(r, c) = 0;
+        }
+    }
+    return bonnet_seen_mask;
+  };
   for (stack::TrackerKind k : cfg.trackers)
   for (bool masked : {false, true}) {
     stack::LanePipelineConfig lc = pc.lanes;
@@ -480,7 +498,8 @@ LaneEvalResult evaluate_lanes(const Scenario& base, const LaneEvalConfig& cfg, c
               const stack::LaneEstimate& est = res.estimate;
               row.quality = est.quality;
               if (k == 0) {
-                const cv::Mat& seen = lp_k.preprocessor().valid_mask();
+                // the ground the camera sees: not what the bonnet hides (the rows the stack masks)
+                const cv::Mat& seen = rc.scene.bonnet.enabled ? bonnet_seen(lp_k) : lp_k.preprocessor().valid_mask();
                 left_truth = sample_truth(tl, be, seen, result.lookaheads_m, cfg);
                 right_truth = sample_truth(tr, be, seen, result.lookaheads_m, cfg);
                 for (int i = 0; i <= road.layout().lane_count; ++i)

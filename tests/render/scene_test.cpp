@@ -506,7 +506,8 @@ TEST(RealRoad, BonnetHidesTheNearRoadBelowItsEdgeInEveryPose) {
     const cv::Mat below = b(under);
     EXPECT_GT(cv::norm(a(under), below, cv::NORM_INF), 20.0);
     if (first.empty()) first = below.clone();
-    else EXPECT_EQ(cv::norm(first, below, cv::NORM_INF), 0.0);  // the same bonnet wherever the car is
+    else EXPECT_LE(cv::norm(first, below, cv::NORM_INF), 1.0);  // the same bonnet wherever the car is (float
+                                                                  // rounding of its world placement: 1 level)
     EXPECT_EQ(cv::countNonZero(hooded.truth(pose).marking_labels(under)), 0);
     EXPECT_GT(cv::countNonZero(plain.truth(pose).marking_labels.rowRange(row + 6, b.rows)), 100);
   }

@@ -72,8 +72,9 @@ void fields(Ar& ar, ShadowConfig& c) {
 /// to the car, in front of and below the camera, hiding the near road.
 struct BonnetConfig {
   bool enabled = false;          // off: no bonnet
-  double height_m = 0.13;        // height of the hood's front edge above the ground, at the car's centre line
-  double length_m = 0.10;        // front edge ahead of the camera
+  double height_m = 0.14;        // height of the hood's front edge above the ground, at the car's centre line
+  double length_m = 0.12;        // front edge ahead of the camera (default camera: the edge at row 348 of
+                                 // 480, hiding the ground nearer than 0.40 m, the bird's-eye view's first 0.10 m)
   double width_m = 0.19;         // across the car
   double crown_m = 0.015;        // how much lower the hood's sides are than its centre line
   std::array<double, 3> rgb = {0.10, 0.13, 0.20};  // paint, linear RGB
