@@ -1,8 +1,8 @@
 # how signs_yolo.onnx was made (scripts/train-signs)
 model: signs_yolo.onnx
-command: scripts/train-signs --data /work/lead/yolo/yolo_dataset --out /work/lead/yolo/run40/signs_yolo.onnx
+command: scripts/train-signs --data /work/lead/yolo/yolo_dataset --out /work/lead/yolo/run100/signs_yolo.onnx
   --imgsz 480x192 --roi 0.033333,0.566667 --crop 160x96 --width 12 --batch 16 --lr
-  0.004 --epochs 40 --val-every 5 --seed 1 --threads 1 --checkpoint /work/lead/yolo/run40/ck.pt
+  0.004 --epochs 100 --val-every 10 --seed 1 --threads 1 --checkpoint /work/lead/yolo/run100/ck.pt
   --resume
 dataset: /work/lead/yolo/yolo_dataset
 dataset_command: aurigasim dataset signs --images 4000 --seed 2027 --augment paper
@@ -10,7 +10,7 @@ dataset_command: aurigasim dataset signs --images 4000 --seed 2027 --augment pap
 dataset_sha256: ef94b53d519831df71732a7250aad3866d57dd934754d410df4bdc6a2a42dff6
 train_images: 3200
 val_images: 400
-epochs: 40
+epochs: 100
 imgsz:
 - 480
 - 192
@@ -29,22 +29,22 @@ roi:
 ema: 0.995
 colour: 0.3
 parameters: 158572
-wall_time_s: 7397.5
-resumed: 0
-val_map50: 0.8334
-val_map50_95: 0.6224
+wall_time_s: 10756.3
+resumed: 1
+val_map50: 0.8695
+val_map50_95: 0.6702
 val_ap50_per_class:
-  stop: 0.8089
-  parking: 0.7111
-  priority: 0.7917
-  crosswalk: 0.8366
-  highway_entrance: 0.8585
-  highway_exit: 0.9225
-  roundabout: 0.879
-  one_way: 0.688
-  no_entry: 0.7143
-  traffic_light_red: 0.9123
-  traffic_light_yellow: 0.9369
-  traffic_light_green: 0.9415
+  stop: 0.8659
+  parking: 0.8558
+  priority: 0.8503
+  crosswalk: 0.8787
+  highway_entrance: 0.8862
+  highway_exit: 0.8313
+  roundabout: 0.8654
+  one_way: 0.8812
+  no_entry: 0.7322
+  traffic_light_red: 0.945
+  traffic_light_yellow: 0.908
+  traffic_light_green: 0.9341
 torch: 1.13.0a0
 layout: 'heads: [1, 4*bins + nc, H, W] per stride (8, 16), DFL bins then class logits'
