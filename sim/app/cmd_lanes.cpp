@@ -137,6 +137,25 @@ stack::LanePipelineConfig load_config(const LanesOptions& o) {
     else throw std::invalid_argument("lanes: --tracker = '" + o.tracker + "': expected ribbon, sliding_window or dbscan");
   }
   stack::validate(cfg);
+  // a point pair under the mask (the bonnet) is a mistake a new user makes: the homography still
+  // holds, but the ground near it is never looked at; say so
+  const stack::BirdsEyeConfig& be = cfg.preprocess.birds_eye;
+  if (be.source == stack::BirdsEyeSource::PointPairs) {
+    const double row_limit = cfg.structures.ignore_rows_from * cfg.preprocess.camera.height;
+    std::vector<cv::Point2f> polygon;
+    for (std::size_t i = 0; i + 1 < cfg.structures.ignore_polygon_px.size(); i += 2)
+      polygon.emplace_back(static_cast<float>(cfg.structures.ignore_polygon_px[i]),
+                           static_cast<float>(cfg.structures.ignore_polygon_px[i + 1]));
+    for (std::size_t i = 0; i + 1 < be.image_points_px.size(); i += 2) {
+      const cv::Point2f q(static_cast<float>(be.image_points_px[i]), static_cast<float>(be.image_points_px[i + 1]));
+      const bool in_rows = cfg.structures.ignore_rows_from < 1.0 && q.y >= row_limit;
+      const bool in_polygon = polygon.size() >= 3 && cv::pointPolygonTest(polygon, q, false) >= 0;
+      if (in_rows || in_polygon)
+        std::cerr << "lanes: warning: --birdseye point " << i / 2 + 1 << " (" << q.x << ", " << q.y << ") lies in the ignored "
+                  << (in_rows ? "rows (from row " + std::to_string(static_cast<int>(row_limit)) + ")" : std::string("polygon"))
+                  << ": choose point pairs on road the camera sees, above the bonnet\n";
+    }
+  }
   return cfg;
 }
 

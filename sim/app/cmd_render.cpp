@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -42,6 +43,7 @@ struct RenderOptions {
   int width = 640, height = 480;
   int msaa = -1;  // -1: the scenario's or the default
   std::string gl;  // empty: the scenario's or the default
+  std::string camera_yaml;  // also write the camera's OpenCV YAML (for aurigasim lanes --camera)
 };
 
 void run(const RenderOptions& o, bool lighting_given, bool size_given) {
@@ -90,6 +92,17 @@ void run(const RenderOptions& o, bool lighting_given, bool size_given) {
   write_png(o.out, frame);
   std::cout << "wrote " << o.out << " (" << frame.cols << "x" << frame.rows << ", road " << road.name()
             << ", station " << s << " m, lighting " << o.lighting << ", gl " << render::backend_name(config.gl) << ")\n";
+  if (!o.camera_yaml.empty()) {
+    // the camera the frame implies, in the format of aurigasim calibrate (aurigasim lanes --camera)
+    const render::CameraModel& cam = renderer.camera();
+    cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    fs << "image_width" << cam.width() << "image_height" << cam.height();
+    fs << "camera_matrix" << cam.camera_matrix();
+    fs << "distortion_coefficients" << cam.distortion_coeffs().reshape(1, 1);
+    tracks::write_file_atomic(o.camera_yaml, fs.releaseAndGetString());
+    std::cout << "wrote " << o.camera_yaml << " (fx " << cam.fx() << ", fy " << cam.fy() << ", cx " << cam.cx() << ", cy "
+              << cam.cy() << " px: aurigasim lanes --camera)\n";
+  }
   if (o.labels) {
     const render::FrameTruth t = renderer.truth(pose);
     std::filesystem::path base(o.out);
@@ -121,6 +134,7 @@ void register_render(CLI::App& app) {
   auto* lighting = cmd->add_option("--lighting", opts->lighting, "lighting preset: nominal, dim, bright, low_sun_glare, coloured");
   cmd->add_flag("--labels", opts->labels, "also write <out>_labels.png (ids), <out>_labels_colour.png, <out>_truth.png; print sign boxes");
   cmd->add_option("--out", opts->out, "output PNG")->required();
+  cmd->add_option("--camera-yaml", opts->camera_yaml, "also write the camera's OpenCV YAML (for aurigasim lanes --camera)");
   cmd->add_option("--signs", opts->signs, "place N signs beside the road (cycling the nine types)");
   cmd->add_option("--sign-dir", opts->sign_dir, "folder of <type>.png sign artwork (default: the embedded official artwork)");
   cmd->add_option("--first-sign", opts->first_sign_m, "station of the first sign (m)");

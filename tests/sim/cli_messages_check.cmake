@@ -60,3 +60,21 @@ execute_process(COMMAND ${EXE} run ${OUT}/off_track.yaml --out ${OUT}/off_track
 if(NOT rc EQUAL 2 OR NOT err MATCHES "off_track.yaml:4:26: actors.obstacles\\[0\\].station_m: off the track")
   message(FATAL_ERROR "an obstacle off the track must be named (exit 2): ${rc} ${err}")
 endif()
+
+# a user's own photos (issue 17): render writes the camera YAML its frame implies, lanes reads it,
+# and a point pair inside the masked rows (the bonnet) is warned about, naming the point and row
+execute_process(COMMAND ${EXE} render --preset oval --station 0.3 --out ${OUT}/own.png --camera-yaml ${OUT}/own_camera.yaml
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${OUT}/own_camera.yaml OR NOT out MATCHES "fx 530.47")
+  message(FATAL_ERROR "render --camera-yaml failed: ${rc} ${out} ${err}")
+endif()
+execute_process(COMMAND ${EXE} lanes ${OUT}/own.png --camera ${OUT}/own_camera.yaml
+  --birdseye "510.3,323.2,128.7,323.2,410.7,205.3,228.3,205.3;0.45,-0.175,0.45,0.175,1.0,-0.175,1.0,0.175"
+  --ignore-rows-from 0.6 --no-images --out ${OUT}/own_lanes RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "--birdseye point 1 \\(510.3, 323.2\\) lies in the ignored rows \\(from row 288\\)")
+  message(FATAL_ERROR "a point pair under the mask must be warned about: ${rc} ${err}")
+endif()
+file(READ ${OUT}/own_lanes/estimates.csv est)
+if(NOT est MATCHES "both_lanes")
+  message(FATAL_ERROR "the rendered frame's two lanes were not found through its own camera YAML: ${est}")
+endif()
