@@ -513,5 +513,49 @@ TEST(RealRoad, BonnetHidesTheNearRoadBelowItsEdgeInEveryPose) {
   }
 }
 
+
+// Seeded: the same scene and seeds give the same bytes, another seed another road.
+TEST(RealRoad, EveryFeatureIsSeededAndDeterministic) {
+  const tracks::Road road = straight_road();
+  const VehiclePose pose{.x_m = 0.5, .y_m = road.layout().lane_center_offset_m(0)};
+  RendererConfig c = quiet();
+  c.scene.road_rgb = {0.05, 0.05, 0.05};
+  c.scene.asphalt.strength = 0.8;
+  c.scene.asphalt.wear = 0.6;
+  c.scene.shadows.enabled = true;
+  c.scene.shadows.casters_per_m = 2.0;
+  c.scene.bonnet.enabled = true;
+  const cv::Mat a = Renderer(c, road, {}).render(pose, 2), b = Renderer(c, road, {}).render(pose, 2);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  RendererConfig other = c;
+  other.scene.asphalt.seed = 2;
+  EXPECT_GT(cv::norm(a, Renderer(other, road, {}).render(pose, 2), cv::NORM_INF), 10.0);
+  other = c;
+  other.scene.shadows.seed = 2;
+  EXPECT_NE(build_scene(road, {}, c.scene).batches.back().vertices.size(),
+            build_scene(road, {}, other.scene).batches.back().vertices.size());
+}
+
+// Bad values name the key path, the value and the rule.
+TEST(RealRoad, BadFeatureValuesNameTheirKey) {
+  auto message = [](const SceneConfig& s) {
+    try {
+      validate(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SceneConfig s;
+  s.asphalt.strength = 2;
+  EXPECT_EQ(message(s), "scene.asphalt.strength = 2: must be in [0, 1]");
+  s = {};
+  s.shadows.map_px_m = 0;
+  EXPECT_EQ(message(s), "scene.shadows.map_px_m = 0: must be in [0.0005, 0.1]");
+  s = {};
+  s.bonnet.rgb = {0.1, 1.5, 0.1};
+  EXPECT_EQ(message(s), "scene.bonnet.rgb[1] = 1.5: must be in [0, 1]");
+}
+
 }  // namespace
 }  // namespace auriga::render
