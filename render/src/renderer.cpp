@@ -238,6 +238,18 @@ void main() {
   o_color = vec4(0.0);
   return;
 #endif
+#if MODE == 9
+  // the floor under the shadow map: flat and matt, so lit and shadowed are two colours, mixed
+  // by the map (no lighting per fragment)
+#ifdef SHADOWS
+  float shade = u_shadow_strength * texture(u_shadow, (v_pos.xy - u_shadow_origin) * u_shadow_scale).r;
+  vec3 floor_c = v_col * (u_ambient + u_light * max(u_light_dir.z, 0.0) * (1.0 - shade));
+  o_color = vec4(pow(clamp(floor_c * u_exposure, 0.0, 1.0), vec3(u_inv_gamma)), 1.0);
+#else
+  o_color = vec4(0.0);
+#endif
+  return;
+#endif
 #if MODE == 4
   // the mat: one albedo on one plane under a directional light, so its toned colour depends on
   // the pixel's ray alone; the CPU evaluates it on a coarse screen grid each frame (mat_grid)
@@ -404,8 +416,8 @@ int batch_mode(const Batch& b) {
 }
 
 // shader variants (MODE above; 6: the mat marked for the CPU; 7: overlay paint; 8: the mat
-// shaded per fragment, with the asphalt texture and shadows)
-constexpr int kModes = 9;
+// shaded per fragment, with the asphalt texture and shadows; 9: the floor under the shadow map)
+constexpr int kModes = 10;
 
 struct DrawRange {
   GLint first = 0;
@@ -614,6 +626,7 @@ struct Renderer::Impl {
   // With it a floor quad over the same box shows the shadows beyond the mat (the floor is
   // otherwise the clear colour).
   GLuint shadow_tex = 0;
+  int floor_batch = -1;  // the floor quad under the shadow map (MODE 9)
   Eigen::Vector2d shadow_origin = Eigen::Vector2d::Zero();
   double shadow_px_m = 0.0;
   cv::Size shadow_size;
@@ -637,8 +650,9 @@ struct Renderer::Impl {
     shadow_origin = lo;
     shadow_size = cv::Size(static_cast<int>(std::ceil((hi.x() - lo.x()) / shadow_px_m)) + 2,
                            static_cast<int>(std::ceil((hi.y() - lo.y()) / shadow_px_m)) + 2);
-    // 4x4 sub-texels per texel (fixed-point polygon fill), then box-filtered down: soft edges
-    constexpr int kShift = 2;
+    // 2x2 sub-texels per texel, then box-filtered down: soft edges (the fine mask of a 4096
+    // texel map is 64 MB at most, once)
+    constexpr int kShift = 1;
     cv::Mat mask = cv::Mat::zeros(shadow_size, CV_8U);
     auto to_map = [&](const Eigen::Vector3d& p) {
       const Eigen::Vector3d g = p - (p.z() / to_sun.z()) * to_sun;  // along the sun's rays to z = 0
@@ -679,6 +693,7 @@ struct Renderer::Impl {
       const double z = -0.003;
       detail_add_quad(f, {lo.x(), lo.y(), z}, {hi.x(), lo.y(), z}, {hi.x(), hi.y(), z}, {lo.x(), hi.y(), z}, up,
                       scene.floor_rgb);
+      floor_batch = static_cast<int>(scene.batches.size());
       scene.batches.push_back(std::move(f));
     }
   }
@@ -707,6 +722,7 @@ struct Renderer::Impl {
 
   void build_programs() {
     for (int m = 0; m < kModes; ++m) {
+      if (m >= 8 && !real()) continue;  // the real-road modes only when a feature is on
       const char* vs = m == 5 || m == 7 ? kPaintVs : kSceneVs;
       scene_prog[m] = link(gl, vs, kSceneFs, m, real_defines());
       id_prog[m] = link(gl, vs, kIdFs, m);
@@ -754,6 +770,7 @@ struct Renderer::Impl {
       r.count = static_cast<GLsizei>(b.vertices.size());
       r.mode = batch_mode(b);
       if (r.mode == 4 && real()) r.mode = 8;  // the mat shaded per fragment (asphalt, shadows)
+      if (static_cast<int>(&b - scene.batches.data()) == floor_batch) r.mode = 9;
       if (r.mode == 4 && samples == 0) r.mode = 6;  // the mat's colour filled in on the CPU
       r.marking = b.kind == BatchKind::Marking;
       r.paint = r.marking ? b.paint : -1;
