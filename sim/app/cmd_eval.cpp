@@ -56,10 +56,10 @@ void run_eval_lanes(const EvalOptions& o) {
     c.headings_deg = {-15.0, 0.0, 15.0};
   }
   if (o.dashcam) {
-    // the rendered dash-camera set (issue 17): the BFMC layout and every road feature with every
-    // appearance feature on (asphalt, worn paint, shadows, the bonnet masked), every lighting,
-    // poses a car keeping its lane takes
-    c.layouts = {"bfmc"};
+    // the rendered dash-camera set (issue 17): the BFMC layout in white and in yellow paint and
+    // every road feature, with every appearance feature on (asphalt, worn paint, shadows, the
+    // bonnet masked), every lighting, poses a car keeping its lane takes
+    c.layouts = {"bfmc", "bfmc_yellow"};
     c.features = sim::eval_feature_names();
     c.appearances = {"all"};
     c.radii_m = {0.7, 1.0, 1.5, 0.0};
@@ -265,7 +265,7 @@ void register_eval(CLI::App& app) {
   lanes->add_option("--appearances", o->appearances,
                     "the road's look: plain asphalt worn shadows bonnet all (default plain; the bonnet is masked in the stack)");
   lanes->add_flag("--dashcam", o->dashcam,
-                  "the rendered dash-camera set: BFMC layout, every road feature, appearance all, every lighting, "
+                  "the rendered dash-camera set: BFMC layout in white and yellow paint, every road feature, appearance all, every lighting, "
                   "radii 0.7 1 1.5 and straight, offsets -5 0 5 cm, headings -7.5 0 7.5 deg");
   lanes->add_flag("--quick", o->quick, "a small grid: radii 0.6 1 and straight, nominal and dim light, offsets -10 0 10 cm, headings -15 0 15 deg");
   lanes->add_flag("--quiet", o->quiet, "no progress and no summary on the terminal");
