@@ -71,10 +71,11 @@ Scenario default_scenario() {
   // 3.2 -> 3.0 %; the course's curve exit under low sun no longer wobbles off the marking at
   // the bottom of the view
   s.stack.lanes.ribbon.start_along_slope = true;
-  // the pear reaches 0.18 m ahead (the paper's 0.12 m spans a BFMC dash gap): it carries the
-  // track across dashes the glare wiped out and the highway's 9 cm gaps; quick eval grid with
-  // features and low sun 67.0 -> 71.9 % hit rate, false lanes 7.1 % either way
-  s.stack.lanes.ribbon.ribbon_ahead_m = 0.18;
+  // the pear reaches 0.15 m ahead (the paper's 0.12 m spans a BFMC dash gap): it carries the
+  // track across dashes the glare wiped out and the highway's 9 cm gaps; full eval grid 78.9 ->
+  // 80.6 % hit rate, false lanes 3.0 -> 3.1 %. (0.18 m gave 82.0 % but lost the BFMC course under
+  // low sun on seeds 3 and 19)
+  s.stack.lanes.ribbon.ribbon_ahead_m = 0.15;
   // a wobble of one or two ribbon steps past fit.max_heading_rad within 0.2 m of the track's
   // start leaves out only its own pixels; further up such a run still ends the fit
   s.stack.lanes.fit.heading_skip_steps = 2;

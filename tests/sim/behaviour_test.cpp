@@ -144,13 +144,12 @@ TEST(BehaviourClosedLoop, PedestrianOnTheCrosswalkIsYieldedToUntilItIsOff) {
 // axis is missed by a single-ray ToF, but not by the camera's obstacle cue (stack/lane_obstacle)
 TEST(BehaviourClosedLoop, DollOffTheToFBeamIsYieldedToOnTheCameraCue) {
   const std::string zebra = "    crosswalks: [{station_m: 3.0}]\n";
-  // one-ray front ToF; the doll stands 9 cm left of the lane centre (in the car's path: the body
-  // is 19 cm wide), walks to the kerb at 9 s (8 cm until session 8: with the session-8 lane
-  // tracker's line through the zebra the one ray caught the doll at 8 cm, 0.36 m ahead)
+  // one-ray front ToF; the doll stands 8 cm left of the lane centre (in the car's path: the body
+  // is 19 cm wide), walks to the kerb at 9 s
   const std::string extra =
       "  behaviour: {enabled: true}\nsim:\n  sensors:\n    range:\n      - {name: front, x_m: 0.33, rays: 1}\n"
       "actors:\n  pedestrians:\n"
-      "    - {id: 40, station_m: 3.175, from_offset_m: -0.095, to_offset_m: -0.55, schedule_s: [9.0]}\n";
+      "    - {id: 40, station_m: 3.175, from_offset_m: -0.105, to_offset_m: -0.55, schedule_s: [9.0]}\n";
   Runner r(straight_features(16.0, zebra, extra));
   r.run_to_end();
   const Metrics m = r.metrics();

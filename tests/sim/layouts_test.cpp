@@ -55,7 +55,7 @@ TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentityOrTheMarkingPattern) {
   std::vector<std::string> without = pattern_only;
   without.push_back("stack.lanes.fit.road_markings=''");
   // and the paper's ribbon (first square looking straight ahead, 0.12 m pear): with the
-  // simulator's (session 8) the lone marking's track alone holds this turn (0 departures, 1.1 cm)
+  // simulator's (session 8: sloped start) the lone marking's track alone holds this turn (0 departures, 1.1 cm)
   without.push_back("stack.lanes.ribbon.start_along_slope=false");
   without.push_back("stack.lanes.ribbon.ribbon_ahead_m=0.12");
   SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / "single_lane.yaml"), without);

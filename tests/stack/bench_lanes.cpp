@@ -190,14 +190,14 @@ void BM_PipelineRibbonPattern(benchmark::State& st) {
 }
 // BM_PipelineRibbonPattern with issue 15/17's additions of the simulator's configuration: the
 // zebra mask (the road-mark detector on every frame), the ribbon's gap bridge, its start along the
-// base points' slope and 0.18 m pear, the fit's wobble rule; to be read as a ratio against BM_PipelineRibbon in one run (within 1.2x)
+// base points' slope and 0.15 m pear, the fit's wobble rule; to be read as a ratio against BM_PipelineRibbon in one run (within 1.2x)
 void BM_PipelineRibbonSim(benchmark::State& st) {
   Setup s(static_cast<int>(st.range(0)), PreprocessOrder::Fused);
   s.config.fit.road_markings = "sds";
   s.config.structures.mask_zebra = true;
   s.config.ribbon.gap_bridge_m = 0.10;
   s.config.ribbon.start_along_slope = true;
-  s.config.ribbon.ribbon_ahead_m = 0.18;
+  s.config.ribbon.ribbon_ahead_m = 0.15;
   s.config.fit.heading_skip_steps = 2;
   LanePipeline p(s.config);
   for (auto _ : st) {

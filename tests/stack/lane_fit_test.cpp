@@ -453,7 +453,7 @@ TEST(LaneFit, TheCourseCurveExitUnderLowSunKeepsTheWholeRightMarking) {
     LanePipelineConfig lc = sim::pipeline_config(course.scenario).lanes;
     EXPECT_TRUE(lc.ribbon.start_along_slope);
     EXPECT_EQ(lc.fit.heading_skip_steps, 2);
-    EXPECT_DOUBLE_EQ(lc.ribbon.ribbon_ahead_m, 0.18);
+    EXPECT_DOUBLE_EQ(lc.ribbon.ribbon_ahead_m, 0.15);
     if (!now) {
       lc.ribbon.start_along_slope = false;
       lc.ribbon.ribbon_ahead_m = 0.12;

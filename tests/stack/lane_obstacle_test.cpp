@@ -110,9 +110,7 @@ TEST(LaneObstacle, DollInTheLaneIsFoundAtItsDistanceInEveryLighting) {
       worst = std::max(worst, std::abs(o.x_m - foot));
     }
     lane_off += off_here;
-    // (low sun: 4 frames with the paper's 0.12 m pear, 5 with the simulator's 0.18 m one since
-    // session 8: its reach takes the glare at the doll's feet into the track in one more frame)
-    EXPECT_LE(off_here, lighting == "low_sun_glare" ? 5 : 0);
+    EXPECT_LE(off_here, lighting == "low_sun_glare" ? 4 : 0);
   }
   std::printf("doll in the lane: worst foot distance error %.3f m over 0.50 .. 1.30 m, 5 presets (%d frames; %d with "
               "the lane estimate's corridor off the doll, not judged)\n",
