@@ -276,8 +276,9 @@ struct FitConfig {
   /// Steps past `max_heading_rad` after which the track heads within it again are a wobble (a
   /// square pulled aside by glare beside the marking, then re-centred): up to this many in a
   /// row only leave their own pixels out when the run starts less than `heading_skip_within_m`
-  /// ahead of the track's first step; a longer run, or one further ahead, ends the fit there (the hairpin, or a turn the marking really takes). 0: the fit ends at the first
-  /// such step (the paper). Without the span limit, 2 kept the BFMC course's curve exit under
+  /// ahead of the track's first step; a longer run, or one further ahead, ends the fit there
+  /// (the hairpin, or a turn the marking really takes). 0: the fit ends at the first such step
+  /// (the paper; the simulator sets 2). Without the span limit, 2 kept the BFMC course's curve exit under
   /// low sun (one wobble at the bottom of the view cut a marking's fit to its first 5 cm) but
   /// let a fit run on past the signs course's R 0.94 m left turn into a lane departure.
   int heading_skip_steps = 0;
