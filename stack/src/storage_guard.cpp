@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <vector>
 
 namespace auriga::stack::detail {
 namespace {
@@ -14,22 +15,90 @@ namespace {
 
 constexpr std::size_t kNone = std::string_view::npos;
 
-// Scans a flow collection ({...} or [...]) from text[pos], which holds its opening bracket,
-// honouring quoted strings. Returns the position after its closing bracket, or kNone when the
-// text ends first (OpenCV reports that itself).
+// Scans a flow collection ({...} or [...]) from text[pos], which holds its opening bracket, the
+// way OpenCV's parseValue reads one: a bracket opens a collection only where a value starts
+// (after `[`, `,` in a sequence, or a key's `:`); inside a plain scalar `[`, `{` and quotes are
+// characters (found by fuzzing: `[-a[b%]A: -[` closed at the first `]` for OpenCV, not at the
+// model's matching one); a plain scalar ends at `,`, `]`, `}` or a control character; a key
+// runs to its `:`. Returns the position after the closing bracket, or kNone where OpenCV
+// reports an error itself (a missing `:` or `,`, an unclosed collection or string).
 std::size_t flow_end(std::string_view text, std::size_t pos) {
-  int depth = 0;
-  char quote = 0;
-  for (; pos < text.size(); ++pos) {
+  enum class At { KeyStart, ValueStart, Scalar, AfterValue };
+  std::vector<bool> maps;  // the open collections, innermost last: true for a map
+  auto open = [&](char c) { maps.push_back(c == '{'); return c == '{' ? At::KeyStart : At::ValueStart; };
+  auto printable = [](char c) { return static_cast<unsigned char>(c) >= 0x20; };  // OpenCV's cv_isprint
+  At at = open(text[pos++]);
+  while (pos < text.size()) {
     const char c = text[pos];
-    if (quote) {
-      if (c == '\\' && quote == '"') ++pos;
-      else if (c == quote || c == '\n') quote = 0;  // OpenCV refuses multi-line strings itself
+    if (at != At::Scalar) {
+      if (c == ' ' || c == '\r' || c == '\n') { ++pos; continue; }
+      if (c == '#') {  // a comment, to the end of the line
+        pos = text.find('\n', pos);
+        if (pos == kNone) return kNone;
+        continue;
+      }
+    }
+    if ((c == ']' || c == '}') && at != At::KeyStart) {
+      maps.pop_back();
+      ++pos;
+      if (maps.empty()) return pos;
+      at = At::AfterValue;
       continue;
     }
-    if (c == '"' || c == '\'') quote = c;
-    else if (c == '{' || c == '[') ++depth;
-    else if ((c == '}' || c == ']') && --depth == 0) return pos + 1;
+    switch (at) {
+      case At::KeyStart: {
+        if (c == ']' || c == '}') {  // an empty map or a trailing comma: OpenCV closes it too
+          maps.pop_back();
+          ++pos;
+          if (maps.empty()) return pos;
+          at = At::AfterValue;
+          continue;
+        }
+        std::size_t q = pos;
+        while (q < text.size() && printable(text[q]) && text[q] != ':') ++q;
+        if (q >= text.size() || text[q] != ':') return kNone;  // "Missing ':'"
+        pos = q + 1;
+        at = At::ValueStart;
+        continue;
+      }
+      case At::ValueStart:
+        if (c == '[' || c == '{') {
+          at = open(c);
+          ++pos;
+        } else if (c == '"' || c == '\'') {
+          std::size_t q = pos + 1;
+          for (; q < text.size() && printable(text[q]); ++q) {
+            if (c == '"' && text[q] == '\\') ++q;
+            else if (text[q] == c) {
+              if (c == '\'' && q + 1 < text.size() && text[q + 1] == '\'') ++q;  // '' inside '...'
+              else break;
+            }
+          }
+          if (q >= text.size() || text[q] != c) return kNone;  // "Invalid character"
+          pos = q + 1;
+          at = At::AfterValue;
+        } else if (c == '!') {  // a type tag, then the value
+          while (pos < text.size() && printable(text[pos]) && text[pos] != ' ') ++pos;
+        } else {
+          at = At::Scalar;
+        }
+        continue;
+      case At::Scalar:
+        if (c == ',') {
+          at = maps.back() ? At::KeyStart : At::ValueStart;
+          ++pos;
+        } else if (!printable(c)) {
+          at = At::AfterValue;
+        } else {
+          ++pos;
+        }
+        continue;
+      case At::AfterValue:
+        if (c != ',') return kNone;  // "Missing , between the elements"
+        at = maps.back() ? At::KeyStart : At::ValueStart;
+        ++pos;
+        continue;
+    }
   }
   return kNone;
 }

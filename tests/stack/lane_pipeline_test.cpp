@@ -208,14 +208,22 @@ TEST(LanePipeline, RobustToLightingLevelAndNoise) {
   }
 }
 
+// Over 20 glare patterns (4 blobs each; one pattern passed or failed by the compiler's argument
+// order until session 8, see add_glare): measured 17 with both lanes, 18 within 1 cm of the
+// truth; pattern 10 gives a left-only estimate 10 cm off (open in issue 17's note)
 TEST(LanePipeline, GlareBlobsDoNotBreakTheEstimate) {
   LanePipelineConfig cfg;
-  cv::Mat frame = test::draw_camera(SynthRoad{.offset_m = -0.04}, cfg.preprocess.camera);
-  test::add_glare(frame, 4, 7);
-  LanePipeline p(cfg);
-  const LaneEstimate e = p.process(frame).estimate;
-  ASSERT_EQ(e.quality, LaneQuality::BothLanes);
-  EXPECT_NEAR(e.distance_error_m, -0.04, 0.01);
+  int both = 0, near = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    cv::Mat frame = test::draw_camera(SynthRoad{.offset_m = -0.04}, cfg.preprocess.camera);
+    test::add_glare(frame, 4, seed);
+    LanePipeline p(cfg);
+    const LaneEstimate e = p.process(frame).estimate;
+    both += e.quality == LaneQuality::BothLanes;
+    near += e.quality != LaneQuality::NoLane && std::abs(e.distance_error_m + 0.04) < 0.01;
+  }
+  EXPECT_GE(both, 16);
+  EXPECT_GE(near, 17);
 }
 
 TEST(LanePipeline, DistortedCameraIsUndistorted) {

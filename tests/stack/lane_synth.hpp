@@ -136,9 +136,14 @@ inline void add_glare(cv::Mat& bgr, int blobs, std::uint64_t seed, double radius
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(0.0, bgr.cols), uy(0.5 * bgr.rows, bgr.rows);
   cv::Mat glare(bgr.size(), CV_32F, cv::Scalar(0));
-  for (int i = 0; i < blobs; ++i)
-    cv::ellipse(glare, cv::Point(static_cast<int>(ux(rng)), static_cast<int>(uy(rng))),
+  for (int i = 0; i < blobs; ++i) {
+    // drawn in a fixed order: gcc and clang evaluate a call's arguments in different orders, so
+    // `cv::Point(ux(rng), uy(rng))` gave each compiler other blobs (clang's broke the glare test)
+    const double x = ux(rng);
+    const double y = uy(rng);
+    cv::ellipse(glare, cv::Point(static_cast<int>(x), static_cast<int>(y)),
                 cv::Size(static_cast<int>(radius_px), static_cast<int>(0.6 * radius_px)), 0, 0, 360, cv::Scalar(190), -1);
+  }
   cv::GaussianBlur(glare, glare, {0, 0}, radius_px / 6.0);
   cv::Mat g8;
   glare.convertTo(g8, CV_8U);

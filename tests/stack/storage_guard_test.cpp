@@ -102,6 +102,22 @@ TEST(StorageGuard, ALoneCarriageReturnIsRefusedSinceOpenCvDropsTheRestOfItsLine)
   EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\na: 1\r", "f"));  // a last line ended by \r alone
 }
 
+TEST(StorageGuard, ABracketInsideAFlowScalarDoesNotNest) {
+  // 169 bytes libFuzzer found (CI, camera_yaml, seed 1): `[-a...[b...%]A: -[-...` : for OpenCV the
+  // `[` inside the scalar is a character and the first `]` closes the collection; the text after
+  // it then spins OpenCV's top-level loop
+  const fs::path found = auriga::test::source_dir() /
+                         "tests/fuzz/regressions/camera_yaml/hang-timeout-a8481edd6b961a8113a168775d7ce0480c1db70b";
+  const std::string e = error_within_time([&] {
+    auriga::stack::CameraModel cam;
+    auriga::stack::read_camera_yaml_text(auriga::test::read_file(found), found.string(), cam);
+  });
+  EXPECT_NE(e.find("text after the top-level flow collection"), std::string::npos) << e;
+  EXPECT_THROW(check_opencv_storage_text("%YAML:1.0\n[a[b]\nA: -x\n", "f"), std::invalid_argument);
+  EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\n[a, [b, {c: 'x]'}], \"y]\"]\n", "f"));
+  EXPECT_NO_THROW(check_opencv_storage_text("%YAML:1.0\n{a: [1, 2], b: {c: d}}\n", "f"));
+}
+
 TEST(StorageGuard, ANulByteIsRefusedBeforeOpenCvsXmlParserDereferencesNull) {
   // 24 bytes libFuzzer found: an XML header with two NULs in it; OpenCV 4.6 crashes (SEGV) on it
   const fs::path found = auriga::test::source_dir() /
