@@ -38,7 +38,7 @@ std::size_t flow_end(std::string_view text, std::size_t pos) {
         continue;
       }
     }
-    if ((c == ']' || c == '}') && at != At::KeyStart) {
+    if (c == ']' || c == '}') {  // in KeyStart: an empty map or a trailing comma, closed by OpenCV too
       maps.pop_back();
       ++pos;
       if (maps.empty()) return pos;
@@ -47,13 +47,6 @@ std::size_t flow_end(std::string_view text, std::size_t pos) {
     }
     switch (at) {
       case At::KeyStart: {
-        if (c == ']' || c == '}') {  // an empty map or a trailing comma: OpenCV closes it too
-          maps.pop_back();
-          ++pos;
-          if (maps.empty()) return pos;
-          at = At::AfterValue;
-          continue;
-        }
         std::size_t q = pos;
         while (q < text.size() && printable(text[q]) && text[q] != ':') ++q;
         if (q >= text.size() || text[q] != ':') return kNone;  // "Missing ':'"
