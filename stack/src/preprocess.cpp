@@ -246,9 +246,16 @@ Preprocessor::Preprocessor(const PreprocessConfig& config) : config_(config) {
   // image's own edges are where the region of interest is cut, not where the view ends (the
   // ground goes on beyond them): no border there; clearing one took the nearest and the
   // farthest 4 cm off every marking
-  const int margin = 2 + static_cast<int>(std::lround(config_.binarize.gradient_reach_m / config_.birds_eye.m_per_px));
+  // farthest 4 cm off every marking. The fused order binarizes in the bird's-eye view with the
+  // pixels outside it left out of the morphology (`binarize`), so only the border pixel itself,
+  // which the bilinear warp blends with the outside, is cleared: paint that runs along the
+  // view's side (the inner marking of a curve entry) is kept
+  const int margin = config_.order == PreprocessOrder::Fused
+                         ? 1
+                         : 2 + static_cast<int>(std::lround(config_.binarize.gradient_reach_m / config_.birds_eye.m_per_px));
   cv::erode(valid_mask_, binary_mask_, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin + 1, 2 * margin + 1}),
             {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::bitwise_not(valid_mask_, outside_mask_);
 
   // full-frame scale at the middle of the region: lateral px per metre
   const double xm = 0.5 * (birds_eye_.x_min_m() + birds_eye_.x_max_m());
@@ -281,7 +288,7 @@ void Preprocessor::undistort(const cv::Mat& raw, cv::Mat& out) {
   cv::remap(raw, out, undistort_map1_, undistort_map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
-void Preprocessor::binarize(const cv::Mat& image, double px_per_m, cv::Mat& out) {
+void Preprocessor::binarize(const cv::Mat& image, double px_per_m, cv::Mat& out, const cv::Mat& outside) {
   const BinarizeConfig& b = config_.binarize;
   if (image.channels() == 3) {
     cv::cvtColor(image, hls_, cv::COLOR_BGR2HLS);
@@ -295,15 +302,35 @@ void Preprocessor::binarize(const cv::Mat& image, double px_per_m, cv::Mat& out)
     kernel_cache_ = cv::getStructuringElement(cv::MORPH_RECT, {side, side});
     kernel_cache_side_ = side;
   }
+  // the pixels outside the camera's view take no part in the morphology: a slanted view border
+  // is a staircase whose teeth an opening against black turns into contrast, so the border had
+  // to be cleared, and with it the paint that runs along it
+  const bool masked = !outside.empty() && outside.size() == light_.size();
   // local background: opening removes structures narrower than the window
-  cv::morphologyEx(light_, background_, cv::MORPH_OPEN, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  if (masked) {
+    light_.copyTo(tmp_);
+    tmp_.setTo(255, outside);
+    cv::erode(tmp_, background_, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    background_.setTo(0, outside);
+    cv::dilate(background_, background_, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  } else {
+    cv::morphologyEx(light_, background_, cv::MORPH_OPEN, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  }
   cv::subtract(light_, background_, contrast_);
   cv::threshold(contrast_, out, b.contrast_min, 255, cv::THRESH_BINARY);
   cv::threshold(light_, tmp_, b.lightness_min, 255, cv::THRESH_BINARY);
   cv::bitwise_and(out, tmp_, out);
   if (b.glare_contrast_min > 0.0) {
     // matte paint in glare: a valley narrower than the window in a bright neighbourhood
-    cv::morphologyEx(light_, closed_, cv::MORPH_CLOSE, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    if (masked) {
+      light_.copyTo(tmp_);
+      tmp_.setTo(0, outside);
+      cv::dilate(tmp_, closed_, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+      closed_.setTo(255, outside);
+      cv::erode(closed_, closed_, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    } else {
+      cv::morphologyEx(light_, closed_, cv::MORPH_CLOSE, kernel_cache_, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    }
     cv::subtract(closed_, light_, dark_);
     cv::threshold(closed_, closed_, b.glare_background_min, 255, cv::THRESH_BINARY);  // bright neighbourhood
     cv::threshold(dark_, tmp_, b.glare_contrast_max, 255, cv::THRESH_BINARY_INV);      // not deeper than max
@@ -340,7 +367,7 @@ void Preprocessor::warp_raw(const cv::Mat& raw, cv::Mat& out) {
 void Preprocessor::run(const cv::Mat& raw, cv::Mat& binary_birds_eye) {
   if (config_.order == PreprocessOrder::Fused) {
     warp_raw(raw, undist_);
-    binarize(undist_, 1.0 / birds_eye_.m_per_px(), binfull_);
+    binarize(undist_, 1.0 / birds_eye_.m_per_px(), binfull_, outside_mask_);
     cv::bitwise_and(binfull_, binary_mask_, binary_birds_eye);
   } else {
     undistort(raw, undist_);

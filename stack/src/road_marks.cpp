@@ -21,6 +21,8 @@ void validate(const RoadMarksConfig& c) {
   detail::check_range(p + "zebra_stripe_max_m", c.zebra_stripe_max_m, 0.001, 0.5);
   detail::check_range(p + "zebra_min_length_m", c.zebra_min_length_m, 0.01, 2.0);
   detail::check_range(p + "mask_margin_m", c.mask_margin_m, 0.0, 0.2);
+  detail::check_range(p + "keep_width_m", c.keep_width_m, 0.005, 0.2);
+  detail::check_int(p + "zebra_wide_min_stripes", c.zebra_wide_min_stripes, 0, 100);
   if (c.zebra_stripe_max_m < c.zebra_stripe_min_m)
     detail::fail(p + "zebra_stripe_max_m", c.zebra_stripe_max_m,
                  "must be >= stack.behaviour.marks.zebra_stripe_min_m = " + std::to_string(c.zebra_stripe_min_m));
@@ -61,7 +63,22 @@ RoadMarks RoadMarksDetector::detect(const cv::Mat& binary, const BirdsEye& g) {
       }
     }
     fill_[static_cast<std::size_t>(r)] = static_cast<double>(white) / width;
-    zebra_[static_cast<std::size_t>(r)] = stripes >= c.zebra_min_stripes;
+    bool zebra = stripes >= c.zebra_min_stripes;
+    if (!zebra && c.zebra_wide_min_stripes > 0) {
+      // the whole row: glare can break the stripes in front of the car, not those beside it
+      int wide = 0;
+      run = 0;
+      for (int k = 0; k <= binary.cols; ++k) {
+        if (k < binary.cols && p[k] != 0) {
+          ++run;
+        } else if (run > 0) {
+          if (run >= stripe_min && run <= stripe_max) ++wide;
+          run = 0;
+        }
+      }
+      zebra = wide >= c.zebra_wide_min_stripes;
+    }
+    zebra_[static_cast<std::size_t>(r)] = zebra;
   }
 
   // stop line: the nearest isolated, straight, transverse band (scanning from the bottom up)
@@ -136,27 +153,96 @@ int RoadMarksDetector::mask_zebra(cv::Mat& binary, const BirdsEye& g, const Road
   const int near = std::min(binary.rows - 1, m.crosswalk_row_near + margin);
   const int far = std::max(0, m.crosswalk_row_far - margin);
   if (far > near) return 0;
-  // columns where a marking runs on beyond the zebra's ends
-  const int reach = 6, widen = 2;
-  std::vector<char> keep(static_cast<std::size_t>(binary.cols), 0);
-  const auto mark_from = [&](int r0, int r1) {
-    for (int r = std::max(0, r0); r <= std::min(binary.rows - 1, r1); ++r) {
+  // the markings that cross the zebra: a white run in the rows just below it joined to one in
+  // the rows just above it (no stripe runs on beyond the zebra) by a line no steeper than a
+  // marking runs; in the zebra's rows only the pixels on such a line stay. (Keeping whole
+  // columns kept the stripe beside each marking, 1 cm off its inner edge, and lost a slanted
+  // marking's middle; a marking seen on one side only loses its zebra rows.)
+  const int reach = 6, long_reach = 20;
+  const double max_slope = 0.5;                                  // columns per row (27 deg)
+  const double half = std::max(1.0, 0.5 * config_.keep_width_m / g.m_per_px());
+  // white columns of rows [r0, r1] grouped into runs: each run's mean pixel and, over rows
+  // spanning at least 8, its least-squares direction (columns per row up the image)
+  const auto runs_in = [&](int r0, int r1, std::vector<BandRun>& out) {
+    out.clear();
+    r0 = std::max(0, r0);
+    r1 = std::min(binary.rows - 1, r1);
+    if (r0 > r1) return;
+    col_n_.assign(static_cast<std::size_t>(binary.cols), 0);
+    for (int r = r0; r <= r1; ++r) {
       const uchar* p = binary.ptr<uchar>(r);
-      for (int k = 0; k < binary.cols; ++k)
-        if (p[k])
-          for (int j = std::max(0, k - widen); j <= std::min(binary.cols - 1, k + widen); ++j) keep[static_cast<std::size_t>(j)] = 1;
+      for (int k = 0; k < binary.cols; ++k) col_n_[static_cast<std::size_t>(k)] += p[k] != 0;
+    }
+    for (int k = 0; k < binary.cols;) {
+      if (col_n_[static_cast<std::size_t>(k)] == 0) {
+        ++k;
+        continue;
+      }
+      const int k0 = k;
+      while (k < binary.cols && col_n_[static_cast<std::size_t>(k)] > 0) ++k;
+      double n = 0.0, sc = 0.0, sr = 0.0, srr = 0.0, src = 0.0;
+      int rmin = r1, rmax = r0;
+      for (int r = r0; r <= r1; ++r) {
+        const uchar* p = binary.ptr<uchar>(r);
+        for (int c = k0; c < k; ++c)
+          if (p[c]) {
+            n += 1.0;
+            sc += c;
+            sr += r;
+            srr += double(r) * r;
+            src += double(r) * c;
+            rmin = std::min(rmin, r);
+            rmax = std::max(rmax, r);
+          }
+      }
+      BandRun run{sc / n, sr / n, 0.0, false};
+      const double var = srr / n - run.row * run.row;
+      if (rmax - rmin >= 8 && var > 0.0) {
+        run.slope = -(src / n - run.row * run.col) / var;  // rows grow downward
+        run.has_slope = std::abs(run.slope) <= max_slope;
+      }
+      out.push_back(run);
     }
   };
-  mark_from(near + 1, near + reach);
-  mark_from(far - reach, far - 1);
+  keep_lines_.clear();
+  runs_in(near + 1, near + reach, below_);
+  runs_in(far - reach, far - 1, above_);
+  std::vector<char> paired(above_.size(), 0);
+  for (const BandRun& lo : below_) {
+    int best = -1;
+    for (std::size_t i = 0; i < above_.size(); ++i) {
+      const BandRun& hi = above_[i];
+      const double slope = (hi.col - lo.col) / std::max(1.0, lo.row - hi.row);
+      if (std::abs(slope) <= max_slope && (best < 0 || std::abs(hi.col - lo.col) < std::abs(above_[static_cast<std::size_t>(best)].col - lo.col)))
+        best = static_cast<int>(i);
+    }
+    if (best < 0) continue;
+    const BandRun& hi = above_[static_cast<std::size_t>(best)];
+    paired[static_cast<std::size_t>(best)] = 1;
+    keep_lines_.push_back({lo.col, lo.row, (hi.col - lo.col) / std::max(1.0, lo.row - hi.row)});
+  }
+  // a zebra that reaches the view's near or far edge: the markings seen on one side only, along
+  // their own direction over the longer band beyond the zebra
+  const bool no_below = near + 1 > binary.rows - 1, no_above = far - 1 < 0;
+  if (no_below || no_above) {
+    std::vector<BandRun> side;
+    if (no_below) runs_in(far - long_reach, far - 1, side);
+    else runs_in(near + 1, near + long_reach, side);
+    for (const BandRun& r : side)
+      if (r.has_slope) keep_lines_.push_back({r.col, r.row, r.slope});
+  }
   int cleared = 0;
   for (int r = far; r <= near; ++r) {
     uchar* p = binary.ptr<uchar>(r);
-    for (int k = 0; k < binary.cols; ++k)
-      if (p[k] && !keep[static_cast<std::size_t>(k)]) {
+    for (int k = 0; k < binary.cols; ++k) {
+      if (!p[k]) continue;
+      bool keep = false;
+      for (const KeepLine& l : keep_lines_) keep = keep || std::abs(k - (l.col + l.slope * (l.row - r))) <= half;
+      if (!keep) {
         p[k] = 0;
         ++cleared;
       }
+    }
   }
   return cleared;
 }

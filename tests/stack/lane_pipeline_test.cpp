@@ -119,10 +119,12 @@ TEST(LanePipeline, ABonnetEdgeAcrossTheViewIsNotAMarking) {
   const double dist_err = std::abs(e.distance_error_m - expected_distance(road, e.x_eval_m));
   EXPECT_LT(angle_err, 0.75 * kDeg);
   EXPECT_LT(dist_err, 0.006);
-  // the edge misleads the plain pipeline more (measured 1.8 deg and 1.1 cm against 0.3 deg, 0.15 cm)
+  // the edge misleads the plain pipeline more (measured 0.44 deg and 0.26 cm against 0.22 deg,
+  // 0.12 cm; 1.8 deg and 1.1 cm before the view's side kept its paint, session 9: the edge's
+  // highlight now reaches the side and the ribbon leaves it sooner)
   ASSERT_TRUE(bad.valid);
-  EXPECT_GT(std::abs(bad.angle_error_rad - road.heading_rad), angle_err + 0.75 * kDeg);
-  EXPECT_GT(std::abs(bad.distance_error_m - expected_distance(road, bad.x_eval_m)), dist_err + 0.005);
+  EXPECT_GT(std::abs(bad.angle_error_rad - road.heading_rad), 1.5 * angle_err);
+  EXPECT_GT(std::abs(bad.distance_error_m - expected_distance(road, bad.x_eval_m)), 1.5 * dist_err);
   // a mask of the image rows from the bonnet down does it too, and so does a polygon around it
   cv::Point2d edge;
   Preprocessor pre(plain.preprocess);

@@ -261,17 +261,65 @@ TEST(Preprocess, MarkingsReachTheBirdsEyeImagesOwnTopAndBottomRows) {
     }
   }
   EXPECT_GE(checked, 4);
-  // the view border (the bottom corners outside the camera's view) is still cleared with a margin
+  // the view border (the bottom corners outside the camera's view) is still cleared: its pixel
+  // the bilinear warp blends with the outside (1 px in the fused order, see the next test)
   const cv::Mat& m = p.binary_mask();
   EXPECT_EQ(m.at<uchar>(rows - 1, 0), 0);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < m.cols; ++c)
       if (m.at<uchar>(r, c)) {
-        for (int d = -3; d <= 3; ++d) {
+        for (int d = -1; d <= 1; ++d) {
           const int cc = std::clamp(c + d, 0, m.cols - 1);
           ASSERT_EQ(p.valid_mask().at<uchar>(r, cc), 255) << "row " << r << ", col " << c;
         }
       }
+}
+
+// why: a curve entry's inner marking runs along the side of the camera's view. The view border
+// was cleared 4 cm deep (an opening against the black outside turned the slanted border's
+// staircase into contrast), and with it that marking: on the rendered dash-camera set (issue 17)
+// both markings were found in 77.0 % of frames, 87.9 % once only the border pixel is cleared
+// (the outside left out of the morphology: 4.82 -> 4.52 cm RMS at 0.505 m on that set)
+TEST(Preprocess, PaintAlongTheViewsSideIsKeptAndTheBorderItselfIsNoPaint) {
+  PreprocessConfig cfg;
+  Preprocessor p(cfg);
+  const BirdsEye& g = p.birds_eye();
+  const cv::Mat& valid = p.valid_mask();
+  // the right side of the view as a line y = a + b x (its outermost seen pixel per row)
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (int r = 0; r < g.rows(); ++r) {
+    int c = g.cols() - 1;
+    while (c > 0 && !valid.at<uchar>(r, c)) --c;
+    if (c == g.cols() - 1) continue;  // the view is wider than the image here
+    const double x = g.x_of_row(r), y = g.y_of_col(c);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, n += 1;
+  }
+  ASSERT_GE(n, 20);
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+  // a road turned so that its right marking runs 3 cm inside that side, all the way up
+  test::SynthRoad road{.heading_rad = std::atan(-b), .left = false};
+  road.offset_m = -(a + 0.03) * std::cos(road.heading_rad) - 0.5 * road.lane_width_m;
+  cv::Mat bin;
+  p.run(test::draw_camera(road, cfg.camera), bin);
+  int rows_seen = 0, rows_found = 0;
+  for (int r = 0; r < g.rows(); ++r) {
+    const double x = g.x_of_row(r);
+    const int c = static_cast<int>(std::lround(g.col_of_y(a + 0.03 + b * x)));
+    if (c < 2 || c + 2 >= g.cols() || !valid.at<uchar>(r, c)) continue;
+    ++rows_seen;
+    rows_found += cv::countNonZero(bin.row(r).colRange(c - 2, c + 3)) > 0;
+  }
+  ASSERT_GE(rows_seen, 20);
+  EXPECT_GE(rows_found, 0.9 * rows_seen) << rows_found << " of " << rows_seen << " rows";
+  // the border itself: a road with no paint gives no white pixel anywhere, in any light level
+  for (int level : {40, 90, 160}) {
+    cv::Mat empty(cfg.camera.height, cfg.camera.width, CV_8UC3, cv::Scalar::all(level));
+    p.run(empty, bin);
+    EXPECT_EQ(cv::countNonZero(bin), 0) << "grey " << level;
+  }
+  const test::SynthRoad bare{.left = false, .right = false};
+  p.run(test::draw_camera(bare, cfg.camera), bin);
+  EXPECT_EQ(cv::countNonZero(bin), 0);
 }
 
 TEST(Preprocess, ConfigErrorsNameTheField) {

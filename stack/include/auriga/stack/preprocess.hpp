@@ -176,7 +176,9 @@ class Preprocessor {
   void undistort(const cv::Mat& raw, cv::Mat& out);
   /// Binary (0/255) image of marking candidates; `px_per_m` is the image scale used to convert
   /// the metric window sizes (the bird's-eye scale, or `image_px_per_m()` for full frames).
-  void binarize(const cv::Mat& image, double px_per_m, cv::Mat& out);
+  /// `outside` (optional, 8-bit, the image's size): 255 where the image holds no view (the
+  /// bird's-eye pixels beyond the camera's image), left out of the background morphology.
+  void binarize(const cv::Mat& image, double px_per_m, cv::Mat& out, const cv::Mat& outside = cv::Mat());
   /// Undistorted (full) image -> bird's-eye image (bilinear; nearest for binary input if `binary`).
   void warp(const cv::Mat& undistorted, cv::Mat& out, bool binary = false);
   /// Raw (distorted) frame -> bird's-eye image in one remap (undistortion folded in).
@@ -195,6 +197,7 @@ class Preprocessor {
   cv::Mat warp_map1_, warp_map2_;        // undistorted image -> bird's-eye
   cv::Mat fused_map1_, fused_map2_;      // raw image -> bird's-eye
   cv::Mat valid_mask_, binary_mask_;     // binary_mask_: valid mask eroded past the view border
+  cv::Mat outside_mask_;                 // 255 where the bird's-eye pixel sees no image
   double image_px_per_m_ = 1.0;
   // scratch
   cv::Mat hls_, light_, background_, contrast_, gx_, gy_, grad_, gate_, tmp_, undist_, binfull_, closed_, dark_;

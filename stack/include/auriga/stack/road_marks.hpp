@@ -44,11 +44,13 @@ struct RoadMarksConfig {
   double max_tilt_m = 0.02;            // m, the band's centre row left third vs right third
   // zebra
   int zebra_min_stripes = 3;           // white runs across the corridor in a zebra row
+  int zebra_wide_min_stripes = 5;      // or this many across the whole bird's-eye row (0: off)
   double zebra_stripe_min_m = 0.015;   // m, narrowest run counted as a stripe
   double zebra_stripe_max_m = 0.05;    // m, widest
   double zebra_min_length_m = 0.12;    // m, zebra rows (not necessarily consecutive by 1 row) over this length
   bool mask_zebra = true;              // clear a zebra's stripes from the image the lane trackers see
   double mask_margin_m = 0.02;         // m, rows beyond the zebra's ends cleared too (blurred stripe ends)
+  double keep_width_m = 0.025;         // m, width kept along a marking that crosses the zebra (BFMC line 2 cm)
 };
 void validate(const RoadMarksConfig& c);
 template <class Ar>
@@ -62,11 +64,14 @@ void fields(Ar& ar, RoadMarksConfig& c) {
   ar("clear_fill_max", c.clear_fill_max, "", 0.0, 1.0, "white fraction of those rows, at most");
   ar("max_tilt_m", c.max_tilt_m, "m", 0.0, 0.5, "band centre row, corridor's left third vs right third");
   ar("zebra_min_stripes", c.zebra_min_stripes, "", 1, 50, "white runs across the corridor in a zebra row");
+  ar("zebra_wide_min_stripes", c.zebra_wide_min_stripes, "", 0, 100,
+     "or this many runs across the whole bird's-eye row (glare breaks the stripes ahead, not beside; 0: off)");
   ar("zebra_stripe_min_m", c.zebra_stripe_min_m, "m", 0.001, 0.5, "narrowest run counted as a zebra stripe");
   ar("zebra_stripe_max_m", c.zebra_stripe_max_m, "m", 0.001, 0.5, "widest run counted as a zebra stripe");
   ar("zebra_min_length_m", c.zebra_min_length_m, "m", 0.01, 2.0, "zebra rows must span this length");
   ar("mask_zebra", c.mask_zebra, "", 0, 1, "clear a zebra's stripes (not the markings crossing it) before lane tracking");
   ar("mask_margin_m", c.mask_margin_m, "m", 0.0, 0.2, "rows beyond the zebra's ends cleared too");
+  ar("keep_width_m", c.keep_width_m, "m", 0.005, 0.2, "width kept along a marking that crosses the zebra");
 }
 
 /// What one bird's-eye image shows.
@@ -88,9 +93,10 @@ class RoadMarksDetector {
   RoadMarks detect(const cv::Mat& binary, const BirdsEye& geometry);
   /// Clears a zebra found by detect() from `binary` for the lane trackers (its stripes look like
   /// markings and pull the base points and ribbons off the lane): in the zebra's rows (and
-  /// `mask_margin_m` around them) every white pixel goes, except in the columns where a marking
-  /// runs on below or above the zebra (white within the 6 rows beyond its ends, +-2 columns):
-  /// the lane markings cross a crosswalk, its stripes end at it. Returns the pixels cleared.
+  /// `mask_margin_m` around them) every white pixel goes, except those within `keep_width_m` / 2
+  /// of a marking crossing it: a line joining a white run in the 6 rows below the zebra to one in
+  /// the 6 rows above, no steeper than 0.5 columns per row (the lane markings cross a
+  /// crosswalk, its stripes end at it). Returns the pixels cleared.
   int mask_zebra(cv::Mat& binary, const BirdsEye& geometry, const RoadMarks& marks) const;
   const RoadMarksConfig& config() const { return config_; }
 
@@ -98,6 +104,16 @@ class RoadMarksDetector {
   RoadMarksConfig config_;
   std::vector<double> fill_;          // per row: white fraction of the corridor
   std::vector<char> zebra_;           // per row: a zebra row
+  struct KeepLine {
+    double col, row, slope;           // px: a point, and columns per row up the image
+  };
+  struct BandRun {
+    double col, row, slope;           // px; columns per row up the image
+    bool has_slope;
+  };
+  mutable std::vector<int> col_n_;
+  mutable std::vector<BandRun> below_, above_;
+  mutable std::vector<KeepLine> keep_lines_;
 };
 
 }  // namespace auriga::stack
