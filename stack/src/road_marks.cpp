@@ -64,8 +64,9 @@ RoadMarks RoadMarksDetector::detect(const cv::Mat& binary, const BirdsEye& g) {
     }
     fill_[static_cast<std::size_t>(r)] = static_cast<double>(white) / width;
     bool zebra = stripes >= c.zebra_min_stripes;
-    if (!zebra && c.zebra_wide_min_stripes > 0) {
-      // the whole row: glare can break the stripes in front of the car, not those beside it
+    if (!zebra && white > 0 && c.zebra_wide_min_stripes > 0) {
+      // the whole row (when the corridor holds paint at all): glare can break the stripes in
+      // front of the car, not those beside it
       int wide = 0;
       run = 0;
       for (int k = 0; k <= binary.cols; ++k) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -199,6 +200,54 @@ TEST(RoadMarks, RenderedZebraIsACrosswalkNeverAStopLine) {
   std::printf("zebra: found in %d of 15 frames\n", seen);
   // in view from 0.35 m (its stripes' length) before the bird's-eye view's far row on
   EXPECT_GE(seen, 12);
+}
+
+// why: the zebra mask kept whole columns where a marking ran on beyond the zebra, so the stripe
+// 1 cm beside each marking stayed and a car turned to the road lost the slanted marking's middle;
+// under low sun the glare broke the stripes ahead of the car and no zebra was found at all. On
+// the dash-camera set (issue 17) both markings were found in 33 % of crosswalk frames (79 % now)
+TEST(RoadMarks, BothMarkingsAreFoundThroughARenderedZebraTurnedOrInLowSun) {
+  tracks::RoadFeatures f;
+  f.crosswalks.push_back({.station_m = 5.0});
+  f.crosswalks[0].sign.enabled = false;
+  int frames = 0, both = 0;
+  for (const char* lighting : {"nominal", "low_sun_glare"}) {
+    Rendered r(f, lighting);
+    LanePipeline lanes(sim::pipeline_config(r.scenario).lanes);
+    ASSERT_TRUE(lanes.config().structures.mask_zebra);
+    // a marking's lateral position in the vehicle frame where it is `ahead` m in front
+    auto marking_y = [&](const render::VehiclePose& pose, int index, double ahead) {
+      const double c = std::cos(pose.yaw_rad), sn = std::sin(pose.yaw_rad);
+      const double off = r.road.layout().marking_offset_m(index);
+      double best = 1e9, y = 0.0;
+      for (double st = 3.0; st <= 7.0; st += 0.002) {
+        const Eigen::Vector2d w = r.road.point_at(st, off);
+        const double dx = w.x() - pose.x_m, dy = w.y() - pose.y_m;
+        const double xv = c * dx + sn * dy, yv = -sn * dx + c * dy;
+        if (std::abs(xv - ahead) < best) {
+          best = std::abs(xv - ahead);
+          y = yv;
+        }
+      }
+      return y;
+    };
+    for (double heading_deg : {-7.5, 0.0, 7.5})
+      for (double x : {0.8, 1.0, 1.2}) {
+        const tracks::Pose2 p = r.road.lane_pose_at(5.0 - x);
+        const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(),
+                                       .yaw_rad = p.heading_rad + heading_deg * std::numbers::pi / 180.0};
+        const LaneEstimate& e = lanes.process(r.renderer.render(pose, ++r.frame)).estimate;
+        ++frames;
+        // each fit on its own marking (right: index 0, left: 1) where the zebra is, within 3 cm
+        const double at = x + 0.15;
+        const bool ok = e.left.valid && e.right.valid && std::abs(e.left.y(at) - marking_y(pose, 1, at)) < 0.03 &&
+                        std::abs(e.right.y(at) - marking_y(pose, 0, at)) < 0.03;
+        both += ok;
+        if (!ok) std::printf("%s heading %.1f deg, zebra at %.1f m: %s\n", lighting, heading_deg, x, to_string(e.quality));
+      }
+  }
+  std::printf("both markings through the zebra in %d of %d frames\n", both, frames);
+  EXPECT_GE(both, frames - 2);
 }
 
 }  // namespace
