@@ -16,7 +16,9 @@
 //               crosses it at a slant). Its distance is the band's near edge.
 //   crosswalk   zebra stripes run along the road: at least zebra_min_length_m of rows whose
 //               corridor holds >= zebra_min_stripes white runs each zebra_stripe_min_m ..
-//               zebra_stripe_max_m wide. Its distance is the first such row from the bottom.
+//               zebra_stripe_max_m wide (or whose whole row holds >= zebra_wide_min_stripes:
+//               low sun breaks the stripes ahead of the car). Its distance is the first such
+//               row from the bottom.
 //
 // A zebra's rows are each only ~3/7 white, so it is never a stop line; a stop line is one run
 // across the corridor, so it is never a zebra. No allocation beyond a per-row buffer, no
