@@ -23,6 +23,7 @@ void validate(const RoadMarksConfig& c) {
   detail::check_range(p + "mask_margin_m", c.mask_margin_m, 0.0, 0.2);
   detail::check_range(p + "keep_width_m", c.keep_width_m, 0.005, 0.2);
   detail::check_int(p + "zebra_wide_min_stripes", c.zebra_wide_min_stripes, 0, 100);
+  detail::check_range(p + "zebra_grow_m", c.zebra_grow_m, 0.0, 1.0);
   if (c.zebra_stripe_max_m < c.zebra_stripe_min_m)
     detail::fail(p + "zebra_stripe_max_m", c.zebra_stripe_max_m,
                  "must be >= stack.behaviour.marks.zebra_stripe_min_m = " + std::to_string(c.zebra_stripe_min_m));
@@ -144,6 +145,37 @@ RoadMarks RoadMarksDetector::detect(const cv::Mat& binary, const BirdsEye& g) {
     out.crosswalk_length_m = (first - last + 1) * px;
     out.crosswalk_row_near = first;
     out.crosswalk_row_far = last;
+    // the rows the mask clears reach on while the whole row holds >= 3 stripe-wide runs (the
+    // two markings and a stripe): a zebra's ends in the narrow near view, or half in glare, hold
+    // too few stripes for a zebra row but pull the ribbon off its marking all the same
+    const auto wide_runs = [&](int r) {
+      const uchar* p = binary.ptr<uchar>(r);
+      int n = 0, run = 0;
+      for (int k = 0; k <= binary.cols; ++k) {
+        if (k < binary.cols && p[k] != 0) {
+          ++run;
+        } else if (run > 0) {
+          n += run >= stripe_min && run <= stripe_max;
+          run = 0;
+        }
+      }
+      return n;
+    };
+    const int grow = static_cast<int>(std::lround(c.zebra_grow_m / px));
+    const auto extend = [&](int from, int dir) {
+      int edge = from, miss = 0;
+      for (int r = from + dir; r >= 0 && r < rows && std::abs(r - from) <= grow; r += dir) {
+        if (wide_runs(r) >= 3) {
+          edge = r;
+          miss = 0;
+        } else if (++miss > gap_max) {
+          break;
+        }
+      }
+      return edge;
+    };
+    out.mask_row_near = grow > 0 ? extend(first, 1) : first;
+    out.mask_row_far = grow > 0 ? extend(last, -1) : last;
   }
   return out;
 }
@@ -151,8 +183,8 @@ RoadMarks RoadMarksDetector::detect(const cv::Mat& binary, const BirdsEye& g) {
 int RoadMarksDetector::mask_zebra(cv::Mat& binary, const BirdsEye& g, const RoadMarks& m) const {
   if (!m.crosswalk || binary.empty() || binary.type() != CV_8UC1 || binary.size() != g.size()) return 0;
   const int margin = static_cast<int>(std::lround(config_.mask_margin_m / g.m_per_px()));
-  const int near = std::min(binary.rows - 1, m.crosswalk_row_near + margin);
-  const int far = std::max(0, m.crosswalk_row_far - margin);
+  const int near = std::min(binary.rows - 1, std::max(m.crosswalk_row_near, m.mask_row_near) + margin);
+  const int far = std::max(0, (m.mask_row_far >= 0 ? std::min(m.crosswalk_row_far, m.mask_row_far) : m.crosswalk_row_far) - margin);
   if (far > near) return 0;
   // the markings that cross the zebra: a white run in the rows just below it joined to one in
   // the rows just above it (no stripe runs on beyond the zebra) by a line no steeper than a

@@ -108,6 +108,41 @@ TEST(RoadMarks, MaskClearsTheZebraStripesButKeepsTheMarkingsCrossingIt) {
   EXPECT_FALSE(d.detect(b, g).crosswalk);
 }
 
+// why: the zebra's near end in the narrow near view, or half in glare, holds too few stripes
+// for a zebra row; left unmasked, its stripe ends pulled the ribbon off the dashed marking
+// (dash-camera crosswalk frames with both markings 78 -> 92 % once the mask reaches them)
+TEST(RoadMarks, MaskReachesTheZebrasEndsThatHoldTooFewStripesForAZebraRow) {
+  const BirdsEye g = test_geometry();
+  cv::Mat b = lane_markings(g);
+  for (int k = -2; k <= 2; ++k) paint(b, g, 1.0, 1.3, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  // the near 10 cm: two stripes seen (fewer than a zebra row's three in the corridor)
+  for (int k : {-1, 1}) paint(b, g, 0.9, 1.0, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  const cv::Mat markings = lane_markings(g);
+  auto stray = [&](const cv::Mat& img) {
+    int n = 0;
+    const cv::Mat left = img > markings;
+    for (int r = 0; r < left.rows; ++r)
+      for (int c = 0; c < left.cols; ++c)
+        n += left.at<uchar>(r, c) && std::min(std::abs(g.y_of_col(c) - 0.175), std::abs(g.y_of_col(c) + 0.175)) > 0.031;
+    return n;
+  };
+  RoadMarksConfig off;
+  off.zebra_grow_m = 0.0;
+  RoadMarksDetector plain(off), grown({});
+  cv::Mat a = b.clone();
+  const RoadMarks ma = plain.detect(a, g);
+  ASSERT_TRUE(ma.crosswalk);
+  plain.mask_zebra(a, g, ma);
+  EXPECT_GT(stray(a), 20);  // the near stripe stays without the reach
+  const RoadMarks mb = grown.detect(b, g);
+  ASSERT_TRUE(mb.crosswalk);
+  EXPECT_NEAR(mb.crosswalk_x_m, ma.crosswalk_x_m, 1e-12);  // the crosswalk's distance is the zebra rows'
+  EXPECT_GT(mb.mask_row_near, mb.crosswalk_row_near);
+  grown.mask_zebra(b, g, mb);
+  EXPECT_EQ(stray(b), 0);
+  EXPECT_EQ(cv::countNonZero(markings > b), 0);  // the markings whole
+}
+
 TEST(RoadMarks, ConfigRejectsAClearFillAboveTheLineFill) {
   RoadMarksConfig c;
   c.clear_fill_max = 0.8;

@@ -47,6 +47,7 @@ struct RoadMarksConfig {
   // zebra
   int zebra_min_stripes = 3;           // white runs across the corridor in a zebra row
   int zebra_wide_min_stripes = 5;      // or this many across the whole bird's-eye row (0: off)
+  double zebra_grow_m = 0.15;          // m, the mask reaches on this far while whole rows hold >= 3 stripe-wide runs
   double zebra_stripe_min_m = 0.015;   // m, narrowest run counted as a stripe
   double zebra_stripe_max_m = 0.05;    // m, widest
   double zebra_min_length_m = 0.12;    // m, zebra rows (not necessarily consecutive by 1 row) over this length
@@ -74,6 +75,8 @@ void fields(Ar& ar, RoadMarksConfig& c) {
   ar("mask_zebra", c.mask_zebra, "", 0, 1, "clear a zebra's stripes (not the markings crossing it) before lane tracking");
   ar("mask_margin_m", c.mask_margin_m, "m", 0.0, 0.2, "rows beyond the zebra's ends cleared too");
   ar("keep_width_m", c.keep_width_m, "m", 0.005, 0.2, "width kept along a marking that crosses the zebra");
+  ar("zebra_grow_m", c.zebra_grow_m, "m", 0.0, 1.0,
+     "the zebra mask reaches on this far beyond the zebra rows while whole rows hold >= 3 stripe-wide runs (0: off)");
 }
 
 /// What one bird's-eye image shows.
@@ -86,6 +89,8 @@ struct RoadMarks {
   double crosswalk_length_m = 0.0;     // m, zebra rows seen (their span)
   int crosswalk_row_near = -1;         // bird's-eye rows of the zebra: nearest (bottom) ...
   int crosswalk_row_far = -1;          // ... and farthest (top)
+  int mask_row_near = -1;              // rows the zebra mask clears (the zebra rows, reached on: zebra_grow_m)
+  int mask_row_far = -1;
 };
 
 /// Finds stop lines and zebras in `binary` (CV_8UC1, size of `geometry`).
