@@ -240,7 +240,8 @@ TEST(RoadMarks, RenderedZebraIsACrosswalkNeverAStopLine) {
 // why: the zebra mask kept whole columns where a marking ran on beyond the zebra, so the stripe
 // 1 cm beside each marking stayed and a car turned to the road lost the slanted marking's middle;
 // under low sun the glare broke the stripes ahead of the car and no zebra was found at all. On
-// the dash-camera set (issue 17) both markings were found in 33 % of crosswalk frames (78 % now)
+// the dash-camera set (issue 17) both markings were found in 33 % of crosswalk frames (78 % with
+// this, 92 % with the reach of the next test)
 TEST(RoadMarks, BothMarkingsAreFoundThroughARenderedZebraTurnedOrInLowSun) {
   tracks::RoadFeatures f;
   f.crosswalks.push_back({.station_m = 5.0});
