@@ -3,8 +3,9 @@
 # scripts/fuzz. Without it each target is linked to replay_main.cpp and replays its saved
 # regression inputs (tests/fuzz/regressions/<target>/) in the normal test run.
 # The sign detectors' inputs (sign_classic_model, yolo_names, sign_distance) and the YOLO
-# dataset reader (yolo_dataset) joined in session 5.
-set(AURIGA_FUZZ_TARGETS scenario road sweep camera_yaml lanes sign_classic_model yolo_names sign_distance yolo_dataset)
+# dataset reader (yolo_dataset) joined in session 5; the detectors on arbitrary images (sign_images,
+# both backends with the shipped models) in session 9.
+set(AURIGA_FUZZ_TARGETS scenario road sweep camera_yaml lanes sign_classic_model yolo_names sign_distance yolo_dataset sign_images)
 set(fuzz_libs_scenario auriga::sim)
 set(fuzz_libs_road auriga::tracks)
 set(fuzz_libs_sweep auriga::sim)
@@ -13,6 +14,7 @@ set(fuzz_libs_lanes auriga::stack)
 set(fuzz_libs_sign_classic_model auriga::stack)
 set(fuzz_libs_yolo_names auriga::stack)
 set(fuzz_libs_sign_distance auriga::stack)
+set(fuzz_libs_sign_images auriga::stack)
 # the dataset reader's own source with what it needs (sim/include, yaml-cpp, the duplicate-key
 # check), not the whole simulator: the sanitizer build of this target takes a minute, not half an hour
 set(fuzz_libs_yolo_dataset auriga::sim_archive auriga::yaml_duplicate_keys yaml-cpp)
@@ -29,6 +31,10 @@ foreach(t IN LISTS AURIGA_FUZZ_TARGETS)
   if(t STREQUAL "yolo_names")
     # the names parser is the stack's internal (detail) API of the yolo_onnx backend
     target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/stack/src)
+  endif()
+  if(t STREQUAL "sign_images")
+    # the shipped models, read from the source tree
+    target_compile_definitions(fuzz_${t} PRIVATE AURIGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
   target_link_libraries(fuzz_${t} PRIVATE ${fuzz_libs_${t}} auriga::options)
   set(dir ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
