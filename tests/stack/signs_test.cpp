@@ -164,6 +164,18 @@ TEST(ClassicSigns, ProposalsFindEachPaintRegionInTheBand) {
   EXPECT_TRUE(classic_sign_proposals(cv::Mat(), c).empty());
 }
 
+TEST(ClassicSigns, AFrameThatShrinksToNothingHasNoProposalsAndDoesNotThrow) {
+  // found by the sign_images fuzz target: a 666 x 1 frame made cv::resize assert in detect()
+  ClassicSignConfig c;
+  ASSERT_LT(c.work_scale, 1.0);
+  for (const cv::Size size : {cv::Size(1, 666), cv::Size(856, 1), cv::Size(1, 1), cv::Size(2, 480)}) {
+    const cv::Mat red(size, CV_8UC3, cv::Scalar(0, 0, 220));
+    std::vector<ClassicSignProposal> props;
+    EXPECT_NO_THROW(props = classic_sign_proposals(red, c)) << size;
+    EXPECT_TRUE(props.empty()) << size;
+  }
+}
+
 TEST(ClassicSigns, TrainedModelTellsDiscsFromSquaresSavesAndLoads) {
   ClassicTrainConfig tc;
   tc.trees = 40;

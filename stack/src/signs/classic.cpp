@@ -99,6 +99,9 @@ std::vector<ClassicSignProposal> classic_sign_proposals(const cv::Mat& frame, co
   const cv::Mat roi = frame(cv::Rect(0, r0, frame.cols, r1 - r0));
   cv::Mat small;
   const double s = c.work_scale;
+  // a frame a few pixels wide or tall shrinks to nothing (cv::resize asserts on an empty size):
+  // it holds no sign
+  if (s < 1.0 && (cvRound(roi.cols * s) < 1 || cvRound(roi.rows * s) < 1)) return out;
   if (s < 1.0)
     cv::resize(roi, small, cv::Size(), s, s, cv::INTER_AREA);
   else
