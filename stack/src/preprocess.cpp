@@ -152,6 +152,7 @@ void validate(const BinarizeConfig& c) {
   check_range("binarize.gradient_reach_m", c.gradient_reach_m, 0.0, 0.2);
   check_range("binarize.glare_contrast_min", c.glare_contrast_min, 0.0, 255.0);
   check_range("binarize.glare_background_min", c.glare_background_min, 0.0, 255.0);
+  check_range("binarize.view_border_m", c.view_border_m, 0.0, 0.2);
   check_range("binarize.glare_contrast_max", c.glare_contrast_max, c.glare_contrast_min, 255.0);
 }
 
@@ -251,7 +252,7 @@ Preprocessor::Preprocessor(const PreprocessConfig& config) : config_(config) {
   // which the bilinear warp blends with the outside, is cleared: paint that runs along the
   // view's side (the inner marking of a curve entry) is kept
   const int margin = config_.order == PreprocessOrder::Fused
-                         ? 1
+                         ? std::max(1, static_cast<int>(std::lround(config_.binarize.view_border_m / config_.birds_eye.m_per_px)))
                          : 2 + static_cast<int>(std::lround(config_.binarize.gradient_reach_m / config_.birds_eye.m_per_px));
   cv::erode(valid_mask_, binary_mask_, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin + 1, 2 * margin + 1}),
             {-1, -1}, 1, cv::BORDER_REPLICATE);

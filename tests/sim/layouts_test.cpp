@@ -58,6 +58,10 @@ TEST(Layouts, SingleLaneLeftTurnNeedsTheLaneIdentityOrTheMarkingPattern) {
   // simulator's (session 8: sloped start) the lone marking's track alone holds this turn (0 departures, 1.1 cm)
   without.push_back("stack.lanes.ribbon.start_along_slope=false");
   without.push_back("stack.lanes.ribbon.ribbon_ahead_m=0.12");
+  // and session 8's 4 cm cleared along the view's side: with the side kept (session 9) the other
+  // marking is seen where it runs along it, and the lone marking's turn holds on its own too
+  // (0 departures, 1.09 cm)
+  without.push_back("stack.lanes.preprocess.binarize.view_border_m=0.04");
   SimFixture f(auriga::test::read_file(auriga::test::source_dir() / "scenarios" / "layouts" / "single_lane.yaml"), without);
   f.run_for(20.0);
   EXPECT_GE(f.metrics().lane_departures, 1);

@@ -101,6 +101,11 @@ struct BinarizeConfig {
   double glare_contrast_min = 0.0;
   double glare_contrast_max = 60.0;     // deeper valleys are dark things, not paint
   double glare_background_min = 200.0;  // lightness the neighbourhood needs for the dark cue
+  /// m, how deep the binary image is cleared along the side of the camera's view in the fused
+  /// order (at least the border pixel, which the warp blends with the outside). 0.04 is session
+  /// 8's 4 cm (2 px + `gradient_reach_m`), which cleared a curve entry's inner marking running
+  /// along the side; the paper order always keeps that.
+  double view_border_m = 0.01;
 };
 
 /// Everything the preprocessing needs.
@@ -253,6 +258,8 @@ template <class Ar> void fields(Ar& ar, BinarizeConfig& c) {
      "dark paint in glare: lightness below the closing (0: off)");
   ar("glare_contrast_max", c.glare_contrast_max, "", 0.0, 255.0, "dark paint in glare: deepest valley taken");
   ar("glare_background_min", c.glare_background_min, "", 0.0, 255.0, "closing's lightness needed for the dark cue");
+  ar("view_border_m", c.view_border_m, "m", 0.0, 0.2,
+     "fused order: depth cleared along the side of the camera's view (at least 1 px; 0.04 = session 8's 4 cm)");
 }
 
 template <class Ar> void fields(Ar& ar, PreprocessConfig& c) {
