@@ -5,7 +5,9 @@
 // reach the letterbox and the proposal stage). detect() must not throw (its contract: an unusable
 // frame gives no detections); every detection names one of the model's classes with a score in
 // [0, 1] and a finite box of non-negative size; the shipped distance calibration gives every one
-// a finite distance within its [min, max] and a finite lateral offset.
+// a finite distance whose part along the camera axis lies within its [min, max] and a finite
+// lateral offset.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -45,10 +47,14 @@ void check(auriga::stack::SignDetector& det, const auriga::stack::SignDistanceMo
       auriga::fuzz::invariant_failed(std::string(det.backend()) + ": a box that is not finite or has a negative size");
     if (d.class_id < auriga::stack::kSignClassCount) {
       auriga::stack::estimate_distance(distance, frame.size(), d);
+      // the calibration's [min, max] clamps the distance along the camera axis; the distance to
+      // the face is that and the lateral offset together (hypot), so off the axis it can exceed max
+      const double along = std::sqrt(std::max(0.0, d.distance_m * d.distance_m - d.lateral_m * d.lateral_m));
+      const double tol = 1e-6 * distance.max_distance_m;
       if (d.has_distance && (!std::isfinite(d.distance_m) || !std::isfinite(d.lateral_m) ||
-                             d.distance_m < distance.min_distance_m - 1e-9 || d.distance_m > distance.max_distance_m + 1e-9))
-        auriga::fuzz::invariant_failed(std::string(det.backend()) + ": a distance " + std::to_string(d.distance_m) +
-                                       " outside [min, max] or not finite");
+                             along < distance.min_distance_m - tol || along > distance.max_distance_m + tol))
+        auriga::fuzz::invariant_failed(std::string(det.backend()) + ": a distance along the axis " +
+                                       std::to_string(along) + " outside [min, max] or not finite");
     }
   }
 }
