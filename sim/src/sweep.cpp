@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -331,6 +332,54 @@ std::vector<RunOutcome> run_sweep(const SweepPlan& plan, const SweepOptions& opt
   return outcomes;
 }
 
+std::string groups_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
+  std::vector<std::string> metric_names;
+  for (const auto& o : outcomes)
+    for (const auto& [k, v] : o.metrics)
+      if (std::find(metric_names.begin(), metric_names.end(), k) == metric_names.end()) metric_names.push_back(k);
+  std::ostringstream ss;
+  ss << "key,value,runs,failed";
+  for (const auto& m : metric_names) ss << "," << m << ".median," << m << ".max," << m << ".sum";
+  ss << "\n";
+  for (std::size_t k = 0; k < plan.config.vary.size(); ++k) {
+    if (plan.config.vary[k].random) continue;  // every draw is its own value: no group
+    std::vector<std::string> values;  // in plan order
+    for (const auto& r : plan.runs)
+      if (std::find(values.begin(), values.end(), r.values[k]) == values.end()) values.push_back(r.values[k]);
+    for (const auto& value : values) {
+      int runs = 0;
+      int failed = 0;
+      std::vector<std::vector<double>> per_metric(metric_names.size());
+      for (const auto& o : outcomes) {
+        if (o.run.values[k] != value) continue;
+        ++runs;
+        if (!o.ok) {
+          ++failed;
+          continue;
+        }
+        for (const auto& [name, v] : o.metrics)
+          per_metric[std::find(metric_names.begin(), metric_names.end(), name) - metric_names.begin()].push_back(v);
+      }
+      ss << plan.config.vary[k].key << "," << value << "," << runs << "," << failed;
+      for (auto& xs : per_metric) {
+        if (xs.empty()) {
+          ss << ",,,";
+          continue;
+        }
+        std::sort(xs.begin(), xs.end());
+        const std::size_t n = xs.size();
+        const double median = n % 2 ? xs[n / 2] : 0.5 * (xs[n / 2 - 1] + xs[n / 2]);
+        double sum = 0.0;
+        for (double x : xs) sum += x;
+        ss << "," << detail::format_double(median) << "," << detail::format_double(xs.back()) << ","
+           << detail::format_double(sum);
+      }
+      ss << "\n";
+    }
+  }
+  return ss.str();
+}
+
 std::string results_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
   // metric columns: the union in first-seen order, so a failed run leaves blanks
   std::vector<std::string> metric_names;
@@ -387,14 +436,62 @@ std::map<std::vector<std::string>, std::pair<double, int>> point_means(const std
   return acc;
 }
 
+bool is_number(const std::string& s) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+// One heatmap axis: numeric values are placed at their value; any other (a lighting preset,
+// a tracker name) at its position in the sweep file's order, labelled with the value.
+struct HeatAxis {
+  std::vector<std::string> values;  // in plan order
+  bool numeric = true;
+  std::size_t position(const std::string& v) const {
+    return static_cast<std::size_t>(std::find(values.begin(), values.end(), v) - values.begin());
+  }
+};
+
+HeatAxis heat_axis(const SweepPlan& plan, std::size_t k) {
+  HeatAxis a;
+  for (const auto& r : plan.runs)
+    if (std::find(a.values.begin(), a.values.end(), r.values[k]) == a.values.end()) a.values.push_back(r.values[k]);
+  for (const auto& v : a.values) a.numeric = a.numeric && is_number(v);
+  return a;
+}
+
 void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes, const fs::path& out_dir) {
   const auto& c = plan.config;
   const auto means = point_means(outcomes, c.metric);
   if (means.empty()) return;  // no run finished: nothing to plot (gnuplot fails on empty data)
+  const HeatAxis ax = heat_axis(plan, 0);
+  const HeatAxis ay = heat_axis(plan, 1);
+  const bool categorical = !ax.numeric || !ay.numeric;
   std::ostringstream data;
-  data << c.vary[0].key << "," << c.vary[1].key << "," << c.metric << "\n";
-  for (const auto& [vals, a] : means) data << vals[0] << "," << vals[1] << "," << a.first / a.second << "\n";
+  data << c.vary[0].key << "," << c.vary[1].key << "," << c.metric;
+  if (categorical) data << ",x_position,y_position";
+  data << "\n";
+  for (const auto& [vals, a] : means) {
+    data << vals[0] << "," << vals[1] << "," << a.first / a.second;
+    if (categorical) data << "," << ax.position(vals[0]) << "," << ay.position(vals[1]);
+    data << "\n";
+  }
   tracks::write_file_atomic(out_dir / "heatmap.csv", data.str());
+  // a categorical axis plots the position column and names its ticks after the values
+  auto tics = [](const char* axis, const HeatAxis& a) {
+    std::ostringstream t;
+    t << "set " << axis << "tics (";
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      std::string label;  // gnuplot's single-quoted string: a quote doubles
+      for (char ch : a.values[i]) label += ch == '\'' ? std::string("''") : std::string(1, ch);
+      t << (i ? ", " : "") << "'" << label << "' " << i;
+    }
+    t << ") noenhanced\n";
+    return t.str();
+  };
+  const std::string xcol = ax.numeric ? "1" : "4";
+  const std::string ycol = ay.numeric ? "2" : "5";
   std::ostringstream gp;
   gp << "# " << c.metric << " over " << c.vary[0].key << " x " << c.vary[1].key << " (mean over repeats)\n"
      << "# regenerate: gnuplot heatmap.gp (in this folder)\n"
@@ -406,8 +503,9 @@ void write_heatmap(const SweepPlan& plan, const std::vector<RunOutcome>& outcome
      << "set view map\nset key off\n"
      // keep the outer squares and their labels inside the frame, clear of the colour box
      << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\nset tics out nomirror\n"
-     << "plot 'heatmap.csv' every ::1 using 1:2:3 with points pt 5 ps 6 palette, \\\n"
-     << "     '' every ::1 using 1:2:(sprintf('%.3g', $3)) with labels font 'Sans,8'\n";
+     << (ax.numeric ? "" : tics("x", ax)) << (ay.numeric ? "" : tics("y", ay))
+     << "plot 'heatmap.csv' every ::1 using " << xcol << ":" << ycol << ":3 with points pt 5 ps 6 palette, \\\n"
+     << "     '' every ::1 using " << xcol << ":" << ycol << ":(sprintf('%.3g', $3)) with labels font 'Sans,8'\n";
   tracks::write_file_atomic(out_dir / "heatmap.gp", gp.str());
   run_gnuplot(out_dir / "heatmap.gp", out_dir / "heatmap.png");
 }
@@ -441,6 +539,7 @@ void write_line_plot(const SweepPlan& plan, const std::vector<RunOutcome>& outco
 
 void write_sweep_summary(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes, const fs::path& out_dir) {
   tracks::write_file_atomic(out_dir / "results.csv", results_csv(plan, outcomes));
+  if (!plan.config.vary.empty()) tracks::write_file_atomic(out_dir / "groups.csv", groups_csv(plan, outcomes));
   const auto& c = plan.config;
   std::size_t swept = 0;
   for (const auto& v : c.vary) swept += !v.random;

@@ -239,6 +239,61 @@ TEST(SweepResults, MergeOfShardFoldersEqualsTheSingleSummary) {
   EXPECT_THROW(merge_sweeps({}, dir / "bad"), std::invalid_argument);
 }
 
+// why: the layout sweeps cross lighting presets (names) with track seeds; gnuplot cannot place
+// a name on an axis, so a heatmap over a name key failed the whole sweep after its last run
+TEST(SweepResults, HeatmapOverANameKeyPlacesTheNamesInFileOrder) {
+  const fs::path dir = test::temp_dir("sweep_heatmap_names");
+  test::write_file(dir / "s.yaml", "name: n\nbase: " + base_scenario().string() +
+                                 "\nvary:\n  - {key: lighting.preset, values: [nominal, dim, low_sun_glare]}\n"
+                                 "  - {key: track.seed, values: [1, 2, 10]}\n");
+  const SweepPlan plan = load_sweep(dir / "s.yaml");
+  std::vector<RunOutcome> outcomes;
+  for (const auto& r : plan.runs) {
+    fake_run(dir, r, false);
+    outcomes.push_back(read_outcome(dir, r));
+  }
+  ASSERT_NO_THROW(write_sweep_summary(plan, outcomes, dir));
+  EXPECT_TRUE(fs::exists(dir / "heatmap.png"));
+  const auto lines = lines_of(test::read_file(dir / "heatmap.csv"));
+  ASSERT_EQ(lines.size(), 10u);
+  EXPECT_EQ(lines[0], "lighting.preset,track.seed,rms_lateral_m,x_position,y_position");
+  // the name's position is its place in the file (dim 1, not its alphabetical 0); the seed
+  // axis is numeric, so seed 10 sits at 10
+  bool dim_10 = false;
+  for (const auto& l : lines) dim_10 = dim_10 || (l.rfind("dim,10,", 0) == 0 && l.substr(l.size() - 4) == ",1,2");
+  EXPECT_TRUE(dim_10) << test::read_file(dir / "heatmap.csv");
+  const std::string gp = test::read_file(dir / "heatmap.gp");
+  EXPECT_NE(gp.find("set xtics ('nominal' 0, 'dim' 1, 'low_sun_glare' 2)"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("using 4:2:3"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("set ytics ("), std::string::npos) << gp;
+}
+
+// groups.csv: a lighting's runs over all seeds in one row, so "every run in every lighting"
+// reads off it (departures summed, worst RMS as the max)
+TEST(SweepResults, GroupsSummarizeEveryValueOfEveryKey) {
+  const fs::path dir = test::temp_dir("sweep_groups");
+  const SweepPlan plan = two_key_plan(dir);  // k_distance 1, 2, 3 x k_angle 0.5, 1.0; rms 0.01 * (index + 1)
+  std::vector<RunOutcome> outcomes;
+  for (const auto& r : plan.runs) {
+    fake_run(dir, r, r.index == 5);
+    outcomes.push_back(read_outcome(dir, r));
+  }
+  const auto lines = lines_of(groups_csv(plan, outcomes));
+  ASSERT_EQ(lines.size(), 1u + 3u + 2u);
+  EXPECT_EQ(lines[0],
+            "key,value,runs,failed,rms_lateral_m.median,rms_lateral_m.max,rms_lateral_m.sum,lane_departures.median,"
+            "lane_departures.max,lane_departures.sum,completed.median,completed.max,completed.sum");
+  // k_distance 1.0: runs 0 and 1 (rms 0.01, 0.02)
+  EXPECT_EQ(lines[1], "stack.controller.k_distance,1.0,2,0,0.015,0.02,0.03,0.0,0.0,0.0,1.0,1.0,2.0");
+  // k_distance 3.0: run 5 failed, run 4 alone counts
+  EXPECT_EQ(lines[3], "stack.controller.k_distance,3.0,2,1,0.05,0.05,0.05,0.0,0.0,0.0,1.0,1.0,1.0");
+  // k_angle 0.5: runs 0, 2, 4 (rms 0.01, 0.03, 0.05)
+  EXPECT_EQ(lines[4], "stack.controller.k_angle,0.5,3,0,0.03,0.05,0.09,0.0,0.0,0.0,1.0,1.0,3.0");
+  EXPECT_EQ(cells_of(lines[5])[3], "1");
+  write_sweep_summary(plan, outcomes, dir);
+  EXPECT_EQ(test::read_file(dir / "groups.csv"), groups_csv(plan, outcomes));
+}
+
 TEST(SweepResults, MaximizeGoalPicksTheLargest) {
   const fs::path dir = test::temp_dir("sweep_best_max");
   test::write_file(dir / "s.yaml", "name: m\nbase: x.yaml\nmetric: rms_lateral_m\ngoal: maximize\n"

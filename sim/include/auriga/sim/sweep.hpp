@@ -120,7 +120,12 @@ RunOutcome read_outcome(const std::filesystem::path& out_dir, const PlannedRun& 
 /// results.csv text: run, the varied keys, repeat, seed, status, error, every metric.
 std::string results_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes);
 
-/// Writes results.csv, the plots (heatmap for two grid/list keys, line plot for one) and
+/// groups.csv text: one row per value of each list or grid key (in the sweep file's order),
+/// with the runs that had that value: their count, how many failed, and of every metric over
+/// the runs that finished its median, maximum and sum (a lighting's worst RMS, its departures).
+std::string groups_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes);
+
+/// Writes results.csv, groups.csv, the plots (heatmap for two grid/list keys, line plot for one) and
 /// best.yaml (the best run's resolved scenario) into out_dir.
 void write_sweep_summary(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes,
                          const std::filesystem::path& out_dir);
