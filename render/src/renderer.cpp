@@ -238,6 +238,23 @@ void main() {
   o_color = vec4(0.0);
   return;
 #endif
+#if MODE == 10
+  // the real mat without multisampling (SceneConfig::asphalt, shadows): a mark (alpha 0) with
+  // its albedo factor / 4 and the sun's share; the CPU lights and tones it (fill_real_pixels)
+  o_color = vec4(0.25 * asphalt(v_pos.xy), sun_visible(v_pos, v_nrm), 0.0, 0.0);
+  return;
+#endif
+#if MODE == 11
+  // the floor under the shadow map without multisampling: a mark with the sun's share (blue 1:
+  // the floor's colour, not the mat's)
+#ifdef SHADOWS
+  o_color = vec4(0.0, 1.0 - u_shadow_strength * texture(u_shadow, (v_pos.xy - u_shadow_origin) * u_shadow_scale).r,
+                 1.0, 0.0);
+#else
+  o_color = vec4(0.0);
+#endif
+  return;
+#endif
 #if MODE == 9
   // the floor under the shadow map: flat and matt, so lit and shadowed are two colours, mixed
   // by the map (no lighting per fragment)
@@ -416,8 +433,9 @@ int batch_mode(const Batch& b) {
 }
 
 // shader variants (MODE above; 6: the mat marked for the CPU; 7: overlay paint; 8: the mat
-// shaded per fragment, with the asphalt texture and shadows; 9: the floor under the shadow map)
-constexpr int kModes = 10;
+// shaded per fragment, with the asphalt texture and shadows; 9: the floor under the shadow map;
+// without multisampling 10 and 11 are 8 and 9 as marks the CPU lights: fill_real_pixels)
+constexpr int kModes = 12;
 
 struct DrawRange {
   GLint first = 0;
@@ -772,6 +790,9 @@ struct Renderer::Impl {
       if (r.mode == 4 && real()) r.mode = 8;  // the mat shaded per fragment (asphalt, shadows)
       if (static_cast<int>(&b - scene.batches.data()) == floor_batch) r.mode = 9;
       if (r.mode == 4 && samples == 0) r.mode = 6;  // the mat's colour filled in on the CPU
+      if (samples == 0 && (r.mode == 8 || r.mode == 9)) r.mode += 2;  // the real mat and floor: likewise
+      // worn paint alone leaves the mat plain: its colour from the grid, as without any feature
+      if (r.mode == 10 && !(config.scene.asphalt.strength > 0 || shadow_tex != 0)) r.mode = 6;
       r.marking = b.kind == BatchKind::Marking;
       r.paint = r.marking ? b.paint : -1;
       if (r.marking && (r.paint < 0 || r.paint >= static_cast<int>(scene.paint.size())))
@@ -812,6 +833,7 @@ struct Renderer::Impl {
         ids.insert(ids.end(), 3, id);
       }
       if (r.mode == 6) mat_marked = true;
+      if (r.mode == 10 || r.mode == 11) real_marked = true;
       r.order = static_cast<int>(&b - scene.batches.data()) == bonnet_batch ? -1 : draw_order(b.kind);
       r.batch = static_cast<int>(&b - scene.batches.data());
       ranges.push_back(r);
@@ -1157,6 +1179,10 @@ struct Renderer::Impl {
       fill_mat_pixels(quad);
       timings.mat_fill_s = lap(t);
     }
+    if (samples == 0 && real_marked) {
+      fill_real_pixels(quad);
+      timings.mat_fill_s = lap(t);
+    }
     cv::Mat ideal(h, w, CV_8UC3);
     apply_sensor(quad, ideal, frame_index, t);
     cv::Mat out;
@@ -1252,6 +1278,111 @@ struct Renderer::Impl {
   }
   std::vector<std::uint32_t> row_rgba;
 
+  // The real mat and its floor (MODE 10, 11: marks carrying the mat's albedo factor f from the
+  // shader's asphalt() and the sun's share s from the shadow map) lit and toned here, as the
+  // plain mat's colour is from its ray: c = f (a + s d) + s g + h per channel, with a the
+  // ambient and d the sun's diffuse light on the mat's albedo (the camera is above the ground
+  // plane, so the normal faces the eye and both are constant), g the sun's highlight and h the
+  // sky's reflection, bilinear between the grid's nodes (linear, exposed); the floor (flat,
+  // matt) is a_floor + s d_floor. Toned by a table of the gamma curve over 65,536 steps of the
+  // exposed linear colour. f is carried in 8 bits as f / 4 (steps of 1.6 % of the albedo).
+  bool real_marked = false;
+  std::vector<float> real_grid;  // per node: g (rgb), h (rgb), exposed linear
+  std::vector<float> real_row;   // real_grid interpolated to one image row
+  std::array<float, 3> real_a{}, real_d{}, floor_a{}, floor_d{};
+  std::vector<std::uint8_t> tone_lut;
+  void fill_real_grid(const Eigen::Matrix3d& r, const Eigen::Vector2d& c, const Eigen::Vector3d& light_dir) {
+    const LightingConfig& l = config.lighting;
+    if (tone_lut.empty()) {
+      tone_lut.resize(65536);
+      for (int i = 0; i < 65536; ++i)
+        tone_lut[static_cast<std::size_t>(i)] =
+            static_cast<std::uint8_t>(std::lround(255.0 * std::pow(i / 65535.0, 1.0 / l.gamma)));
+    }
+    const double spec = scene.mat_specular * l.specular_scale, shin = scene.mat_shininess;
+    const double norm = (shin + 8.0) / 25.1327, e = l.exposure;
+    const double ndl = std::max(light_dir.z(), 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const double light = l.light_rgb[k] * l.light_intensity;
+      real_a[k] = static_cast<float>(scene.mat_rgb[k] * l.ambient_rgb[k] * e);
+      real_d[k] = static_cast<float>(scene.mat_rgb[k] * light * ndl * e);
+      floor_a[k] = static_cast<float>(scene.floor_rgb[k] * l.ambient_rgb[k] * e);
+      floor_d[k] = static_cast<float>(scene.floor_rgb[k] * light * ndl * e);
+    }
+    real_grid.resize(static_cast<std::size_t>(grid_w) * grid_h * 6);
+    float* out = real_grid.data();
+    const double fx = camera.fx(), fy = camera.fy();
+    for (int j = 0; j < grid_h; ++j)
+      for (int i = 0; i < grid_w; ++i) {
+        const Eigen::Vector3d ray = r * Eigen::Vector3d((i * grid_step - c.x()) / fx, (j * grid_step - c.y()) / fy, 1.0);
+        const Eigen::Vector3d v = -ray.normalized();
+        const double nz = v.z() < 0 ? -1.0 : 1.0;
+        const double ndl_v = std::max(nz * light_dir.z(), 0.0);
+        const Eigen::Vector3d h = (light_dir + v).normalized();
+        const double ndh = std::max(nz * h.z(), 0.0);
+        const double m = 1.0 - std::abs(v.z()), m2 = m * m, fresnel = 0.04 + 0.96 * m2 * m2 * m;
+        const double blinn = norm * std::pow(ndh, shin);
+        for (int k = 0; k < 3; ++k) {
+          const double light = l.light_rgb[k] * l.light_intensity;
+          out[k] = static_cast<float>(spec * light * blinn * ndl_v * (0.3 + fresnel) * e);
+          out[3 + k] = static_cast<float>(spec * fresnel * l.sky_rgb[k] * 0.2 * e);
+        }
+        out += 6;
+      }
+  }
+  void fill_real_pixels(cv::Mat& rgba) {
+    const int w = rgba.cols, step = grid_step;
+    real_row.resize(static_cast<std::size_t>(grid_w) * 6);
+    const float inv = 1.0f / static_cast<float>(step);
+    const std::uint8_t* lut = tone_lut.data();
+    auto code = [lut](float x) { return lut[static_cast<int>(std::clamp(x, 0.0f, 1.0f) * 65535.0f + 0.5f)]; };
+    for (int v = 0; v < rgba.rows; ++v) {
+      std::uint8_t* px = rgba.ptr<std::uint8_t>(v);
+      int first = 0;
+      while (first < w && px[4 * first + 3] != 0) ++first;
+      if (first == w) continue;  // no mark in this row
+      int last = w - 1;
+      while (px[4 * last + 3] != 0) --last;
+      const int j = v / step;
+      const float fy = static_cast<float>(v - j * step) * inv;
+      const float* n0 = real_grid.data() + static_cast<std::size_t>(j) * grid_w * 6;
+      const float* n1 = n0 + static_cast<std::size_t>(grid_w) * 6;
+      for (int i = 0; i < grid_w * 6; ++i) real_row[static_cast<std::size_t>(i)] = n0[i] + (n1[i] - n0[i]) * fy;
+      // the linear colour of every pixel from first to last (branch-free: vectorizes), then
+      // toned where there is a mark
+      const int n = last - first + 1;
+      real_lin.resize(static_cast<std::size_t>(3 * n));
+      float* lin = real_lin.data();
+      for (int i = first / step; i * step <= last; ++i) {
+        const float* a = &real_row[static_cast<std::size_t>(i) * 6];
+        const int u0 = std::max(i * step, first), u1 = std::min(i * step + step - 1, last);
+        for (int u = u0; u <= u1; ++u) {
+          const std::uint8_t* p = px + 4 * u;
+          const float s = static_cast<float>(p[1]) * (1.0f / 255.0f);
+          const float f = static_cast<float>(p[0]) * (4.0f / 255.0f);
+          const float x = static_cast<float>(u - i * step) * inv;
+          const bool floor = p[2] != 0;
+          float* o = lin + 3 * (u - first);
+          for (int k = 0; k < 3; ++k) {
+            const float g = a[k] + (a[6 + k] - a[k]) * x, h = a[3 + k] + (a[9 + k] - a[3 + k]) * x;
+            const float mat = f * (real_a[k] + s * real_d[k]) + s * g + h;
+            o[k] = floor ? floor_a[k] + s * floor_d[k] : mat;
+          }
+        }
+      }
+      for (int u = first; u <= last; ++u) {
+        std::uint8_t* p = px + 4 * u;
+        if (p[3] != 0) continue;
+        const float* o = lin + 3 * (u - first);
+        p[0] = code(o[0]);
+        p[1] = code(o[1]);
+        p[2] = code(o[2]);
+        p[3] = 255;
+      }
+    }
+  }
+  std::vector<float> real_lin;  // one row's linear colours (fill_real_pixels)
+
   void build_mat_grid() {
     grid_step = config.mat_grid_px;
     grid_w = size.width / grid_step + 2;
@@ -1305,6 +1436,7 @@ struct Renderer::Impl {
         }
         ++out;  // alpha
       }
+    if (real_marked) fill_real_grid(r, c, light_dir);
     gl.ActiveTexture(GL_TEXTURE1);
     gl.BindTexture(GL_TEXTURE_2D, mat_grid_tex);
     gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, grid_w, grid_h, GL_RGBA, GL_UNSIGNED_BYTE, grid.data());

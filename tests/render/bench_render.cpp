@@ -325,6 +325,33 @@ void BM_FrameBreakdown(benchmark::State& state) {
   state.counters["ratio_to_floor"] = def / floor;
 }
 
+// The real-looking road features (SceneConfig::asphalt, shadows, bonnet; the appearances of
+// `aurigasim eval lanes --appearances`) against the plain default scene, frames alternating on
+// the oval's lane like BM_DefaultVsEmpty. Arguments: width, feature (0 asphalt on the grey
+// road, 1 worn paint, 2 shadows, 3 bonnet, 4 all). Counters: feature_fps, plain_fps (as
+// empty_fps) and ratio (feature / plain: 1 costs nothing).
+void BM_RealRoadVsPlain(benchmark::State& state) {
+  const render::RendererConfig plain = config_of_width(state);
+  render::RendererConfig c = plain;
+  const int f = static_cast<int>(state.range(1));
+  if (f == 0 || f == 4) {
+    c.scene.road_rgb = {0.045, 0.045, 0.048};
+    c.scene.road_specular = 0.5;
+    c.scene.asphalt.strength = 0.8;
+  }
+  if (f == 1 || f == 4) c.scene.asphalt.wear = 0.6;
+  if (f == 2 || f == 4) c.scene.shadows.enabled = true;
+  if (f == 3 || f == 4) c.scene.bonnet.enabled = true;
+  const char* names[] = {"asphalt", "worn", "shadows", "bonnet", "all"};
+  state.SetLabel(names[f]);
+  const tracks::Road road = tracks::preset("oval");
+  render::Renderer feature(c, road, render::roadside_signs(road, 10));
+  render::Renderer base(plain, road, render::roadside_signs(road, 10));
+  alternate(state, feature, base, "feature");
+  state.counters["plain_fps"] = state.counters["empty_fps"];
+  state.counters.erase("empty_fps");
+}
+
 void BM_DefaultScene(benchmark::State& s) { run(s, true, false); }
 void BM_EmptyScene(benchmark::State& s) { run(s, false, false); }
 void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
@@ -332,6 +359,7 @@ void BM_DefaultSceneTruth(benchmark::State& s) { run(s, true, true); }
 }  // namespace
 
 BENCHMARK(BM_DefaultVsEmpty)->Args({640, 0})->Args({320, 0})->Args({640, 4})->Args({320, 4})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RealRoadVsPlain)->ArgsProduct({{640}, {0, 1, 2, 3, 4}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FlatRoadVsEmpty)->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PedestrianVsNone)->Arg(640)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrackLength)->Arg(0)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -2,6 +2,7 @@
 #include "auriga/render/renderer.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -537,6 +538,66 @@ TEST(RealRoad, EveryFeatureIsSeededAndDeterministic) {
 }
 
 // Bad values name the key path, the value and the rule.
+// why: without multisampling the asphalt's and the shadows' mat and floor are lit and toned on
+// the CPU from marks carrying the shader's albedo factor and sun share (about twice as fast in
+// llvmpipe); with multisampling the same shader lights every fragment. Away from edges (where
+// the multisampled frame blends samples) the two agree: the CPU's grid of the glare and sky
+// terms is bilinear between nodes 16 px apart, the albedo factor travels in 8 bits (f / 4).
+TEST(RealRoad, MatLitOnTheCpuMatchesTheMatLitPerFragment) {
+  const tracks::Road road = tracks::preset("oval");
+  const auto signs = roadside_signs(road, 6);
+  for (const char* lighting : {"nominal", "low_sun_glare", "dim"}) {
+    RendererConfig c = quiet();
+    c.lighting = lighting_preset(lighting);
+    c.lighting.noise_sigma = 0;
+    c.scene.road_rgb = {0.045, 0.045, 0.048};
+    c.scene.road_specular = 0.5;
+    c.scene.asphalt.strength = 0.8;
+    c.scene.asphalt.wear = 0.6;
+    c.scene.shadows.enabled = true;
+    RendererConfig per_fragment = c;
+    per_fragment.msaa_samples = 4;
+    Renderer cpu(c, road, signs), gpu(per_fragment, road, signs);
+    RendererConfig plain = quiet(), plain_ms = quiet();
+    plain.lighting = plain_ms.lighting = c.lighting;
+    plain_ms.msaa_samples = 4;
+    Renderer plain_cpu(plain, road, signs), plain_gpu(plain_ms, road, signs);
+    for (double station : {1.0, 6.0}) {
+      const tracks::Pose2 p = road.lane_pose_at(station);
+      const VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(), .yaw_rad = p.heading_rad};
+      const FrameTruth t = cpu.truth(pose);
+      // the mat and the floor (object id 0, no paint), 3 px away from anything else
+      cv::Mat inside = (t.object_ids == 0) & (t.marking_labels == 0);
+      cv::erode(inside, inside, cv::Mat::ones(7, 7, CV_8U));
+      // the ground near the car (the shadows' casters stand farther: their outlines blend too)
+      inside.rowRange(0, inside.rows * 9 / 16).setTo(0);
+      const cv::Mat a = cpu.render(pose, 0), b = gpu.render(pose, 0);
+      // and away from the mat's outer edge on the floor (one id for both): where the plain
+      // scene's multisampled frame differs from its frame without
+      cv::Mat edge;
+      cv::absdiff(grey_of(plain_cpu.render(pose, 0)), grey_of(plain_gpu.render(pose, 0)), edge);
+      cv::dilate(edge > 3, edge, cv::Mat::ones(5, 5, CV_8U));
+      inside.setTo(0, edge);
+      cv::Mat diff;
+      cv::absdiff(a, b, diff);
+      cv::Mat d1 = diff.reshape(1), mask3;
+      cv::Mat masks[] = {inside, inside, inside};
+      cv::merge(masks, 3, mask3);
+      double max_diff = 0;
+      cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff, nullptr, nullptr, mask3.reshape(1));
+      ASSERT_GT(cv::countNonZero(inside), 80000) << lighting;
+      const double mean = cv::mean(diff, inside)[1];
+      const int over4 = cv::countNonZero((d1 > 4) & mask3.reshape(1));
+      // measured: mean 0.07-0.18 levels, max 4-10, at most 70 of ~122,000 pixels over 4
+      EXPECT_LT(mean, 0.5) << lighting << " at " << station << " m";
+      EXPECT_LE(max_diff, 14) << lighting << " at " << station << " m";
+      EXPECT_LT(over4, 0.002 * cv::countNonZero(inside)) << lighting << " at " << station << " m";
+      std::printf("%s at %.0f m: mean %.3f, max %.0f, %d pixels over 4 levels of %d\n", lighting, station, mean,
+                  max_diff, over4, cv::countNonZero(inside));
+    }
+  }
+}
+
 TEST(RealRoad, BadFeatureValuesNameTheirKey) {
   auto message = [](const SceneConfig& s) {
     try {
