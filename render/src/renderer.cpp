@@ -1291,6 +1291,7 @@ struct Renderer::Impl {
   std::vector<float> real_row;   // real_grid interpolated to one image row
   std::array<float, 3> real_a{}, real_d{}, floor_a{}, floor_d{};
   std::vector<std::uint8_t> tone_lut;
+  std::array<std::array<std::uint8_t, 3>, 256> floor_code{};  // the floor's toned colour per sun-share byte
   void fill_real_grid(const Eigen::Matrix3d& r, const Eigen::Vector2d& c, const Eigen::Vector3d& light_dir) {
     const LightingConfig& l = config.lighting;
     if (tone_lut.empty()) {
@@ -1309,6 +1310,11 @@ struct Renderer::Impl {
       floor_a[k] = static_cast<float>(scene.floor_rgb[k] * l.ambient_rgb[k] * e);
       floor_d[k] = static_cast<float>(scene.floor_rgb[k] * light * ndl * e);
     }
+    for (int b = 0; b < 256; ++b)
+      for (int k = 0; k < 3; ++k) {
+        const float x = std::clamp(floor_a[k] + static_cast<float>(b) * (1.0f / 255.0f) * floor_d[k], 0.0f, 1.0f);
+        floor_code[static_cast<std::size_t>(b)][k] = tone_lut[static_cast<std::size_t>(x * 65535.0f + 0.5f)];
+      }
     real_grid.resize(static_cast<std::size_t>(grid_w) * grid_h * 6);
     float* out = real_grid.data();
     const double fx = camera.fx(), fy = camera.fy();
@@ -1361,18 +1367,24 @@ struct Renderer::Impl {
           const float s = static_cast<float>(p[1]) * (1.0f / 255.0f);
           const float f = static_cast<float>(p[0]) * (4.0f / 255.0f);
           const float x = static_cast<float>(u - i * step) * inv;
-          const bool floor = p[2] != 0;
           float* o = lin + 3 * (u - first);
           for (int k = 0; k < 3; ++k) {
             const float g = a[k] + (a[6 + k] - a[k]) * x, h = a[3 + k] + (a[9 + k] - a[3 + k]) * x;
-            const float mat = f * (real_a[k] + s * real_d[k]) + s * g + h;
-            o[k] = floor ? floor_a[k] + s * floor_d[k] : mat;
+            o[k] = f * (real_a[k] + s * real_d[k]) + s * g + h;
           }
         }
       }
       for (int u = first; u <= last; ++u) {
         std::uint8_t* p = px + 4 * u;
         if (p[3] != 0) continue;
+        if (p[2] != 0) {  // the floor: its colour by the sun's share alone
+          const auto& fc = floor_code[p[1]];
+          p[0] = fc[0];
+          p[1] = fc[1];
+          p[2] = fc[2];
+          p[3] = 255;
+          continue;
+        }
         const float* o = lin + 3 * (u - first);
         p[0] = code(o[0]);
         p[1] = code(o[1]);
