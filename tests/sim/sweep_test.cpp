@@ -22,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include "auriga/render/lighting.hpp"
 #include "auriga/sim/scenario.hpp"
 #include "test_support.hpp"
 
@@ -157,6 +158,24 @@ TEST(SweepPlan, ShardsAreDisjointAndCoverThePlan) {
   EXPECT_THROW(shard_runs(runs, 0, 2), std::invalid_argument);
   EXPECT_THROW(shard_runs(runs, 3, 2), std::invalid_argument);
   EXPECT_THROW(shard_runs(runs, 1, 0), std::invalid_argument);
+}
+
+// Issue 17: the closed loop on every lane layout over 10 generator seeds in every lighting
+// preset; the shipped sweeps are that plan (docs/results.md has their table)
+TEST(SweepPlan, ShippedLayoutSweepsCrossEveryLightingPresetWithTenSeeds) {
+  int files = 0;
+  for (const char* name : {"single_lane", "lanes_030", "lanes_045", "highway", "three_lanes"}) {
+    const SweepPlan plan =
+        load_sweep(test::source_dir() / "scenarios" / "sweeps" / (std::string("layout_") + name + ".yaml"));
+    ASSERT_EQ(plan.config.vary.size(), 2u) << name;
+    EXPECT_EQ(plan.config.vary[0].key, "lighting.preset") << name;
+    EXPECT_EQ(plan.config.vary[0].values, render::lighting_preset_names()) << name;
+    EXPECT_EQ(plan.config.vary[1].key, "track.seed") << name;
+    EXPECT_EQ(plan.config.vary[1].values.size(), 10u) << name;
+    EXPECT_EQ(plan.runs.size(), 50u) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, 5);
 }
 
 // ---------------------------------------------------------------- outcomes, results.csv, merge
