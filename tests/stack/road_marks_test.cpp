@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -107,6 +108,41 @@ TEST(RoadMarks, MaskClearsTheZebraStripesButKeepsTheMarkingsCrossingIt) {
   EXPECT_FALSE(d.detect(b, g).crosswalk);
 }
 
+// why: the zebra's near end in the narrow near view, or half in glare, holds too few stripes
+// for a zebra row; left unmasked, its stripe ends pulled the ribbon off the dashed marking
+// (dash-camera crosswalk frames with both markings 78 -> 92 % once the mask reaches them)
+TEST(RoadMarks, MaskReachesTheZebrasEndsThatHoldTooFewStripesForAZebraRow) {
+  const BirdsEye g = test_geometry();
+  cv::Mat b = lane_markings(g);
+  for (int k = -2; k <= 2; ++k) paint(b, g, 1.0, 1.3, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  // the near 10 cm: two stripes seen (fewer than a zebra row's three in the corridor)
+  for (int k : {-1, 1}) paint(b, g, 0.9, 1.0, k * 0.07 - 0.015, k * 0.07 + 0.015);
+  const cv::Mat markings = lane_markings(g);
+  auto stray = [&](const cv::Mat& img) {
+    int n = 0;
+    const cv::Mat left = img > markings;
+    for (int r = 0; r < left.rows; ++r)
+      for (int c = 0; c < left.cols; ++c)
+        n += left.at<uchar>(r, c) && std::min(std::abs(g.y_of_col(c) - 0.175), std::abs(g.y_of_col(c) + 0.175)) > 0.031;
+    return n;
+  };
+  RoadMarksConfig off;
+  off.zebra_grow_m = 0.0;
+  RoadMarksDetector plain(off), grown({});
+  cv::Mat a = b.clone();
+  const RoadMarks ma = plain.detect(a, g);
+  ASSERT_TRUE(ma.crosswalk);
+  plain.mask_zebra(a, g, ma);
+  EXPECT_GT(stray(a), 20);  // the near stripe stays without the reach
+  const RoadMarks mb = grown.detect(b, g);
+  ASSERT_TRUE(mb.crosswalk);
+  EXPECT_NEAR(mb.crosswalk_x_m, ma.crosswalk_x_m, 1e-12);  // the crosswalk's distance is the zebra rows'
+  EXPECT_GT(mb.mask_row_near, mb.crosswalk_row_near);
+  grown.mask_zebra(b, g, mb);
+  EXPECT_EQ(stray(b), 0);
+  EXPECT_EQ(cv::countNonZero(markings > b), 0);  // the markings whole
+}
+
 TEST(RoadMarks, ConfigRejectsAClearFillAboveTheLineFill) {
   RoadMarksConfig c;
   c.clear_fill_max = 0.8;
@@ -199,6 +235,55 @@ TEST(RoadMarks, RenderedZebraIsACrosswalkNeverAStopLine) {
   std::printf("zebra: found in %d of 15 frames\n", seen);
   // in view from 0.35 m (its stripes' length) before the bird's-eye view's far row on
   EXPECT_GE(seen, 12);
+}
+
+// why: the zebra mask kept whole columns where a marking ran on beyond the zebra, so the stripe
+// 1 cm beside each marking stayed and a car turned to the road lost the slanted marking's middle;
+// under low sun the glare broke the stripes ahead of the car and no zebra was found at all. On
+// the dash-camera set (issue 17) both markings were found in 33 % of crosswalk frames (78 % with
+// this, 92 % with the reach of the next test)
+TEST(RoadMarks, BothMarkingsAreFoundThroughARenderedZebraTurnedOrInLowSun) {
+  tracks::RoadFeatures f;
+  f.crosswalks.push_back({.station_m = 5.0});
+  f.crosswalks[0].sign.enabled = false;
+  int frames = 0, both = 0;
+  for (const char* lighting : {"nominal", "low_sun_glare"}) {
+    Rendered r(f, lighting);
+    LanePipeline lanes(sim::pipeline_config(r.scenario).lanes);
+    ASSERT_TRUE(lanes.config().structures.mask_zebra);
+    // a marking's lateral position in the vehicle frame where it is `ahead` m in front
+    auto marking_y = [&](const render::VehiclePose& pose, int index, double ahead) {
+      const double c = std::cos(pose.yaw_rad), sn = std::sin(pose.yaw_rad);
+      const double off = r.road.layout().marking_offset_m(index);
+      double best = 1e9, y = 0.0;
+      for (double st = 3.0; st <= 7.0; st += 0.002) {
+        const Eigen::Vector2d w = r.road.point_at(st, off);
+        const double dx = w.x() - pose.x_m, dy = w.y() - pose.y_m;
+        const double xv = c * dx + sn * dy, yv = -sn * dx + c * dy;
+        if (std::abs(xv - ahead) < best) {
+          best = std::abs(xv - ahead);
+          y = yv;
+        }
+      }
+      return y;
+    };
+    for (double heading_deg : {-7.5, 0.0, 7.5})
+      for (double x : {0.8, 1.0, 1.2}) {
+        const tracks::Pose2 p = r.road.lane_pose_at(5.0 - x);
+        const render::VehiclePose pose{.x_m = p.position_m.x(), .y_m = p.position_m.y(),
+                                       .yaw_rad = p.heading_rad + heading_deg * std::numbers::pi / 180.0};
+        const LaneEstimate& e = lanes.process(r.renderer.render(pose, ++r.frame)).estimate;
+        ++frames;
+        // each fit on its own marking (right: index 0, left: 1) where the zebra is, within 3 cm
+        const double at = x + 0.15;
+        const bool ok = e.left.valid && e.right.valid && std::abs(e.left.y(at) - marking_y(pose, 1, at)) < 0.03 &&
+                        std::abs(e.right.y(at) - marking_y(pose, 0, at)) < 0.03;
+        both += ok;
+        if (!ok) std::printf("%s heading %.1f deg, zebra at %.1f m: %s\n", lighting, heading_deg, x, to_string(e.quality));
+      }
+  }
+  std::printf("both markings through the zebra in %d of %d frames\n", both, frames);
+  EXPECT_GE(both, frames - 2);
 }
 
 }  // namespace
