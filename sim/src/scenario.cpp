@@ -41,6 +41,9 @@ Scenario default_scenario() {
   // a vision distance error 10 cm off the propagated estimate (the car moves ~1 cm per frame)
   // is a lane mix-up: left out for up to 0.3 s
   s.stack.fusion.innovation_gate_m = 0.10;
+  // a vision angle 0.3 rad off the propagated one (the IMU carries the heading between frames
+  // to a few hundredths of a radian) is a fit bent the wrong way: left out for up to 0.3 s
+  s.stack.fusion.angle_gate_rad = 0.3;
   // a jump of about a lane width (one marking taken for the other) is held out for up to 0.45 s
   s.stack.fusion.mixup_max_s = 0.45;
   // each marking keeps its identity across frames, predicted from odometry

@@ -38,6 +38,7 @@ void validate(const HeadingFusionConfig& c) {
   check_range("max_curvature_1pm", c.max_curvature_1pm, 0.0, 100.0);
   check_range("lever_arm_m", c.lever_arm_m, -2.0, 2.0);
   check_range("innovation_gate_m", c.innovation_gate_m, 0.0, 10.0);
+  check_range("angle_gate_rad", c.angle_gate_rad, 0.0, 3.2);
   check_range("gate_max_s", c.gate_max_s, 0.0, 10.0);
   check_range("mixup_max_s", c.mixup_max_s, 0.0, 10.0);
   check_range("mixup_band", c.mixup_band, 0.01, 0.9);
@@ -226,6 +227,12 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
       last_mixup_ = mixup;
       return false;
     }
+  }
+  // a vision angle far off the propagated heading error (a fit bent the wrong way): an outlier
+  if (config_.angle_gate_rad > 0.0 && before.valid && before.propagated &&
+      std::abs(angle_rad - before.theta_rad) > config_.angle_gate_rad && stamp_s - anchor_.t < config_.gate_max_s) {
+    ++stats_.frames_gated;
+    return false;
   }
   // the blend's gains: fixed per frame, or from the time since the previous frame
   double vision_gain = config_.vision_gain, lateral_gain = config_.lateral_gain;

@@ -36,6 +36,8 @@
 // uses dpsi - drift dt. A good choice is drift_gain = g^2 / (2 - g), g = vision_gain; it pays
 // with low vision gains and slow cameras, and adds noise at 30 Hz (off by default).
 //
+// With angle_gate_rad > 0 a frame whose vision angle lies further than that from the propagated
+// heading error is an outlier in the same way (left out for up to gate_max_s).
 // With innovation_gate_m > 0 a frame whose distance error lies further than the gate from the
 // propagated estimate is an outlier (a lane mix-up of the pipeline: the car itself moves about a
 // centimetre between frames) and is left out, until the anchor is gate_max_s old; the frame
@@ -82,6 +84,11 @@ struct HeadingFusionConfig {
   /// out while the estimate is propagated and its anchor younger than `gate_max_s`; the first
   /// frame after that is taken whatever its innovation (re-acquisition). 0: no gate.
   double innovation_gate_m = 0.0;
+  /// rad, > 0: a frame whose vision angle is further than this from the propagated heading
+  /// error is an outlier too (a fit bent the wrong way on a curve in glare: between 30 Hz frames
+  /// the IMU carries the heading to within a few hundredths of a radian), left out as above
+  /// (gate_max_s). 0: no angle gate.
+  double angle_gate_rad = 0.0;
   double gate_max_s = 0.3;             // s, longest run of gated frames before re-acquiring
   /// s, > gate_max_s: a gated frame whose innovation is about a lane width (within
   /// `mixup_band` of it, the width set by set_lane_width) is a lane mix-up, contradicting the
@@ -115,6 +122,8 @@ void fields(Ar& ar, HeadingFusionConfig& c) {
   ar("use_imu", c.use_imu, "", 0, 1, "propagate with IMU and encoder between frames");
   ar("innovation_gate_m", c.innovation_gate_m, "m", 0.0, 10.0,
      "frames whose distance error jumps further than this from the estimate are left out (0 = off)");
+  ar("angle_gate_rad", c.angle_gate_rad, "rad", 0.0, 3.2,
+     "frames whose vision angle jumps further than this from the estimate are left out (0 = off)");
   ar("gate_max_s", c.gate_max_s, "s", 0.0, 10.0, "longest run of gated frames before re-acquiring");
   ar("mixup_max_s", c.mixup_max_s, "s", 0.0, 10.0,
      "a lane-width jump (a mix-up) is left out until the anchor is this old (0 = as any outlier)");
