@@ -224,6 +224,31 @@ TEST(HeadingFusion, InnovationGateLeavesOutLaneJumpsThenReacquires) {
   EXPECT_EQ(g.stats().frames_gated, 0u);
 }
 
+// A vision angle far from the propagated heading error (a fit bent the wrong way: the IMU
+// carries the heading between frames) is left out like a distance outlier, then re-acquired
+// after gate_max_s; without the angle gate it is taken at once.
+TEST(HeadingFusion, AngleGateLeavesOutAWrongWayAngleThenReacquires) {
+  HeadingFusionConfig cfg{.vision_gain = 1.0, .lateral_gain = 1.0, .lever_arm_m = 0.0};
+  cfg.angle_gate_rad = 0.3;
+  cfg.gate_max_s = 0.3;
+  HeadingFusion f(cfg);
+  feed(f, 0.0, 2.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(f.on_vision(0.10, -0.25, 0.0, true, 0.0));
+  ASSERT_TRUE(f.on_vision(0.13, -0.05, 0.0, true, 0.0));  // 0.2 rad: inside the gate
+  EXPECT_FALSE(f.on_vision(0.17, 0.30, 0.0, true, 0.0));  // 0.35 rad the wrong way
+  EXPECT_FALSE(f.on_vision(0.40, 0.30, 0.0, true, 0.0));
+  EXPECT_NEAR(f.estimate(0.40).theta_rad, -0.05, 1e-9);
+  EXPECT_EQ(f.stats().frames_gated, 2u);
+  ASSERT_TRUE(f.on_vision(0.44, 0.30, 0.0, true, 0.0));  // 0.31 s after the last frame taken
+  EXPECT_NEAR(f.estimate(0.44).theta_rad, 0.30, 1e-9);
+  cfg.angle_gate_rad = 0.0;
+  HeadingFusion g(cfg);
+  feed(g, 0.0, 1.0, [](double) { return 0.0; }, [](double t) { return 0.5 * t; });
+  ASSERT_TRUE(g.on_vision(0.10, -0.25, 0.0, true, 0.0));
+  EXPECT_TRUE(g.on_vision(0.13, 0.30, 0.0, true, 0.0));
+  EXPECT_EQ(g.stats().frames_gated, 0u);
+}
+
 // A jump of about a lane width contradicts the propagated state: with mixup_max_s it is left
 // out for longer than any other outlier (0.45 s against 0.3 s) and counted as a mix-up; an
 // outlier of another size is re-acquired after gate_max_s as before.
@@ -303,7 +328,7 @@ TEST(HeadingFusion, FieldListCoversEveryField) {
   HeadingFusionConfig c;
   CountingArchive ar;
   fields(ar, c);
-  EXPECT_EQ(ar.numbers, 14);
+  EXPECT_EQ(ar.numbers, 15);
   EXPECT_EQ(ar.flags, 1);
   EXPECT_TRUE(ar.defaults_in_range);
 }
