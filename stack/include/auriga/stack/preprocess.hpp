@@ -101,6 +101,11 @@ struct BinarizeConfig {
   double glare_contrast_min = 0.0;
   double glare_contrast_max = 60.0;     // deeper valleys are dark things, not paint
   double glare_background_min = 200.0;  // lightness the neighbourhood needs for the dark cue
+  /// m, how deep the binary image is cleared along the side of the camera's view in the fused
+  /// order (at least the border pixel, which the warp blends with the outside). 0.04 is session
+  /// 8's 4 cm (2 px + `gradient_reach_m`), which cleared a curve entry's inner marking running
+  /// along the side; the paper order always keeps that.
+  double view_border_m = 0.01;
 };
 
 /// Everything the preprocessing needs.
@@ -176,7 +181,9 @@ class Preprocessor {
   void undistort(const cv::Mat& raw, cv::Mat& out);
   /// Binary (0/255) image of marking candidates; `px_per_m` is the image scale used to convert
   /// the metric window sizes (the bird's-eye scale, or `image_px_per_m()` for full frames).
-  void binarize(const cv::Mat& image, double px_per_m, cv::Mat& out);
+  /// `outside` (optional, 8-bit, the image's size): 255 where the image holds no view (the
+  /// bird's-eye pixels beyond the camera's image), left out of the background morphology.
+  void binarize(const cv::Mat& image, double px_per_m, cv::Mat& out, const cv::Mat& outside = cv::Mat());
   /// Undistorted (full) image -> bird's-eye image (bilinear; nearest for binary input if `binary`).
   void warp(const cv::Mat& undistorted, cv::Mat& out, bool binary = false);
   /// Raw (distorted) frame -> bird's-eye image in one remap (undistortion folded in).
@@ -195,6 +202,7 @@ class Preprocessor {
   cv::Mat warp_map1_, warp_map2_;        // undistorted image -> bird's-eye
   cv::Mat fused_map1_, fused_map2_;      // raw image -> bird's-eye
   cv::Mat valid_mask_, binary_mask_;     // binary_mask_: valid mask eroded past the view border
+  cv::Mat outside_mask_;                 // 255 where the bird's-eye pixel sees no image
   double image_px_per_m_ = 1.0;
   // scratch
   cv::Mat hls_, light_, background_, contrast_, gx_, gy_, grad_, gate_, tmp_, undist_, binfull_, closed_, dark_;
@@ -250,6 +258,8 @@ template <class Ar> void fields(Ar& ar, BinarizeConfig& c) {
      "dark paint in glare: lightness below the closing (0: off)");
   ar("glare_contrast_max", c.glare_contrast_max, "", 0.0, 255.0, "dark paint in glare: deepest valley taken");
   ar("glare_background_min", c.glare_background_min, "", 0.0, 255.0, "closing's lightness needed for the dark cue");
+  ar("view_border_m", c.view_border_m, "m", 0.0, 0.2,
+     "fused order: depth cleared along the side of the camera's view (at least 1 px; 0.04 = session 8's 4 cm)");
 }
 
 template <class Ar> void fields(Ar& ar, PreprocessConfig& c) {
