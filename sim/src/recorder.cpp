@@ -98,7 +98,10 @@ Metrics compute_metrics(const std::vector<TickRecord>& rows, double dt_s, double
     sum_head2 += r.heading_error_rad * r.heading_error_rad;
     sum_speed += r.speed_mps;
     abs_lat.push_back(std::abs(r.lateral_m));
-    if (std::abs(r.speed_mps) > 0.05 && r.behaviour != "parking") {
+    // parking: the behaviour layer's state, or the parking sequence's own phase when it runs
+    // without that layer (scenarios/parking.yaml): anything past idle (search included)
+    const bool parking = r.behaviour == "parking" || !(r.parking_phase.empty() || r.parking_phase == "idle");
+    if (std::abs(r.speed_mps) > 0.05 && !parking) {
       sum_drive2 += r.lateral_m * r.lateral_m;
       ++n_drive;
     }

@@ -49,6 +49,26 @@ TEST(Metrics, SineLateralErrorHasKnownRmsMaxAndPercentile) {
   EXPECT_NEAR(m.laps, 0.5 * (20.0 - dt) / 5.0, 1e-9);
 }
 
+TEST(Metrics, LaneKeepingOutsideTheManoeuvresLeavesOutParkingWithOrWithoutTheBehaviourLayer) {
+  const double dt = 0.01;
+  // 10 s in the lane 1 cm off, then 10 s of a parking manoeuvre 20 cm off
+  auto run = [&](bool behaviour) {
+    std::vector<TickRecord> rows = sine_run(0.0, 20.0, dt);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const bool manoeuvre = rows[i].t_s >= 10.0;
+      rows[i].lateral_m = manoeuvre ? 0.20 : 0.01;
+      rows[i].parking_phase = manoeuvre ? "reverse_in" : "idle";
+      if (behaviour) rows[i].behaviour = manoeuvre ? "parking" : "cruise";
+    }
+    return compute_metrics(rows, dt, 5.0);
+  };
+  for (const bool behaviour : {true, false}) {
+    const Metrics m = run(behaviour);
+    EXPECT_NEAR(m.rms_lateral_driving_m, 0.01, 1e-12) << "behaviour layer " << behaviour;
+    EXPECT_GT(m.rms_lateral_m, 0.1);
+  }
+}
+
 TEST(Timeseries, CsvIsFixedPrecisionWithHeader) {
   auto rows = sine_run(0.02, 0.03, 0.01);
   rows[1].events = "departure";

@@ -104,7 +104,8 @@ struct Metrics {
   // the stack's accuracy against truth
   double rms_distance_estimate_error_m = 0.0;  // est_distance - lateral over valid ticks
   double rms_heading_estimate_error_rad = 0.0; // est_heading - heading_error over valid ticks
-  /// Lane keeping outside the maneuvers: ticks moving (> 0.05 m/s) and not parking.
+  /// Lane keeping outside the maneuvers: ticks moving (> 0.05 m/s) and not parking (the behaviour
+  /// state "parking", or a parking phase past "idle" when the sequence runs without behaviour).
   double rms_lateral_driving_m = 0.0;
   /// The traffic rules (sim/rules.hpp), present when any was judged.
   struct Rules {
