@@ -184,6 +184,9 @@ void Behaviour::on_stop_line(Seconds, double distance_from_camera_m, double odom
 }
 
 void Behaviour::on_crosswalk_marks(Seconds, double distance_from_camera_m, double odometry_at_capture_m) {
+  // while the parking sequence drives, the camera looks across the bays (their lines, the dashed
+  // edge, at any heading): no zebra seen then is one on the road ahead
+  if (out_.state == BehaviourState::Parking) return;
   const double at = odometry_at_capture_m + distance_from_camera_m;
   if (marks_seen_ > 0 && std::abs(at - marks_at_m_) <= config_.match_m) {
     // once the near edge has left the view the first zebra row is farther: the nearest sighting

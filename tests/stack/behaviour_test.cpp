@@ -397,6 +397,27 @@ TEST(Behaviour, ParkingSignHandsOverToTheParkingSequence) {
   EXPECT_EQ(d.parking_requests, 1);
 }
 
+// why: in the BFMC course 41 of 100 runs slowed down for a zebra right after leaving the bay: the
+// camera, looking across the bays while the car reversed in and out, saw their lines as stripes,
+// and the sightings, kept in odometry, opened a crosswalk zone once lane keeping took over
+TEST(Behaviour, ZebraSightingsWhileParkingDoNotOpenACrosswalkZoneAfterIt) {
+  Drive d;
+  d.parking_available = true;
+  d.signs = {{SignClass::Parking, 2.0}};
+  d.run_until(BehaviourState::Parking, 5.0);
+  ASSERT_EQ(d.b.state(), BehaviourState::Parking);
+  // the manoeuvre: the sequence drives (the harness's car stands), the camera sees "stripes"
+  for (int k = 0; k < 30; ++k) {
+    d.b.on_crosswalk_marks(d.t, 0.9, d.odo);
+    d.run(0.1);
+  }
+  d.parking_active = false;
+  d.run(4.0);
+  EXPECT_EQ(d.b.state(), BehaviourState::Cruise);
+  EXPECT_FALSE(d.has_event("slow", "crosswalk markings"));
+  EXPECT_GT(d.odo, 1.5);  // it drove on past where those sightings would have put a zebra
+}
+
 TEST(Behaviour, ParkingSignWithoutAParkingSequenceIsRecorded) {
   Drive d;
   d.signs = {{SignClass::Parking, 2.0}};
