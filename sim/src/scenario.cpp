@@ -330,6 +330,11 @@ Scenario load_scenario_text(const std::string& text, const std::string& source,
     if (f.is_relative()) f = base_dir / f;
     s.track.file = fs::absolute(f).lexically_normal().string();
   }
+  // the stack's model, names and calibration files, like the road file: relative to the scenario,
+  // kept absolute, so that the scenario.yaml a run writes beside its outputs (and a sweep's
+  // runs/<id>/scenario.yaml, best.yaml) runs again from there
+  for (std::string* f : {&s.stack.signs.model, &s.stack.signs.distance.file, &s.stack.signs.yolo.names})
+    if (!f->empty() && fs::path(*f).is_relative()) *f = fs::absolute(base_dir / *f).lexically_normal().string();
   // a generated road keeps the lanes driven where the vehicle can turn, with a margin
   if (s.track.source == TrackSource::Generated && !has_key(root, {"track", "generator", "min_lane_radius_m"}))
     s.track.generator.min_lane_radius_m = s.track.turn_radius_margin * vehicle_min_turn_radius_m(s);

@@ -68,5 +68,31 @@ TEST(ClosedLoop, RunWritesEveryOutput) {
   EXPECT_EQ(save_scenario(back), save_scenario(s));
 }
 
+// why: a sweep's runs/<id>/scenario.yaml of the BFMC course could not be rerun from its folder:
+// the model paths stayed relative to the original scenario ("../stack/models/..."), and
+// `aurigasim run runs/r0090/scenario.yaml` looked for runs/stack/models
+TEST(ClosedLoop, TheScenarioARunWritesRunsAgainFromItsOutputFolder) {
+  const auto root = ::auriga::test::temp_dir("rerun");
+  const auto models = ::auriga::test::source_dir() / "stack" / "models";
+  std::filesystem::create_directories(root / "project" / "models");
+  for (const char* f : {"signs_classic.yml.gz", "sign_distance.yml"})
+    std::filesystem::copy_file(models / f, root / "project" / "models" / f);
+  ::auriga::test::write_file(root / "project" / "scenarios" / "s.yaml",
+                             "name: rerun\nduration_s: 1\ntrack: {preset: paper_fig8}\n"
+                             "stack:\n  signs: {enabled: true, model: ../models/signs_classic.yml.gz,"
+                             " distance: {file: ../models/sign_distance.yml}}\n");
+  const Scenario s = load_scenario(root / "project" / "scenarios" / "s.yaml");
+  EXPECT_EQ(s.stack.signs.model, (root / "project" / "models" / "signs_classic.yml.gz").string());
+  EXPECT_EQ(s.stack.signs.distance.file, (root / "project" / "models" / "sign_distance.yml").string());
+  const auto first = root / "out" / "sweep" / "runs" / "r0000";
+  // as `aurigasim run` does: files relative to the scenario's folder
+  run_scenario(s, RunOptions{.out_dir = first, .base_dir = root / "project" / "scenarios"});
+  // from the output folder, two levels below anything the scenario named
+  const Scenario back = load_scenario(first / "scenario.yaml");
+  const auto second = root / "again";
+  ASSERT_NO_THROW(run_scenario(back, RunOptions{.out_dir = second, .base_dir = first}));
+  EXPECT_EQ(::auriga::test::read_file(second / "timeseries.csv"), ::auriga::test::read_file(first / "timeseries.csv"));
+}
+
 }  // namespace
 }  // namespace auriga::sim
