@@ -43,6 +43,25 @@ TEST(SignNms, KeepsTheBestOfOverlappingBoxesPerClassOnly) {
   EXPECT_EQ(suppress_per_class(d, 0.0f, 0.45f, 1).size(), 1u);
 }
 
+// why: the BFMC course (coloured light, seed 11) stood twice at one stop line: the classic
+// detector's second box on the stop sign, its white text band (41x17 px inside the sign's 41x43,
+// IoU 0.40 < 0.45), read as a stop sign 1.9 m away, beyond the line
+TEST(SignNms, DropsABoxLyingInsideABetterOneOfItsClass) {
+  std::vector<SignDetection> d(4);
+  d[0] = {.class_id = 0, .score = 0.85f, .box = {469, 77, 41, 43}};  // the sign
+  d[1] = {.class_id = 0, .score = 0.62f, .box = {467, 89, 41, 17}};  // its text band: 95 % inside
+  d[2] = {.class_id = 1, .score = 0.60f, .box = {470, 90, 20, 10}};  // inside too, but another class
+  d[3] = {.class_id = 0, .score = 0.55f, .box = {495, 77, 41, 43}};  // beside it, overlapping 37 %
+  const auto k = suppress_per_class(d, 0.5f, 0.45f, 10, 0.8f);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_FLOAT_EQ(k[0].score, 0.85f);
+  EXPECT_EQ(k[1].class_id, 1);
+  EXPECT_FLOAT_EQ(k[2].score, 0.55f);
+  // off (1, the function's default): IoU alone keeps the band
+  EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10).size(), 4u);
+  EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10, 1.0f).size(), 4u);
+}
+
 TEST(SignDistance, InversionOfTheCurveGivesTheDistanceAndTheBearingTheLateral) {
   SignDistanceModel m;
   m.calibration_height_px = 480;

@@ -54,6 +54,7 @@ void validate(const SignsConfig& c) {
   check_range("signs.rate_hz", c.rate_hz, 0.1, 1000);
   check_range("signs.score_threshold", c.score_threshold, 0, 1);
   check_range("signs.nms_iou", c.nms_iou, 0, 1);
+  check_range("signs.nms_contained", c.nms_contained, 0, 1);
   check_int("signs.max_detections", c.max_detections, 1, 1000);
   check_range("signs.classic.roi_top", c.classic.roi_top, 0, 1);
   check_range("signs.classic.roi_bottom", c.classic.roi_bottom, 0, 1);
@@ -67,7 +68,7 @@ void validate(const SignsConfig& c) {
 }
 
 std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, float score_threshold,
-                                              float nms_iou, int max_detections) {
+                                              float nms_iou, int max_detections, float contained) {
   std::vector<SignDetection> kept;
   int max_class = -1;
   for (const auto& d : dets) max_class = std::max(max_class, d.class_id);
@@ -84,8 +85,16 @@ std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, f
     }
     if (boxes.empty()) continue;
     std::vector<int> keep;
-    cv::dnn::NMSBoxes(boxes, scores, score_threshold, nms_iou, keep);
-    for (int k : keep) kept.push_back(dets[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])]);
+    cv::dnn::NMSBoxes(boxes, scores, score_threshold, nms_iou, keep);  // best score first
+    const std::size_t first = kept.size();
+    for (int k : keep) {
+      const SignDetection& d = dets[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])];
+      const float area = d.box.area();
+      bool inside = false;
+      for (std::size_t j = first; j < kept.size() && contained < 1.0f && !inside; ++j)
+        inside = area <= 0.0f || (d.box & kept[j].box).area() >= contained * area;
+      if (!inside) kept.push_back(d);
+    }
   }
   // best first; ties by position so the order never depends on the input order
   std::sort(kept.begin(), kept.end(), [](const SignDetection& a, const SignDetection& b) {

@@ -431,6 +431,7 @@ class YoloOnnxDetector final : public SignDetector {
       : model_(c.model),
         score_threshold_(static_cast<float>(c.score_threshold)),
         nms_iou_(static_cast<float>(c.nms_iou)),
+        nms_contained_(static_cast<float>(c.nms_contained)),
         max_detections_(c.max_detections) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -512,7 +513,7 @@ class YoloOnnxDetector final : public SignDetector {
     } catch (const cv::Exception&) {
       return {};
     }
-    return suppress_per_class(std::move(dets), score_threshold_, nms_iou_, max_detections_);
+    return suppress_per_class(std::move(dets), score_threshold_, nms_iou_, max_detections_, nms_contained_);
   }
 
   const std::vector<std::string>& class_names() const override { return names_; }
@@ -721,6 +722,7 @@ class YoloOnnxDetector final : public SignDetector {
   std::vector<std::string> names_;
   float score_threshold_;
   float nms_iou_;
+  float nms_contained_;
   int max_detections_;
   int in_w_ = 0, in_h_ = 0;
   double roi_top_ = 0.0, roi_bottom_ = 1.0;  // fractions of the frame height (metadata auriga_roi)

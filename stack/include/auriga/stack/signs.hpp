@@ -159,6 +159,7 @@ struct SignsConfig {
   double rate_hz = 10.0;            // Hz, detection rate (on frames the lane pipeline already has)
   double score_threshold = 0.5;     // detections below are dropped
   double nms_iou = 0.45;            // per-class non-maximum suppression overlap
+  double nms_contained = 0.8;       // a box this much inside a better one of its class is dropped (1: off)
   int max_detections = 20;          // per frame
   ClassicSignConfig classic;
   YoloSignConfig yolo;
@@ -174,6 +175,9 @@ void fields(Ar& ar, SignsConfig& c) {
   ar("rate_hz", c.rate_hz, "Hz", 0.1, 1000, "detection rate (frames are skipped in between)");
   ar("score_threshold", c.score_threshold, "", 0.0, 1.0, "smallest score kept");
   ar("nms_iou", c.nms_iou, "", 0.0, 1.0, "per-class NMS overlap");
+  ar("nms_contained", c.nms_contained, "", 0.0, 1.0,
+     "a box whose area lies this much inside a better-scored box of its class is dropped (a stop sign's text band "
+     "inside the sign: its height gives a distance 2-3x too far); 1 = off");
   ar("max_detections", c.max_detections, "", 1, 1000, "detections kept per frame");
   ar("classic", c.classic, "classic backend settings");
   ar("yolo", c.yolo, "yolo_onnx backend settings");
@@ -208,9 +212,11 @@ void estimate_distance(const SignDistanceModel& m, cv::Size frame_size, SignDete
 /// kind, names count not matching the model's outputs).
 std::unique_ptr<SignDetector> make_sign_detector(const SignsConfig& c);
 
-/// Per-class non-maximum suppression (cv::dnn::NMSBoxes per class), best score first, at most
-/// max_detections. Shared by the backends.
+/// Per-class non-maximum suppression (cv::dnn::NMSBoxes per class), then, per class, every box
+/// of which at least `contained` of the area lies inside a better-scored kept box (below 1; 1 =
+/// off: IoU alone keeps a small box inside a large one, e.g. 41x17 in 41x43 is IoU 0.40); best
+/// score first, at most max_detections. Shared by the backends.
 std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, float score_threshold,
-                                              float nms_iou, int max_detections);
+                                              float nms_iou, int max_detections, float contained = 1.0f);
 
 }  // namespace auriga::stack
