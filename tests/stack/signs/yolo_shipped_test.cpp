@@ -1,6 +1,6 @@
 // The shipped model's files agree with each other and with the stack: stack/models/signs_yolo.onnx
 // loads through the yolo_onnx backend with its names file (the class table of signs.hpp, in
-// order), takes a 480x192 input of the band of frame rows 16-272 (of 480), and runs on a frame;
+// order), takes a 640x256 input of the band of frame rows 16-272 (of 480), and runs on a frame;
 // its sidecar records how it was made.
 #include <string>
 
@@ -26,6 +26,6 @@ TEST(YoloShippedModel, LoadsWithTheClassTableAndRuns) {
   const std::string record = test::read_file(test::source_dir() / "stack/models/signs_yolo.train.yaml");
   for (const char* key : {"command: ", "dataset_command: ", "dataset_sha256: ", "epochs: ", "wall_time_s: ", "val_map50: "})
     EXPECT_NE(record.find(key), std::string::npos) << key;
-  EXPECT_NE(record.find("imgsz:\n- 480\n- 192\n"), std::string::npos);
+  EXPECT_NE(record.find("imgsz:\n- 640\n- 256\n"), std::string::npos);
   EXPECT_NE(record.find("roi:\n- 0.033333\n- 0.566667\n"), std::string::npos);
 }
