@@ -332,21 +332,36 @@ std::vector<RunOutcome> run_sweep(const SweepPlan& plan, const SweepOptions& opt
   return outcomes;
 }
 
-std::string groups_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
-  std::vector<std::string> metric_names;
+namespace {
+
+// metric columns: the union of the runs' metric names in first-seen order (a failed run leaves blanks)
+std::vector<std::string> metric_columns(const std::vector<RunOutcome>& outcomes) {
+  std::vector<std::string> names;
   for (const auto& o : outcomes)
     for (const auto& [k, v] : o.metrics)
-      if (std::find(metric_names.begin(), metric_names.end(), k) == metric_names.end()) metric_names.push_back(k);
+      if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+  return names;
+}
+
+// the distinct values of the k-th varied key, in plan order
+std::vector<std::string> plan_values(const SweepPlan& plan, std::size_t k) {
+  std::vector<std::string> values;
+  for (const auto& r : plan.runs)
+    if (std::find(values.begin(), values.end(), r.values[k]) == values.end()) values.push_back(r.values[k]);
+  return values;
+}
+
+}  // namespace
+
+std::string groups_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
+  const std::vector<std::string> metric_names = metric_columns(outcomes);
   std::ostringstream ss;
   ss << "key,value,runs,failed";
   for (const auto& m : metric_names) ss << "," << m << ".median," << m << ".max," << m << ".sum";
   ss << "\n";
   for (std::size_t k = 0; k < plan.config.vary.size(); ++k) {
     if (plan.config.vary[k].random) continue;  // every draw is its own value: no group
-    std::vector<std::string> values;  // in plan order
-    for (const auto& r : plan.runs)
-      if (std::find(values.begin(), values.end(), r.values[k]) == values.end()) values.push_back(r.values[k]);
-    for (const auto& value : values) {
+    for (const auto& value : plan_values(plan, k)) {
       int runs = 0;
       int failed = 0;
       std::vector<std::vector<double>> per_metric(metric_names.size());
@@ -381,11 +396,7 @@ std::string groups_csv(const SweepPlan& plan, const std::vector<RunOutcome>& out
 }
 
 std::string results_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
-  // metric columns: the union in first-seen order, so a failed run leaves blanks
-  std::vector<std::string> metric_names;
-  for (const auto& o : outcomes)
-    for (const auto& [k, v] : o.metrics)
-      if (std::find(metric_names.begin(), metric_names.end(), k) == metric_names.end()) metric_names.push_back(k);
+  const std::vector<std::string> metric_names = metric_columns(outcomes);
   std::ostringstream ss;
   ss << "run";
   for (const auto& v : plan.config.vary) ss << "," << v.key;
@@ -455,8 +466,7 @@ struct HeatAxis {
 
 HeatAxis heat_axis(const SweepPlan& plan, std::size_t k) {
   HeatAxis a;
-  for (const auto& r : plan.runs)
-    if (std::find(a.values.begin(), a.values.end(), r.values[k]) == a.values.end()) a.values.push_back(r.values[k]);
+  a.values = plan_values(plan, k);
   for (const auto& v : a.values) a.numeric = a.numeric && is_number(v);
   return a;
 }

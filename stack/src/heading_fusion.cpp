@@ -213,9 +213,9 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
   const HeadingEstimate before = estimate(stamp_s);
   const LateralEstimate lat_before = lateral_estimate(stamp_s);
   last_mixup_ = false;
+  const double jump = std::abs(distance_m - lat_before.offset_m);
   const bool distance_outlier = config_.innovation_gate_m > 0.0 && std::isfinite(distance_m) && lat_before.valid &&
-                                lat_before.propagated &&
-                                std::abs(distance_m - lat_before.offset_m) > config_.innovation_gate_m;
+                                lat_before.propagated && jump > config_.innovation_gate_m;
   // a vision angle far off the propagated heading error (a fit bent the wrong way)
   const bool angle_outlier = config_.angle_gate_rad > 0.0 && before.valid && before.propagated &&
                              std::abs(angle_rad - before.theta_rad) > config_.angle_gate_rad;
@@ -223,7 +223,7 @@ bool HeadingFusion::on_vision(Seconds stamp_s, double angle_rad, double curvatur
     // an outlier: left out while the propagated estimate is young; a distance jump of about a
     // lane width (the pipeline took one marking for the other) for longer
     const bool mixup = distance_outlier && lane_width_m_ > 0.0 && config_.mixup_max_s > config_.gate_max_s &&
-                       std::abs(std::abs(distance_m - lat_before.offset_m) / lane_width_m_ - 1.0) < config_.mixup_band;
+                       std::abs(jump / lane_width_m_ - 1.0) < config_.mixup_band;
     const double hold = mixup ? config_.mixup_max_s : config_.gate_max_s;
     if (stamp_s - anchor_.t < hold) {
       ++stats_.frames_gated;
