@@ -536,10 +536,20 @@ std::string manifest_rows(const ImageRecord& r, cv::Size size) {
   return s;
 }
 
-std::string data_yaml(const DatasetOptions& o) {
-  std::string s = "# AurigaSim traffic-sign dataset (aurigasim dataset signs --images " + std::to_string(o.images) +
-                  " --seed " + std::to_string(o.seed) + " --augment " + (o.augment ? "paper" : "none") +
-                  " --imgsz " + std::to_string(o.imgsz) + ")\n";
+// The first line is the command that makes the same dataset again: every option that shapes it
+// (not --jobs or --force), the recipe as this folder's own copy when it is not the default.
+std::string data_yaml(const DatasetOptions& o, const DatasetRecipe& r) {
+  std::string cmd = "aurigasim dataset signs --images " + std::to_string(o.images) + " --seed " + std::to_string(o.seed) +
+                    " --augment " + (o.augment ? "paper" : "none") + " --imgsz " + std::to_string(o.imgsz);
+  if (o.split != DatasetOptions{}.split) {
+    std::ostringstream sp;
+    sp << o.split[0] << "," << o.split[1] << "," << o.split[2];
+    cmd += " --split " + sp.str();
+  }
+  if (!o.backgrounds.empty()) cmd += " --backgrounds " + fs::absolute(o.backgrounds).lexically_normal().string();
+  if (recipe_yaml(r) != recipe_yaml(DatasetRecipe{}))
+    cmd += " --recipe " + (fs::absolute(o.out) / "recipe.yaml").lexically_normal().string();
+  std::string s = "# AurigaSim traffic-sign dataset (" + cmd + ")\n";
   s += "path: " + fs::absolute(o.out).lexically_normal().string() + "\n";
   s += "train: images/train\nval: images/val\ntest: images/test\n";
   s += "nc: " + std::to_string(kClasses) + "\nnames:\n";
@@ -807,7 +817,7 @@ DatasetSummary generate_sign_dataset(const DatasetOptions& o, const DatasetRecip
   tracks::write_file_atomic(o.out / "manifest.csv", manifest);
   tracks::write_file_atomic(o.out / "recipe.yaml", recipe_yaml(r));
   // data.yaml last: its presence marks a finished dataset
-  tracks::write_file_atomic(o.out / "data.yaml", data_yaml(o));
+  tracks::write_file_atomic(o.out / "data.yaml", data_yaml(o, r));
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -140,6 +140,12 @@ TEST(DatasetSigns, WritesTheUltralyticsLayout) {
     EXPECT_EQ(n, std::string(split) == "train" ? 10 : 5);
   }
   const std::string yaml = test::read_file(o.out / "data.yaml");
+  // the first line is the command that makes it again: the split and the (non-default) recipe,
+  // as this folder's copy, are in it
+  EXPECT_EQ(yaml.substr(0, yaml.find('\n')),
+            "# AurigaSim traffic-sign dataset (aurigasim dataset signs --images 20 --seed " + std::to_string(o.seed) +
+                " --augment paper --imgsz 320 --split 0.5,0.25,0.25 --recipe " +
+                (fs::absolute(o.out) / "recipe.yaml").lexically_normal().string() + ")");
   EXPECT_NE(yaml.find("train: images/train\nval: images/val\ntest: images/test\n"), std::string::npos);
   EXPECT_NE(yaml.find("nc: 12\n"), std::string::npos);
   const auto& names = stack::sign_class_names();

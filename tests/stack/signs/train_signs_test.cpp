@@ -97,6 +97,40 @@ TEST(TrainSigns, ResumedRunGivesTheSameModelAsAnUnbrokenOne) {
   EXPECT_NE(auriga::test::read_file(log).find("lr differ"), std::string::npos) << auriga::test::read_file(log);
 }
 
+// --small-boost (far signs drawn more often) is deterministic and resumable like the default
+// sampler, reports how many images it weights and is recorded in the sidecar.
+TEST(TrainSigns, SmallBoxBoostIsDeterministicResumableAndRecorded) {
+  if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
+  const fs::path dir = auriga::test::temp_dir("train_signs_small_boost");
+  const fs::path src = auriga::test::source_dir();
+  const fs::path ds = dir / "ds";
+  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
+                " --images 12 --seed 5"),
+            0);
+  // every box of the smoke set is under 1000 px: every image is weighted
+  const std::string train = "/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
+                            " --epochs 2 --batch 8 --imgsz 128 --width 4 --crop 64x64 --small-boost 3 --small-px 1000";
+  const std::string log = (dir / "train.log").string();
+  ASSERT_EQ(run(train + " --out " + (dir / "a" / "m.onnx").string() + " > " + log + " 2>&1"), 0)
+      << auriga::test::read_file(log);
+  EXPECT_NE(auriga::test::read_file(log).find("hold a box under 1000 px, drawn 3x as often"), std::string::npos)
+      << auriga::test::read_file(log);
+  const std::string record = auriga::test::read_file(dir / "a" / "m.train.yaml");
+  EXPECT_NE(record.find("small_boost: 3.0\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("small_px: 1000.0\n"), std::string::npos) << record;
+  const std::string ck = (dir / "b" / "ck.pt").string();
+  const std::string b = train + " --out " + (dir / "b" / "m.onnx").string() + " --checkpoint " + ck;
+  ASSERT_EQ(run(b + " --stop-after 1 > " + log + " 2>&1"), 0) << auriga::test::read_file(log);
+  ASSERT_EQ(run(b + " --resume > " + log + " 2>&1"), 0) << auriga::test::read_file(log);
+  EXPECT_EQ(auriga::test::read_file(dir / "a" / "m.onnx"), auriga::test::read_file(dir / "b" / "m.onnx"));
+  // another boost is another training: the checkpoint is refused, naming it
+  EXPECT_NE(run(b + " --resume --small-boost 2 > " + log + " 2>&1"), 0);
+  EXPECT_NE(auriga::test::read_file(log).find("small_boost differ"), std::string::npos) << auriga::test::read_file(log);
+  EXPECT_NE(run(train + " --out " + (dir / "c" / "m.onnx").string() + " --small-boost 0.5 > " + log + " 2>&1"), 0);
+  EXPECT_NE(auriga::test::read_file(log).find("--small-boost must be >= 1"), std::string::npos)
+      << auriga::test::read_file(log);
+}
+
 // A graph with the export path of a stock YOLOv8 detection export (in-graph DFL and anchor
 // decode): OpenCV 4.6 refuses it with a clear error; cut at its head maps by
 // scripts/cut-yolo-heads it loads and runs through the heads layout (16 DFL bins).
