@@ -38,7 +38,7 @@ target_link_libraries(eval_sign_set PRIVATE auriga::sim auriga::stack opencv_img
 # the shipped model: its files (default run); its detections on rendered frames (label model, opt-in:
 # ctest --test-dir build -L model)
 auriga_add_test(stack_signs_yolo_shipped_test SOURCES signs/yolo_shipped_test.cpp LIBS auriga::stack LABELS stack)
-auriga_add_test(stack_signs_yolo_model_test SOURCES signs/yolo_model_test.cpp LIBS auriga::stack auriga::render auriga::tracks LABELS model)
+auriga_add_test(stack_signs_yolo_model_test SOURCES signs/yolo_model_test.cpp LIBS auriga::stack auriga::render auriga::tracks LABELS stack model)
 # the storage guard is the stack's internal (detail) API
 auriga_add_test(stack_storage_guard_test SOURCES storage_guard_test.cpp LIBS auriga::stack LABELS stack)
 target_include_directories(stack_storage_guard_test PRIVATE ${PROJECT_SOURCE_DIR}/stack/src)

@@ -2,9 +2,9 @@
 // renderer makes: each of the nine BFMC signs, about 0.8 m ahead on the right, is found with
 // its class and a box that overlaps the renderer's truth box (IoU > 0.5) at score 0.25
 // (Ultralytics' default confidence), and so is a traffic light in each of its three states; on
-// the CPU. Label `model`, out of the default run: the model shipped now (12 epochs on 3200
-// images, held-out mAP@0.5 0.57) finds 11 of the 12 classes and fails it for stop, which it
-// boxes well (IoU 0.95) but calls no_entry (see docs/signs.md); run it after retraining.
+// the CPU. In the default run (labels stack, model; under a second): every shipped model since
+// session 6 finds all 12 classes (session 5's 12-epoch one called stop no_entry); retraining
+// must keep it so.
 #include <algorithm>
 #include <filesystem>
 #include <numbers>
