@@ -174,6 +174,8 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
       prop.x_m = p.x();
       prop.y_m = p.y();
       prop.yaw_rad = w.road.centerline().heading_at(s) + std::numbers::pi + rng.sym(r.sign_yaw_jitter_deg) * kDeg;
+      // drawn only when asked for: the default recipe's random stream (and bytes) stay as they were
+      if (r.turned_away_p > 0 && rng.chance(r.turned_away_p)) prop.yaw_rad += std::numbers::pi;
       if (rng.chance(r.light_fraction)) {
         prop.kind = tracks::PropKind::TrafficLight;
         prop.light = static_cast<tracks::LightMode>(rng.integer(0, 2));  // fixed red, yellow, green

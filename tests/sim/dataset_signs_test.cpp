@@ -187,6 +187,26 @@ TEST(DatasetSigns, WritesTheUltralyticsLayout) {
 // Label round trip: every labelled box of a rendered image, read back from its label file,
 // lands on the truth object ids of a sign or light (and the manifest's flags explain every
 // visible face that has no label).
+// rendered.turned_away_p: props facing away show their backs, which are not labelled (a light's
+// housing without its lamps, a sign's plate): with every prop turned, the rendered images hold
+// far fewer labelled boxes than with none, and as many props (unlabelled boxes are not written).
+TEST(DatasetSigns, TurnedAwayPropsAreSeenButNotLabelled) {
+  const fs::path dir = test::temp_dir("dataset_turned_away");
+  auto labelled = [&](const char* name, double p) {
+    DatasetOptions o = small_options(dir / name, 32);
+    o.augment = false;
+    DatasetRecipe r = small_recipe();
+    r.rendered.turned_away_p = p;
+    generate_sign_dataset(o, r);
+    int n = 0;
+    for (const auto& row : manifest(o.out)) n += row.at("class") != "-1" && row.at("labelled") == "1";
+    return n;
+  };
+  const int facing = labelled("facing", 0.0), turned = labelled("turned", 1.0);
+  EXPECT_GT(facing, 16);
+  EXPECT_LT(turned, facing / 3) << facing << " labelled facing the traffic, " << turned << " turned away";
+}
+
 TEST(DatasetSigns, LabelBoxesLandOnTheRenderedSigns) {
   const fs::path dir = test::temp_dir("dataset_round_trip");
   DatasetOptions o = small_options(dir / "out", 24);

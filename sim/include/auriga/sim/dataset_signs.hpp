@@ -39,6 +39,8 @@ struct RenderedRecipe {
   double light_azimuth_jitter_deg = 45.0;    // deg, the preset's sun azimuth turned by up to this
   std::array<double, 2> exposure_gain = {0.85, 1.15};  // the preset's exposure scaled in this range
   double obstacle_p = 0.3;                   // chance per world of a parked box that may hide props
+  double turned_away_p = 0.0;                // chance per prop of facing away from the traffic (a sign's
+                                             // back, a light's housing without lamps: negatives)
   std::vector<std::string> lightings;        // lighting presets the worlds cycle through (empty: all five)
 };
 template <class Ar>
@@ -57,6 +59,9 @@ void fields(Ar& ar, RenderedRecipe& c) {
   ar("light_azimuth_jitter_deg", c.light_azimuth_jitter_deg, "deg", 0, 180, "sun azimuth turned by up to this");
   ar("exposure_gain", c.exposure_gain, "", 0.1, 10, "preset exposure scaled in [min, max]");
   ar("obstacle_p", c.obstacle_p, "", 0, 1, "chance per world of a parked box near the props");
+  ar("turned_away_p", c.turned_away_p, "", 0, 1,
+     "chance per prop of facing away from the traffic: its back (a sign's grey plate, a light's housing "
+     "without lamps) is seen and not labelled");
   ar("lightings", c.lightings, "lighting presets the worlds cycle through (empty: all five)");
 }
 
