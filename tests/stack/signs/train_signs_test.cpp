@@ -27,20 +27,28 @@ bool have_torch() {
   return run("/usr/bin/python3 -c 'import torch, torchvision, onnx, PIL, yaml' >/dev/null 2>&1") == 0;
 }
 
+// writes the drawn-shapes smoke dataset (tests/stack/data/make_smoke_dataset.py) into ds
+int make_smoke_dataset(const fs::path& ds, int images, int seed) {
+  return run("/usr/bin/python3 " + (auriga::test::source_dir() / "tests/stack/data/make_smoke_dataset.py").string() +
+             " " + ds.string() + " --images " + std::to_string(images) + " --seed " + std::to_string(seed));
+}
+
+// the scripts/train-signs command line on ds with the given options
+std::string train_command(const fs::path& ds, const std::string& options) {
+  return "/usr/bin/python3 " + (auriga::test::source_dir() / "scripts/train-signs").string() + " --data " + ds.string() +
+         " " + options;
+}
+
 }  // namespace
 
 TEST(TrainSigns, OneEpochOnTwentyImagesExportsAModelTheBackendLoads) {
   if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
   const fs::path dir = auriga::test::temp_dir("train_signs_smoke");
-  const fs::path src = auriga::test::source_dir();
   const fs::path ds = dir / "ds";
   const fs::path model = dir / "model" / "smoke.onnx";
-  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
-                " --images 20 --seed 3"),
-            0);
+  ASSERT_EQ(make_smoke_dataset(ds, 20, 3), 0);
   const std::string log = (dir / "train.log").string();
-  const int rc = run("/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
-                     " --out " + model.string() + " --epochs 1 --batch 8 > " + log + " 2>&1");
+  const int rc = run(train_command(ds, "--out " + model.string() + " --epochs 1 --batch 8 > " + log + " 2>&1"));
   ASSERT_EQ(rc, 0) << auriga::test::read_file(log);
   ASSERT_TRUE(fs::exists(model));
   ASSERT_TRUE(fs::exists(dir / "model" / "smoke.yaml"));
@@ -74,13 +82,9 @@ TEST(TrainSigns, OneEpochOnTwentyImagesExportsAModelTheBackendLoads) {
 TEST(TrainSigns, ResumedRunGivesTheSameModelAsAnUnbrokenOne) {
   if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
   const fs::path dir = auriga::test::temp_dir("train_signs_resume");
-  const fs::path src = auriga::test::source_dir();
   const fs::path ds = dir / "ds";
-  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
-                " --images 12 --seed 5"),
-            0);
-  const std::string train = "/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
-                            " --epochs 2 --batch 8 --imgsz 128 --width 4 --crop 0";
+  ASSERT_EQ(make_smoke_dataset(ds, 12, 5), 0);
+  const std::string train = train_command(ds, "--epochs 2 --batch 8 --imgsz 128 --width 4 --crop 0");
   const std::string log = (dir / "train.log").string();
   ASSERT_EQ(run(train + " --out " + (dir / "a" / "m.onnx").string() + " > " + log + " 2>&1"), 0)
       << auriga::test::read_file(log);
@@ -102,14 +106,11 @@ TEST(TrainSigns, ResumedRunGivesTheSameModelAsAnUnbrokenOne) {
 TEST(TrainSigns, SmallBoxBoostIsDeterministicResumableAndRecorded) {
   if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
   const fs::path dir = auriga::test::temp_dir("train_signs_small_boost");
-  const fs::path src = auriga::test::source_dir();
   const fs::path ds = dir / "ds";
-  ASSERT_EQ(run("/usr/bin/python3 " + (src / "tests/stack/data/make_smoke_dataset.py").string() + " " + ds.string() +
-                " --images 12 --seed 5"),
-            0);
+  ASSERT_EQ(make_smoke_dataset(ds, 12, 5), 0);
   // every box of the smoke set is under 1000 px: every image is weighted
-  const std::string train = "/usr/bin/python3 " + (src / "scripts/train-signs").string() + " --data " + ds.string() +
-                            " --epochs 2 --batch 8 --imgsz 128 --width 4 --crop 64x64 --small-boost 3 --small-px 1000";
+  const std::string train =
+      train_command(ds, "--epochs 2 --batch 8 --imgsz 128 --width 4 --crop 64x64 --small-boost 3 --small-px 1000");
   const std::string log = (dir / "train.log").string();
   ASSERT_EQ(run(train + " --out " + (dir / "a" / "m.onnx").string() + " > " + log + " 2>&1"), 0)
       << auriga::test::read_file(log);
