@@ -111,7 +111,26 @@ struct World {
   std::vector<tracks::Prop> props;   // signs, lights and obstacles
   std::vector<int> targets;          // indices of the signs and lights in props
   std::vector<double> stations;      // station of each prop
+  struct Walker {
+    render::PedestrianLook look;
+    double x_m = 0, y_m = 0, yaw_rad = 0, walked_m = 0;
+  };
+  std::vector<Walker> walkers;       // pedestrian dolls (distractors, unlabelled)
 };
+
+// the renderer of a world: its road and props, and its dolls posed
+std::unique_ptr<render::Renderer> world_renderer(const World& w) {
+  render::validate(w.config);
+  render::Scene scene = render::build_scene(w.road, w.props, w.config.scene);
+  std::vector<render::PedestrianFigure> figures;
+  for (std::size_t k = 0; k < w.walkers.size(); ++k)
+    figures.push_back(render::add_pedestrian(scene, w.walkers[k].look,
+                                             render::kPropIdBase + static_cast<std::uint32_t>(w.props.size() + k)));
+  auto r = std::make_unique<render::Renderer>(w.config, std::move(scene));
+  for (std::size_t k = 0; k < w.walkers.size(); ++k)
+    r->pose_pedestrian(figures[k], w.walkers[k].x_m, w.walkers[k].y_m, w.walkers[k].yaw_rad, w.walkers[k].walked_m);
+  return r;
+}
 
 render::RendererConfig camera_config(int imgsz) {
   render::RendererConfig c;
@@ -206,6 +225,25 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
     box.height_m = rng.uniform(0.08, 0.2);
     box.color_rgb = {rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8)};
     w.props.push_back(box);
+  }
+  // drawn only when asked for: the default recipe's random stream (and bytes) stay as they were
+  for (int k = 0; k < r.pedestrians_per_world; ++k) {
+    // on the road or its shoulder, up to 2.5 m before a prop (where the camera looks)
+    const double s = w.stations.empty() ? rng.uniform(0, len) : w.stations[rng.next() % w.stations.size()] - rng.uniform(0.0, 2.5);
+    const double ss = w.road.centerline().normalize_station(s);
+    const Eigen::Vector2d p = w.road.point_at(ss, rng.uniform(-(half + 0.15), half + 0.15));
+    World::Walker wk;
+    wk.x_m = p.x();
+    wk.y_m = p.y();
+    wk.yaw_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    wk.walked_m = rng.uniform(0.0, 0.2);
+    wk.look.height_m = rng.uniform(0.2, 0.3);
+    wk.look.width_m = wk.look.height_m * rng.uniform(0.35, 0.45);
+    wk.look.depth_m = wk.look.height_m * rng.uniform(0.2, 0.28);
+    // clothes of any colour, a lamp's too (a red, yellow or green shirt is not a light)
+    for (auto* c : {&wk.look.shirt_rgb, &wk.look.trousers_rgb})
+      *c = {rng.uniform(0.02, 0.9), rng.uniform(0.02, 0.9), rng.uniform(0.02, 0.9)};
+    w.walkers.push_back(wk);
   }
   return w;
 }
@@ -670,7 +708,8 @@ Plan make_plan(const DatasetOptions& o, const DatasetRecipe& r) {
 void run_rendered_world(const DatasetOptions& o, const DatasetRecipe& recipe, const Plan& plan, int w,
                         std::vector<ImageRecord>& records, const std::function<void(const ImageRecord&, const cv::Mat&)>& emit) {
   const World world = make_world(o, recipe, w, true);
-  render::Renderer renderer(world.config, world.road, world.props);
+  const std::unique_ptr<render::Renderer> rp = world_renderer(world);
+  render::Renderer& renderer = *rp;
   const cv::Size size(world.config.camera.width_px, world.config.camera.height_px);
   const int first = w * plan.per_world, last = std::min(plan.rendered, first + plan.per_world);
   for (int i = first; i < last; ++i) {
@@ -712,7 +751,8 @@ void run_augmented_world(const DatasetOptions& o, const DatasetRecipe& recipe, c
                          const CropBank& bank, const std::vector<Photo>& photos, std::vector<ImageRecord>& records,
                          const std::function<void(const ImageRecord&, const cv::Mat&)>& emit) {
   const World world = make_world(o, recipe, w, false);
-  render::Renderer renderer(world.config, world.road, world.props);
+  const std::unique_ptr<render::Renderer> rp = world_renderer(world);
+  render::Renderer& renderer = *rp;
   const cv::Size size(world.config.camera.width_px, world.config.camera.height_px);
   const Augmenter aug{recipe, bank, size};
   const std::string base_lighting = world.lighting;

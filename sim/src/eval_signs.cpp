@@ -315,6 +315,19 @@ void validate(const SignEventConfig& c) {
   if (!(c.false_event_gap_s >= 0)) fail("signs.events.false_event_gap_s", c.false_event_gap_s, "must be >= 0");
 }
 
+double sign_view_distance(const GroundCamera& cam, double x_m, double y_m, double yaw_rad, double half_width_m,
+                          double max_distance_m) {
+  const double dx = x_m - cam.x_m, dy = y_m - cam.y_m;
+  const double fwd = std::cos(cam.yaw_rad) * dx + std::sin(cam.yaw_rad) * dy;
+  const double left = -std::sin(cam.yaw_rad) * dx + std::cos(cam.yaw_rad) * dy;
+  const double d = std::hypot(dx, dy);
+  const bool facing = std::cos(yaw_rad) * -dx + std::sin(yaw_rad) * -dy > 0.0;
+  const double half_view = cam.half_fov_rad + std::atan2(half_width_m, std::max(d, 1e-9));
+  if (!facing || !(d <= max_distance_m) || fwd <= 0.0 || std::abs(std::atan2(left, fwd)) > half_view)
+    return std::numeric_limits<double>::quiet_NaN();
+  return d;
+}
+
 SignEventMetrics sign_event_metrics(const std::vector<SignTick>& ticks, const SignEventConfig& c) {
   validate(c);
   struct Pass {
@@ -387,7 +400,19 @@ SignEventMetrics sign_event_metrics(const std::vector<SignTick>& ticks, const Si
       }
       if (!best) {
         auto lf = last_false_t.find(o.class_id);
-        if (lf == last_false_t.end() || tick.t_s - lf->second >= c.false_event_gap_s) ++out.false_events;
+        if (lf == last_false_t.end() || tick.t_s - lf->second >= c.false_event_gap_s) {
+          ++out.false_events;
+          SignFalseEvent f;
+          f.t_s = tick.t_s;
+          f.class_id = o.class_id;
+          if (o.has_distance) f.distance_m = o.distance_m;
+          const double ref = o.has_distance ? o.distance_m : 0.0;  // nearest to the observed distance
+          for (const SignTickTruth& t : tick.truth)
+            if (t.class_id == o.class_id && t.distance_ahead_m > 0 &&
+                (std::isnan(f.nearest_true_m) || std::abs(t.distance_ahead_m - ref) < std::abs(f.nearest_true_m - ref)))
+              f.nearest_true_m = t.distance_ahead_m;
+          out.false_list.push_back(f);
+        }
         last_false_t[o.class_id] = tick.t_s;
         continue;
       }

@@ -201,6 +201,13 @@ std::string metrics_json(const Metrics& m) {
                   {"observations", m.signs.observations},
                   {"first_detection_error_median_rel", m.signs.first_error_median_rel},
                   {"first_detection_error_p95_rel", m.signs.first_error_p95_rel}};
+    // null where there is no distance (JSON has no NaN)
+    auto num_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    nlohmann::json fl = nlohmann::json::array();
+    for (const auto& f : m.signs.false_list)
+      fl.push_back({{"t_s", f.t_s}, {"sign", f.sign}, {"distance_m", num_or_null(f.distance_m)},
+                    {"nearest_true_m", num_or_null(f.nearest_true_m)}});
+    j["signs"]["false_list"] = fl;
   }
   if (m.parking.enabled) {
     const auto& p = m.parking;

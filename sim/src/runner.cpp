@@ -201,21 +201,20 @@ std::vector<SignTickTruth> Runner::signs_in_view(double t) const {
   const double ey = truth.vehicle.y_m + s * cam.mount_x_m + c * cam.mount_y_m;
   const double cam_yaw = truth.vehicle.yaw_rad + cam.yaw_deg * M_PI / 180.0;
   const double max_distance_m = SignEventConfig{}.attribution_max_m;  // what the event metric attributes
+  const GroundCamera view{.x_m = ex, .y_m = ey, .yaw_rad = cam_yaw, .half_fov_rad = half_fov_rad_};
   for (const auto& p : props_) {
     if (p.kind == tracks::PropKind::Box) continue;
-    const double dx = p.x_m - ex, dy = p.y_m - ey;
-    const double fwd = std::cos(cam_yaw) * dx + std::sin(cam_yaw) * dy;
-    const double left = -std::sin(cam_yaw) * dx + std::cos(cam_yaw) * dy;
-    const double d = std::hypot(dx, dy);
-    // ahead within the field of view, its face turned to the camera
-    const bool facing = std::cos(p.yaw_rad) * -dx + std::sin(p.yaw_rad) * -dy > 0.0;
-    if (!facing || d > max_distance_m || std::abs(std::atan2(left, std::max(fwd, 1e-9))) > half_fov_rad_) continue;
+    const double half_width_m =
+        p.kind == tracks::PropKind::Sign ? 0.5 * (p.length_m > 0 ? p.length_m : scenario_.scene.sign_face_m)
+                                         : 0.5 * scenario_.scene.traffic_lamp_m + 0.005;  // housing: lamp + rim
+    const double d = sign_view_distance(view, p.x_m, p.y_m, p.yaw_rad, half_width_m, max_distance_m);
+    if (std::isnan(d)) continue;
     SignTickTruth st;
     st.id = p.id;
     st.class_id = p.kind == tracks::PropKind::Sign
                       ? static_cast<int>(p.sign)
                       : static_cast<int>(stack::SignClass::TrafficLightRed) + static_cast<int>(tracks::light_state_at(p, t));
-    st.distance_ahead_m = fwd > 0.0 ? d : -d;
+    st.distance_ahead_m = d;
     out.push_back(st);
   }
   std::sort(out.begin(), out.end(), [](const SignTickTruth& a, const SignTickTruth& b) {
@@ -420,6 +419,11 @@ Metrics Runner::metrics() const {
     m.signs.precision = num(e.precision);
     m.signs.first_error_median_rel = num(e.first_error_median_rel);
     m.signs.first_error_p95_rel = num(e.first_error_p95_rel);
+    for (const SignFalseEvent& f : e.false_list)
+      m.signs.false_list.push_back({.t_s = f.t_s,
+                                    .sign = std::string(stack::sign_class_names()[static_cast<std::size_t>(f.class_id)]),
+                                    .distance_m = f.distance_m,
+                                    .nearest_true_m = f.nearest_true_m});
   }
   return m;
 }

@@ -207,6 +207,44 @@ TEST(DatasetSigns, TurnedAwayPropsAreSeenButNotLabelled) {
   EXPECT_LT(turned, facing / 3) << facing << " labelled facing the traffic, " << turned << " turned away";
 }
 
+// rendered.pedestrians_per_world: dolls in bright clothes beside and on the road are drawn (the
+// frames change where they stand) and never labelled (they only hide signs); the props and
+// camera poses stay those of the same seed without them
+TEST(DatasetSigns, PedestrianDollsAreDrawnAndNotLabelled) {
+  const fs::path dir = test::temp_dir("dataset_pedestrians");
+  auto make = [&](const char* name, int dolls, std::map<int, cv::Mat>& frames) {
+    DatasetOptions o = small_options(dir / name, 24);
+    o.augment = false;
+    std::mutex m;
+    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
+      std::lock_guard<std::mutex> lock(m);
+      frames[i] = frame.clone();
+    };
+    DatasetRecipe r = small_recipe();
+    r.rendered.obstacle_p = 0.0;
+    r.rendered.pedestrians_per_world = dolls;
+    generate_sign_dataset(o, r);
+    int labelled = 0;
+    for (const auto& row : manifest(o.out)) labelled += row.at("class") != "-1" && row.at("labelled") == "1";
+    return labelled;
+  };
+  std::map<int, cv::Mat> plain, with_dolls;
+  const int n_plain = make("plain", 0, plain), n_dolls = make("dolls", 12, with_dolls);
+  ASSERT_EQ(plain.size(), 24u);
+  ASSERT_EQ(with_dolls.size(), 24u);
+  int changed = 0;
+  for (const auto& [i, f] : plain) {
+    cv::Mat diff;
+    cv::absdiff(f, with_dolls.at(i), diff);
+    cv::Mat grey;
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    changed += cv::countNonZero(grey > 40) > 30;  // a doll's worth of pixels, not noise
+  }
+  EXPECT_GE(changed, 6) << "of 24 frames show a doll";
+  EXPECT_LE(n_dolls, n_plain) << "dolls only hide signs; they are not labelled";
+  EXPECT_GT(n_dolls, n_plain / 2);
+}
+
 TEST(DatasetSigns, LabelBoxesLandOnTheRenderedSigns) {
   const fs::path dir = test::temp_dir("dataset_round_trip");
   DatasetOptions o = small_options(dir / "out", 24);

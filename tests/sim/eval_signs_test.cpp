@@ -271,6 +271,29 @@ void observe(std::vector<SignTick>& ticks, double t_s, int cls, double dist) {
   FAIL() << "no tick at " << t_s;
 }
 
+// why: a 6 cm sign half out of the frame 0.5 m away is still seen (session 12: three of the
+// YOLO model's closed-loop "false events" were such signs, observed at their true distance)
+TEST(SignView, AFaceCountsWhileAnyOfItIsInTheFieldOfView) {
+  const double half_fov = 31.0 * M_PI / 180.0;
+  const GroundCamera cam{.x_m = 0, .y_m = 0, .yaw_rad = 0, .half_fov_rad = half_fov};
+  auto at = [&](double d, double bearing_deg, double face_yaw = M_PI) {
+    const double b = bearing_deg * M_PI / 180.0;
+    return sign_view_distance(cam, d * std::cos(b), d * std::sin(b), face_yaw, 0.03, 6.0);
+  };
+  EXPECT_NEAR(at(2.0, 20.0), 2.0, 1e-12);
+  // 3 deg past the edge: at 0.5 m the face (3.4 deg each side) still reaches into the view,
+  // at 2 m (0.9 deg) it does not
+  EXPECT_NEAR(at(0.5, -34.0), 0.5, 1e-12);
+  EXPECT_TRUE(std::isnan(at(2.0, -34.0)));
+  EXPECT_TRUE(std::isnan(at(0.5, 40.0)));
+  // its back (facing away from the camera), beyond the distance, behind the camera
+  EXPECT_TRUE(std::isnan(at(2.0, 0.0, 0.0)));
+  EXPECT_TRUE(std::isnan(at(6.5, 0.0)));
+  EXPECT_TRUE(std::isnan(at(0.5, 179.0, 0.0)));
+  // seen edge-on but still turned to the camera (89 deg): in view
+  EXPECT_NEAR(at(1.0, 0.0, M_PI - 89.0 * M_PI / 180.0), 1.0, 1e-12);
+}
+
 TEST(SignEvents, SignObservedInsideTheWindowIsDetected) {
   auto ticks = approach(7, 0, 0.0);
   observe(ticks, 2.0, 0, 2.1);   // true 2.0 m: outside the window, attributed
@@ -314,6 +337,16 @@ TEST(SignEvents, WrongClassAndNoSignAreFalseEventsClusteredInTime) {
   EXPECT_EQ(m.detected, 1);
   EXPECT_EQ(m.false_events, 3);
   EXPECT_DOUBLE_EQ(m.precision, 1.0 / 4.0);
+  // each false event's first observation, and the nearest true sign of its class (none: NaN)
+  ASSERT_EQ(m.false_list.size(), 3u);
+  EXPECT_DOUBLE_EQ(m.false_list[0].t_s, 4.1);
+  EXPECT_EQ(m.false_list[0].class_id, 5);
+  EXPECT_DOUBLE_EQ(m.false_list[0].distance_m, 0.95);
+  EXPECT_TRUE(std::isnan(m.false_list[0].nearest_true_m));
+  EXPECT_DOUBLE_EQ(m.false_list[1].t_s, 5.0);
+  EXPECT_EQ(m.false_list[2].class_id, 0);
+  EXPECT_DOUBLE_EQ(m.false_list[2].distance_m, 2.9);
+  EXPECT_NEAR(m.false_list[2].nearest_true_m, 3.0 - 0.05 * 51, 1e-12);
 }
 
 TEST(SignEvents, EachLapIsANewEvent) {

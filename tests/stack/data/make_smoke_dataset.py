@@ -59,6 +59,8 @@ def main():
         with open(os.path.join(a.out, "labels", split, f"{i:05d}.txt"), "w") as f:
             f.writelines(lines)
     with open(os.path.join(a.out, "data.yaml"), "w") as f:
+        # the first line names the command, as aurigasim's datasets do (train-signs records it)
+        f.write(f"# drawn-shapes smoke dataset (make_smoke_dataset.py --images {a.images} --seed {a.seed})\n")
         f.write(f"path: {os.path.abspath(a.out)}\ntrain: images/train\nval: images/val\nnames:\n")
         f.writelines(f"  {i}: {n}\n" for i, n in enumerate(NAMES))
 

@@ -132,6 +132,52 @@ TEST(TrainSigns, SmallBoxBoostIsDeterministicResumableAndRecorded) {
       << auriga::test::read_file(log);
 }
 
+// A data.yaml may merge datasets by listing folders (Ultralytics' form); the sidecar names the
+// commands of the merged parts. The weights beside the model (.pt) start a fine-tune (--init,
+// recorded with its hash); weights of another network or other classes are refused, naming why.
+TEST(TrainSigns, MergedDatasetsAndFineTuningFromTheWeightsBesideAModel) {
+  if (!have_torch()) GTEST_SKIP() << "python3-torch, python3-onnx not installed (scripts/install-deps --train)";
+  const fs::path dir = auriga::test::temp_dir("train_signs_merge_init");
+  ASSERT_EQ(make_smoke_dataset(dir / "a", 8, 5), 0);
+  ASSERT_EQ(make_smoke_dataset(dir / "b", 8, 6), 0);
+  std::string names = auriga::test::read_file(dir / "a" / "data.yaml");
+  names = names.substr(names.find("names:"));
+  auriga::test::write_file(dir / "merged.yaml", "path: " + dir.string() +
+                                                    "\ntrain: [a/images/train, b/images/train]\nval: a/images/val\n" + names);
+  const std::string log = (dir / "train.log").string();
+  const std::string opts = " --epochs 1 --batch 8 --imgsz 128 --width 4 --crop 0";
+  ASSERT_EQ(run(train_command(dir / "merged.yaml", "--out " + (dir / "m1" / "m.onnx").string() + opts + " > " + log +
+                                                       " 2>&1")),
+            0)
+      << auriga::test::read_file(log);
+  const std::string lg = auriga::test::read_file(log);
+  EXPECT_NE(lg.find("12 train / 2 val images"), std::string::npos) << lg;
+  const std::string rec1 = auriga::test::read_file(dir / "m1" / "m.train.yaml");
+  EXPECT_NE(rec1.find("make_smoke_dataset"), std::string::npos) << rec1;  // the parts' commands
+  EXPECT_NE(rec1.find(" + "), std::string::npos) << rec1;
+  ASSERT_TRUE(fs::exists(dir / "m1" / "m.pt"));
+
+  const std::string init = " --init " + (dir / "m1" / "m.pt").string();
+  ASSERT_EQ(run(train_command(dir / "a", "--out " + (dir / "m2" / "m.onnx").string() + opts + init + " > " + log +
+                                             " 2>&1")),
+            0)
+      << auriga::test::read_file(log);
+  EXPECT_NE(auriga::test::read_file(log).find("weights from"), std::string::npos);
+  const std::string rec2 = auriga::test::read_file(dir / "m2" / "m.train.yaml");
+  EXPECT_NE(rec2.find("init_sha256: "), std::string::npos) << rec2;
+  EXPECT_EQ(rec2.find("init_sha256: null"), std::string::npos) << rec2;
+  // another network width: refused before training
+  EXPECT_NE(run(train_command(dir / "a", "--out " + (dir / "m3" / "m.onnx").string() +
+                                             " --epochs 1 --batch 8 --imgsz 128 --width 8 --crop 0" + init + " > " + log +
+                                             " 2>&1")),
+            0);
+  EXPECT_NE(auriga::test::read_file(log).find("made with --width 4"), std::string::npos) << auriga::test::read_file(log);
+  EXPECT_NE(run(train_command(dir / "a", "--out " + (dir / "m3" / "m.onnx").string() + opts + " --init " +
+                                             (dir / "merged.yaml").string() + " > " + log + " 2>&1")),
+            0);
+  EXPECT_NE(auriga::test::read_file(log).find("not a torch file"), std::string::npos) << auriga::test::read_file(log);
+}
+
 // A graph with the export path of a stock YOLOv8 detection export (in-graph DFL and anchor
 // decode): OpenCV 4.6 refuses it with a clear error; cut at its head maps by
 // scripts/cut-yolo-heads it loads and runs through the heads layout (16 DFL bins).

@@ -41,6 +41,8 @@ struct RenderedRecipe {
   double obstacle_p = 0.3;                   // chance per world of a parked box that may hide props
   double turned_away_p = 0.0;                // chance per prop of facing away from the traffic (a sign's
                                              // back, a light's housing without lamps: negatives)
+  int pedestrians_per_world = 0;             // pedestrian dolls in and beside the road near the props
+                                             // (random clothes, heading, gait): unlabelled distractors
   std::vector<std::string> lightings;        // lighting presets the worlds cycle through (empty: all five)
 };
 template <class Ar>
@@ -62,6 +64,9 @@ void fields(Ar& ar, RenderedRecipe& c) {
   ar("turned_away_p", c.turned_away_p, "", 0, 1,
      "chance per prop of facing away from the traffic: its back (a sign's grey plate, a light's housing "
      "without lamps) is seen and not labelled");
+  ar("pedestrians_per_world", c.pedestrians_per_world, "", 0, 100,
+     "pedestrian dolls (the closed loop's figure, random clothes, heading and gait) on and beside the road "
+     "before the props: seen, not labelled (a yellow shirt is not a yellow light)");
   ar("lightings", c.lightings, "lighting presets the worlds cycle through (empty: all five)");
 }
 

@@ -163,6 +163,19 @@ struct SignTickTruth {
   int class_id = 0;             // stack::SignClass value
   double distance_ahead_m = 0;  // m, from the camera to the sign (along the road); <= 0 once passed
 };
+/// A camera on the ground plane, for `sign_view_distance`.
+struct GroundCamera {
+  double x_m = 0, y_m = 0, yaw_rad = 0;  // position and heading of the optical axis (world)
+  double half_fov_rad = 0.5;             // horizontal half field of view
+};
+/// The distance from the camera to a sign or light face centred at (x_m, y_m), facing yaw_rad,
+/// half_width_m wide each side, when some of that face is in the camera's view: ahead, the
+/// centre's bearing within the half field of view plus the face's angular half-width (a sign
+/// half out of the frame 0.5 m away is still seen), the face turned to the camera, at most
+/// max_distance_m away. NaN otherwise.
+double sign_view_distance(const GroundCamera& cam, double x_m, double y_m, double yaw_rad, double half_width_m,
+                          double max_distance_m);
+
 /// One observation the stack published at a tick.
 struct SignTickObservation {
   int class_id = 0;
@@ -201,6 +214,16 @@ struct SignEvent {
   bool seen = false;            // some observation was attributed to it (inside the window or not)
 };
 
+/// The first observation of a false event.
+struct SignFalseEvent {
+  double t_s = 0.0;
+  int class_id = 0;
+  double distance_m = std::numeric_limits<double>::quiet_NaN();   // observed (NaN: none)
+  /// true distance of the nearest sign of the class in the truth (in view, facing the camera;
+  /// NaN: none), to tell a wrong distance from a sign that is not there
+  double nearest_true_m = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct SignEventMetrics {
   int events = 0;               // sign passes through the window (incomplete undetected passes left out)
   int detected = 0;             // of them, detected
@@ -213,6 +236,7 @@ struct SignEventMetrics {
   double first_error_p95_rel = std::numeric_limits<double>::quiet_NaN();
   double first_error_median_m = std::numeric_limits<double>::quiet_NaN();    // |obs - true|, m
   std::vector<SignEvent> list;  // in order of entering the window
+  std::vector<SignFalseEvent> false_list;  // one per false event, in time order
 };
 
 /// Sign-event metrics of a run's ticks (in time order), a pure function.

@@ -134,6 +134,14 @@ struct Metrics {
     int events = 0, detected = 0, false_events = 0, observations = 0;
     double recall = 0.0, precision = 0.0;
     double first_error_median_rel = 0.0, first_error_p95_rel = 0.0;  // distance error at first detection
+    /// each false event's first observation: class name, observed and nearest true distance of
+    /// the class (m; NaN: none / no such sign in view)
+    struct False {
+      double t_s = 0.0;
+      std::string sign;
+      double distance_m = 0.0, nearest_true_m = 0.0;
+    };
+    std::vector<False> false_list;
   } signs;
   /// Parking (present when stack.parking is on), judged against the truth (sim/parking.hpp).
   struct Parking {
