@@ -213,14 +213,17 @@ TEST(ParkingPlanner, ExactRolloutFindsTheFixedStepPlannersEntriesWithinTolerance
       std::printf("gap %.3f: ref %d x %.3f bias %.3f moves %d err %.4f clear %.4f | new %d x %.3f bias %.3f moves %d err %.4f clear %.4f\n",
                   m.front_x_m, a.ok, a.start_x_m, a.first_arc_bias_m, a.moves, a.predicted_error_m, a.min_clearance_m, b.ok,
                   b.start_x_m, b.first_arc_bias_m, b.moves, b.predicted_error_m, b.min_clearance_m);
-    if (a.ok) EXPECT_TRUE(b.ok) << "gap " << m.front_x_m;
+    if (a.ok) {
+      EXPECT_TRUE(b.ok) << "gap " << m.front_x_m;
+    }
     if (!a.ok && b.ok) ++only_new;
     if (!(a.ok && b.ok)) continue;
     ++both;
     EXPECT_LE(b.predicted_error_m, a.predicted_error_m + 0.004) << "gap " << m.front_x_m;
     EXPECT_LE(b.predicted_error_m, 0.018);
-    if (a.start_x_m == b.start_x_m && a.first_arc_bias_m == b.first_arc_bias_m)
+    if (a.start_x_m == b.start_x_m && a.first_arc_bias_m == b.first_arc_bias_m) {
       EXPECT_GE(b.min_clearance_m, a.min_clearance_m - 0.002) << "gap " << m.front_x_m;
+    }
     EXPECT_GE(b.min_clearance_m, c.plan_margin_m - 0.005);
     if (std::abs(a.start_x_m - b.start_x_m) <= 0.02 + 1e-9 && std::abs(a.first_arc_bias_m - b.first_arc_bias_m) <= 0.01 + 1e-9)
       ++same;

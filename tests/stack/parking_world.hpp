@@ -89,17 +89,17 @@ struct KinematicWorld {
   // the least distance between the car's outline and a parked car (0 when they touch)
   double clearance() const {
     if (collides()) return 0.0;
-    auto outline = [](double x, double y, double yaw, double u0, double u1, double hw) {
+    auto outline = [](double ox, double oy, double oyaw, double u0, double u1, double hw) {
       std::array<std::array<double, 2>, 4> p;
       const double us[4] = {u0, u1, u1, u0}, vs[4] = {-hw, -hw, hw, hw};
       for (int i = 0; i < 4; ++i)
-        p[i] = {x + std::cos(yaw) * us[i] - std::sin(yaw) * vs[i], y + std::sin(yaw) * us[i] + std::cos(yaw) * vs[i]};
+        p[i] = {ox + std::cos(oyaw) * us[i] - std::sin(oyaw) * vs[i], oy + std::sin(oyaw) * us[i] + std::cos(oyaw) * vs[i]};
       return p;
     };
     auto seg = [](const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
       const double dx = b[0] - a[0], dy = b[1] - a[1];
-      const double t = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-      return std::hypot(q[0] - a[0] - t * dx, q[1] - a[1] - t * dy);
+      const double f = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      return std::hypot(q[0] - a[0] - f * dx, q[1] - a[1] - f * dy);
     };
     const auto me = outline(x, y, yaw, -c.rear_overhang_m, c.front_overhang_m, 0.095);
     double d = 1e9;
