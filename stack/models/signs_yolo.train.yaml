@@ -1,16 +1,19 @@
 # how signs_yolo.onnx was made (scripts/train-signs)
 model: signs_yolo.onnx
-command: scripts/train-signs --data /work/lead/yolo/yolo_dataset --out /work/lead/s11/r3/signs_yolo.onnx
+command: scripts/train-signs --data /work/s12/merged --out /work/s12/m2/signs_yolo.onnx
   --imgsz 640x256 --roi 0.033333,0.566667 --crop 160x128 --width 10 --batch 16 --lr
-  0.004 --epochs 150 --val-every 10 --seed 1 --threads 1 --small-boost 4 --checkpoint
-  /work/lead/s11/r3/ck.pt --resume
-dataset: /work/lead/yolo/yolo_dataset
+  0.004 --epochs 120 --val-every 10 --seed 1 --threads 1 --small-boost 4 --checkpoint
+  /work/s12/m2/ck.pt --resume
+dataset: /work/s12/merged
 dataset_command: aurigasim dataset signs --images 4000 --seed 2027 --augment paper
-  --imgsz 640
-dataset_sha256: ef94b53d519831df71732a7250aad3866d57dd934754d410df4bdc6a2a42dff6
-train_images: 3200
+  --imgsz 640 + aurigasim dataset signs --images 1000 --seed 2028 --augment none --imgsz
+  640 --recipe /work/s12/ds_neg2/recipe.yaml
+dataset_sha256: 35c615808d70e00efd4b627ae7a8caee95292fe49befcff3f18bb3080d2c9e6c
+init: null
+init_sha256: null
+train_images: 4000
 val_images: 400
-epochs: 150
+epochs: 120
 imgsz:
 - 640
 - 256
@@ -31,22 +34,22 @@ colour: 0.3
 small_boost: 4.0
 small_px: 16.0
 parameters: 110808
-wall_time_s: 3673.1
+wall_time_s: 4809.7
 resumed: 0
-val_map50: 0.9525
-val_map50_95: 0.7581
+val_map50: 0.9518
+val_map50_95: 0.7442
 val_ap50_per_class:
-  stop: 0.9875
-  parking: 0.9129
-  priority: 0.9816
-  crosswalk: 0.9965
-  highway_entrance: 0.9519
-  highway_exit: 0.8947
-  roundabout: 0.9425
-  one_way: 0.9476
-  no_entry: 0.9459
-  traffic_light_red: 0.9636
-  traffic_light_yellow: 0.9333
-  traffic_light_green: 0.9721
+  stop: 0.9504
+  parking: 0.9014
+  priority: 0.9726
+  crosswalk: 0.9798
+  highway_entrance: 0.9319
+  highway_exit: 0.9886
+  roundabout: 0.9419
+  one_way: 0.9435
+  no_entry: 0.9396
+  traffic_light_red: 0.9851
+  traffic_light_yellow: 0.9498
+  traffic_light_green: 0.937
 torch: 1.13.0a0
 layout: 'heads: [1, 4*bins + nc, H, W] per stride (8, 16), DFL bins then class logits'

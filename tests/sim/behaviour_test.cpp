@@ -240,5 +240,28 @@ TEST(BehaviourClosedLoop, CourseRunIsDeterministic) {
   EXPECT_NE(a.second.find("behaviour,"), std::string::npos) << a.second;
 }
 
+// why: the robot's detector must drive the lap the classic one drives. Session 11's YOLO model
+// called the crosswalk's doll (yellow shirt) a yellow light and the car stood in light_stop for
+// the rest of the run; dark housings seen from behind were red, yellow and green lights.
+// DISABLED: the shipped model (session 12: negatives of props seen from behind and of dolls)
+// still fails it (past the stop and the crosswalk, light_stop from t 64.7 s to the end on
+// a yellow light called 0.9 m ahead where there is none; issue 13's note, docs/signs.md).
+// Enable it with the model that passes.
+TEST(BehaviourClosedLoop, DISABLED_CourseWithTheYoloDetectorObeysEveryRule) {
+  const auto file = test::source_dir() / "scenarios" / "bfmc_course.yaml";
+  Scenario s = load_scenario(file, {"stack.signs.backend=yolo_onnx", "stack.signs.model=../stack/models/signs_yolo.onnx",
+                                    "stack.signs.rate_hz=5"});
+  Runner r(s, file.parent_path());
+  r.run_to_end();
+  const Metrics m = r.metrics();
+  for (const char* name : {"stop", "red_light", "crosswalk", "highway", "obstacle", "parking", "lap"}) {
+    ASSERT_NE(rule(m, name), nullptr) << name << " not judged: " << broken(m);
+    EXPECT_EQ(rule(m, name)->obeyed, rule(m, name)->judged) << name << ": " << broken(m);
+  }
+  EXPECT_EQ(m.rules.rules_broken, 0) << broken(m);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_GE(m.signs.recall, 0.9);
+}
+
 }  // namespace
 }  // namespace auriga::sim
