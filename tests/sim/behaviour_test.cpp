@@ -245,7 +245,8 @@ TEST(BehaviourClosedLoop, CourseRunIsDeterministic) {
 // the rest of the run; dark housings seen from behind were red, yellow and green lights.
 // DISABLED: the shipped model (session 12: negatives of props seen from behind and of dolls)
 // still fails it (past the stop and the crosswalk, light_stop from t 64.7 s to the end on
-// a yellow light called 0.9 m ahead where there is none; issue 13's note, docs/signs.md).
+// a yellow light called 0.9 m ahead: the doll on the shoulder cut by the frame's right edge;
+// issue 13's note, docs/signs.md).
 // Enable it with the model that passes.
 TEST(BehaviourClosedLoop, DISABLED_CourseWithTheYoloDetectorObeysEveryRule) {
   const auto file = test::source_dir() / "scenarios" / "bfmc_course.yaml";
