@@ -118,8 +118,13 @@ struct World {
   std::vector<Walker> walkers;       // pedestrian dolls (distractors, unlabelled)
 };
 
-// the renderer of a world: its road and props, and its dolls posed
-std::unique_ptr<render::Renderer> world_renderer(const World& w) {
+// the renderer of a world (its road and props, its dolls posed) and the dolls' figures
+struct WorldRenderer {
+  std::unique_ptr<render::Renderer> renderer;
+  std::vector<render::PedestrianFigure> figures;  // of w.walkers, in order
+};
+
+WorldRenderer world_renderer(const World& w) {
   render::validate(w.config);
   render::Scene scene = render::build_scene(w.road, w.props, w.config.scene);
   std::vector<render::PedestrianFigure> figures;
@@ -129,7 +134,7 @@ std::unique_ptr<render::Renderer> world_renderer(const World& w) {
   auto r = std::make_unique<render::Renderer>(w.config, std::move(scene));
   for (std::size_t k = 0; k < w.walkers.size(); ++k)
     r->pose_pedestrian(figures[k], w.walkers[k].x_m, w.walkers[k].y_m, w.walkers[k].yaw_rad, w.walkers[k].walked_m);
-  return r;
+  return {std::move(r), std::move(figures)};
 }
 
 render::RendererConfig camera_config(int imgsz) {
@@ -630,6 +635,9 @@ void validate(const DatasetRecipe& r) {
   check_pair("rendered.face_height_m", a.face_height_m);
   check_pair("rendered.edge_offset_m", a.edge_offset_m);
   check_pair("rendered.exposure_gain", a.exposure_gain);
+  if (a.near_pedestrian_p > 0 && a.pedestrians_per_world < 1)
+    throw std::invalid_argument("recipe.rendered.near_pedestrian_p = " + std::to_string(a.near_pedestrian_p) +
+                                ": needs rendered.pedestrians_per_world >= 1 (the dolls it moves)");
   const AugmentRecipe& g = r.augment;
   if (g.objects[0] > g.objects[1])
     throw std::invalid_argument("recipe.augment.objects = [" + std::to_string(g.objects[0]) + ", " +
@@ -708,9 +716,10 @@ Plan make_plan(const DatasetOptions& o, const DatasetRecipe& r) {
 void run_rendered_world(const DatasetOptions& o, const DatasetRecipe& recipe, const Plan& plan, int w,
                         std::vector<ImageRecord>& records, const std::function<void(const ImageRecord&, const cv::Mat&)>& emit) {
   const World world = make_world(o, recipe, w, true);
-  const std::unique_ptr<render::Renderer> rp = world_renderer(world);
-  render::Renderer& renderer = *rp;
+  const WorldRenderer wr = world_renderer(world);
+  render::Renderer& renderer = *wr.renderer;
   const cv::Size size(world.config.camera.width_px, world.config.camera.height_px);
+  const double half_fov = 0.5 * world.config.camera.hfov_deg * kDeg;
   const int first = w * plan.per_world, last = std::min(plan.rendered, first + plan.per_world);
   for (int i = first; i < last; ++i) {
     ImageRecord& rec = records[static_cast<std::size_t>(i)];
@@ -728,8 +737,25 @@ void run_rendered_world(const DatasetOptions& o, const DatasetRecipe& recipe, co
     rec.x_m = pose.x_m;
     rec.y_m = pose.y_m;
     rec.yaw_deg = pose.yaw_rad / kDeg;
+    // drawn only when asked for: the default recipe's random stream (and bytes) stay as they were
+    int near = -1;
+    if (recipe.rendered.near_pedestrian_p > 0 && rng.chance(recipe.rendered.near_pedestrian_p)) {
+      // a doll close before the camera, from mid-view to past the frame's edge (so that the frame
+      // cuts it), either side; then back where the world put it
+      near = static_cast<int>(rng.next() % world.walkers.size());
+      const double ahead = rng.uniform(0.3, 1.5);
+      const double bearing = (rng.chance(0.5) ? 1.0 : -1.0) * rng.uniform(0.5, 1.2) * half_fov;
+      const double yaw = rng.uniform(-std::numbers::pi, std::numbers::pi), walked = rng.uniform(0.0, 0.2);
+      const double a = pose.yaw_rad + bearing, r_m = ahead / std::cos(bearing);
+      renderer.pose_pedestrian(wr.figures[static_cast<std::size_t>(near)], pose.x_m + r_m * std::cos(a),
+                               pose.y_m + r_m * std::sin(a), yaw, walked);
+    }
     const cv::Mat frame = renderer.render(pose, static_cast<std::uint64_t>(i));
     const render::FrameTruth truth = renderer.truth(pose);
+    if (near >= 0) {
+      const World::Walker& wk = world.walkers[static_cast<std::size_t>(near)];
+      renderer.pose_pedestrian(wr.figures[static_cast<std::size_t>(near)], wk.x_m, wk.y_m, wk.yaw_rad, wk.walked_m);
+    }
     if (o.on_rendered) o.on_rendered(i, frame, truth.object_ids);
     for (const render::SignBox& s : truth.signs) {
       BoxRecord b;
@@ -751,8 +777,8 @@ void run_augmented_world(const DatasetOptions& o, const DatasetRecipe& recipe, c
                          const CropBank& bank, const std::vector<Photo>& photos, std::vector<ImageRecord>& records,
                          const std::function<void(const ImageRecord&, const cv::Mat&)>& emit) {
   const World world = make_world(o, recipe, w, false);
-  const std::unique_ptr<render::Renderer> rp = world_renderer(world);
-  render::Renderer& renderer = *rp;
+  const WorldRenderer wr = world_renderer(world);
+  render::Renderer& renderer = *wr.renderer;
   const cv::Size size(world.config.camera.width_px, world.config.camera.height_px);
   const Augmenter aug{recipe, bank, size};
   const std::string base_lighting = world.lighting;

@@ -245,6 +245,60 @@ TEST(DatasetSigns, PedestrianDollsAreDrawnAndNotLabelled) {
   EXPECT_GT(n_dolls, n_plain / 2);
 }
 
+// rendered.near_pedestrian_p: a doll stands close before the camera, from mid-view to past the
+// frame's edge, so that many frames show a doll cut by the left or right border (the crosswalk's
+// doll after it has crossed); the poses and labels of the signs stay those of the same seed
+TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
+  const fs::path dir = test::temp_dir("dataset_near_dolls");
+  auto make = [&](const char* name, double near_p, std::map<int, cv::Mat>& frames) {
+    DatasetOptions o = small_options(dir / name, 24);
+    o.augment = false;
+    std::mutex m;
+    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
+      std::lock_guard<std::mutex> lock(m);
+      frames[i] = frame.clone();
+    };
+    DatasetRecipe r = small_recipe();
+    r.rendered.obstacle_p = 0.0;
+    r.rendered.pedestrians_per_world = 1;
+    r.rendered.near_pedestrian_p = near_p;
+    generate_sign_dataset(o, r);
+    std::set<std::string> poses;  // one per image (the manifest has a row per box)
+    for (const auto& row : manifest(o.out)) poses.insert(row.at("image") + " " + row.at("x_m") + "," + row.at("y_m") + "," + row.at("yaw_deg"));
+    return poses;
+  };
+  std::map<int, cv::Mat> far, near;
+  const auto far_poses = make("far", 0.0, far), near_poses = make("near", 1.0, near);
+  ASSERT_EQ(far.size(), 24u);
+  ASSERT_EQ(near.size(), 24u);
+  int changed = 0, at_edge = 0;
+  for (const auto& [i, f] : far) {
+    cv::Mat diff, grey;
+    cv::absdiff(f, near.at(i), diff);
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    const cv::Mat moved = grey > 40;
+    if (cv::countNonZero(moved) < 60) continue;  // the doll moved off a blank part of the view
+    ++changed;
+    const int w = moved.cols;
+    at_edge += cv::countNonZero(moved.col(0)) + cv::countNonZero(moved.col(w - 1)) > 3;
+  }
+  EXPECT_GE(changed, 20) << "of 24 frames show the near doll";
+  EXPECT_GE(at_edge, 6) << "of " << changed << " frames show the doll cut by the frame's edge";
+  EXPECT_LE(at_edge, changed - 4) << "some near dolls stand wholly in view";
+  // the camera poses are drawn before the doll: the same
+  EXPECT_FALSE(far_poses.empty());
+  EXPECT_EQ(far_poses, near_poses);
+
+  DatasetRecipe bad = small_recipe();
+  bad.rendered.near_pedestrian_p = 0.5;
+  try {
+    validate(bad);
+    FAIL() << "near_pedestrian_p without dolls was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pedestrians_per_world"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DatasetSigns, LabelBoxesLandOnTheRenderedSigns) {
   const fs::path dir = test::temp_dir("dataset_round_trip");
   DatasetOptions o = small_options(dir / "out", 24);

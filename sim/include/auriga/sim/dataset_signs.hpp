@@ -43,6 +43,9 @@ struct RenderedRecipe {
                                              // back, a light's housing without lamps: negatives)
   int pedestrians_per_world = 0;             // pedestrian dolls in and beside the road near the props
                                              // (random clothes, heading, gait): unlabelled distractors
+  double near_pedestrian_p = 0.0;            // chance per rendered frame that one of the world's dolls
+                                             // stands close before the camera, at or across the edge
+                                             // of the view (cut by the frame: the crosswalk's doll)
   std::vector<std::string> lightings;        // lighting presets the worlds cycle through (empty: all five)
 };
 template <class Ar>
@@ -67,6 +70,9 @@ void fields(Ar& ar, RenderedRecipe& c) {
   ar("pedestrians_per_world", c.pedestrians_per_world, "", 0, 100,
      "pedestrian dolls (the closed loop's figure, random clothes, heading and gait) on and beside the road "
      "before the props: seen, not labelled (a yellow shirt is not a yellow light)");
+  ar("near_pedestrian_p", c.near_pedestrian_p, "", 0, 1,
+     "chance per rendered frame that one of the world's dolls (needs pedestrians_per_world >= 1) stands "
+     "0.3-1.5 m before the camera, from mid-view to across the edge of the frame, so that the frame cuts it");
   ar("lightings", c.lightings, "lighting presets the worlds cycle through (empty: all five)");
 }
 
