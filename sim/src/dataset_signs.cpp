@@ -248,6 +248,14 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
     // clothes of any colour, a lamp's too (a red, yellow or green shirt is not a light)
     for (auto* c : {&wk.look.shirt_rgb, &wk.look.trousers_rgb})
       *c = {rng.uniform(0.02, 0.9), rng.uniform(0.02, 0.9), rng.uniform(0.02, 0.9)};
+    // drawn only when asked for (the stream of recipes without it stays as it was)
+    if (r.lamp_coloured_shirt_p > 0 && rng.chance(r.lamp_coloured_shirt_p)) {
+      static constexpr std::array<std::array<double, 3>, 3> kLamps = {{{0.85, 0.08, 0.05},    // red
+                                                                       {0.85, 0.55, 0.05},    // amber
+                                                                       {0.10, 0.70, 0.20}}};  // green
+      const auto& lamp = kLamps[static_cast<std::size_t>(rng.integer(0, 2))];
+      for (std::size_t ch = 0; ch < 3; ++ch) wk.look.shirt_rgb[ch] = std::clamp(lamp[ch] + rng.sym(0.1), 0.0, 1.0);
+    }
     w.walkers.push_back(wk);
   }
   return w;

@@ -250,7 +250,7 @@ TEST(DatasetSigns, PedestrianDollsAreDrawnAndNotLabelled) {
 // doll after it has crossed); the poses and labels of the signs stay those of the same seed
 TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
   const fs::path dir = test::temp_dir("dataset_near_dolls");
-  auto make = [&](const char* name, double near_p, std::map<int, cv::Mat>& frames) {
+  auto make = [&](const char* name, double near_p, std::map<int, cv::Mat>& frames, double lamp_p = 0.0) {
     DatasetOptions o = small_options(dir / name, 24);
     o.augment = false;
     std::mutex m;
@@ -262,6 +262,7 @@ TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
     r.rendered.obstacle_p = 0.0;
     r.rendered.pedestrians_per_world = 1;
     r.rendered.near_pedestrian_p = near_p;
+    r.rendered.lamp_coloured_shirt_p = lamp_p;
     generate_sign_dataset(o, r);
     std::set<std::string> poses;  // one per image (the manifest has a row per box)
     for (const auto& row : manifest(o.out)) poses.insert(row.at("image") + " " + row.at("x_m") + "," + row.at("y_m") + "," + row.at("yaw_deg"));
@@ -288,6 +289,24 @@ TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
   // the camera poses are drawn before the doll: the same
   EXPECT_FALSE(far_poses.empty());
   EXPECT_EQ(far_poses, near_poses);
+
+  // rendered.lamp_coloured_shirt_p: the near dolls in red, amber or green shirts: many more
+  // strongly saturated pixels than in the random clothes of the same frames
+  std::map<int, cv::Mat> lamp;
+  make("lamp", 1.0, lamp, 1.0);
+  auto saturated = [](const std::map<int, cv::Mat>& frames) {
+    long n = 0;
+    for (const auto& [i, f] : frames) {
+      cv::Mat hsv;
+      cv::cvtColor(f, hsv, cv::COLOR_BGR2HSV);
+      cv::Mat m;
+      cv::inRange(hsv, cv::Scalar(0, 170, 100), cv::Scalar(180, 255, 255), m);
+      n += cv::countNonZero(m);
+    }
+    return n;
+  };
+  const long n_random = saturated(near), n_lamp = saturated(lamp);
+  EXPECT_GT(n_lamp, 2 * n_random) << n_lamp << " saturated pixels with lamp-coloured shirts, " << n_random << " without";
 
   DatasetRecipe bad = small_recipe();
   bad.rendered.near_pedestrian_p = 0.5;

@@ -43,6 +43,8 @@ struct RenderedRecipe {
                                              // back, a light's housing without lamps: negatives)
   int pedestrians_per_world = 0;             // pedestrian dolls in and beside the road near the props
                                              // (random clothes, heading, gait): unlabelled distractors
+  double lamp_coloured_shirt_p = 0.0;        // chance per doll of a shirt in a lamp's colour (red,
+                                             // amber like the closed loop's default doll, green)
   double near_pedestrian_p = 0.0;            // chance per rendered frame that one of the world's dolls
                                              // stands close before the camera, at or across the edge
                                              // of the view (cut by the frame: the crosswalk's doll)
@@ -70,6 +72,9 @@ void fields(Ar& ar, RenderedRecipe& c) {
   ar("pedestrians_per_world", c.pedestrians_per_world, "", 0, 100,
      "pedestrian dolls (the closed loop's figure, random clothes, heading and gait) on and beside the road "
      "before the props: seen, not labelled (a yellow shirt is not a yellow light)");
+  ar("lamp_coloured_shirt_p", c.lamp_coloured_shirt_p, "", 0, 1,
+     "chance per doll that its shirt takes a lamp's colour (red, amber as the closed loop's default doll, "
+     "green; jittered): the hardest negatives for a traffic-light class");
   ar("near_pedestrian_p", c.near_pedestrian_p, "", 0, 1,
      "chance per rendered frame that one of the world's dolls (needs pedestrians_per_world >= 1) stands "
      "0.3-1.5 m before the camera, from mid-view to across the edge of the frame, so that the frame cuts it");
