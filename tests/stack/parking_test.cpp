@@ -405,6 +405,37 @@ bool has(const SequenceRun& r, const std::string& what) {
   return std::find(r.events.begin(), r.events.end(), what) != r.events.end();
 }
 
+// a box in the driving lane ahead (bfmc_course's obstacle after a phantom parking sign): the
+// search, which drives in the lane, stops short of it and declines, so that lane keeping's
+// obstacle handling (stop at obstacle_stop_m, overtake) takes over instead of driving into it
+TEST(ParkingSequence, DeclinesShortOfABoxInTheLaneInsteadOfDrivingIntoIt) {
+  KinematicWorld w;
+  w.cars = row({0.5, 1.2, 1.9, 2.6, 3.3, 4.0});  // no gap fits
+  w.cars.push_back({.x = 2.2, .y = 0.0, .yaw = 0.0, .l = 0.3, .w = 0.15});
+  double front_gap_at_decline = -1.0;
+  bool searching_touched = false;
+  const SequenceRun r = run_sequence(w, 15.0, [&](KinematicWorld& k, ParkingPhase phase) {
+    if (phase == ParkingPhase::Search) searching_touched = searching_touched || k.collides();
+    if (phase != ParkingPhase::Search && front_gap_at_decline < 0.0 && k.t > 0.2)
+      front_gap_at_decline = (2.2 - 0.15) - (k.x + k.c.front_overhang_m);
+  });
+  EXPECT_TRUE(has(r, "blocked"));
+  EXPECT_TRUE(r.declined);
+  EXPECT_FALSE(r.parked_seen);
+  EXPECT_FALSE(searching_touched);
+  EXPECT_GT(front_gap_at_decline, 0.25) << "front bumper to the box when the search ended";
+  EXPECT_LT(front_gap_at_decline, 0.45);
+  // a search with the check off drives on into it (what the check prevents)
+  KinematicWorld off;
+  off.c.search_block_m = 0.0;
+  off.cars = w.cars;
+  bool off_touched = false;
+  run_sequence(off, 15.0, [&](KinematicWorld& k, ParkingPhase phase) {
+    if (phase == ParkingPhase::Search) off_touched = off_touched || k.collides();
+  });
+  EXPECT_TRUE(off_touched);
+}
+
 TEST(ParkingSequence, ClearsACarAheadNearerTheLaneAndYawedWithItsMappedCorner) {
   // last session's sweep: 6 runs touched the car ahead while reversing in, a car 1.5-3 cm nearer
   // the lane than the one behind, yawed: the plan's single face (the median depth) and its

@@ -480,6 +480,14 @@ bool ParkingSequence::step(Seconds t, const LaneContext& lane) {
         fit_xy_ += p.x_m * ym;
         lane_y0_ = fit_y_ / fit_n_;
       }
+      // something in the lane ahead (the search drives in the lane, the gaps are beside it): the
+      // search ends here, and lane keeping's obstacle handling (stop, overtake) takes over
+      if (front_valid_ && front_range_ < c_.search_block_m) {
+        event(t, "blocked", fmt("front ToF %.3f m while searching: something stands in the lane", front_range_));
+        cmd_ = {0.0, 0.0};
+        set_phase(ParkingPhase::Declined, t);
+        return true;
+      }
       cmd_ = {0.0, c_.search_speed_mps};
       const GapQuery q{.from_m = search_from_m_,
                        .min_length_m = car_length() + 2.0 * c_.margin_m,

@@ -55,6 +55,9 @@ struct ParkingConfig {
   // mapping
   double search_speed_mps = 0.25;       // m/s, while mapping the roadside
   double search_length_m = 3.5;         // m beyond the sign: no gap by then -> decline
+  double search_block_m = 0.40;         // m, a front reading below this while searching: something
+                                        // stands in the lane -> decline (lane keeping's obstacle
+                                        // handling takes over); 0 = never
   double sign_ahead_m = -0.30;          // m, the zone starts this far beyond the sign (negative: before)
   double max_depth_m = 2.0;             // m, farther (or no return) is out of range (plotted at 2000 mm)
   double free_depth_m = 0.30;           // m, a depth at least this is free roadside
@@ -101,6 +104,8 @@ void fields(Ar& ar, ParkingConfig& c) {
   ar("bay_offset_m", c.bay_offset_m, "m", 0.1, 3.0, "bay centre line from the driving lane's centre");
   ar("search_speed_mps", c.search_speed_mps, "m/s", 0.02, 2.0, "speed while mapping the roadside");
   ar("search_length_m", c.search_length_m, "m", 0.5, 50.0, "mapped beyond the sign before declining");
+  ar("search_block_m", c.search_block_m, "m", 0.0, 5.0,
+     "front reading below this while searching declines (something in the lane; 0 = never)");
   ar("sign_ahead_m", c.sign_ahead_m, "m", -5.0, 5.0, "zone start beyond the sign (negative: before it)");
   ar("max_depth_m", c.max_depth_m, "m", 0.1, 10.0, "deeper or no return: out of range");
   ar("free_depth_m", c.free_depth_m, "m", 0.05, 10.0, "a depth at least this is free roadside");
