@@ -258,6 +258,38 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
     }
     w.walkers.push_back(wk);
   }
+  // drawn only when asked for (the stream of recipes without it stays as it was)
+  for (int k = 0; k < r.parked_boxes_per_world; ++k) {
+    // the right shoulder, the other lane or the left shoulder (not the driving lane, where the
+    // camera stands)
+    const double s = rng.uniform(0, len);
+    const int where = rng.integer(0, 2);
+    const double off = where == 0 ? -(half + rng.uniform(0.02, 0.35))
+                       : where == 1 ? rng.uniform(0.05, std::max(0.06, half - 0.05))
+                                    : half + rng.uniform(0.02, 0.35);
+    const Eigen::Vector2d p = w.road.point_at(s, off);
+    tracks::Prop box;
+    box.kind = tracks::PropKind::Box;
+    box.id = static_cast<int>(w.props.size()) + 1;
+    box.x_m = p.x();
+    box.y_m = p.y();
+    box.yaw_rad = w.road.centerline().heading_at(s) + rng.sym(0.3);
+    box.length_m = rng.uniform(0.2, 0.45);
+    box.width_m = rng.uniform(0.12, 0.2);
+    box.height_m = rng.uniform(0.08, 0.2);
+    static constexpr std::array<std::array<double, 3>, 5> kSignColours = {{{0.70, 0.10, 0.10},   // stop red
+                                                                           {0.05, 0.20, 0.70},   // parking blue
+                                                                           {0.85, 0.65, 0.05},   // priority yellow
+                                                                           {0.05, 0.50, 0.20},   // highway green
+                                                                           {0.90, 0.90, 0.90}}}; // white
+    if (rng.chance(0.5)) {
+      const auto& c = kSignColours[static_cast<std::size_t>(rng.integer(0, 4))];
+      for (std::size_t ch = 0; ch < 3; ++ch) box.color_rgb[ch] = std::clamp(c[ch] + rng.sym(0.08), 0.0, 1.0);
+    } else {
+      box.color_rgb = {rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8)};
+    }
+    w.props.push_back(box);
+  }
   return w;
 }
 

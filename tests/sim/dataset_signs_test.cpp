@@ -245,6 +245,41 @@ TEST(DatasetSigns, PedestrianDollsAreDrawnAndNotLabelled) {
   EXPECT_GT(n_dolls, n_plain / 2);
 }
 
+// rendered.parked_boxes_per_world: boxes, half of them in a sign's colour, beside the road and in
+// the other lane, are drawn (the frames change where they stand) and never labelled
+TEST(DatasetSigns, ParkedBoxesAreDrawnAndNotLabelled) {
+  const fs::path dir = test::temp_dir("dataset_parked_boxes");
+  auto make = [&](const char* name, int boxes, std::map<int, cv::Mat>& frames) {
+    DatasetOptions o = small_options(dir / name, 24);
+    o.augment = false;
+    std::mutex m;
+    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
+      std::lock_guard<std::mutex> lock(m);
+      frames[i] = frame.clone();
+    };
+    DatasetRecipe r = small_recipe();
+    r.rendered.obstacle_p = 0.0;
+    r.rendered.parked_boxes_per_world = boxes;
+    generate_sign_dataset(o, r);
+    int labelled = 0;
+    for (const auto& row : manifest(o.out)) labelled += row.at("class") != "-1" && row.at("labelled") == "1";
+    return labelled;
+  };
+  std::map<int, cv::Mat> plain, boxed;
+  const int n_plain = make("plain", 0, plain), n_boxed = make("boxes", 30, boxed);
+  ASSERT_EQ(boxed.size(), 24u);
+  int changed = 0;
+  for (const auto& [i, f] : plain) {
+    cv::Mat diff, grey;
+    cv::absdiff(f, boxed.at(i), diff);
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    changed += cv::countNonZero(grey > 40) > 30;
+  }
+  EXPECT_GE(changed, 12) << "of 24 frames show a box";
+  EXPECT_LE(n_boxed, n_plain) << "boxes only hide signs; they are not labelled";
+  EXPECT_GT(n_boxed, n_plain / 2);
+}
+
 // rendered.near_pedestrian_p: a doll stands close before the camera, from mid-view to past the
 // frame's edge, so that many frames show a doll cut by the left or right border (the crosswalk's
 // doll after it has crossed); the poses and labels of the signs stay those of the same seed

@@ -48,6 +48,9 @@ struct RenderedRecipe {
   double near_pedestrian_p = 0.0;            // chance per rendered frame that one of the world's dolls
                                              // stands close before the camera, at or across the edge
                                              // of the view (cut by the frame: the crosswalk's doll)
+  int parked_boxes_per_world = 0;            // boxes (parked cars, obstacles) anywhere along the road, on
+                                             // its shoulders and in the other lane, half of them in a
+                                             // sign's colour (red, blue, yellow, green, white): negatives
   std::vector<std::string> lightings;        // lighting presets the worlds cycle through (empty: all five)
 };
 template <class Ar>
@@ -78,6 +81,9 @@ void fields(Ar& ar, RenderedRecipe& c) {
   ar("near_pedestrian_p", c.near_pedestrian_p, "", 0, 1,
      "chance per rendered frame that one of the world's dolls (needs pedestrians_per_world >= 1) stands "
      "0.3-1.5 m before the camera, from mid-view to across the edge of the frame, so that the frame cuts it");
+  ar("parked_boxes_per_world", c.parked_boxes_per_world, "", 0, 200,
+     "boxes (parked cars, obstacles) along the road on its shoulders and in the other lane, half in a "
+     "sign's colour: seen, not labelled (a red box is not a stop sign)");
   ar("lightings", c.lightings, "lighting presets the worlds cycle through (empty: all five)");
 }
 
