@@ -242,13 +242,12 @@ TEST(BehaviourClosedLoop, CourseRunIsDeterministic) {
 
 // why: the robot's detector must drive the lap the classic one drives. Session 11's YOLO model
 // called the crosswalk's doll (yellow shirt) a yellow light and the car stood in light_stop for
-// the rest of the run; dark housings seen from behind were red, yellow and green lights.
-// DISABLED: the shipped model (session 12: negatives of props seen from behind and of dolls)
-// still fails it (past the stop and the crosswalk, light_stop from t 64.7 s to the end on
-// a yellow light called 0.9 m ahead: the doll on the shoulder cut by the frame's right edge;
-// issue 13's note, docs/signs.md).
-// Enable it with the model that passes.
-TEST(BehaviourClosedLoop, DISABLED_CourseWithTheYoloDetectorObeysEveryRule) {
+// the rest of the run; dark housings seen from behind were red, yellow and green lights; session
+// 12's called the doll a yellow light once it stood on the shoulder at the frame's edge. The
+// shipped model (session 13: fine-tuned on dolls near the camera, lamp-coloured shirts and
+// parked boxes) drives it; the parking search declining short of a box in the lane (a phantom
+// parking sign before the obstacle) is part of what this checks.
+TEST(BehaviourClosedLoop, CourseWithTheYoloDetectorObeysEveryRule) {
   const auto file = test::source_dir() / "scenarios" / "bfmc_course.yaml";
   Scenario s = load_scenario(file, {"stack.signs.backend=yolo_onnx", "stack.signs.model=../stack/models/signs_yolo.onnx",
                                     "stack.signs.rate_hz=5"});
