@@ -2,6 +2,7 @@
 // files, the classic backend's proposals and trainer on drawn shapes, the pipeline's rate.
 #include "auriga/stack/signs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -60,6 +61,28 @@ TEST(SignNms, DropsABoxLyingInsideABetterOneOfItsClass) {
   // off (1, the function's default): IoU alone keeps the band
   EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10).size(), 4u);
   EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10, 1.0f).size(), 4u);
+}
+
+// why: bfmc_course with the YOLO model stood at an intersection for a stop sign that is not
+// there: a priority sign (score 0.91, 28x31 px) with a red parked car behind it was also called a
+// stop sign (0.60, 34x24 px, IoU 0.63 with the priority box, per-class NMS keeps both)
+TEST(SignNms, DropsAWeakerBoxOfAnotherClassInTheSamePlace) {
+  std::vector<SignDetection> d(4);
+  d[0] = {.class_id = 2, .score = 0.91f, .box = {415, 82, 28, 31}};  // priority
+  d[1] = {.class_id = 0, .score = 0.60f, .box = {416, 88, 34, 24}};  // "stop": the same place
+  d[2] = {.class_id = 0, .score = 0.70f, .box = {440, 82, 28, 31}};  // a stop sign beside it (IoU 0.05)
+  d[3] = {.class_id = 9, .score = 0.80f, .box = {300, 60, 12, 30}};  // a light elsewhere
+  const auto k = suppress_per_class(d, 0.5f, 0.45f, 10, 0.8f, 0.5f);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_EQ(k[0].class_id, 2);
+  EXPECT_EQ(k[1].class_id, 9);
+  EXPECT_FLOAT_EQ(k[2].score, 0.70f);
+  // the better one stays whatever the order of the input
+  std::reverse(d.begin(), d.end());
+  EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10, 0.8f, 0.5f).size(), 3u);
+  // off (1, the function's default): both calls stay
+  EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10, 0.8f).size(), 4u);
+  EXPECT_EQ(suppress_per_class(d, 0.5f, 0.45f, 10, 0.8f, 1.0f).size(), 4u);
 }
 
 TEST(SignDistance, InversionOfTheCurveGivesTheDistanceAndTheBearingTheLateral) {

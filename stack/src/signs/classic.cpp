@@ -255,7 +255,7 @@ std::vector<SignDetection> classic_detect(const ClassicSignModel& m, const cv::M
     dets.push_back(d);
   }
   return suppress_per_class(std::move(dets), static_cast<float>(c.score_threshold), static_cast<float>(c.nms_iou),
-                            c.max_detections, static_cast<float>(c.nms_contained));
+                            c.max_detections, static_cast<float>(c.nms_contained), static_cast<float>(c.nms_cross_iou));
 }
 
 // ---------------------------------------------------------------------------------------------

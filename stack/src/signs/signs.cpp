@@ -55,6 +55,7 @@ void validate(const SignsConfig& c) {
   check_range("signs.score_threshold", c.score_threshold, 0, 1);
   check_range("signs.nms_iou", c.nms_iou, 0, 1);
   check_range("signs.nms_contained", c.nms_contained, 0, 1);
+  check_range("signs.nms_cross_iou", c.nms_cross_iou, 0, 1);
   check_int("signs.max_detections", c.max_detections, 1, 1000);
   check_range("signs.classic.roi_top", c.classic.roi_top, 0, 1);
   check_range("signs.classic.roi_bottom", c.classic.roi_bottom, 0, 1);
@@ -68,7 +69,7 @@ void validate(const SignsConfig& c) {
 }
 
 std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, float score_threshold,
-                                              float nms_iou, int max_detections, float contained) {
+                                              float nms_iou, int max_detections, float contained, float cross_iou) {
   std::vector<SignDetection> kept;
   int max_class = -1;
   for (const auto& d : dets) max_class = std::max(max_class, d.class_id);
@@ -102,6 +103,22 @@ std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, f
     if (a.box.x != b.box.x) return a.box.x < b.box.x;
     return a.box.y < b.box.y;
   });
+  if (cross_iou < 1.0f) {
+    std::vector<SignDetection> out;
+    for (const SignDetection& d : kept) {
+      bool shadowed = false;
+      for (const SignDetection& o : out) {
+        if (o.class_id == d.class_id) continue;
+        const float inter = (d.box & o.box).area(), uni = d.box.area() + o.box.area() - inter;
+        if (uni > 0.0f && inter > cross_iou * uni) {
+          shadowed = true;
+          break;
+        }
+      }
+      if (!shadowed) out.push_back(d);
+    }
+    kept = std::move(out);
+  }
   if (static_cast<int>(kept.size()) > max_detections) kept.resize(static_cast<std::size_t>(max_detections));
   return kept;
 }

@@ -432,6 +432,7 @@ class YoloOnnxDetector final : public SignDetector {
         score_threshold_(static_cast<float>(c.score_threshold)),
         nms_iou_(static_cast<float>(c.nms_iou)),
         nms_contained_(static_cast<float>(c.nms_contained)),
+        nms_cross_iou_(static_cast<float>(c.nms_cross_iou)),
         max_detections_(c.max_detections) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -513,7 +514,7 @@ class YoloOnnxDetector final : public SignDetector {
     } catch (const cv::Exception&) {
       return {};
     }
-    return suppress_per_class(std::move(dets), score_threshold_, nms_iou_, max_detections_, nms_contained_);
+    return suppress_per_class(std::move(dets), score_threshold_, nms_iou_, max_detections_, nms_contained_, nms_cross_iou_);
   }
 
   const std::vector<std::string>& class_names() const override { return names_; }
@@ -723,6 +724,7 @@ class YoloOnnxDetector final : public SignDetector {
   float score_threshold_;
   float nms_iou_;
   float nms_contained_;
+  float nms_cross_iou_;
   int max_detections_;
   int in_w_ = 0, in_h_ = 0;
   double roi_top_ = 0.0, roi_bottom_ = 1.0;  // fractions of the frame height (metadata auriga_roi)

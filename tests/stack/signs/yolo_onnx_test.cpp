@@ -35,6 +35,7 @@ SignsConfig config(const std::string& model) {
   c.model = model;
   c.score_threshold = 0.5;
   c.nms_iou = 0.45;
+  c.nms_cross_iou = 1.0;  // the decoder's outputs as they are (the cross-class rule: below)
   return c;
 }
 
@@ -77,6 +78,14 @@ TEST(YoloOnnx, DecodesUltralyticsLayoutThroughLetterboxAndPerClassNms) {
   expect_box(d[1], 1, 0.7f, 16, 10, 8, 12);   // same box, other class: per-class NMS keeps it
   expect_box(d[2], 1, 0.6f, 40, 28, 16, 8);
   expect_box(d[3], 0, 0.55f, 54, 0, 10, 2);   // (27..33, -1..5) clipped to the frame
+  // the default cross-class rule (signs.nms_cross_iou 0.5): the weaker call of the same box goes
+  SignsConfig c = config(model);
+  c.nms_cross_iou = SignsConfig{}.nms_cross_iou;
+  const auto k = make_sign_detector(c)->detect(frame, 0.0);
+  ASSERT_EQ(k.size(), 3u);
+  expect_box(k[0], 0, 0.9f, 16, 10, 8, 12);
+  expect_box(k[1], 1, 0.6f, 40, 28, 16, 8);
+  expect_box(k[2], 0, 0.55f, 54, 0, 10, 2);
 }
 
 TEST(YoloOnnx, DecodesTransposedUltralyticsLayoutTheSame) {

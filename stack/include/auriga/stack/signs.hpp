@@ -160,6 +160,7 @@ struct SignsConfig {
   double score_threshold = 0.5;     // detections below are dropped
   double nms_iou = 0.45;            // per-class non-maximum suppression overlap
   double nms_contained = 0.8;       // a box this much inside a better one of its class is dropped (1: off)
+  double nms_cross_iou = 0.5;       // a box overlapping a better one of another class this much is dropped (1: off)
   int max_detections = 20;          // per frame
   ClassicSignConfig classic;
   YoloSignConfig yolo;
@@ -178,6 +179,9 @@ void fields(Ar& ar, SignsConfig& c) {
   ar("nms_contained", c.nms_contained, "", 0.0, 1.0,
      "a box whose area lies this much inside a better-scored box of its class is dropped (a stop sign's text band "
      "inside the sign: its height gives a distance 2-3x too far); 1 = off");
+  ar("nms_cross_iou", c.nms_cross_iou, "", 0.0, 1.0,
+     "a box overlapping a better-scored box of another class by more than this IoU is dropped (a priority sign "
+     "with a red car behind it also called a stop sign); 1 = off");
   ar("max_detections", c.max_detections, "", 1, 1000, "detections kept per frame");
   ar("classic", c.classic, "classic backend settings");
   ar("yolo", c.yolo, "yolo_onnx backend settings");
@@ -214,9 +218,12 @@ std::unique_ptr<SignDetector> make_sign_detector(const SignsConfig& c);
 
 /// Per-class non-maximum suppression (cv::dnn::NMSBoxes per class), then, per class, every box
 /// of which at least `contained` of the area lies inside a better-scored kept box (below 1; 1 =
-/// off: IoU alone keeps a small box inside a large one, e.g. 41x17 in 41x43 is IoU 0.40); best
-/// score first, at most max_detections. Shared by the backends.
+/// off: IoU alone keeps a small box inside a large one, e.g. 41x17 in 41x43 is IoU 0.40); then
+/// every box overlapping a better-scored kept box of another class by more than `cross_iou`
+/// (IoU; 1 = off): two signs do not stand in one place, and the weaker call is the wrong one;
+/// best score first, at most max_detections. Shared by the backends.
 std::vector<SignDetection> suppress_per_class(std::vector<SignDetection> dets, float score_threshold,
-                                              float nms_iou, int max_detections, float contained = 1.0f);
+                                              float nms_iou, int max_detections, float contained = 1.0f,
+                                              float cross_iou = 1.0f);
 
 }  // namespace auriga::stack
