@@ -173,6 +173,27 @@ render::LightingConfig world_lighting(Rng& rng, const RenderedRecipe& r, int wor
   return l;
 }
 
+// a box prop at p, heading yaw, its size drawn (length, width, height); the caller colours it
+tracks::Prop box_prop(int id, const Eigen::Vector2d& p, double yaw_rad, Rng& rng) {
+  tracks::Prop box;
+  box.kind = tracks::PropKind::Box;
+  box.id = id;
+  box.x_m = p.x();
+  box.y_m = p.y();
+  box.yaw_rad = yaw_rad;
+  box.length_m = rng.uniform(0.2, 0.45);
+  box.width_m = rng.uniform(0.12, 0.2);
+  box.height_m = rng.uniform(0.08, 0.2);
+  return box;
+}
+
+// a palette colour with each channel moved by up to +-amount (clamped to 0..1)
+std::array<double, 3> jittered(const std::array<double, 3>& c, double amount, Rng& rng) {
+  std::array<double, 3> out{};
+  for (std::size_t ch = 0; ch < 3; ++ch) out[ch] = std::clamp(c[ch] + rng.sym(amount), 0.0, 1.0);
+  return out;
+}
+
 World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world, bool with_props) {
   const RenderedRecipe& r = recipe.rendered;
   Rng rng(o.seed, kWorld, static_cast<std::uint64_t>(world) * 2 + (with_props ? 0 : 1));
@@ -219,15 +240,7 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
     const double s = w.stations.empty() ? rng.uniform(0, len) : w.stations[rng.next() % w.stations.size()];
     const double ss = w.road.centerline().normalize_station(s - rng.uniform(0.2, 0.6));
     const Eigen::Vector2d p = w.road.point_at(ss, -(half + rng.uniform(0.0, 0.08)));
-    tracks::Prop box;
-    box.kind = tracks::PropKind::Box;
-    box.id = static_cast<int>(w.props.size()) + 1;
-    box.x_m = p.x();
-    box.y_m = p.y();
-    box.yaw_rad = w.road.centerline().heading_at(ss);
-    box.length_m = rng.uniform(0.2, 0.45);
-    box.width_m = rng.uniform(0.12, 0.2);
-    box.height_m = rng.uniform(0.08, 0.2);
+    tracks::Prop box = box_prop(static_cast<int>(w.props.size()) + 1, p, w.road.centerline().heading_at(ss), rng);
     box.color_rgb = {rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8)};
     w.props.push_back(box);
   }
@@ -253,8 +266,7 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
       static constexpr std::array<std::array<double, 3>, 3> kLamps = {{{0.85, 0.08, 0.05},    // red
                                                                        {0.85, 0.55, 0.05},    // amber
                                                                        {0.10, 0.70, 0.20}}};  // green
-      const auto& lamp = kLamps[static_cast<std::size_t>(rng.integer(0, 2))];
-      for (std::size_t ch = 0; ch < 3; ++ch) wk.look.shirt_rgb[ch] = std::clamp(lamp[ch] + rng.sym(0.1), 0.0, 1.0);
+      wk.look.shirt_rgb = jittered(kLamps[static_cast<std::size_t>(rng.integer(0, 2))], 0.1, rng);
     }
     w.walkers.push_back(wk);
   }
@@ -268,23 +280,15 @@ World make_world(const DatasetOptions& o, const DatasetRecipe& recipe, int world
                        : where == 1 ? rng.uniform(0.05, std::max(0.06, half - 0.05))
                                     : half + rng.uniform(0.02, 0.35);
     const Eigen::Vector2d p = w.road.point_at(s, off);
-    tracks::Prop box;
-    box.kind = tracks::PropKind::Box;
-    box.id = static_cast<int>(w.props.size()) + 1;
-    box.x_m = p.x();
-    box.y_m = p.y();
-    box.yaw_rad = w.road.centerline().heading_at(s) + rng.sym(0.3);
-    box.length_m = rng.uniform(0.2, 0.45);
-    box.width_m = rng.uniform(0.12, 0.2);
-    box.height_m = rng.uniform(0.08, 0.2);
+    const double yaw = w.road.centerline().heading_at(s) + rng.sym(0.3);
+    tracks::Prop box = box_prop(static_cast<int>(w.props.size()) + 1, p, yaw, rng);
     static constexpr std::array<std::array<double, 3>, 5> kSignColours = {{{0.70, 0.10, 0.10},   // stop red
                                                                            {0.05, 0.20, 0.70},   // parking blue
                                                                            {0.85, 0.65, 0.05},   // priority yellow
                                                                            {0.05, 0.50, 0.20},   // highway green
                                                                            {0.90, 0.90, 0.90}}}; // white
     if (rng.chance(0.5)) {
-      const auto& c = kSignColours[static_cast<std::size_t>(rng.integer(0, 4))];
-      for (std::size_t ch = 0; ch < 3; ++ch) box.color_rgb[ch] = std::clamp(c[ch] + rng.sym(0.08), 0.0, 1.0);
+      box.color_rgb = jittered(kSignColours[static_cast<std::size_t>(rng.integer(0, 4))], 0.08, rng);
     } else {
       box.color_rgb = {rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8), rng.uniform(0.05, 0.8)};
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -207,77 +208,80 @@ TEST(DatasetSigns, TurnedAwayPropsAreSeenButNotLabelled) {
   EXPECT_LT(turned, facing / 3) << facing << " labelled facing the traffic, " << turned << " turned away";
 }
 
+// A 24-image rendered set of small_recipe() (no parked obstacle box, no augmentation) with the
+// recipe changed by `tweak`: its frames by index, and its manifest.
+struct RenderedSet {
+  std::map<int, cv::Mat> frames;
+  std::vector<std::map<std::string, std::string>> rows;
+
+  int labelled() const {
+    int n = 0;
+    for (const auto& row : rows) n += row.at("class") != "-1" && row.at("labelled") == "1";
+    return n;
+  }
+  std::set<std::string> poses() const {  // one per image (the manifest has a row per box)
+    std::set<std::string> out;
+    for (const auto& row : rows) out.insert(row.at("image") + " " + row.at("x_m") + "," + row.at("y_m") + "," + row.at("yaw_deg"));
+    return out;
+  }
+};
+
+RenderedSet render_set(const fs::path& out, const std::function<void(RenderedRecipe&)>& tweak) {
+  RenderedSet set;
+  DatasetOptions o = small_options(out, 24);
+  o.augment = false;
+  std::mutex m;
+  o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
+    std::lock_guard<std::mutex> lock(m);
+    set.frames[i] = frame.clone();
+  };
+  DatasetRecipe r = small_recipe();
+  r.rendered.obstacle_p = 0.0;
+  tweak(r.rendered);
+  generate_sign_dataset(o, r);
+  set.rows = manifest(o.out);
+  return set;
+}
+
+// pixels whose grey level differs by more than 40 between two frames (an object's worth, not noise)
+cv::Mat moved_pixels(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat diff, grey;
+  cv::absdiff(a, b, diff);
+  cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+  return grey > 40;
+}
+
+// frames of `a` in which more than `min_pixels` moved against the same frame of `b`
+int frames_changed(const RenderedSet& a, const RenderedSet& b, int min_pixels) {
+  int n = 0;
+  for (const auto& [i, f] : a.frames) n += cv::countNonZero(moved_pixels(f, b.frames.at(i))) > min_pixels;
+  return n;
+}
+
 // rendered.pedestrians_per_world: dolls in bright clothes beside and on the road are drawn (the
 // frames change where they stand) and never labelled (they only hide signs); the props and
 // camera poses stay those of the same seed without them
 TEST(DatasetSigns, PedestrianDollsAreDrawnAndNotLabelled) {
   const fs::path dir = test::temp_dir("dataset_pedestrians");
-  auto make = [&](const char* name, int dolls, std::map<int, cv::Mat>& frames) {
-    DatasetOptions o = small_options(dir / name, 24);
-    o.augment = false;
-    std::mutex m;
-    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
-      std::lock_guard<std::mutex> lock(m);
-      frames[i] = frame.clone();
-    };
-    DatasetRecipe r = small_recipe();
-    r.rendered.obstacle_p = 0.0;
-    r.rendered.pedestrians_per_world = dolls;
-    generate_sign_dataset(o, r);
-    int labelled = 0;
-    for (const auto& row : manifest(o.out)) labelled += row.at("class") != "-1" && row.at("labelled") == "1";
-    return labelled;
-  };
-  std::map<int, cv::Mat> plain, with_dolls;
-  const int n_plain = make("plain", 0, plain), n_dolls = make("dolls", 12, with_dolls);
-  ASSERT_EQ(plain.size(), 24u);
-  ASSERT_EQ(with_dolls.size(), 24u);
-  int changed = 0;
-  for (const auto& [i, f] : plain) {
-    cv::Mat diff;
-    cv::absdiff(f, with_dolls.at(i), diff);
-    cv::Mat grey;
-    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
-    changed += cv::countNonZero(grey > 40) > 30;  // a doll's worth of pixels, not noise
-  }
-  EXPECT_GE(changed, 6) << "of 24 frames show a doll";
-  EXPECT_LE(n_dolls, n_plain) << "dolls only hide signs; they are not labelled";
-  EXPECT_GT(n_dolls, n_plain / 2);
+  const RenderedSet plain = render_set(dir / "plain", [](RenderedRecipe&) {});
+  const RenderedSet dolls = render_set(dir / "dolls", [](RenderedRecipe& r) { r.pedestrians_per_world = 12; });
+  ASSERT_EQ(plain.frames.size(), 24u);
+  ASSERT_EQ(dolls.frames.size(), 24u);
+  EXPECT_GE(frames_changed(plain, dolls, 30), 6) << "of 24 frames show a doll";
+  EXPECT_LE(dolls.labelled(), plain.labelled()) << "dolls only hide signs; they are not labelled";
+  EXPECT_GT(dolls.labelled(), plain.labelled() / 2);
 }
 
 // rendered.parked_boxes_per_world: boxes, half of them in a sign's colour, beside the road and in
 // the other lane, are drawn (the frames change where they stand) and never labelled
 TEST(DatasetSigns, ParkedBoxesAreDrawnAndNotLabelled) {
   const fs::path dir = test::temp_dir("dataset_parked_boxes");
-  auto make = [&](const char* name, int boxes, std::map<int, cv::Mat>& frames) {
-    DatasetOptions o = small_options(dir / name, 24);
-    o.augment = false;
-    std::mutex m;
-    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
-      std::lock_guard<std::mutex> lock(m);
-      frames[i] = frame.clone();
-    };
-    DatasetRecipe r = small_recipe();
-    r.rendered.obstacle_p = 0.0;
-    r.rendered.parked_boxes_per_world = boxes;
-    generate_sign_dataset(o, r);
-    int labelled = 0;
-    for (const auto& row : manifest(o.out)) labelled += row.at("class") != "-1" && row.at("labelled") == "1";
-    return labelled;
-  };
-  std::map<int, cv::Mat> plain, boxed;
-  const int n_plain = make("plain", 0, plain), n_boxed = make("boxes", 30, boxed);
-  ASSERT_EQ(boxed.size(), 24u);
-  int changed = 0;
-  for (const auto& [i, f] : plain) {
-    cv::Mat diff, grey;
-    cv::absdiff(f, boxed.at(i), diff);
-    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
-    changed += cv::countNonZero(grey > 40) > 30;
-  }
-  EXPECT_GE(changed, 12) << "of 24 frames show a box";
-  EXPECT_LE(n_boxed, n_plain) << "boxes only hide signs; they are not labelled";
-  EXPECT_GT(n_boxed, n_plain / 2);
+  const RenderedSet plain = render_set(dir / "plain", [](RenderedRecipe&) {});
+  const RenderedSet boxed = render_set(dir / "boxes", [](RenderedRecipe& r) { r.parked_boxes_per_world = 30; });
+  ASSERT_EQ(boxed.frames.size(), 24u);
+  EXPECT_GE(frames_changed(plain, boxed, 30), 12) << "of 24 frames show a box";
+  EXPECT_LE(boxed.labelled(), plain.labelled()) << "boxes only hide signs; they are not labelled";
+  EXPECT_GT(boxed.labelled(), plain.labelled() / 2);
 }
 
 // rendered.near_pedestrian_p: a doll stands close before the camera, from mid-view to past the
@@ -285,34 +289,19 @@ TEST(DatasetSigns, ParkedBoxesAreDrawnAndNotLabelled) {
 // doll after it has crossed); the poses and labels of the signs stay those of the same seed
 TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
   const fs::path dir = test::temp_dir("dataset_near_dolls");
-  auto make = [&](const char* name, double near_p, std::map<int, cv::Mat>& frames, double lamp_p = 0.0) {
-    DatasetOptions o = small_options(dir / name, 24);
-    o.augment = false;
-    std::mutex m;
-    o.on_rendered = [&](int i, const cv::Mat& frame, const cv::Mat&) {
-      std::lock_guard<std::mutex> lock(m);
-      frames[i] = frame.clone();
-    };
-    DatasetRecipe r = small_recipe();
-    r.rendered.obstacle_p = 0.0;
-    r.rendered.pedestrians_per_world = 1;
-    r.rendered.near_pedestrian_p = near_p;
-    r.rendered.lamp_coloured_shirt_p = lamp_p;
-    generate_sign_dataset(o, r);
-    std::set<std::string> poses;  // one per image (the manifest has a row per box)
-    for (const auto& row : manifest(o.out)) poses.insert(row.at("image") + " " + row.at("x_m") + "," + row.at("y_m") + "," + row.at("yaw_deg"));
-    return poses;
+  auto make = [&](const char* name, double near_p, double lamp_p) {
+    return render_set(dir / name, [&](RenderedRecipe& r) {
+      r.pedestrians_per_world = 1;
+      r.near_pedestrian_p = near_p;
+      r.lamp_coloured_shirt_p = lamp_p;
+    });
   };
-  std::map<int, cv::Mat> far, near;
-  const auto far_poses = make("far", 0.0, far), near_poses = make("near", 1.0, near);
-  ASSERT_EQ(far.size(), 24u);
-  ASSERT_EQ(near.size(), 24u);
+  const RenderedSet far = make("far", 0.0, 0.0), near = make("near", 1.0, 0.0);
+  ASSERT_EQ(far.frames.size(), 24u);
+  ASSERT_EQ(near.frames.size(), 24u);
   int changed = 0, at_edge = 0;
-  for (const auto& [i, f] : far) {
-    cv::Mat diff, grey;
-    cv::absdiff(f, near.at(i), diff);
-    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
-    const cv::Mat moved = grey > 40;
+  for (const auto& [i, f] : far.frames) {
+    const cv::Mat moved = moved_pixels(f, near.frames.at(i));
     if (cv::countNonZero(moved) < 60) continue;  // the doll moved off a blank part of the view
     ++changed;
     const int w = moved.cols;
@@ -322,16 +311,15 @@ TEST(DatasetSigns, NearDollsStandAtTheEdgeOfTheView) {
   EXPECT_GE(at_edge, 6) << "of " << changed << " frames show the doll cut by the frame's edge";
   EXPECT_LE(at_edge, changed - 4) << "some near dolls stand wholly in view";
   // the camera poses are drawn before the doll: the same
-  EXPECT_FALSE(far_poses.empty());
-  EXPECT_EQ(far_poses, near_poses);
+  EXPECT_FALSE(far.poses().empty());
+  EXPECT_EQ(far.poses(), near.poses());
 
   // rendered.lamp_coloured_shirt_p: the near dolls in red, amber or green shirts: many more
   // strongly saturated pixels than in the random clothes of the same frames
-  std::map<int, cv::Mat> lamp;
-  make("lamp", 1.0, lamp, 1.0);
-  auto saturated = [](const std::map<int, cv::Mat>& frames) {
+  const RenderedSet lamp = make("lamp", 1.0, 1.0);
+  auto saturated = [](const RenderedSet& set) {
     long n = 0;
-    for (const auto& [i, f] : frames) {
+    for (const auto& [i, f] : set.frames) {
       cv::Mat hsv;
       cv::cvtColor(f, hsv, cv::COLOR_BGR2HSV);
       cv::Mat m;
